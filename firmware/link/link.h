@@ -1,0 +1,248 @@
+/*
+ * firmware/link/link.h - the TRILINK v1 endpoint: one sans-IO implementation for the firmware
+ * (role DEVICE) and the host tool (role HOST).
+ *
+ * Owns framing state, header validation, the session and handshake (ANNOUNCE / HELLO /
+ * HELLO_ACK), selective-repeat ARQ (cumulative ack + 32-bit SACK, RTO with backoff, fast
+ * retransmit), receiver credits and every link counter. It does no I/O and reads no clock:
+ *   - wire bytes go in with link_rx() and come out with link_tx() (one whole wire frame per
+ *     call, delimiter included);
+ *   - time is passed in by the caller as a free-running microsecond count (uint32_t, wraps);
+ *   - application messages come out in order, exactly once per session, with link_recv() and
+ *     STAY in their slot (and out of the advertised credit) until link_recv_done(): credit is
+ *     the number of free reserved slots, so a slow consumer throttles the sender and no
+ *     accepted frame is ever dropped for lack of space;
+ *   - reliable messages go in with link_send(); -EAGAIN means "window or slots full, retry
+ *     after link_rx()/link_tx()".
+ * All storage is inside struct link (static on the device, no malloc). Integer only.
+ *
+ * Typical loop (either side):
+ *     link_rx(l, bytes, n, now);
+ *     while (link_recv(l, &m) > 0) { handle(&m); link_recv_done(l); }
+ *     ev = link_events(l);  ... react (replay on LINK_EV_PEER_RESET / LINK_EV_LOST) ...
+ *     while ((n = link_tx(l, now, wire, sizeof wire)) > 0) write(fd, wire, n);
+ *     sleep at most link_next_timeout(l, now) microseconds or until bytes arrive.
+ */
+#ifndef FIRMWARE_LINK_LINK_H
+#define FIRMWARE_LINK_LINK_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "firmware/link/cobs.h"
+#include "firmware/link/msg.h"
+#include "firmware/link/wire.h"
+
+/* Compile-time capacity (static buffers). The window actually used is link_config.rx_slots
+ * (receive) and the peer's credit (send), both <= LINK_MAX_SLOTS. The SACK bitmap is 32 bits
+ * wide, so the window must fit in it. */
+#ifndef LINK_MAX_SLOTS
+#define LINK_MAX_SLOTS 16u
+#endif
+_Static_assert(LINK_MAX_SLOTS >= 1u && LINK_MAX_SLOTS <= 32u, "window must fit the SACK bitmap");
+_Static_assert(COBS_MAX_ENCODED(LINK_MAX_FRAME) + 1u <= LINK_MAX_WIRE, "one wire frame per slot");
+
+enum link_role {
+    LINK_ROLE_HOST = 0,
+    LINK_ROLE_DEVICE = 1
+};
+
+enum link_state {
+    LINK_S_IDLE = 0,   /* no session: the device announces; the host waits for link_connect */
+    LINK_S_HELLO,      /* host: HELLO sent, waiting for HELLO_ACK                          */
+    LINK_S_UP,         /* session established                                              */
+    LINK_S_FAILED      /* host: handshake gave up or versions are incompatible              */
+};
+
+/* Events, returned (and cleared) by link_events(). */
+#define LINK_EV_UP         0x01u /* a session came up (host: HELLO_ACK accepted; device: HELLO) */
+#define LINK_EV_PEER_RESET 0x02u /* the peer restarted: host saw ANNOUNCE, a new boot_id or
+                                    ERROR(BAD_SESSION); device saw a new HELLO. Everything sent
+                                    and not completed must be replayed by the application.   */
+#define LINK_EV_LOST       0x04u /* 8 consecutive RTOs with no valid frame: session dropped    */
+#define LINK_EV_VERSION    0x08u /* host: the device speaks another major version            */
+#define LINK_EV_ERROR      0x10u /* an ERROR frame arrived: see link_last_error()            */
+#define LINK_EV_ANNOUNCE   0x20u /* host: an ANNOUNCE arrived (see link_peer_boot_id())      */
+#define LINK_EV_HELLO_FAIL 0x40u /* host: no HELLO_ACK after LINK_HELLO_TRIES attempts        */
+
+/* Timing constants (PROTOCOL.md "Reliability"). */
+#define LINK_ANNOUNCE_US    500000u /* device: ANNOUNCE period while no session           */
+#define LINK_HELLO_US       200000u /* host: HELLO retry period                           */
+#define LINK_HELLO_TRIES    10u
+#define LINK_RTO_MAX_US     1000000u
+#define LINK_LOST_RTOS      8u      /* consecutive RTOs without a valid frame = link lost */
+#define LINK_RX_STALL_US    50000u  /* partial frame with no byte for this long: dropped  */
+#define LINK_ERR_RATE_US    100000u /* at most 10 ERROR replies per second (token bucket) */
+
+struct link_config {
+    enum link_role role;
+    uint8_t rx_slots;      /* receive window W (1..LINK_MAX_SLOTS); 0 = default 8          */
+    uint32_t byte_time_ns; /* time of one byte on the line (8N1: 10^10 / baud); 0 = 115200 */
+    uint32_t boot_id;      /* device: changes on every boot; host: ignored                 */
+    uint16_t nonce_seed;   /* host: seed for HELLO nonces (any value)                      */
+    uint16_t board;        /* device: board id for ANNOUNCE                                */
+    const struct msg_hello_ack *caps; /* device: capability TLVs for HELLO_ACK (copied)   */
+    /* Test hook (NULL in products): called with every decoded frame that passed the CRC and
+     * header checks, before the session/window checks. */
+    void (*on_frame)(void *ctx, const uint8_t *frame, size_t n);
+    void *hook_ctx;
+};
+
+/* A delivered application message: valid until link_recv_done(). */
+struct link_msg {
+    uint8_t type;
+    uint16_t seq;
+    uint16_t len;
+    const uint8_t *payload;
+};
+
+struct link_stats {
+    uint32_t c[LINK_C_COUNT]; /* indexed by enum link_ctr */
+};
+
+/* One reliable frame kept for (re)transmission. */
+struct link_txslot {
+    uint8_t used, sent, retx, type;
+    uint16_t seq, len;
+    uint32_t sent_at;       /* last (re)transmission time, us                  */
+    uint32_t fast_at;       /* last fast retransmission time, us               */
+    uint8_t payload[LINK_MAX_PAYLOAD];
+};
+
+struct link {
+    struct link_config cfg;
+    struct msg_hello_ack caps;   /* device: own capabilities; host: the peer's        */
+    enum link_state state;
+    uint8_t session, last_session, events;
+    uint16_t nonce;
+    uint32_t peer_boot_id;
+    uint8_t peer_boot_known;
+    uint8_t peer_minor;
+
+    /* receive */
+    uint8_t rxbuf[LINK_MAX_SLOTS + 1u][LINK_MAX_FRAME]; /* W reorder slots + 1 landing */
+    uint8_t rxlen[LINK_MAX_SLOTS + 1u];
+    int8_t reorder[LINK_MAX_SLOTS]; /* buffer index held for seq rx_ack + i, or -1     */
+    int8_t deliver[LINK_MAX_SLOTS]; /* in-order delivered, not yet released (FIFO)     */
+    uint8_t dl_head, dl_count;
+    uint8_t landing;                /* buffer the decoder writes into                  */
+    struct cobs_dec dec;
+    uint8_t rx_bad;                 /* current frame marked bad (UART error)           */
+    uint32_t rx_last_byte;
+    uint16_t rx_ack;                /* next seq expected from the peer                 */
+    uint8_t ack_pending, ack_now, err_hint, rx_errors, rx_since_ack;
+    uint32_t ack_due;               /* delayed ack deadline                            */
+    uint8_t last_credit;
+
+    /* send */
+    struct link_txslot tx[LINK_MAX_SLOTS];
+    uint16_t tx_next;               /* next seq to assign                              */
+    uint16_t peer_ack;              /* peer's cumulative ack                           */
+    uint8_t peer_credit;
+    uint32_t peer_sack;
+    uint32_t srtt, rttvar, rto;     /* us; srtt == 0 means "no sample yet"             */
+    uint8_t rto_count;              /* consecutive RTOs without a valid frame          */
+    uint32_t last_retx_at;
+    uint8_t hint_pending;
+
+    /* unreliable control frames waiting for link_tx() */
+    uint8_t ctl;                    /* LINK_CTL_* bits                                 */
+    uint32_t ping_token, pong_token;
+    uint8_t reset_reason;
+    struct msg_error err_q[2];
+    uint8_t err_n;
+    uint32_t err_tokens_at;         /* token bucket for ERROR replies                  */
+    uint32_t timer_at;              /* ANNOUNCE / HELLO timer                          */
+    uint8_t hello_tries;
+
+    struct msg_error last_error;    /* last ERROR received                             */
+    struct link_stats stats;
+};
+
+/* Set up an endpoint (no session). The device starts announcing at once. */
+void link_init(struct link *l, const struct link_config *cfg, uint32_t now_us);
+
+/* Host: start (or restart) the handshake with a fresh nonce; any session is dropped.
+ * Progress is reported by LINK_EV_UP / LINK_EV_HELLO_FAIL / LINK_EV_VERSION. */
+void link_connect(struct link *l, uint32_t now_us);
+
+/* Either side: queue a RESET(reason) and drop the session (RESET goes out on the next
+ * link_tx). */
+void link_reset(struct link *l, uint8_t reason);
+
+/* Feed received wire bytes. Bounded work per byte. */
+void link_rx(struct link *l, const uint8_t *buf, size_t n, uint32_t now_us);
+
+/* The transport saw a line error (UART OE/FE/PE/BI or RX ring overflow) in the byte stream
+ * just fed: the frame being received is dropped at its delimiter. ctr is the counter to bump
+ * (or -1 for none); PROTOCOL.md's uart_* counters live in the UART driver. */
+void link_rx_mark_bad(struct link *l);
+
+/* Produce the next wire frame to send (COBS, delimiter included, and a leading 0x00 after
+ * idle) into out (cap >= LINK_MAX_WIRE + 1). Returns its length, or 0 when nothing is due.
+ * Priority: control frames, due retransmissions, new data, acks. Call until it returns 0
+ * whenever the line can take a frame. */
+int link_tx(struct link *l, uint32_t now_us, uint8_t *out, size_t cap);
+
+/* Microseconds until link_tx() may have something new to send because of a timer (bounded
+ * by 1 s); 0 if it has something now. */
+uint32_t link_next_timeout(const struct link *l, uint32_t now_us);
+
+/* Queue a reliable message (type >= 0x09). Returns 0, -ENOTCONN (no session), -EAGAIN
+ * (peer window or TX slots full), -EMSGSIZE (len > LINK_MAX_PAYLOAD) or -EINVAL (type). */
+int link_send(struct link *l, uint8_t type, const void *payload, size_t len);
+
+/* How many link_send() calls would succeed now (0 when not connected). */
+unsigned link_send_space(const struct link *l);
+
+/* 1 when every reliable message sent so far has been acknowledged. */
+int link_tx_idle(const struct link *l);
+
+/* Queue an application-level ERROR(code, ref_type, ref_seq, detail); rate-limited (token
+ * bucket, 10/s). Returns 0 or -EAGAIN when rate-limited (counted in LINK_C_RATE_LIMITED). */
+int link_send_error(struct link *l, uint16_t code, uint8_t ref_type, uint16_t ref_seq,
+                    uint32_t detail, uint32_t now_us);
+
+/* Next in-order application message: 1 (m filled), 0 (none). The same message is returned
+ * until link_recv_done() releases it. */
+int link_recv(struct link *l, struct link_msg *m);
+void link_recv_done(struct link *l);
+
+/* Events since the last call (LINK_EV_* bits), cleared on read. */
+uint32_t link_events(struct link *l);
+
+/* Host: ask the peer for a PONG (window probe, liveness); token is echoed. */
+void link_ping(struct link *l, uint32_t token);
+
+static inline enum link_state
+link_get_state(const struct link *l)
+{
+    return l->state;
+}
+
+static inline const struct link_stats *
+link_get_stats(const struct link *l)
+{
+    return &l->stats;
+}
+
+/* Host: the device's capabilities from HELLO_ACK (valid once LINK_EV_UP was reported). */
+static inline const struct msg_hello_ack *
+link_peer_caps(const struct link *l)
+{
+    return &l->caps;
+}
+
+static inline uint32_t
+link_peer_boot_id(const struct link *l)
+{
+    return l->peer_boot_id;
+}
+
+static inline const struct msg_error *
+link_last_error(const struct link *l)
+{
+    return &l->last_error;
+}
+
+#endif /* FIRMWARE_LINK_LINK_H */

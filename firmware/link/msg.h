@@ -1,0 +1,355 @@
+/*
+ * firmware/link/msg.h - TRILINK v1 payloads: structs in host form and their encoders and
+ * bounds-checked decoders.
+ *
+ * Owns the byte layout of every payload (the header is in wire.h). Encoders return the payload
+ * length written (<= LINK_MAX_PAYLOAD) or -EMSGSIZE; decoders return 0 or -EBADMSG and never
+ * read past len. All integers are little-endian. Integer only, no allocation: the same code
+ * runs in the firmware, the host tool and the tests. Layout tables: firmware/link/PROTOCOL.md.
+ */
+#ifndef FIRMWARE_LINK_MSG_H
+#define FIRMWARE_LINK_MSG_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "firmware/link/wire.h"
+
+/* ---- handshake ---------------------------------------------------------------------- */
+
+/* ANNOUNCE (fw->host, 8 B): proto_min u8, proto_max u8, board u16, boot_id u32. */
+struct msg_announce {
+    uint8_t proto_min;
+    uint8_t proto_max;
+    uint16_t board;
+    uint32_t boot_id;
+};
+#define MSG_ANNOUNCE_SIZE 8u
+
+/* HELLO (host->fw): nonce u16, proto_min u8, proto_max u8, then TLVs (type u8, len u8, value).
+ * Host TLV: MSG_TLV_RX_SLOTS (u8, how many frames the host holds beyond its ack). */
+struct msg_hello {
+    uint16_t nonce;
+    uint8_t proto_min;
+    uint8_t proto_max;
+    uint8_t rx_slots; /* 0 if the TLV was absent */
+};
+
+/* Capability TLV types (HELLO and HELLO_ACK). Unknown TLVs are skipped. */
+enum msg_tlv {
+    MSG_TLV_PROTO = 1,     /* major u8, minor u8                                          */
+    MSG_TLV_BOARD = 2,     /* vendor u16, board u16, rev u8                               */
+    MSG_TLV_FW = 3,        /* firmware id: up to 16 bytes of text (git describe)          */
+    MSG_TLV_BOOT_ID = 4,   /* u32                                                         */
+    MSG_TLV_MAX_FRAME = 5, /* u16                                                         */
+    MSG_TLV_RX_SLOTS = 6,  /* u8                                                          */
+    MSG_TLV_FEATURES = 7,  /* u32, MSG_FEAT_*                                             */
+    MSG_TLV_LIMITS = 8,    /* max_tris u32, n_materials u8, n_lights u8, fb_w u16, fb_h u16,
+                              fb_format u8, fb_bpp u8 (bytes per pixel)                   */
+    MSG_TLV_RAST = 9       /* rasterizer ID u32, VERSION u32 as read at boot              */
+};
+
+#define MSG_FEAT_READBACK 0x01u
+#define MSG_FEAT_TRI_RGB  0x02u /* TRI_BATCH format MSG_TRI_FMT_RGB */
+#define MSG_FEAT_STATUS   0x04u
+
+#define MSG_FW_ID_MAX 16u
+
+/* HELLO_ACK (fw->host): nonce u16, major u8, minor u8, session u8, rsvd u8, boot_id u32,
+ * then capability TLVs. */
+struct msg_hello_ack {
+    uint16_t nonce;
+    uint8_t major;
+    uint8_t minor;
+    uint8_t session;
+    uint32_t boot_id;
+    /* capabilities (TLVs) */
+    uint16_t board_vendor, board_id;
+    uint8_t board_rev;
+    char fw_id[MSG_FW_ID_MAX + 1]; /* NUL-terminated */
+    uint16_t max_frame;
+    uint8_t rx_slots;
+    uint32_t features;
+    uint32_t max_tris;
+    uint8_t n_materials, n_lights;
+    uint16_t fb_w, fb_h;
+    uint8_t fb_format, fb_bpp;
+    uint32_t rast_id, rast_version;
+};
+
+/* RESET: reason u8. */
+#define MSG_RESET_SIZE 1u
+
+/* PING / PONG (12 B): token u32, boot_id u32, ack u16, credit u8, rsvd u8. */
+struct msg_ping {
+    uint32_t token;
+    uint32_t boot_id;
+    uint16_t ack;
+    uint8_t credit;
+};
+#define MSG_PING_SIZE 12u
+
+/* ACK: empty, or a 5-byte SACK block: bitmap u32 (bit i set = seq ack+1+i is held by the
+ * receiver), rx_errors u8 (damaged frames dropped since the last ACK, saturating). */
+struct msg_ack {
+    uint8_t has_sack;
+    uint32_t sack;
+    uint8_t rx_errors;
+};
+#define MSG_ACK_SACK_SIZE 5u
+
+/* ERROR (10 B): code u16, ref_type u8, rsvd u8, ref_seq u16, detail u32 (boot_id for
+ * BAD_SESSION, an index or value otherwise). */
+struct msg_error {
+    uint16_t code;
+    uint8_t ref_type;
+    uint16_t ref_seq;
+    uint32_t detail;
+};
+#define MSG_ERROR_SIZE 10u
+
+/* ---- application ---------------------------------------------------------------------- */
+
+/* SET_STATE: a sequence of state TLVs (type u8, len u8, value), each ABSOLUTE (replaying a
+ * SET_STATE is harmless). Value layouts: */
+enum msg_state {
+    MSG_ST_LIGHT = 1,    /* 7 B: index u8, Lx, Ly, Lz int16 Q1.14 (unit vector toward the light) */
+    MSG_ST_MATERIAL = 2, /* 12 B: index u8, r, g, b u8, ka, kd, ks u16 UQ1.15 (1.0 = 32768),
+                            shininess u16 (1..1000), rsvd u8                                  */
+    MSG_ST_VIEWPORT = 3, /* 4 B: width u16, height u16 (pixels)                                */
+    MSG_ST_SHADING = 4,  /* 2 B: method u8 (MSG_SHADE_*), brdf u8 (MSG_BRDF_*)                 */
+    MSG_ST_CLEAR = 5     /* 8 B: r, g, b u8, rsvd u8, depth u32 (Q0.32)                        */
+};
+
+/* Method ids on the wire (names as DESIGN's --shading); never renumbered. */
+enum msg_shade {
+    MSG_SHADE_VERTEX = 0,
+    MSG_SHADE_FLAT = 1,
+    MSG_SHADE_GOURAUD = 2,
+    MSG_SHADE_GOURAUD_SW = 3,
+    MSG_SHADE_HIGHLIGHT = 4,
+    MSG_SHADE_PHONG = 5,
+    MSG_SHADE_BISHOP_WEIMER = 6,
+    MSG_SHADE_SEGMENTS = 7,
+    MSG_SHADE_BISECTION = 8,
+    MSG_SHADE_SLERP = 9,
+    MSG_SHADE_ADAPTIVE = 10,
+    MSG_SHADE_COUNT
+};
+
+enum msg_brdf {
+    MSG_BRDF_EXACT = 0,
+    MSG_BRDF_TABLE = 1,
+    MSG_BRDF_COSK = 2,
+    MSG_BRDF_SCHLICK = 3,
+    MSG_BRDF_SCHLICK_MOD = 4,
+    MSG_BRDF_POLY2 = 5,
+    MSG_BRDF_POLY3 = 6,
+    MSG_BRDF_LYON = 7,
+    MSG_BRDF_COUNT
+};
+
+#define MSG_MAX_LIGHTS    4u
+#define MSG_MAX_MATERIALS 16u
+
+struct msg_light {
+    uint8_t index;
+    int16_t dir[3]; /* Q1.14 */
+};
+
+struct msg_material {
+    uint8_t index;
+    uint8_t rgb[3];
+    uint16_t ka, kd, ks; /* UQ1.15 */
+    uint16_t shininess;
+};
+
+/* One decoded state item; SET_STATE carries one or more. */
+struct msg_state_item {
+    uint8_t type; /* MSG_ST_* */
+    union {
+        struct msg_light light;
+        struct msg_material material;
+        struct {
+            uint16_t w, h;
+        } viewport;
+        struct {
+            uint8_t method, brdf;
+        } shading;
+        struct {
+            uint8_t rgb[3];
+            uint32_t depth;
+        } clear;
+    } u;
+};
+
+/* BEGIN_FRAME (8 B): frame_id u32, flags u8 (MSG_BEGIN_*), rsvd u8 x3. Resets that frame on
+ * the device (replay after a reset starts here). */
+#define MSG_BEGIN_CLEAR_COLOR 0x01u
+#define MSG_BEGIN_CLEAR_DEPTH 0x02u
+struct msg_begin_frame {
+    uint32_t frame_id;
+    uint8_t flags;
+};
+#define MSG_BEGIN_FRAME_SIZE 8u
+
+/* Triangle records (PROTOCOL.md "Triangle records"). Vertex positions: x, y int16 Q12.4
+ * pixels (y down, pixel (i,j) centred at (i+0.5, j+0.5)), z u32 Q0.32 depth in [0,1), smaller
+ * is nearer. Two formats, chosen per TRI_BATCH:
+ *   MSG_TRI_FMT_LIT (44 B): 3 x (x i16, y i16, z u32), 3 x (nx, ny, nz i16 Q1.14), material u16
+ *   MSG_TRI_FMT_RGB (36 B): 3 x (x i16, y i16, z u32, r u8, g u8, b u8, rsvd u8 = 0)
+ *     (the `tri` records of the .tri format, rendered with --shading vertex) */
+#define MSG_TRI_FMT_LIT 0u
+#define MSG_TRI_FMT_RGB 1u
+#define MSG_TRI_LIT_SIZE 44u
+#define MSG_TRI_RGB_SIZE 36u
+
+struct msg_tri {
+    uint8_t format; /* MSG_TRI_FMT_* */
+    struct {
+        int16_t x, y; /* Q12.4 */
+        uint32_t z;   /* Q0.32 */
+        int16_t n[3]; /* Q1.14, LIT only */
+        uint8_t rgb[3]; /* RGB only */
+    } v[3];
+    uint16_t material; /* LIT only */
+};
+
+/* TRI_BATCH: frame_id u32, first_index u32, count u8, format u8, then count records.
+ * Payload length must equal 10 + count * record size. */
+#define MSG_TRI_BATCH_HDR 10u
+#define MSG_TRI_BATCH_MAX_LIT ((LINK_MAX_PAYLOAD - MSG_TRI_BATCH_HDR) / MSG_TRI_LIT_SIZE) /* 5 */
+#define MSG_TRI_BATCH_MAX_RGB ((LINK_MAX_PAYLOAD - MSG_TRI_BATCH_HDR) / MSG_TRI_RGB_SIZE) /* 6 */
+
+struct msg_tri_batch {
+    uint32_t frame_id;
+    uint32_t first_index;
+    uint8_t count;
+    uint8_t format;
+    const uint8_t *records; /* decode: points into the payload; count * size bytes */
+};
+
+/* END_FRAME (12 B): frame_id u32, tri_count u32, stream_crc u32 = CRC-32C over the record
+ * bytes of every TRI_BATCH of the frame, in index order (as they appear on the wire). */
+struct msg_end_frame {
+    uint32_t frame_id;
+    uint32_t tri_count;
+    uint32_t stream_crc;
+};
+#define MSG_END_FRAME_SIZE 12u
+
+/* FRAME_RESULT status. */
+enum msg_frame_status {
+    MSG_FR_OK = 0,
+    MSG_FR_MISMATCH = 1,   /* count or stream CRC differ from END_FRAME: host re-sends   */
+    MSG_FR_RAST_ERROR = 2, /* the rasterizer reported an error                          */
+    MSG_FR_TIMEOUT = 3,    /* the rasterizer fence did not arrive in time               */
+    MSG_FR_REJECTED = 4    /* some commands of the frame were rejected (ERROR sent)     */
+};
+
+/* FRAME_RESULT (56 B): frame_id u32, status u16, rast_status u16, tri_count u32 (consumed),
+ * tris_drawn u32, stream_crc u32, fb_crc u32 (CRC-32C of the framebuffer bytes, rows top to
+ * bottom, width * bpp bytes per row), cpu_instr u64 (frame's retired instructions, link work
+ * excluded), link_instr u64 (link work during the frame), rast_cycles u64 (PERF busy cycles),
+ * rast_pixels u32, fb_w u16, fb_h u16, rejected u32. */
+struct msg_frame_result {
+    uint32_t frame_id;
+    uint16_t status;
+    uint16_t rast_status;
+    uint32_t tri_count;
+    uint32_t tris_drawn;
+    uint32_t stream_crc;
+    uint32_t fb_crc;
+    uint64_t cpu_instr;
+    uint64_t link_instr;
+    uint64_t rast_cycles;
+    uint32_t rast_pixels;
+    uint16_t fb_w, fb_h;
+    uint32_t rejected;
+};
+#define MSG_FRAME_RESULT_SIZE 56u
+
+/* READBACK_REQ (12 B): frame_id u32 (0 = whatever is in the framebuffer), offset u32, length
+ * u32 (bytes of the framebuffer, as described by LIMITS: fb_w * fb_h * fb_bpp, rows top to
+ * bottom). The device answers with READBACK_DATA chunks covering [offset, offset+length). */
+struct msg_readback_req {
+    uint32_t frame_id;
+    uint32_t offset;
+    uint32_t length;
+};
+#define MSG_READBACK_REQ_SIZE 12u
+
+/* READBACK_DATA: offset u32, then up to MSG_READBACK_CHUNK bytes. */
+#define MSG_READBACK_HDR   4u
+#define MSG_READBACK_CHUNK (LINK_MAX_PAYLOAD - MSG_READBACK_HDR) /* 234 */
+struct msg_readback_data {
+    uint32_t offset;
+    uint16_t n;
+    const uint8_t *data; /* decode: points into the payload */
+};
+
+/* STATUS_REQ: empty. STATUS: counter TLVs (id u8, len u8 = 4, value u32); ids are
+ * enum link_ctr, plus MSG_STATUS_* below for the application/UART. */
+#define MSG_STATUS_UART_OVERFLOW 0x80u
+#define MSG_STATUS_UPTIME_MS     0x81u
+#define MSG_STATUS_BOOT_ID       0x82u
+#define MSG_STATUS_APP_REJECTS   0x83u
+#define MSG_STATUS_FRAMES_DONE   0x84u
+
+/* ---- encoders: return the payload length or -EMSGSIZE ---- */
+int msg_announce_put(uint8_t *p, size_t cap, const struct msg_announce *m);
+int msg_hello_put(uint8_t *p, size_t cap, const struct msg_hello *m);
+int msg_hello_ack_put(uint8_t *p, size_t cap, const struct msg_hello_ack *m);
+int msg_ping_put(uint8_t *p, size_t cap, const struct msg_ping *m);
+int msg_ack_put(uint8_t *p, size_t cap, const struct msg_ack *m);
+int msg_error_put(uint8_t *p, size_t cap, const struct msg_error *m);
+int msg_begin_frame_put(uint8_t *p, size_t cap, const struct msg_begin_frame *m);
+int msg_end_frame_put(uint8_t *p, size_t cap, const struct msg_end_frame *m);
+int msg_frame_result_put(uint8_t *p, size_t cap, const struct msg_frame_result *m);
+int msg_readback_req_put(uint8_t *p, size_t cap, const struct msg_readback_req *m);
+
+/* SET_STATE: append one item to a payload being built (p + *len); returns the new length or
+ * -EMSGSIZE when it does not fit (start with *len = 0). */
+int msg_state_append(uint8_t *p, size_t cap, size_t *len, const struct msg_state_item *it);
+
+/* TRI_BATCH: write the 10-byte header then append records with msg_tri_put. */
+int msg_tri_batch_hdr_put(uint8_t *p, size_t cap, const struct msg_tri_batch *m);
+/* Record size for a format, or 0 if unknown. */
+size_t msg_tri_size(uint8_t format);
+/* Encode one record at p (room for msg_tri_size(t->format)); returns its size or -EINVAL. */
+int msg_tri_put(uint8_t *p, size_t cap, const struct msg_tri *t);
+
+/* READBACK_DATA: offset + n bytes from data. */
+int msg_readback_data_put(uint8_t *p, size_t cap, uint32_t offset, const uint8_t *data,
+                          size_t n);
+
+/* STATUS: append one counter TLV (same contract as msg_state_append). */
+int msg_status_append(uint8_t *p, size_t cap, size_t *len, uint8_t id, uint32_t value);
+
+/* ---- decoders: 0 or -EBADMSG ---- */
+int msg_announce_get(const uint8_t *p, size_t len, struct msg_announce *m);
+int msg_hello_get(const uint8_t *p, size_t len, struct msg_hello *m);
+int msg_hello_ack_get(const uint8_t *p, size_t len, struct msg_hello_ack *m);
+int msg_ping_get(const uint8_t *p, size_t len, struct msg_ping *m);
+int msg_ack_get(const uint8_t *p, size_t len, struct msg_ack *m);
+int msg_error_get(const uint8_t *p, size_t len, struct msg_error *m);
+int msg_begin_frame_get(const uint8_t *p, size_t len, struct msg_begin_frame *m);
+int msg_end_frame_get(const uint8_t *p, size_t len, struct msg_end_frame *m);
+int msg_frame_result_get(const uint8_t *p, size_t len, struct msg_frame_result *m);
+int msg_readback_req_get(const uint8_t *p, size_t len, struct msg_readback_req *m);
+int msg_readback_data_get(const uint8_t *p, size_t len, struct msg_readback_data *m);
+
+/* TRI_BATCH: checks len == 10 + count * size(format) and format known; records points into p. */
+int msg_tri_batch_get(const uint8_t *p, size_t len, struct msg_tri_batch *m);
+/* Decode record i of a decoded batch (i < m->count). */
+void msg_tri_get(const struct msg_tri_batch *m, unsigned i, struct msg_tri *t);
+
+/* SET_STATE iterator: *off starts at 0. Returns 1 and fills it for each item, 0 at the end,
+ * -EBADMSG for a TLV that overruns the payload or a known type with the wrong length.
+ * Unknown types are skipped (returned with it->type set and no value decoded). */
+int msg_state_next(const uint8_t *p, size_t len, size_t *off, struct msg_state_item *it);
+
+/* STATUS iterator: same contract; fills id and value (unknown-length TLVs are skipped). */
+int msg_status_next(const uint8_t *p, size_t len, size_t *off, uint8_t *id, uint32_t *value);
+
+#endif /* FIRMWARE_LINK_MSG_H */

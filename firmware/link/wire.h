@@ -1,0 +1,210 @@
+/*
+ * firmware/link/wire.h - TRILINK v1 wire constants and the 12-byte frame header.
+ *
+ * One fact, one place: every number that appears on the wire is defined here (frame types,
+ * flags, sizes, error codes, counter ids); payload layouts are in firmware/link/msg.h and the
+ * prose is firmware/link/PROTOCOL.md. Fields are read and written through the little-endian
+ * getters below; no struct is ever cast onto a buffer.
+ *
+ * Decoded frame:  header[12] payload[len] crc32c_le[4]    (16 + len bytes, <= LINK_MAX_FRAME)
+ */
+#ifndef FIRMWARE_LINK_WIRE_H
+#define FIRMWARE_LINK_WIRE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#define LINK_PROTO_MAJOR 1u
+#define LINK_PROTO_MINOR 0u
+#define LINK_MAGIC_BASE  0xB0u
+#define LINK_MAGIC_VER   (LINK_MAGIC_BASE | LINK_PROTO_MAJOR) /* 0xB1 */
+
+#define LINK_HDR_SIZE     12u
+#define LINK_CRC_SIZE     4u
+#define LINK_OVERHEAD     (LINK_HDR_SIZE + LINK_CRC_SIZE) /* 16 */
+#define LINK_MAX_FRAME    254u                            /* decoded, one COBS block  */
+#define LINK_MAX_PAYLOAD  (LINK_MAX_FRAME - LINK_OVERHEAD) /* 238 */
+#define LINK_MAX_WIRE     256u /* LINK_MAX_FRAME + 1 code byte + 1 delimiter: one RX slot */
+
+/* Frame types (header byte 1). */
+enum link_type {
+    LINK_T_ANNOUNCE = 0x01,     /* fw->host, unreliable, sessionless */
+    LINK_T_HELLO = 0x02,        /* host->fw, unreliable, sessionless */
+    LINK_T_HELLO_ACK = 0x03,    /* fw->host, unreliable, sessionless */
+    LINK_T_RESET = 0x04,        /* either, unreliable, sessionless   */
+    LINK_T_PING = 0x05,         /* either, unreliable                */
+    LINK_T_PONG = 0x06,         /* either, unreliable                */
+    LINK_T_ACK = 0x07,          /* either, unreliable                */
+    LINK_T_ERROR = 0x08,        /* either, unreliable, rate-limited  */
+    LINK_T_STATUS_REQ = 0x09,   /* host->fw, reliable                */
+    LINK_T_STATUS = 0x0A,       /* fw->host, reliable                */
+    LINK_T_BEGIN_FRAME = 0x20,  /* host->fw, reliable                */
+    LINK_T_TRI_BATCH = 0x21,    /* host->fw, reliable                */
+    LINK_T_SET_STATE = 0x22,    /* host->fw, reliable                */
+    LINK_T_END_FRAME = 0x23,    /* host->fw, reliable                */
+    LINK_T_FRAME_RESULT = 0x24, /* fw->host, reliable                */
+    LINK_T_READBACK_REQ = 0x25, /* host->fw, reliable                */
+    LINK_T_READBACK_DATA = 0x26 /* fw->host, reliable                */
+};
+
+/* Reliable types carry a sequence number and go through the ARQ; the others have seq 0.
+ * Every type from 0x09 up is reliable (including unknown ones, which are acked and then
+ * answered with ERROR(UNSUPPORTED_TYPE)). */
+#define LINK_TYPE_IS_RELIABLE(t) ((t) >= 0x09u)
+/* Types accepted with session 0 (before or outside a session). */
+#define LINK_TYPE_IS_SESSIONLESS(t) ((t) >= 0x01u && (t) <= 0x04u)
+
+/* Header flags (byte 2). Low nibble: incompatible (unknown bit -> drop + ERROR). High
+ * nibble: compatible (unknown bits ignored). */
+#define LINK_F_SACK        0x01u /* defined by TRILINK v1, not emitted nor accepted by v1.0 */
+#define LINK_F_INCOMPAT    0x0Fu
+#define LINK_F_KNOWN_INCOMPAT 0x00u
+#define LINK_F_ACK_NOW     0x10u /* ack this immediately                          */
+#define LINK_F_RETX        0x20u /* a retransmission (Karn: no RTT sample)         */
+#define LINK_F_ERR_HINT    0x40u /* the sender just dropped a damaged frame        */
+
+/* ERROR codes (ERROR payload, u16). */
+enum link_err {
+    LINK_E_BAD_VERSION = 1,
+    LINK_E_UNSUPPORTED_FLAG = 2,
+    LINK_E_BAD_SESSION = 3,
+    LINK_E_CREDIT_VIOLATION = 4,
+    LINK_E_UNSUPPORTED_TYPE = 5,
+    /* application rejects (firmware/app) */
+    LINK_E_BAD_PAYLOAD = 16,    /* length/count/TLV inconsistent                */
+    LINK_E_BAD_FRAME_ID = 17,   /* TRI_BATCH/END_FRAME for a frame not current  */
+    LINK_E_BAD_INDEX = 18,      /* TRI_BATCH first_index leaves a gap           */
+    LINK_E_BAD_MATERIAL = 19,   /* material index >= number of materials        */
+    LINK_E_BAD_COORD = 20,      /* vertex outside the guard band                */
+    LINK_E_TOO_MANY_TRIS = 21,  /* beyond LIMITS.max_tris_per_frame             */
+    LINK_E_BAD_STATE = 22,      /* SET_STATE value out of range                 */
+    LINK_E_BAD_REGION = 23,     /* READBACK region outside the framebuffer      */
+    LINK_E_BUSY = 24            /* command refused now (e.g. readback pending)  */
+};
+
+/* RESET reasons (RESET payload, u8). */
+enum link_reset_reason {
+    LINK_RESET_HOST_CLOSE = 1,
+    LINK_RESET_PROTOCOL = 2,
+    LINK_RESET_REBOOT = 3
+};
+
+/* Link counter ids: the STATUS counter TLV ids and the index into struct link_stats. */
+enum link_ctr {
+    LINK_C_EMPTY,
+    LINK_C_OVERSIZE,
+    LINK_C_COBS_ERR,
+    LINK_C_RUNT,
+    LINK_C_LEN_ERR,
+    LINK_C_BAD_MAGIC,
+    LINK_C_CRC_ERR,
+    LINK_C_BAD_FLAGS,
+    LINK_C_BAD_SESSION,
+    LINK_C_DUP,
+    LINK_C_OUT_OF_WINDOW,
+    LINK_C_CREDIT_VIOLATION,
+    LINK_C_UNSUPPORTED,
+    LINK_C_RX_TIMEOUT,
+    LINK_C_RATE_LIMITED,
+    LINK_C_FRAMES_RX_OK,
+    LINK_C_FRAMES_TX,
+    LINK_C_BYTES_RX,
+    LINK_C_BYTES_TX,
+    LINK_C_RETX,
+    LINK_C_RTO,
+    LINK_C_FAST_RETX,
+    LINK_C_SLOTS_HWM,
+    LINK_C_HANDSHAKES,
+    LINK_C_LINK_LOST,
+    LINK_C_PEER_RESETS,
+    LINK_C_COUNT
+};
+
+/* The 12-byte header, in host form. Encoded little-endian at these offsets:
+ * 0 magic_ver, 1 type, 2 flags, 3 session, 4 seq u16, 6 ack u16, 8 credit, 9 rsvd, 10 len u16 */
+struct link_hdr {
+    uint8_t magic_ver;
+    uint8_t type;
+    uint8_t flags;
+    uint8_t session;
+    uint16_t seq;
+    uint16_t ack;
+    uint8_t credit;
+    uint8_t rsvd;
+    uint16_t len;
+};
+
+/* Little-endian accessors; p must have room (the callers check lengths first). */
+static inline uint16_t
+wire_get16(const uint8_t *p)
+{
+    return (uint16_t)(p[0] | (p[1] << 8));
+}
+
+static inline uint32_t
+wire_get32(const uint8_t *p)
+{
+    return (uint32_t)p[0] | ((uint32_t)p[1] << 8) | ((uint32_t)p[2] << 16) |
+           ((uint32_t)p[3] << 24);
+}
+
+static inline uint64_t
+wire_get64(const uint8_t *p)
+{
+    return (uint64_t)wire_get32(p) | ((uint64_t)wire_get32(p + 4) << 32);
+}
+
+static inline void
+wire_put16(uint8_t *p, uint16_t v)
+{
+    p[0] = (uint8_t)v;
+    p[1] = (uint8_t)(v >> 8);
+}
+
+static inline void
+wire_put32(uint8_t *p, uint32_t v)
+{
+    p[0] = (uint8_t)v;
+    p[1] = (uint8_t)(v >> 8);
+    p[2] = (uint8_t)(v >> 16);
+    p[3] = (uint8_t)(v >> 24);
+}
+
+static inline void
+wire_put64(uint8_t *p, uint64_t v)
+{
+    wire_put32(p, (uint32_t)v);
+    wire_put32(p + 4, (uint32_t)(v >> 32));
+}
+
+/* Serial-number arithmetic (RFC 1982) on 16-bit seqs: a - b as a signed distance. */
+static inline int16_t
+wire_seq_diff(uint16_t a, uint16_t b)
+{
+    return (int16_t)(uint16_t)(a - b);
+}
+
+/* Write hdr into out[0..12). */
+void wire_hdr_put(uint8_t *out, const struct link_hdr *hdr);
+
+/* Read out[0..12) into hdr (no validation). */
+void wire_hdr_get(const uint8_t *in, struct link_hdr *hdr);
+
+/* Build a complete decoded frame (header + payload + CRC) into out (capacity cap, at least
+ * 16 + len). Returns the decoded length or -EMSGSIZE if len > LINK_MAX_PAYLOAD or the frame
+ * does not fit. hdr->len is set from len. */
+int wire_frame_build(uint8_t *out, size_t cap, struct link_hdr *hdr, const uint8_t *payload,
+                     size_t len);
+
+/* Build a frame and COBS-encode it, with the trailing 0x00 delimiter, into out (capacity cap,
+ * LINK_MAX_WIRE is always enough). Returns the wire length or a negative errno. */
+int wire_frame_encode(uint8_t *out, size_t cap, struct link_hdr *hdr, const uint8_t *payload,
+                      size_t len);
+
+/* Validation of a decoded frame of n bytes, in the order of PROTOCOL.md section "Bad input":
+ * runt, length, CRC, magic, flags. Returns 0 and fills hdr when the frame is sound, else the
+ * (positive) counter id that rejects it: LINK_C_RUNT, LINK_C_LEN_ERR, LINK_C_CRC_ERR,
+ * LINK_C_BAD_MAGIC, LINK_C_BAD_FLAGS. The session and window are the endpoint's business. */
+int wire_frame_check(const uint8_t *frame, size_t n, struct link_hdr *hdr);
+
+#endif /* FIRMWARE_LINK_WIRE_H */
