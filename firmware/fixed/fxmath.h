@@ -1,0 +1,56 @@
+/*
+ * firmware/fixed/fxmath.h - integer square roots, reciprocal square root, normalization,
+ * log2/exp2/power and CORDIC angles, all integer-only and bit-identical on rv32 and the host.
+ *
+ * Accuracy (measured by tests/shade/test_fixed.c against double, over random and edge inputs):
+ *   fx_isqrt32/fx_isqrt64     exact floor(sqrt(x))
+ *   fx_rsqrt64 (2 Newton)     relative error < 2^-29;  (1 Newton) < 2^-16
+ *   fx_normalize3             each component within 2 ulp of Q2.30 of the exact unit vector
+ *   fx_pow_q30                |error| <= 8e-7 absolute on [0, 1] for n in [1, 1000] (Q16.16 n)
+ *   fx_atan2                  |error| <= 64 turns-ulp (2^-32 turn) ~ 1e-7 rad
+ *   fx_sincos                 |error| <= 2 ulp of Q2.30
+ */
+#ifndef FIRMWARE_FIXED_FXMATH_H
+#define FIRMWARE_FIXED_FXMATH_H
+
+#include <stdint.h>
+
+#include "firmware/fixed/q.h"
+
+/* floor(sqrt(x)). */
+uint32_t fx_isqrt32(uint32_t x);
+uint32_t fx_isqrt64(uint64_t x);
+
+/*
+ * Reciprocal square root of x > 0 from a 192-entry LUT on the normalized mantissa plus `newton`
+ * (1 or 2) Newton steps computed in 64 bits (METHODS.md H16: r*(3 - m*r^2) overflows int32).
+ * Returns r (UQ1.31, in (0.5, 1]) and *shift such that 1/sqrt(x) = r * 2^-(*shift).
+ * x == 0 returns 0 with *shift = 0 (callers check for zero first).
+ */
+uint32_t fx_rsqrt64(uint64_t x, int newton, int *shift);
+
+/*
+ * Normalize v (any scale, |v_i| < 2^31) to a Q2.30 unit vector in out.
+ * Returns 0, or -1 when v is the zero vector (out is then left as (0, 0, 0)).
+ */
+int fx_normalize3(const int32_t v[3], int32_t out[3]);
+
+/* -log2(x) for x in (0, 1] Q2.30, as UQ5.27 (x <= 0 returns 31 << 27, i.e. "zero"). */
+uint32_t fx_neglog2_q30(q2_30_t x);
+
+/* 2^(-v) for v >= 0 in UQ5.27, as Q2.30 (0 once v >= 31). */
+q2_30_t fx_exp2neg_q30(uint32_t v);
+
+/*
+ * x^n for x in [0, 1] Q2.30 and n >= 0 in Q16.16. Integer n: exponentiation by squaring with
+ * rounded Q2.30 products; otherwise exp2(-n * -log2 x). Out-of-range x is clamped to [0, 1].
+ */
+q2_30_t fx_pow_q30(q2_30_t x, q16_16_t n);
+
+/* atan2(y, x) in turns (2^32 = 2 pi), in [0, 2 pi); atan2(0, 0) = 0. */
+angle_t fx_atan2(int32_t y, int32_t x);
+
+/* sin and cos of an angle in turns, Q2.30 (64-bit CORDIC). */
+void fx_sincos(angle_t a, q2_30_t *s, q2_30_t *c);
+
+#endif /* FIRMWARE_FIXED_FXMATH_H */
