@@ -1,0 +1,152 @@
+/*
+ * host-tools/ref/png_io.c - RGB8 PNG read and write through libpng (see png_io.h).
+ *
+ * libpng reports errors by longjmp; every allocation that must survive a longjmp is made
+ * before setjmp or recorded in a volatile pointer so the error path frees it.
+ */
+#include "host-tools/ref/png_io.h"
+
+#include <errno.h>
+#include <png.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+int
+ref_png_write(const char *path, const uint8_t *rgb, int width, int height)
+{
+    png_structp png;
+    png_infop info;
+    FILE *f;
+    int j, err;
+
+    if (path == NULL || rgb == NULL || width < 1 || height < 1 || width > 0x7fffffff / 3) {
+        return -EINVAL;
+    }
+    f = fopen(path, "wb");
+    if (f == NULL) {
+        return -errno;
+    }
+    png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    info = png != NULL ? png_create_info_struct(png) : NULL;
+    if (info == NULL) {
+        png_destroy_write_struct(&png, NULL);
+        fclose(f);
+        remove(path);
+        return -ENOMEM;
+    }
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        fclose(f);
+        remove(path);
+        return -EIO;
+    }
+    png_init_io(png, f);
+    png_set_IHDR(png, info, (png_uint_32)width, (png_uint_32)height, 8, PNG_COLOR_TYPE_RGB,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_write_info(png, info);
+    for (j = 0; j < height; j++) {
+        /* libpng's API takes a non-const row pointer but does not write through it. */
+        png_write_row(png, (png_bytep)(uintptr_t)&rgb[(size_t)j * (size_t)width * 3]);
+    }
+    png_write_end(png, NULL);
+    png_destroy_write_struct(&png, &info);
+    err = fclose(f) != 0 ? -errno : 0;
+    if (err != 0) {
+        remove(path);
+    }
+    return err;
+}
+
+int
+ref_png_read(const char *path, uint8_t **rgb, int *width, int *height, int max_dim)
+{
+    png_structp png;
+    png_infop info;
+    uint8_t *volatile buf = NULL;
+    png_bytep *volatile rows = NULL;
+    png_uint_32 w, h, j;
+    int bit_depth, color_type;
+    FILE *f;
+    unsigned char sig[8];
+
+    if (rgb == NULL) {
+        return -EINVAL;
+    }
+    *rgb = NULL;
+    if (path == NULL || width == NULL || height == NULL || max_dim < 1) {
+        return -EINVAL;
+    }
+    f = fopen(path, "rb");
+    if (f == NULL) {
+        return -errno;
+    }
+    if (fread(sig, 1, sizeof(sig), f) != sizeof(sig) || png_sig_cmp(sig, 0, sizeof(sig)) != 0) {
+        fclose(f);
+        return -EIO;
+    }
+    png = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    info = png != NULL ? png_create_info_struct(png) : NULL;
+    if (info == NULL) {
+        png_destroy_read_struct(&png, NULL, NULL);
+        fclose(f);
+        return -ENOMEM;
+    }
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_read_struct(&png, &info, NULL);
+        free(rows);
+        free(buf);
+        fclose(f);
+        return -EIO;
+    }
+    png_init_io(png, f);
+    png_set_sig_bytes(png, sizeof(sig));
+    png_read_info(png, info);
+    png_get_IHDR(png, info, &w, &h, &bit_depth, &color_type, NULL, NULL, NULL);
+    if (w < 1 || h < 1 || w > (png_uint_32)max_dim || h > (png_uint_32)max_dim) {
+        png_destroy_read_struct(&png, &info, NULL);
+        fclose(f);
+        return -EFBIG;
+    }
+    /* Normalize every colour type and depth to RGB8. */
+    png_set_strip_16(png);
+    png_set_strip_alpha(png);
+    png_set_packing(png);
+    if (color_type == PNG_COLOR_TYPE_PALETTE) {
+        png_set_palette_to_rgb(png);
+    }
+    if (color_type == PNG_COLOR_TYPE_GRAY || color_type == PNG_COLOR_TYPE_GRAY_ALPHA) {
+        if (bit_depth < 8) {
+            png_set_expand_gray_1_2_4_to_8(png);
+        }
+        png_set_gray_to_rgb(png);
+    }
+    png_set_interlace_handling(png);
+    png_read_update_info(png, info);
+    if (png_get_rowbytes(png, info) != (size_t)w * 3) {
+        png_destroy_read_struct(&png, &info, NULL);
+        fclose(f);
+        return -EIO;
+    }
+    buf = malloc((size_t)w * (size_t)h * 3);
+    rows = malloc((size_t)h * sizeof(*rows));
+    if (buf == NULL || rows == NULL) {
+        png_destroy_read_struct(&png, &info, NULL);
+        free(rows);
+        free(buf);
+        fclose(f);
+        return -ENOMEM;
+    }
+    for (j = 0; j < h; j++) {
+        rows[j] = &buf[(size_t)j * (size_t)w * 3];
+    }
+    png_read_image(png, rows);
+    png_read_end(png, NULL);
+    png_destroy_read_struct(&png, &info, NULL);
+    free(rows);
+    fclose(f);
+    *rgb = buf;
+    *width = (int)w;
+    *height = (int)h;
+    return 0;
+}

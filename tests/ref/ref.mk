@@ -1,0 +1,5 @@
+# tests/ref/ref.mk - host tests of the reference renderer, the metrics and PNG I/O.
+HOST_TESTS += test_ref
+test_ref_SRC        = tests/ref/test_ref.c $(REF_SRC)
+test_ref_CFLAGS     = $(HOST_SAN)
+test_ref_LDLIBS     = $(REF_LDLIBS) -lcmocka
