@@ -1,0 +1,164 @@
+/*
+ * firmware/setup/setup.h: triangle setup, from a screen-space triangle to rasterizer commands,
+ * and the coverage/plane API that per-pixel shading kernels (firmware/shade) build on.
+ *
+ * Integer only (rv32imac). Conventions (identical to the rasterizer, hal/rast_cmd.h):
+ *   - x right, y down, origin at the framebuffer's top-left corner; pixel (i, j) has its centre
+ *     at (i + 0.5, j + 0.5). Vertex x, y are Q12.4 (1/16 px), in [-2048, 2048) px.
+ *   - Coverage: top-left fill rule on the exact integer edge functions (a centre on an edge
+ *     belongs to the triangle only if the edge is a top edge (horizontal, interior below) or a
+ *     left edge (interior to its right)). Shared edges are covered exactly once.
+ *   - Facing: D = (x1-x0)(y2-y0) - (x2-x0)(y1-y0) in the y-down frame. D == 0 is always culled.
+ *     D < 0 (counter-clockwise as seen on the screen, the OpenGL default) is FRONT; with
+ *     SETUP_CULL_BACK a triangle with D > 0 is culled. Otherwise setup swaps v1 and v2 so that
+ *     the rasterizer always sees D > 0 (that swap does not change coverage or colours).
+ *   - Every span iterator and plane below uses exactly the rasterizer's rule and the scissor
+ *     given to setup_triangle(), so a kernel that writes PIXELS for setup_span_next()'s runs
+ *     covers the same pixels, bit for bit, as a TRI for the same triangle would.
+ *
+ * Typical use by a per-pixel kernel:
+ *
+ *     struct setup_tri t;
+ *     if (setup_triangle(&t, v, &cfg) != 0) return;          // culled or rejected
+ *     struct setup_plane nx;
+ *     setup_plane(&t, n0x, n1x, n2x, &nx);                  // any attribute, e.g. Q1.14 normal x
+ *     struct setup_span_iter it;
+ *     struct setup_span s;
+ *     setup_span_begin(&it, &t);
+ *     while (setup_span_next(&it, &s)) {
+ *         int32_t a = setup_plane_at(&nx, s.x0, s.y);        // value at the first pixel centre
+ *         for (int x = s.x0; x < s.x1; x++, a += nx.dx) ...  // shade, fill rgb[]
+ *         setup_emit_pixels(dev, s.y, s.x0, s.x1 - s.x0, rgb); // or pack into your own buffer
+ *     }
+ */
+#ifndef FIRMWARE_SETUP_SETUP_H
+#define FIRMWARE_SETUP_SETUP_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "hal/bits.h"
+
+struct rast_dev;
+
+/* A screen-space vertex. */
+struct setup_vertex {
+    int32_t x, y;      /* Q12.4 px; must be in [-32768, 32767] (else -ERANGE) */
+    uint32_t z;        /* depth, 24-bit (0 nearest .. 0xffffff farthest) */
+    uint8_t r, g, b;   /* vertex colour, Gouraud-interpolated by TRI */
+};
+
+/* Clip rectangle in pixels, half-open: [x0, x1) x [y0, y1). Must lie within the framebuffer. */
+struct setup_rect {
+    int16_t x0, y0, x1, y1;
+};
+
+enum setup_cull {
+    SETUP_CULL_NONE = 0, /* draw both facings (D == 0 is still culled) */
+    SETUP_CULL_BACK = 1, /* drop D > 0 (clockwise as seen on screen) */
+};
+
+struct setup_cfg {
+    struct setup_rect scissor; /* normally the whole framebuffer */
+    enum setup_cull cull;
+    uint32_t mode;             /* RAST_MODE_SERIAL / _EVENODD / _SIERP (hal/rast_cmd.h) */
+    uint32_t zflags;           /* 0, or RAST_DRAW_ZTEST | RAST_DRAW_ZWRITE */
+};
+
+/*
+ * A set-up triangle. Edge k runs from v[k] to v[k+1] after the orientation swap; its function,
+ * in (1/16 px)^2, at the centre of pixel (i, j) is  c[k] + a[k] * (i - bx0) + b[k] * (j - by0),
+ * and the pixel is covered iff that + bias[k] >= 0 for all k (bias = 0 on top/left edges, else
+ * -1). The bbox [bx0, bx1) x [by0, by1) is already clipped to the scissor; it is empty
+ * (bx0 >= bx1 or by0 >= by1) when nothing is visible.
+ */
+struct setup_tri {
+    int32_t a[3], b[3];
+    int64_t c[3];
+    int32_t bias[3];
+    int16_t bx0, by0, bx1, by1;
+    int64_t d;                       /* twice the signed area in (1/16 px)^2, > 0 */
+    struct setup_vertex v[3];        /* the vertices in rasterizer order (after any swap) */
+    /* Reciprocal of d used by setup_plane: d ~= 2^(rshift - 31) / recip. Internal. */
+    uint32_t recip;
+    uint32_t rshift;
+    uint32_t mode, zflags;
+    uint32_t tl;                     /* RAST_DRAW_TL bits */
+};
+
+/*
+ * Sets up t from v[3] under cfg. Returns 0 (drawable, possibly with an empty clipped bbox),
+ * SETUP_CULLED (> 0: zero area or back-facing) or a negative errno: -ERANGE for a vertex
+ * outside Q12.4, -EINVAL for a bad cfg. Uses int64 for D and the plane numerators.
+ */
+#define SETUP_CULLED 1
+int setup_triangle(struct setup_tri *t, const struct setup_vertex v[3],
+                   const struct setup_cfg *cfg) HAL_MUST_CHECK;
+
+/*
+ * An affine attribute plane: value(i, j) = at0 + dx * (i - bx0) + dy * (j - by0), at pixel
+ * centres, in int32 with wrapping adds. The value is the vertex attribute scaled by 2^16
+ * (so 8-bit colours become Q8.16 and Q1.14 normals become Q1.30). Vertex values must satisfy
+ * |a| < 2^15. Rounding: dx, dy are within 1 LSB of the exact gradient; at0 is the rounded
+ * exact plane value at the centre of (bx0, by0), without any bias.
+ */
+struct setup_plane {
+    int32_t at0, dx, dy;
+};
+
+/* The plane through the attribute values a0, a1, a2 at t->v[0..2] (in rasterizer order!). */
+void setup_plane(const struct setup_tri *t, int32_t a0, int32_t a1, int32_t a2,
+                 struct setup_plane *p);
+
+/* Same, for attributes given in the caller's original vertex order (undoes the facing swap). */
+void setup_plane_orig(const struct setup_tri *t, const int32_t a_orig[3], struct setup_plane *p);
+
+/* The plane value at the centre of pixel (x, y) (wrapping arithmetic, any x, y). */
+static inline int32_t
+setup_plane_at(const struct setup_plane *p, int x, int y)
+{
+    return (int32_t)((uint32_t)p->at0 + (uint32_t)p->dx * (uint32_t)x + (uint32_t)p->dy * (uint32_t)y);
+}
+
+/*
+ * Row-by-row coverage. Each call of setup_span_next() yields the next row (ascending y) that
+ * has covered pixels, with the covered run [x0, x1) (non-empty, within the scissor). Rows with
+ * no covered pixel are skipped. The iterator is exact (integer, no division per row).
+ */
+struct setup_span {
+    int16_t y, x0, x1;
+};
+
+struct setup_span_iter {
+    const struct setup_tri *t;
+    int32_t y;
+    int64_t e[3];       /* edge values (biased) at the centre of (bx0, y) */
+    int32_t internal[4];
+};
+
+void setup_span_begin(struct setup_span_iter *it, const struct setup_tri *t);
+bool setup_span_next(struct setup_span_iter *it, struct setup_span *s);
+
+/*
+ * Writes the TRI command for t (Gouraud colours and depth from t->v) into the driver's ring.
+ * Returns 0 or a negative errno from the driver (-EAGAIN when the ring stays full, -EIO when the
+ * device stopped on an error). Does not ring the doorbell (rast_kick() does).
+ */
+int setup_emit_tri(struct rast_dev *dev, const struct setup_tri *t) HAL_MUST_CHECK;
+
+/*
+ * Convenience: setup_triangle() + setup_emit_tri(). Returns 0 when a TRI was queued,
+ * SETUP_CULLED when nothing needed drawing (culled or fully clipped), or a negative errno.
+ */
+int setup_draw(struct rast_dev *dev, const struct setup_vertex v[3],
+               const struct setup_cfg *cfg) HAL_MUST_CHECK;
+
+/*
+ * Queues PIXELS commands for n pixels of row y starting at x0, from rgb[3 * n] (R, G, B bytes
+ * per pixel). Long runs are split across commands. Returns 0 or a negative errno
+ * (-EINVAL for n < 0 or a run outside the framebuffer, driver errors as above).
+ */
+int setup_emit_pixels(struct rast_dev *dev, int y, int x0, int n,
+                      const uint8_t *rgb) HAL_MUST_CHECK;
+
+#endif /* FIRMWARE_SETUP_SETUP_H */
