@@ -3,3 +3,7 @@ HOST_TESTS += test_ref
 test_ref_SRC        = tests/ref/test_ref.c $(REF_SRC)
 test_ref_CFLAGS     = $(HOST_SAN)
 test_ref_LDLIBS     = $(REF_LDLIBS) -lcmocka
+HOST_TESTS += test_metrics
+test_metrics_SRC    = tests/ref/test_metrics.c $(REF_SRC)
+test_metrics_CFLAGS = $(HOST_SAN)
+test_metrics_LDLIBS = $(REF_LDLIBS) -lcmocka
