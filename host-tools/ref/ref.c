@@ -71,8 +71,9 @@ lighting_init(struct lighting *lt, const double light[3])
 static int
 material_valid(const struct ref_material *m)
 {
-    return m->ka >= 0.0 && m->ka <= 1.0 && m->kd >= 0.0 && m->kd <= 1.0 && m->ks >= 0.0 &&
-           m->ks <= 1.0 && m->n >= 1.0 && m->n <= 1000.0;
+    /* The device accepts the same ranges (firmware/shade: ka, kd, ks in [0, 2]). */
+    return m->ka >= 0.0 && m->ka <= 2.0 && m->kd >= 0.0 && m->kd <= 2.0 && m->ks >= 0.0 &&
+           m->ks <= 2.0 && m->n >= 1.0 && m->n <= 1000.0;
 }
 
 /* The model on a unit normal; out[c] clamped, unrounded. */

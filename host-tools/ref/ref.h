@@ -10,7 +10,7 @@
  *   - x, y: Q12.4 integers (pixel units * 16), origin at the framebuffer's top-left corner,
  *     x right, y down. Pixel (i, j) has its centre at (i + 0.5, j + 0.5), i.e. at
  *     (16 i + 8, 16 j + 8) in Q12.4.
- *   - z: 24-bit depth, 0 nearest, 0xffffff farthest.
+ *   - z: 24-bit depth, 0 nearest, 0xffffff farthest (a Q0.32 wire depth: pass z >> 8).
  *   - normals: Q1.14 int16 (16384 = 1.0), dequantized to double and normalized per vertex.
  *   - or, for unlit `tri` records, 8-bit vertex colours (Gouraud, no lighting).
  *
@@ -63,7 +63,7 @@ struct ref_tri {
 };
 
 struct ref_material {
-    double ka, kd, ks; /* ambient, diffuse, specular coefficients, each in [0, 1] */
+    double ka, kd, ks; /* ambient, diffuse, specular coefficients, each in [0, 2] */
     double n;          /* shininess, in [1, 1000] (need not be an integer) */
     uint8_t rgb[3];    /* material colour C */
 };
