@@ -1,0 +1,177 @@
+# Makefile: the one build of the project (non-recursive).
+#
+# Owns the board selection, the toolchains, the generic rules that turn the variables set by the
+# fragments (*.mk, see docs/TEAM.md) into programs, and the top-level targets. Facts about a board
+# live in boards/<board>/board.mk; what to build lives in the fragments.
+
+BOARD ?= qemu-virt
+BOARD_DIR := boards/$(BOARD)
+ifeq ($(wildcard $(BOARD_DIR)/board.mk),)
+  $(error Unknown BOARD '$(BOARD)'; known boards: $(notdir $(patsubst %/board.mk,%,$(wildcard boards/*/board.mk))))
+endif
+include $(BOARD_DIR)/board.mk
+
+O         ?= build
+BUILD     := $(O)/$(BOARD)
+HOSTBUILD := $(O)/host
+V         ?= 0
+Q         := $(if $(filter 1,$(V)),,@)
+say        = $(if $(filter 1,$(V)),,@printf '  %-7s %s\n' '$(1)' '$(2)';)
+
+# --- toolchains --------------------------------------------------------------------------------
+CROSS   ?= riscv64-unknown-elf-
+CC      := $(CROSS)gcc
+OBJCOPY := $(CROSS)objcopy
+SIZE    := $(CROSS)size
+NM      := $(CROSS)nm
+HOSTCC  ?= cc
+QEMU    ?= qemu-system-riscv32
+
+# GCC 12 picks picolibc's multilib from -march; rv32imac_zicsr breaks that choice, so the ISA
+# spec 2.2 (where zicsr is implied) is used instead (issue 2).
+ARCH      := -march=$(BOARD_MARCH) -misa-spec=2.2 -mabi=$(BOARD_MABI)
+WARN      := -Wall -Wextra -Werror -Wshadow -Wundef -Wstrict-prototypes -Wmissing-prototypes \
+             -Wdouble-promotion
+BOARD_DEFS = -DBOARD_NAME='"$(BOARD)"' -DBOARD_CLOCK_HZ=$(BOARD_CLOCK_HZ)u \
+             -DBOARD_RAST_BASE=$(BOARD_RAST_BASE)u -DBOARD_UART_BASE=$(BOARD_UART_BASE)u \
+             -DBOARD_UART_CLK=$(BOARD_UART_CLK)u -DBOARD_UART_IRQ=$(BOARD_UART_IRQ)u \
+             -DBOARD_PLIC_BASE=$(BOARD_PLIC_BASE)u -DBOARD_FINISHER_BASE=$(BOARD_FINISHER_BASE)u \
+             -DCONFIG_RAST_BACKEND_MODEL=$(CONFIG_RAST_BACKEND_MODEL) \
+             -DCONFIG_TRAP_EMU=$(CONFIG_TRAP_EMU)
+TGT_CPPFLAGS = -I. $(BOARD_DEFS)
+TGT_CFLAGS   = $(ARCH) --specs=picolibc.specs -std=gnu11 -O2 -g -ffunction-sections -fdata-sections -fno-common $(WARN)
+TGT_LDFLAGS  = $(ARCH) --specs=picolibc.specs -DPICOLIBC_INTEGER_PRINTF_SCANF --oslib=$(BOARD_OSLIB) --crt0=hosted \
+               -T$(BOARD_DIR)/memory.ld -Wl,--gc-sections
+HOST_CPPFLAGS := -I.
+HOST_CFLAGS   := -std=gnu11 -O2 -g -Wall -Wextra -Werror -Wshadow -Wundef
+HOST_SAN      := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+
+# --- what the fragments fill in ----------------------------------------------------------------
+FW_SRC       :=
+HAL_SRC      :=
+MODEL_SRC    :=
+BOARD_RT_SRC :=
+TARGET_TESTS :=
+TARGET_PROGS :=
+HOST_PROGS   :=
+HOST_TESTS   :=
+SCRIPT_TESTS :=
+SCRIPT_TEST_DEPS :=
+DEPS_PKGS    := make gcc libc6-dev gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf \
+                qemu-system-misc openocd libcmocka-dev
+
+FRAGMENTS := $(sort $(wildcard hal/*.mk firmware/*.mk firmware/*/*.mk tests/*/*.mk host-tools/*/*.mk))
+include $(FRAGMENTS)
+
+ifeq ($(CONFIG_RAST_BACKEND_MODEL),1)
+  IMAGE_MODEL_SRC := $(MODEL_SRC)
+endif
+firmware_SRC := $(FW_SRC) $(IMAGE_MODEL_SRC) $(BOARD_RT_SRC) $(HAL_SRC)
+
+.DEFAULT_GOAL := all
+.PHONY: all deps test test-host test-target check-nofloat run demo demo-boot clean distclean help \
+        size
+
+all: $(BUILD)/firmware.elf $(BUILD)/firmware.bin size
+
+help:
+	@echo "make [BOARD=$(BOARD)] [O=build] [V=1] TARGET"
+	@echo "  all            firmware ELF, binary, map and size report for BOARD"
+	@echo "  demo           boot the firmware in QEMU and run the main job"
+	@echo "  test           every host, target and script test; closes with 'N passed, N failed'"
+	@echo "  run            boot the firmware in QEMU (QEMU_SERIAL=tcp:127.0.0.1:PORT for a TCP UART)"
+	@echo "  flash          load, verify and start the firmware on a board through OpenOCD"
+	@echo "  deps           install the Debian packages the build needs"
+	@echo "  clean          remove $(BUILD) and $(HOSTBUILD)"
+	@echo "known boards: $(notdir $(patsubst %/board.mk,%,$(wildcard boards/*/board.mk)))"
+
+# --- Debian packages ---------------------------------------------------------------------------
+# The stamp records the package list, so adding a package to a fragment re-runs the check.
+DEPS_STAMP := $(O)/.deps-$(shell echo $(sort $(DEPS_PKGS)) | cksum | cut -d' ' -f1)
+deps: $(DEPS_STAMP)
+$(DEPS_STAMP):
+	$(Q)host-tools/install-deps.sh $(sort $(DEPS_PKGS))
+	$(Q)mkdir -p $(@D) && touch $@
+
+# --- generic rules -----------------------------------------------------------------------------
+# One object directory per program, so one source can be built with different flags.
+# $(1) = program name, $(2) = output file, $(3) = object root, $(4) = compiler, $(5) = flags,
+# $(6) = link flags.
+define program
+$(1)_OBJ := $$(patsubst %.c,$(3)/%.o,$$(filter %.c,$$($(1)_SRC))) \
+            $$(patsubst %.S,$(3)/%.o,$$(filter %.S,$$($(1)_SRC)))
+$(2): $$($(1)_OBJ) | $(DEPS_STAMP)
+	$$(call say,LD,$$@)
+	$(Q)mkdir -p $$(@D)
+	$(Q)$(4) $$($(1)_OBJ) $(6) -o $$@
+$(3)/%.o: %.c | $(DEPS_STAMP)
+	$$(call say,CC,$$<)
+	$(Q)mkdir -p $$(@D)
+	$(Q)$(4) $(5) -MMD -MP -c $$< -o $$@
+$(3)/%.o: %.S | $(DEPS_STAMP)
+	$$(call say,AS,$$<)
+	$(Q)mkdir -p $$(@D)
+	$(Q)$(4) $(5) -MMD -MP -c $$< -o $$@
+-include $$($(1)_OBJ:.o=.d)
+endef
+
+TGT_LINK = $(TGT_LDFLAGS) -Wl,-Map=$$@.map
+$(eval $(call program,firmware,$(BUILD)/firmware.elf,$(BUILD)/obj/firmware,$(CC),\
+  $(TGT_CPPFLAGS) $(TGT_CFLAGS) $$(firmware_CFLAGS),$(TGT_LINK)))
+
+TARGET_ALL := $(TARGET_TESTS) $(TARGET_PROGS)
+$(foreach t,$(TARGET_ALL),$(eval $(t)_SRC += $(BOARD_RT_SRC) $(HAL_SRC) tests/target/check.c))
+$(foreach t,$(TARGET_ALL),$(eval $(call program,$(t),$(BUILD)/tests/$(t).elf,$(BUILD)/obj/$(t),\
+  $(CC),$(TGT_CPPFLAGS) $(TGT_CFLAGS) $$($(t)_CFLAGS),$(TGT_LINK) $$($(t)_LDLIBS))))
+$(foreach p,$(HOST_PROGS),$(eval $(call program,$(p),$(HOSTBUILD)/$(p),$(HOSTBUILD)/obj/$(p),\
+  $(HOSTCC),$(HOST_CPPFLAGS) $(HOST_CFLAGS) $$($(p)_CFLAGS),$$($(p)_CFLAGS) $$($(p)_LDLIBS))))
+$(foreach p,$(HOST_TESTS),$(eval $(call program,$(p),$(HOSTBUILD)/tests/$(p),\
+  $(HOSTBUILD)/obj/tests/$(p),$(HOSTCC),$(HOST_CPPFLAGS) $(HOST_CFLAGS) $$($(p)_CFLAGS),\
+  $$($(p)_CFLAGS) $$($(p)_LDLIBS))))
+
+%.bin: %.elf
+	$(call say,OBJCOPY,$@)
+	$(Q)$(OBJCOPY) -O binary $< $@
+
+size: $(BUILD)/firmware.elf
+	$(Q)$(SIZE) $< | tee $(BUILD)/firmware.size
+
+# --- tests -------------------------------------------------------------------------------------
+TARGET_TEST_ELFS := $(TARGET_TESTS:%=$(BUILD)/tests/%.elf)
+HOST_TEST_BINS   := $(HOST_TESTS:%=$(HOSTBUILD)/tests/%)
+# Until the firmware app has sources, there is no firmware image to build or check.
+FIRMWARE_ELF     := $(if $(strip $(FW_SRC)),$(BUILD)/firmware.elf)
+ALL_TARGET_ELFS   = $(FIRMWARE_ELF) $(TARGET_TEST_ELFS)
+TEST_ENV = O=$(O) BUILD=$(BUILD) HOSTBUILD=$(HOSTBUILD) BOARD=$(BOARD) CROSS=$(CROSS) QEMU=$(QEMU) \
+           NM=$(NM)
+
+test: $(DEPS_STAMP) $(HOST_TEST_BINS) $(TARGET_TEST_ELFS) $(FIRMWARE_ELF) $(SCRIPT_TEST_DEPS)
+	$(Q)$(TEST_ENV) tests/run-tests.sh $(addprefix host:,$(HOST_TEST_BINS)) \
+	    $(addprefix target:,$(TARGET_TEST_ELFS)) $(addprefix script:,$(SCRIPT_TESTS))
+
+test-host: $(DEPS_STAMP) $(HOST_TEST_BINS)
+	$(Q)$(TEST_ENV) tests/run-tests.sh $(addprefix host:,$(HOST_TEST_BINS))
+
+test-target: $(DEPS_STAMP) $(TARGET_TEST_ELFS)
+	$(Q)$(TEST_ENV) tests/run-tests.sh $(addprefix target:,$(TARGET_TEST_ELFS))
+
+check-nofloat: $(ALL_TARGET_ELFS)
+	$(Q)$(TEST_ENV) tests/foundation/check-nofloat.sh $(ALL_TARGET_ELFS)
+
+# --- running -----------------------------------------------------------------------------------
+QEMU_SERIAL ?= stdio
+run: $(BUILD)/firmware.elf
+	$(Q)QEMU=$(QEMU) QEMU_SERIAL=$(QEMU_SERIAL) $(RUNNER) $<
+
+# The main job belongs to the host tool's fragment (it sets DEMO_DEFINED); until it exists,
+# the demo boots the firmware in QEMU and shows it answering on its UART.
+ifeq ($(DEMO_DEFINED),)
+demo: demo-boot
+endif
+demo-boot: $(BUILD)/tests/uart_echo.elf
+	$(Q)QEMU=$(QEMU) tests/foundation/demo-boot.sh $<
+
+clean:
+	rm -rf $(BUILD) $(HOSTBUILD)
+distclean:
+	rm -rf $(O)

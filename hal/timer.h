@@ -1,0 +1,21 @@
+/*
+ * hal/timer.h: the CPU's 64-bit counters, as the code being measured sees them.
+ *
+ * On rv32 the counters are read high/low/high until the two high halves agree. Under QEMU with
+ * -icount shift=0,sleep=off, minstret and mcycle both count retired instructions exactly. The
+ * instructions spent in trap-and-emulate (the device model on qemu-virt) are subtracted, so a
+ * figure excludes the emulation (DESIGN.md §5). On host builds a deterministic counter stands in:
+ * it advances by one per call, which bounds polls without depending on wall-clock time.
+ */
+#ifndef HAL_TIMER_H
+#define HAL_TIMER_H
+
+#include <stdint.h>
+
+/* Retired instructions since reset, excluding trap-and-emulate work. */
+uint64_t timer_instret64(void);
+
+/* Cycles since reset, excluding trap-and-emulate work (equal to instret under QEMU icount). */
+uint64_t timer_cycles64(void);
+
+#endif /* HAL_TIMER_H */

@@ -1,0 +1,181 @@
+/*
+ * hal/uart.c: NS16550A driver: RX ring filled by the PLIC interrupt, bounded TX.
+ */
+#include "hal/uart.h"
+
+#include <errno.h>
+
+#include "hal/mmio.h"
+#include "hal/timer.h"
+#include "hal/trap.h"
+
+/* Register offsets (byte registers, stride 1) and bits, from the 16550 data sheet. */
+#define UART_RBR  0u /* read: receive buffer     */
+#define UART_THR  0u /* write: transmit holding  */
+#define UART_DLL  0u /* with LCR.DLAB            */
+#define UART_IER  1u
+#define UART_DLM  1u
+#define UART_FCR  2u
+#define UART_LCR  3u
+#define UART_MCR  4u
+#define UART_LSR  5u
+
+#define IER_RDA     BIT(0)
+#define FCR_ENABLE  BIT(0)
+#define FCR_CLR_RX  BIT(1)
+#define FCR_CLR_TX  BIT(2)
+#define FCR_TRIG_8  (2u << 6)
+#define LCR_8N1     3u
+#define LCR_DLAB    BIT(7)
+#define MCR_DTR_RTS 3u
+#define MCR_OUT2    BIT(3) /* gates the interrupt line on real 16550s */
+#define LSR_DR      BIT(0)
+#define LSR_ERRORS  (BIT(1) | BIT(2) | BIT(3) | BIT(4))
+#define LSR_THRE    BIT(5)
+
+/* At 115200 baud a byte takes ~87 us; this bound is far above any legal THRE wait. */
+#define UART_TX_TIMEOUT_INSTR 2000000u
+
+static uint8_t rx_ring[UART_RX_RING];
+static volatile uint32_t rx_head; /* written by the ISR only   */
+static volatile uint32_t rx_tail; /* written by uart_read only */
+static volatile uint32_t rx_overflows, rx_errors;
+static uint32_t tx_drops;
+
+static inline uint8_t
+reg_read(unsigned r)
+{
+    return mmio_read8(BOARD_UART_BASE + r);
+}
+
+static inline void
+reg_write(unsigned r, uint8_t v)
+{
+    mmio_write8(BOARD_UART_BASE + r, v);
+}
+
+static void
+uart_isr(void)
+{
+    /* Bounded by the FIFO depth with margin: a stuck DR bit cannot hang the ISR. */
+    for (unsigned n = 0; n < 64; n++) {
+        uint8_t lsr = reg_read(UART_LSR);
+
+        if (!(lsr & LSR_DR)) {
+            break;
+        }
+        if (lsr & LSR_ERRORS) {
+            rx_errors++;
+        }
+        uint8_t byte = reg_read(UART_RBR);
+        uint32_t head = rx_head;
+
+        if (head - rx_tail >= UART_RX_RING) {
+            rx_overflows++;
+            continue;
+        }
+        rx_ring[head % UART_RX_RING] = byte;
+        rx_head = head + 1;
+    }
+}
+
+int
+uart_init(uint32_t baud)
+{
+    uint32_t div;
+
+    if (baud == 0) {
+        return -EINVAL;
+    }
+    div = (BOARD_UART_CLK + 8u * baud) / (16u * baud);
+    if (div == 0 || div > 0xffffu) {
+        return -EINVAL;
+    }
+    reg_write(UART_IER, 0);
+    reg_write(UART_LCR, LCR_DLAB);
+    reg_write(UART_DLL, (uint8_t)div);
+    reg_write(UART_DLM, (uint8_t)(div >> 8));
+    reg_write(UART_LCR, LCR_8N1);
+    reg_write(UART_FCR, FCR_ENABLE | FCR_CLR_RX | FCR_CLR_TX | FCR_TRIG_8);
+    reg_write(UART_MCR, MCR_DTR_RTS | MCR_OUT2);
+    rx_head = rx_tail = 0;
+    rx_overflows = rx_errors = 0;
+    tx_drops = 0;
+    trap_set_irq_handler(BOARD_UART_IRQ, uart_isr);
+    reg_write(UART_IER, IER_RDA);
+    return 0;
+}
+
+/* Bounded wait for room in the TX FIFO; polled, so it also works inside the trap handler. */
+static int
+tx_ready(void)
+{
+    uint64_t deadline = timer_instret64() + UART_TX_TIMEOUT_INSTR;
+
+    do {
+        if (reg_read(UART_LSR) & LSR_THRE) {
+            return 1;
+        }
+    } while (timer_instret64() < deadline);
+    return (reg_read(UART_LSR) & LSR_THRE) != 0;
+}
+
+void
+uart_putc(char c)
+{
+    if (tx_ready()) {
+        reg_write(UART_THR, (uint8_t)c);
+    } else {
+        tx_drops++;
+    }
+}
+
+size_t
+uart_write(const void *buf, size_t n)
+{
+    const char *p = buf;
+
+    for (size_t i = 0; i < n; i++) {
+        uart_putc(p[i]);
+    }
+    return n;
+}
+
+void
+uart_write_polled(const void *buf, size_t n)
+{
+    uart_write(buf, n); /* TX never takes interrupts or locks, so this is already trap-safe */
+}
+
+size_t
+uart_read(void *buf, size_t max)
+{
+    uint8_t *out = buf;
+    uint32_t tail = rx_tail;
+    uint32_t avail = rx_head - tail;
+    size_t n = avail < max ? avail : max;
+
+    for (size_t i = 0; i < n; i++) {
+        out[i] = rx_ring[(tail + i) % UART_RX_RING];
+    }
+    rx_tail = tail + (uint32_t)n;
+    return n;
+}
+
+uint32_t
+uart_rx_overflows(void)
+{
+    return rx_overflows;
+}
+
+uint32_t
+uart_rx_errors(void)
+{
+    return rx_errors;
+}
+
+uint32_t
+uart_tx_drops(void)
+{
+    return tx_drops;
+}

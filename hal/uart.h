@@ -1,0 +1,39 @@
+/*
+ * hal/uart.h: the NS16550A UART (console and link transport).
+ *
+ * RX is interrupt driven into a ring of UART_RX_RING bytes: the ISR never blocks; bytes that
+ * find the ring full are dropped and counted, as are line errors (overrun, parity, framing,
+ * break). TX writes to the FIFO, waiting a bounded time for THRE. picolibc's stdin, stdout and
+ * stderr are this UART (hal/uart_stdio.c).
+ */
+#ifndef HAL_UART_H
+#define HAL_UART_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "hal/bits.h"
+
+#define UART_RX_RING 1024u
+
+/* Programs 8N1 at baud from BOARD_UART_CLK, enables the RX interrupt. 0 or -EINVAL. */
+HAL_MUST_CHECK int uart_init(uint32_t baud);
+
+/* Writes one byte; drops it (and counts it) if THRE stays clear past the bounded wait. */
+void uart_putc(char c);
+
+/* Writes n bytes (uart_putc each); returns the number written. */
+size_t uart_write(const void *buf, size_t n);
+
+/* The same without touching interrupts or the ring: safe from the trap handler. */
+void uart_write_polled(const void *buf, size_t n);
+
+/* Copies up to max received bytes out of the RX ring; never blocks. */
+size_t uart_read(void *buf, size_t max);
+
+/* Counters since uart_init: bytes dropped on a full ring, line errors seen, TX bytes dropped. */
+uint32_t uart_rx_overflows(void);
+uint32_t uart_rx_errors(void);
+uint32_t uart_tx_drops(void);
+
+#endif /* HAL_UART_H */
