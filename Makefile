@@ -161,7 +161,7 @@ check-nofloat: $(ALL_TARGET_ELFS)
 # --- running -----------------------------------------------------------------------------------
 QEMU_SERIAL ?= stdio
 run: $(BUILD)/firmware.elf
-	$(Q)QEMU=$(QEMU) QEMU_SERIAL=$(QEMU_SERIAL) $(RUNNER) $<
+	$(Q)QEMU=$(QEMU) QEMU_SERIAL=$(QEMU_SERIAL) $(RUNNER) $< $(QEMU_ARGS)
 
 # The main job belongs to the host tool's fragment (it sets DEMO_DEFINED); until it exists,
 # the demo boots the firmware in QEMU and shows it answering on its UART.
