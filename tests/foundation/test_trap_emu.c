@@ -7,6 +7,7 @@
  * an unclaimed address, and the exact instruction accounting are checked.
  */
 #include <stdint.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "hal/timer.h"
@@ -247,7 +248,11 @@ test_accounting(void)
 {
     static volatile uint32_t ram_word;
     uint64_t ram = count_loads((uintptr_t)&ram_word);
+    uint64_t before = emu_overhead_instret();
     uint64_t emu = count_loads(DEV_BASE);
+
+    printf("trap-and-emulate round trip: %lu instructions per access (excluded from counts)\n",
+           (unsigned long)((emu_overhead_instret() - before) / 100u));
 
     CHECK(ram == emu, "emulated loads cost what RAM loads cost (%lu vs %lu instructions)",
           (unsigned long)emu, (unsigned long)ram);
