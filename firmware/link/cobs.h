@@ -50,6 +50,7 @@ struct cobs_dec {
     uint8_t left;     /* data bytes left in the current block             */
     uint8_t discard;  /* 1: dropping bytes until the next delimiter        */
     uint8_t started;  /* 1: at least one byte of this frame was seen       */
+    uint8_t pend;     /* 1: a block ended; its implied 0x00 is owed if more follows */
 };
 
 void cobs_dec_init(struct cobs_dec *dec, uint8_t *buf, uint16_t cap);

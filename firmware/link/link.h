@@ -102,10 +102,14 @@ struct link_stats {
 
 /* One reliable frame kept for (re)transmission. */
 struct link_txslot {
-    uint8_t used, sent, retx, type;
+    uint8_t used;           /* holds a frame not yet cumulatively acked         */
+    uint8_t sent;           /* transmitted at least once                       */
+    uint8_t retx;           /* retransmitted at least once (Karn: no sample)   */
+    uint8_t sacked;         /* the peer holds it (SACK): do not retransmit     */
+    uint8_t fast;           /* fast retransmission requested                   */
+    uint8_t type;
     uint16_t seq, len;
     uint32_t sent_at;       /* last (re)transmission time, us                  */
-    uint32_t fast_at;       /* last fast retransmission time, us               */
     uint8_t payload[LINK_MAX_PAYLOAD];
 };
 
@@ -117,45 +121,47 @@ struct link {
     uint16_t nonce;
     uint32_t peer_boot_id;
     uint8_t peer_boot_known;
-    uint8_t peer_minor;
+    uint32_t frame_us;           /* time of one maximal wire frame on the line        */
 
-    /* receive */
-    uint8_t rxbuf[LINK_MAX_SLOTS + 1u][LINK_MAX_FRAME]; /* W reorder slots + 1 landing */
+    /* receive: W reorder/delivery slots + 1 landing slot, moved by index (no copies) */
+    uint8_t rxbuf[LINK_MAX_SLOTS + 1u][LINK_MAX_FRAME];
     uint8_t rxlen[LINK_MAX_SLOTS + 1u];
-    int8_t reorder[LINK_MAX_SLOTS]; /* buffer index held for seq rx_ack + i, or -1     */
-    int8_t deliver[LINK_MAX_SLOTS]; /* in-order delivered, not yet released (FIFO)     */
+    uint8_t owner[LINK_MAX_SLOTS + 1u]; /* 0 free, 1 landing, 2 reorder, 3 delivered */
+    int8_t reorder[LINK_MAX_SLOTS]; /* buffer held for seq rx_ack + i, or -1          */
+    int8_t deliver[LINK_MAX_SLOTS]; /* delivered in order, not yet released (FIFO)    */
     uint8_t dl_head, dl_count;
-    uint8_t landing;                /* buffer the decoder writes into                  */
+    uint8_t landing;                /* buffer the decoder writes into                 */
     struct cobs_dec dec;
-    uint8_t rx_bad;                 /* current frame marked bad (UART error)           */
+    uint8_t rx_bad;                 /* current frame marked bad (UART error)          */
     uint32_t rx_last_byte;
-    uint16_t rx_ack;                /* next seq expected from the peer                 */
+    uint16_t rx_ack;                /* next seq expected from the peer                */
     uint8_t ack_pending, ack_now, err_hint, rx_errors, rx_since_ack;
-    uint32_t ack_due;               /* delayed ack deadline                            */
-    uint8_t last_credit;
+    uint32_t ack_due;               /* delayed ack deadline                           */
+    uint32_t hint_at;               /* last ERR_HINT sent (rate limit)                */
 
     /* send */
-    struct link_txslot tx[LINK_MAX_SLOTS];
-    uint16_t tx_next;               /* next seq to assign                              */
-    uint16_t peer_ack;              /* peer's cumulative ack                           */
-    uint8_t peer_credit;
-    uint32_t peer_sack;
-    uint32_t srtt, rttvar, rto;     /* us; srtt == 0 means "no sample yet"             */
-    uint8_t rto_count;              /* consecutive RTOs without a valid frame          */
+    struct link_txslot tx[LINK_MAX_SLOTS]; /* tx[seq % LINK_MAX_SLOTS]                */
+    uint16_t tx_next;               /* next seq to assign                             */
+    uint16_t peer_ack;              /* peer's cumulative ack                          */
+    uint16_t peer_edge;             /* peer's window right edge: ack + credit         */
+    uint32_t srtt, rttvar, rto;     /* us; srtt == 0 means "no sample yet"            */
+    uint8_t rto_count;              /* consecutive RTOs without a valid frame         */
     uint32_t last_retx_at;
-    uint8_t hint_pending;
+    uint32_t last_tx_at;
+    uint8_t tx_started;
 
     /* unreliable control frames waiting for link_tx() */
-    uint8_t ctl;                    /* LINK_CTL_* bits                                 */
+    uint8_t ctl;                    /* CTL_* bits (link.c)                            */
     uint32_t ping_token, pong_token;
-    uint8_t reset_reason;
+    uint8_t reset_reason, reset_session;
     struct msg_error err_q[2];
+    uint8_t err_session[2];
     uint8_t err_n;
-    uint32_t err_tokens_at;         /* token bucket for ERROR replies                  */
-    uint32_t timer_at;              /* ANNOUNCE / HELLO timer                          */
+    uint32_t err_tokens_at;         /* token bucket for ERROR replies                 */
+    uint32_t timer_at;              /* ANNOUNCE / HELLO timer                         */
     uint8_t hello_tries;
 
-    struct msg_error last_error;    /* last ERROR received                             */
+    struct msg_error last_error;    /* last ERROR received                            */
     struct link_stats stats;
 };
 

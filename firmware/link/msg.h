@@ -247,7 +247,7 @@ enum msg_frame_status {
     MSG_FR_REJECTED = 4    /* some commands of the frame were rejected (ERROR sent)     */
 };
 
-/* FRAME_RESULT (56 B): frame_id u32, status u16, rast_status u16, tri_count u32 (consumed),
+/* FRAME_RESULT (60 B): frame_id u32, status u16, rast_status u16, tri_count u32 (consumed),
  * tris_drawn u32, stream_crc u32, fb_crc u32 (CRC-32C of the framebuffer bytes, rows top to
  * bottom, width * bpp bytes per row), cpu_instr u64 (frame's retired instructions, link work
  * excluded), link_instr u64 (link work during the frame), rast_cycles u64 (PERF busy cycles),
@@ -267,7 +267,7 @@ struct msg_frame_result {
     uint16_t fb_w, fb_h;
     uint32_t rejected;
 };
-#define MSG_FRAME_RESULT_SIZE 56u
+#define MSG_FRAME_RESULT_SIZE 60u
 
 /* READBACK_REQ (12 B): frame_id u32 (0 = whatever is in the framebuffer), offset u32, length
  * u32 (bytes of the framebuffer, as described by LIMITS: fb_w * fb_h * fb_bpp, rows top to

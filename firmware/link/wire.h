@@ -31,7 +31,7 @@ enum link_type {
     LINK_T_ANNOUNCE = 0x01,     /* fw->host, unreliable, sessionless */
     LINK_T_HELLO = 0x02,        /* host->fw, unreliable, sessionless */
     LINK_T_HELLO_ACK = 0x03,    /* fw->host, unreliable, sessionless */
-    LINK_T_RESET = 0x04,        /* either, unreliable, sessionless   */
+    LINK_T_RESET = 0x04,        /* either, unreliable, own session   */
     LINK_T_PING = 0x05,         /* either, unreliable                */
     LINK_T_PONG = 0x06,         /* either, unreliable                */
     LINK_T_ACK = 0x07,          /* either, unreliable                */
@@ -51,8 +51,9 @@ enum link_type {
  * Every type from 0x09 up is reliable (including unknown ones, which are acked and then
  * answered with ERROR(UNSUPPORTED_TYPE)). */
 #define LINK_TYPE_IS_RELIABLE(t) ((t) >= 0x09u)
-/* Types accepted with session 0 (before or outside a session). */
-#define LINK_TYPE_IS_SESSIONLESS(t) ((t) >= 0x01u && (t) <= 0x04u)
+/* Types carried with session 0 (before or outside a session). RESET carries the session it
+ * tears down, so a stale RESET cannot kill a newer session. */
+#define LINK_TYPE_IS_SESSIONLESS(t) ((t) >= 0x01u && (t) <= 0x03u)
 
 /* Header flags (byte 2). Low nibble: incompatible (unknown bit -> drop + ERROR). High
  * nibble: compatible (unknown bits ignored). */
