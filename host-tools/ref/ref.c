@@ -224,6 +224,33 @@ ref_covers(const int32_t x[3], const int32_t y[3], int i, int j)
     return tri_setup_eval(&s, i, j, e);
 }
 
+size_t
+ref_tri_coverage(const struct ref_tri *tri, int width, int height)
+{
+    struct tri_setup s;
+    int32_t x[3], y[3];
+    int i0, i1, j0, j1, i, j, k;
+    size_t n = 0;
+
+    for (k = 0; k < 3; k++) {
+        x[k] = tri->v[k].x;
+        y[k] = tri->v[k].y;
+    }
+    if (!tri_setup_init(&s, x, y)) {
+        return 0;
+    }
+    centre_range(min3(s.x), max3(s.x), width, &i0, &i1);
+    centre_range(min3(s.y), max3(s.y), height, &j0, &j1);
+    for (j = j0; j <= j1; j++) {
+        for (i = i0; i <= i1; i++) {
+            int64_t e[3];
+
+            n += (size_t)tri_setup_eval(&s, i, j, e);
+        }
+    }
+    return n;
+}
+
 int
 ref_shade_normal(const double light[3], const struct ref_material *m, const double normal[3],
                  double out[3])

@@ -110,6 +110,10 @@ int ref_shade_normal(const double light[3], const struct ref_material *m, const 
  * above. Independent of the framebuffer. Return 1 covered, 0 not. */
 int ref_covers(const int32_t x[3], const int32_t y[3], int i, int j);
 
+/* Number of pixel centres of the framebuffer [0, width) x [0, height) that tri covers (before
+ * any depth test). */
+size_t ref_tri_coverage(const struct ref_tri *tri, int width, int height);
+
 /* Round a clamped exact value to the 8-bit level: floor(v + 0.5), clamped to [0, 255]. */
 uint8_t ref_round8(double v);
 

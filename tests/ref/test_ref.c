@@ -128,6 +128,7 @@ check_coverage_one(const struct ref_tri *t, int w, int h)
 
     scene_init(&sc, w, h, t, 1, NULL, 0);
     assert_int_equal(ref_render(&sc, &img), 0);
+    assert_int_equal(ref_tri_coverage(t, w, h), count_mask(&img));
     tri_xy(t, x, y);
     for (j = 0; j < h; j++) {
         for (i = 0; i < w; i++) {
