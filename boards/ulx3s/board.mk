@@ -1,0 +1,20 @@
+# boards/ulx3s/board.mk: Radiona ULX3S (Lattice ECP5 12F/25F/45F/85F) running the rast SoC
+# described in boards/ulx3s/README.md: an rv32im soft core at 50 MHz, SDRAM main RAM at
+# 0x40000000, the rasterizer at 0xf0000000, an NS16550A UART at 0xf0001000 on PLIC source 1.
+BOARD_MARCH         := rv32im
+BOARD_MABI          := ilp32
+BOARD_CLOCK_HZ      := 50000000
+BOARD_OSLIB         := dummyhost
+BOARD_RAST_BASE     := 0xf0000000
+BOARD_UART_BASE     := 0xf0001000
+BOARD_UART_CLK      := 50000000
+BOARD_UART_IRQ      := 1
+BOARD_PLIC_BASE     := 0x0c000000
+BOARD_FINISHER_BASE := 0
+CONFIG_RAST_BACKEND_MODEL := 0
+CONFIG_TRAP_EMU     := 0
+OPENOCD_CFG         := boards/ulx3s/openocd.cfg
+RUNNER              := tests/jtag/openocd-load boards/ulx3s
+# Bitstreams and SPI flash go through openFPGALoader (`make bitstream`, `make flash-spi`).
+OPENFPGALOADER_BOARD ?= ulx3s
+BOARD_FW_FLASH_OFFSET := 0x00200000

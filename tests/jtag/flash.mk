@@ -1,0 +1,58 @@
+# tests/jtag/flash.mk: putting firmware and bitstreams on the FPGA boards, and the JTAG tests.
+#
+#   make flash BOARD=arty-a7|ulx3s [FLASH_ELF=path.elf]   load into RAM over JTAG, verify, start
+#   make bitstream BOARD=... BITSTREAM=soc.bit             configure the FPGA (SRAM, volatile)
+#   make bitstream-spi BOARD=... BITSTREAM=soc.bit         write the bitstream to SPI flash
+#   make flash-spi BOARD=...                               write firmware.bin to SPI flash at
+#                                                          BOARD_FW_FLASH_OFFSET (persistent)
+# The OpenOCD command line lives in tests/jtag/openocd-load (one line for every board);
+# OPENOCD_ADAPTER=cfg swaps the board's USB adapter for another one (the tests use
+# tests/jtag/remote_bitbang.cfg and tests/jtag/jtag_model).
+FLASH_ELF       ?= $(BUILD)/firmware.elf
+OPENOCD_ADAPTER ?=
+OPENFPGALOADER  ?= openFPGALoader
+DEPS_PKGS       += openocd openfpgaloader binutils
+
+# picolibc's dummyhost oslib (the FPGA boards') has no _exit; the boards share one.
+ifeq ($(BOARD_OSLIB),dummyhost)
+  BOARD_RT_SRC += boards/fpga-common/exit.c
+endif
+
+.PHONY: flash flash-spi bitstream bitstream-spi
+flash: $(FLASH_ELF)
+	$(Q)CROSS=$(CROSS) OPENOCD_ADAPTER=$(OPENOCD_ADAPTER) tests/jtag/openocd-load $(BOARD_DIR) $<
+
+# openFPGALoader needs a board name from board.mk; qemu-virt has none.
+define need_fpga_board
+	$(Q)[ -n "$(OPENFPGALOADER_BOARD)" ] || { echo "$@: board '$(BOARD)' has no FPGA (no OPENFPGALOADER_BOARD in $(BOARD_DIR)/board.mk)" >&2; exit 2; }
+endef
+define need_bitstream
+	$(Q)[ -n "$(BITSTREAM)" ] && [ -f "$(BITSTREAM)" ] || { echo "$@: give the gateware's bitstream: make $@ BOARD=$(BOARD) BITSTREAM=path/to/soc.bit (it is built outside this repository, see $(BOARD_DIR)/README.md)" >&2; exit 2; }
+endef
+
+bitstream:
+	$(need_fpga_board)
+	$(need_bitstream)
+	$(Q)$(OPENFPGALOADER) -b $(OPENFPGALOADER_BOARD) $(BITSTREAM)
+
+bitstream-spi:
+	$(need_fpga_board)
+	$(need_bitstream)
+	$(Q)$(OPENFPGALOADER) -b $(OPENFPGALOADER_BOARD) -f --verify $(BITSTREAM)
+
+# The SoC's boot ROM copies this image from SPI flash to RAM at reset (boards/*/README.md).
+flash-spi: $(BUILD)/firmware.bin
+	$(need_fpga_board)
+	$(Q)$(OPENFPGALOADER) -b $(OPENFPGALOADER_BOARD) -f --verify -o $(BOARD_FW_FLASH_OFFSET) \
+	    --file-type bin $<
+
+# --- tests ---------------------------------------------------------------------------------
+HOST_PROGS += jtag_model
+jtag_model_SRC := tests/jtag/jtag_model.c tests/jtag/tap.c tests/jtag/dm.c
+
+# The image the JTAG tests load through the model and then boot in QEMU (qemu-virt).
+TARGET_TESTS += jtag_boot
+jtag_boot_SRC := tests/jtag/jtag_boot.c
+
+SCRIPT_TESTS += tests/jtag/run.sh
+SCRIPT_TEST_DEPS += $(HOSTBUILD)/jtag_model $(BUILD)/tests/jtag_boot.elf

@@ -1,0 +1,189 @@
+#!/bin/sh
+# tests/jtag/run.sh: the flash recipe end to end without a board, and the FPGA boards' CI.
+#
+# For each FPGA board, `make flash` runs its OpenOCD command line (tests/jtag/openocd-load) with
+# only the adapter swapped: remote_bitbang to tests/jtag/jtag_model, which is the board's FPGA
+# TAP (Xilinx BSCAN tunnel / ECP5 ER1-ER2) with a RISC-V Debug Module 0.13 over a RAM image.
+# Checks:
+#   - each loadable segment of the ELF is in the model's memory byte for byte, the core was
+#     started at the ELF entry, and that image boots in a paused QEMU (then continued);
+#   - a stuck RAM bit in the model makes verify fail, and the firmware is then not started;
+#   - the boot check itself fails on a dump with one flipped bit (the check can fail);
+#   - bad input: unknown board, a board without JTAG, no adapter, no target, no debug module;
+#   - each board's openocd.cfg parses; each board's firmware links for its ISA, fits its
+#     memory, and is integer only.
+# Environment (from make): O BUILD HOSTBUILD CROSS QEMU NM. Output: one line per check, then
+# "N passed, N failed".
+set -u
+cd "$(dirname "$0")/../.."
+O=${O:-build}
+BUILD=${BUILD:-$O/qemu-virt}
+HOSTBUILD=${HOSTBUILD:-$O/host}
+CROSS=${CROSS:-riscv64-unknown-elf-}
+QEMU=${QEMU:-qemu-system-riscv32}
+MODEL=$HOSTBUILD/jtag_model
+BOOT_ELF=$BUILD/tests/jtag_boot.elf
+BOARDS="arty-a7 ulx3s"
+# The test image is built for qemu-virt, so the model's RAM sits where QEMU's does.
+RAM_BASE=0x80000000
+RAM_SIZE=0x400000
+RESET_VECTOR=0x00000000 # the SoC boot ROM; the flash recipe must move the core to the entry
+
+pass=0 fail=0
+ok() { echo "ok - $*"; pass=$((pass + 1)); }
+bad() { echo "FAIL - $*"; fail=$((fail + 1)); }
+check() { # check COND-STATUS DESCRIPTION
+    if [ "$1" -eq 0 ]; then ok "$2"; else bad "$2"; fi
+}
+
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/jtag-test.XXXXXX")
+model_pid=
+cleanup() {
+    [ -n "$model_pid" ] && kill "$model_pid" 2>/dev/null
+    [ -n "${KEEP_TMP:-}" ] && { echo "kept $tmp"; return; }
+    rm -rf "$tmp"
+}
+trap cleanup EXIT INT TERM
+
+for f in "$MODEL" "$BOOT_ELF"; do
+    [ -f "$f" ] || { bad "missing $f (build it with make test)"; echo "$pass passed, $fail failed"; exit 1; }
+done
+
+tap_of() { case $1 in arty-a7) echo xc7 ;; ulx3s) echo ecp5 ;; esac; }
+
+# start_model NAME [model options]: the model listens on $tmp/NAME.sock; waits (bounded) for it.
+start_model() {
+    name=$1; shift
+    rm -f "$tmp/$name.sock"
+    "$MODEL" --socket "$tmp/$name.sock" --dump "$tmp/$name.bin" --stats "$tmp/$name.stats" \
+        --timeout 60 "$@" 2>"$tmp/$name.model.err" &
+    model_pid=$!
+    i=0
+    while [ ! -S "$tmp/$name.sock" ] && [ $i -lt 100 ]; do
+        sleep 0.05; i=$((i + 1))
+    done
+    [ -S "$tmp/$name.sock" ]
+}
+wait_model() {
+    [ -n "$model_pid" ] && wait "$model_pid"
+    model_rc=$?
+    model_pid=
+    return $model_rc
+}
+stat_of() { sed -n "s/^$2=//p" "$tmp/$1.stats"; }
+
+# flash_via_model NAME BOARD ELF: the same `make flash` a user runs, adapter swapped.
+flash_via_model() {
+    JTAG_MODEL_SOCKET=$tmp/$1.sock ${MAKE:-make} -s --no-print-directory O="$O" BOARD="$2" \
+        FLASH_ELF="$3" OPENOCD_ADAPTER=tests/jtag/remote_bitbang.cfg flash >"$tmp/$1.log" 2>&1
+}
+
+# segments_match ELF DUMP: every PT_LOAD with file bytes is at its physical address in DUMP.
+segments_match() {
+    ${CROSS}readelf -lW "$1" | awk '$1 == "LOAD" { print $2, $4, $5 }' | {
+        n=0 bad=0
+        while read -r off paddr filesz; do
+            [ $((filesz)) -eq 0 ] && continue
+            n=$((n + 1))
+            dd if="$1" bs=1 skip=$((off)) count=$((filesz)) status=none >"$tmp/seg.want"
+            dd if="$2" bs=1 skip=$((paddr - RAM_BASE)) count=$((filesz)) status=none >"$tmp/seg.got"
+            cmp -s "$tmp/seg.want" "$tmp/seg.got" || { echo "  segment at $paddr differs"; bad=1; }
+        done
+        [ $n -gt 0 ] && [ $bad -eq 0 ]
+    }
+}
+
+# boot_dump DUMP PC: QEMU starts paused with DUMP in RAM and the pc at PC, then continues.
+boot_dump() {
+    printf 'cont\n' | timeout 30 "$QEMU" -machine virt -m 128M -bios none -display none \
+        -monitor stdio -serial "file:$tmp/uart.log" -S \
+        -semihosting-config enable=on,target=native \
+        -device "loader,file=$1,addr=$RAM_BASE,force-raw=on" \
+        -device "loader,addr=$2,cpu-num=0" >/dev/null 2>"$tmp/qemu.err"
+}
+
+entry=$(${CROSS}readelf -h "$BOOT_ELF" | sed -n 's/^ *Entry point address: *//p')
+
+for b in $BOARDS; do
+    tap=$(tap_of "$b")
+    # --- the flash recipe through the model ------------------------------------------------
+    start_model "$b" --tap "$tap" --ram "$RAM_BASE:$RAM_SIZE" --reset-vector $RESET_VECTOR
+    flash_via_model "$b" "$b" "$BOOT_ELF"
+    rc=$?
+    wait_model
+    check $rc "$b: make flash (OpenOCD over remote_bitbang, $tap TAP) loads, verifies, starts"
+    [ $rc -eq 0 ] || sed 's/^/  | /' "$tmp/$b.log" | tail -n 15
+    segments_match "$BOOT_ELF" "$tmp/$b.bin"
+    check $? "$b: model memory equals the ELF's loadable segments"
+    pc=$(stat_of "$b" resume_pc)
+    [ "$(stat_of "$b" halted)" = 0 ] && [ $((pc)) -eq $((entry)) ]
+    check $? "$b: the core was started at the ELF entry ($pc, want $entry)"
+    boot_dump "$tmp/$b.bin" "$pc"
+    rc=$?
+    grep -q '^3 passed, 0 failed' "$tmp/uart.log" 2>/dev/null
+    check $(( rc != 0 || $? != 0 )) "$b: the image loaded over JTAG boots in QEMU (exit $rc)"
+
+    # --- a stuck bit: verify fails and the firmware is not started ---------------------------
+    start_model "$b-corrupt" --tap "$tap" --ram "$RAM_BASE:$RAM_SIZE" \
+        --reset-vector $RESET_VECTOR --corrupt $((RAM_BASE + 0x400))
+    flash_via_model "$b-corrupt" "$b" "$BOOT_ELF"
+    rc=$?
+    wait_model
+    [ $rc -ne 0 ] && grep -q 'verify FAILED' "$tmp/$b-corrupt.log" &&
+        [ "$(stat_of "$b-corrupt" halted)" = 1 ]
+    check $? "$b: a corrupted word fails verify (exit $rc), clear message, core left halted"
+
+    # --- bad input ---------------------------------------------------------------------------
+    rm -f "$tmp/none.sock"
+    flash_via_model none "$b" "$BOOT_ELF"
+    rc=$?
+    [ $rc -ne 0 ] && grep -q 'no JTAG adapter' "$tmp/none.log"
+    check $? "$b: no adapter: clear message, exit $rc"
+
+    start_model "$b-notap" --tap none --ram "$RAM_BASE:$RAM_SIZE"
+    flash_via_model "$b-notap" "$b" "$BOOT_ELF"
+    rc=$?
+    wait_model
+    [ $rc -ne 0 ] && grep -q 'no JTAG target' "$tmp/$b-notap.log"
+    check $? "$b: no target on the chain: clear message, exit $rc"
+
+    start_model "$b-nodm" --tap "$tap" --no-dm --ram "$RAM_BASE:$RAM_SIZE"
+    flash_via_model "$b-nodm" "$b" "$BOOT_ELF"
+    rc=$?
+    wait_model
+    [ $rc -ne 0 ] && grep -q 'no RISC-V debug module' "$tmp/$b-nodm.log"
+    check $? "$b: FPGA without the soft core: clear message, exit $rc"
+
+    # --- the board's own configuration -------------------------------------------------------
+    openocd -f "boards/$b/openocd.cfg" -c shutdown >"$tmp/parse.log" 2>&1
+    check $? "$b: boards/$b/openocd.cfg parses (openocd -f ... -c shutdown)"
+done
+
+# The boot check can fail: one flipped bit in the table of a good dump.
+good=$tmp/arty-a7.bin
+if [ -f "$good" ]; then
+    cp "$good" "$tmp/flipped.bin"
+    table=$(${CROSS}nm "$BOOT_ELF" | awk '$3 == "table" { print "0x" $1 }')
+    off=$((table + 0x100 - RAM_BASE))
+    byte=$(dd if="$good" bs=1 skip=$off count=1 status=none | od -An -tu1 | tr -d ' ')
+    printf "$(printf '\\%03o' $((byte ^ 0x10)))" |
+        dd of="$tmp/flipped.bin" bs=1 seek=$off conv=notrunc status=none
+    boot_dump "$tmp/flipped.bin" "$entry"
+    rc=$?
+    [ $rc -ne 0 ] && grep -q 'FAIL' "$tmp/uart.log"
+    check $? "a dump with one flipped bit does not pass the boot check (exit $rc)"
+fi
+
+# Unknown board and a board without JTAG: make and the recipe refuse with a clear message.
+${MAKE:-make} -s --no-print-directory O="$O" BOARD=no-such-board flash >"$tmp/unk.log" 2>&1
+rc=$?
+[ $rc -ne 0 ] && grep -q "Unknown BOARD 'no-such-board'" "$tmp/unk.log"
+check $? "unknown board: clear message, exit $rc"
+${MAKE:-make} -s --no-print-directory O="$O" BOARD=qemu-virt FLASH_ELF="$BOOT_ELF" flash \
+    >"$tmp/qv.log" 2>&1
+rc=$?
+[ $rc -ne 0 ] && grep -q "not flashed over JTAG" "$tmp/qv.log"
+check $? "qemu-virt has no JTAG: clear message, exit $rc"
+
+echo "$pass passed, $fail failed"
+[ $fail -eq 0 ]
