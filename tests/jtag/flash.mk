@@ -11,7 +11,7 @@
 FLASH_ELF       ?= $(BUILD)/firmware.elf
 OPENOCD_ADAPTER ?=
 OPENFPGALOADER  ?= openFPGALoader
-DEPS_PKGS       += openocd openfpgaloader binutils
+DEPS_PKGS       += openocd openfpgaloader
 
 # picolibc's dummyhost oslib (the FPGA boards') has no _exit; the boards share one.
 ifeq ($(BOARD_OSLIB),dummyhost)

@@ -53,16 +53,16 @@ tap_of() { case $1 in arty-a7) echo xc7 ;; ulx3s) echo ecp5 ;; esac; }
 
 # start_model NAME [model options]: the model listens on $tmp/NAME.sock; waits (bounded) for it.
 start_model() {
-    name=$1; shift
-    rm -f "$tmp/$name.sock"
-    "$MODEL" --socket "$tmp/$name.sock" --dump "$tmp/$name.bin" --stats "$tmp/$name.stats" \
-        --timeout 60 "$@" 2>"$tmp/$name.model.err" &
+    m=$tmp/$1; shift
+    rm -f "$m.sock"
+    "$MODEL" --socket "$m.sock" --dump "$m.bin" --stats "$m.stats" --timeout 60 "$@" \
+        2>"$m.model.err" &
     model_pid=$!
     i=0
-    while [ ! -S "$tmp/$name.sock" ] && [ $i -lt 100 ]; do
+    while [ ! -S "$m.sock" ] && [ $i -lt 100 ]; do
         sleep 0.05; i=$((i + 1))
     done
-    [ -S "$tmp/$name.sock" ]
+    [ -S "$m.sock" ]
 }
 wait_model() {
     [ -n "$model_pid" ] && wait "$model_pid"
@@ -78,15 +78,17 @@ flash_via_model() {
         FLASH_ELF="$3" OPENOCD_ADAPTER=tests/jtag/remote_bitbang.cfg flash >"$tmp/$1.log" 2>&1
 }
 
-# segments_match ELF DUMP: every PT_LOAD with file bytes is at its physical address in DUMP.
+# segments_match ELF DUMP [BASE]: every PT_LOAD with file bytes is at its physical address in
+# DUMP, the model's RAM image starting at BASE (default RAM_BASE).
 segments_match() {
+    base=${3:-$RAM_BASE}
     ${CROSS}readelf -lW "$1" | awk '$1 == "LOAD" { print $2, $4, $5 }' | {
         n=0 bad=0
         while read -r off paddr filesz; do
             [ $((filesz)) -eq 0 ] && continue
             n=$((n + 1))
             dd if="$1" bs=1 skip=$((off)) count=$((filesz)) status=none >"$tmp/seg.want"
-            dd if="$2" bs=1 skip=$((paddr - RAM_BASE)) count=$((filesz)) status=none >"$tmp/seg.got"
+            dd if="$2" bs=1 skip=$((paddr - base)) count=$((filesz)) status=none >"$tmp/seg.got"
             cmp -s "$tmp/seg.want" "$tmp/seg.got" || { echo "  segment at $paddr differs"; bad=1; }
         done
         [ $n -gt 0 ] && [ $bad -eq 0 ]
@@ -157,6 +159,58 @@ for b in $BOARDS; do
     # --- the board's own configuration -------------------------------------------------------
     openocd -f "boards/$b/openocd.cfg" -c shutdown >"$tmp/parse.log" 2>&1
     check $? "$b: boards/$b/openocd.cfg parses (openocd -f ... -c shutdown)"
+done
+
+# --- each board's own build: links for its ISA, fits its memory, integer only, flashes ------
+sym() { ${CROSS}nm "$1" | awk -v s="$2" '$3 == s { print "0x" $1 }'; }
+for b in $BOARDS; do
+    fw=$O/$b/firmware.elf
+    small=$O/$b/tests/jtag_boot.elf
+    ${MAKE:-make} -s --no-print-directory O="$O" BOARD="$b" "$fw" >"$tmp/build-$b.log" 2>&1
+    check $? "$b: firmware.elf links"
+    [ -f "$fw" ] || sed 's/^/  | /' "$tmp/build-$b.log" | tail -n 8
+    ${MAKE:-make} -s --no-print-directory O="$O" BOARD="$b" "$small" >>"$tmp/build-$b.log" 2>&1
+    check $? "$b: the HAL, the board runtime and a target test link (jtag_boot.elf)"
+    march=$(sed -n 's/^BOARD_MARCH *:= *//p' "boards/$b/board.mk")
+    for elf in "$fw" "$small"; do
+        [ -f "$elf" ] || continue
+        name=$(basename "$elf")
+        arch=$(${CROSS}readelf -A "$elf" | sed -n 's/.*Tag_RISCV_arch: "\(.*\)"/\1/p')
+        flags=$(${CROSS}readelf -h "$elf" | sed -n 's/^ *Flags: *//p')
+        # rv32im: base I and M, no C (the soft core has no compressed decoder), soft-float ABI.
+        case $arch in *_[acdfv][0-9]*) good=1 ;; rv32i[0-9]*_m[0-9]*) good=0 ;; *) good=1 ;; esac
+        [ $good -eq 0 ] && [ "$flags" = "0x0" ]
+        check $? "$b: $name is $march (arch $arch, e_flags $flags: no RVC, soft-float ABI)"
+        flash=$(sym "$elf" __flash) flash_size=$(sym "$elf" __flash_size)
+        ram=$(sym "$elf" __ram) ram_size=$(sym "$elf" __ram_size)
+        ${CROSS}readelf -lW "$elf" | awk '$1 == "LOAD" && $6 != "0x00000" { print $4, $6 }' |
+            { out=0
+              while read -r paddr memsz; do
+                  lo=$((paddr)) hi=$((paddr + memsz))
+                  if [ $lo -ge $((flash)) ] && [ $hi -le $((flash + flash_size)) ]; then continue; fi
+                  if [ $lo -ge $((ram)) ] && [ $hi -le $((ram + ram_size)) ]; then continue; fi
+                  echo "  segment $paddr+$memsz outside memory.ld"; out=1
+              done
+              [ $out -eq 0 ] && [ -n "$flash" ] && [ -n "$ram" ]; }
+        check $? "$b: $name fits the board's memory (segments inside memory.ld's regions)"
+        e=$(${CROSS}readelf -h "$elf" | sed -n 's/^ *Entry point address: *//p')
+        [ -n "$e" ] && [ $((e)) -eq $((flash)) ]
+        check $? "$b: $name starts at the start of RAM ($e), where the boot ROM jumps"
+        NM=${CROSS}nm tests/foundation/check-nofloat.sh "$elf" >"$tmp/nofloat.log" 2>&1
+        check $? "$b: $name is integer only (no float/double, no soft-float helpers)"
+    done
+    # The board's own image through its own map: make flash BOARD=$b with the default ELF.
+    for elf in "$small" "$fw"; do
+        [ -f "$elf" ] || continue
+        name=$(basename "$elf")
+        base=$(sym "$elf" __flash)
+        start_model "own-$b" --tap "$(tap_of "$b")" --ram "$base:0x1000000"
+        flash_via_model "own-$b" "$b" "$elf"
+        rc=$?
+        wait_model
+        [ $rc -eq 0 ] && segments_match "$elf" "$tmp/own-$b.bin" "$base"
+        check $? "$b: make flash of its own $name ($(${CROSS}size "$elf" | awk 'NR == 2 { print $1 + $2 }') bytes) loads and verifies"
+    done
 done
 
 # The boot check can fail: one flipped bit in the table of a good dump.
