@@ -17,4 +17,7 @@ OPENOCD_CFG         := boards/arty-a7/openocd.cfg
 RUNNER              := tests/jtag/openocd-load boards/arty-a7
 # Bitstreams and SPI flash go through openFPGALoader (`make bitstream`, `make flash-spi`).
 OPENFPGALOADER_BOARD ?= arty_a7_35t
+# Persistent firmware: firmware.bin at this SPI flash offset; the SoC boot ROM copies up to
+# BOARD_FW_FLASH_MAX bytes of it to 0x40000000 and jumps there.
 BOARD_FW_FLASH_OFFSET := 0x00400000
+BOARD_FW_FLASH_MAX    := 0x00200000

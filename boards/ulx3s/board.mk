@@ -17,4 +17,7 @@ OPENOCD_CFG         := boards/ulx3s/openocd.cfg
 RUNNER              := tests/jtag/openocd-load boards/ulx3s
 # Bitstreams and SPI flash go through openFPGALoader (`make bitstream`, `make flash-spi`).
 OPENFPGALOADER_BOARD ?= ulx3s
-BOARD_FW_FLASH_OFFSET := 0x00200000
+# Persistent firmware: firmware.bin at this SPI flash offset; the SoC boot ROM copies up to
+# BOARD_FW_FLASH_MAX bytes of it to 0x40000000 and jumps there.
+BOARD_FW_FLASH_OFFSET := 0x00300000
+BOARD_FW_FLASH_MAX    := 0x00100000

@@ -43,6 +43,7 @@ bitstream-spi:
 # The SoC's boot ROM copies this image from SPI flash to RAM at reset (boards/*/README.md).
 flash-spi: $(BUILD)/firmware.bin
 	$(need_fpga_board)
+	$(Q)n=$$(stat -c %s $<); [ $$n -le $$(($(BOARD_FW_FLASH_MAX))) ] || { echo "$@: $< is $$n bytes; the boot ROM copies at most $(BOARD_FW_FLASH_MAX)" >&2; exit 2; }
 	$(Q)$(OPENFPGALOADER) -b $(OPENFPGALOADER_BOARD) -f --verify -o $(BOARD_FW_FLASH_OFFSET) \
 	    --file-type bin $<
 
