@@ -78,7 +78,9 @@ struct setup_tri {
     int32_t bias[3];
     int16_t bx0, by0, bx1, by1;
     int64_t d;                       /* twice the signed area in (1/16 px)^2, > 0 */
-    struct setup_vertex v[3];        /* the vertices in rasterizer order (after any swap) */
+    const struct setup_vertex *v[3]; /* the caller's vertices in rasterizer order (after any swap):
+                                      * t refers to them, keep them alive while t is used */
+    uint32_t swapped;                /* 1 when v1 and v2 were swapped (D < 0 on input) */
     /* Reciprocal of d used by setup_plane: d ~= 2^(rshift - 31) / recip. Internal. */
     uint32_t recip;
     uint32_t rshift;
@@ -132,8 +134,12 @@ struct setup_span {
 struct setup_span_iter {
     const struct setup_tri *t;
     int32_t y;
-    int64_t e[3];       /* edge values (biased) at the centre of (bx0, y) */
-    int32_t internal[4];
+    /* per edge: the bound (as an exact quotient q + r/den, stepped by sq + sr/den per row) */
+    struct {
+        int64_t q, sq;
+        int32_t r, sr, den;
+        int32_t kind;   /* 1: lower bound (a > 0), -1: upper bound (a < 0), 0: row test */
+    } edge[3];
 };
 
 void setup_span_begin(struct setup_span_iter *it, const struct setup_tri *t);

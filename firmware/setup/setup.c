@@ -1,0 +1,357 @@
+/*
+ * firmware/setup/setup.c: triangle setup (edge functions, top-left rule, bbox, one reciprocal
+ * of twice the area, plane gradients) and the TRI/PIXELS writers. See setup.h for the formats.
+ *
+ * Overflow budget (vertices Q12.4 in int16, so coordinate differences < 2^16 subpixels):
+ *   D, edge constants   |d|x|d| < 2^33: int64
+ *   A = -16 dy, B = 16 dx             < 2^21: int32
+ *   colour numerators  255 * 2^16 * 2  < 2^25: int32;  general/z numerators < 2^42: int64
+ * Division: one per triangle. 1/D ~= recip * 2^-(rshift - 11 + 31)... precisely
+ * D ~= d32 * 2^(k - 32) with d32 = D normalized to [2^31, 2^32), recip = floor((2^63 - 1) / d32),
+ * so N * 2^(4 + F) / D ~= (N * recip) >> (k + 27 - F) (F = fraction bits of the result, 4 for the
+ * Q12.4 subpixels per pixel). The relative error of recip is < 2^-30, i.e. well below 1 LSB of
+ * any gradient that fits int32.
+ */
+#include "firmware/setup/setup.h"
+
+#include <errno.h>
+#include <stddef.h>
+
+#include "hal/rast.h"
+
+/* (n * recip + round) >> sh, modulo 2^32, for any int64 n (96-bit intermediate). */
+static int32_t
+mul_recip_wide(int64_t n, uint32_t recip, unsigned sh)
+{
+    int neg = n < 0;
+    uint64_t m = neg ? 0 - (uint64_t)n : (uint64_t)n;
+    uint64_t lo = (uint64_t)(uint32_t)m * recip;
+    uint64_t hi = (m >> 32) * recip;
+    uint64_t s = lo + ((uint64_t)1 << (sh - 1));
+    uint64_t h = hi + (s >> 32) + (s < lo ? (uint64_t)1 << 32 : 0);
+    uint32_t r;
+
+    if (sh >= 32) {
+        r = (uint32_t)(h >> (sh - 32));
+    } else {
+        r = (uint32_t)(h << (32 - sh)) + (uint32_t)((uint32_t)s >> sh);
+    }
+    return (int32_t)(neg ? 0u - r : r);
+}
+
+/* The same for |n| < 2^31: one 32x32 -> 64 product. */
+static int32_t
+mul_recip(int32_t n, uint32_t recip, unsigned sh)
+{
+    int64_t p = (int64_t)n * (int64_t)recip;
+
+    return (int32_t)((p + ((int64_t)1 << (sh - 1))) >> sh);
+}
+
+int
+setup_triangle(struct setup_tri *t, const struct setup_vertex v[3], const struct setup_cfg *cfg)
+{
+    const struct setup_vertex *p0 = &v[0], *p1 = &v[1], *p2 = &v[2];
+    int32_t xs[3], ys[3];
+    int64_t d;
+    int32_t xmin, xmax, ymin, ymax;
+    uint32_t k, d32;
+
+    if (cfg->mode > RAST_MODE_SIERP || (cfg->zflags & ~(RAST_DRAW_ZTEST | RAST_DRAW_ZWRITE))) {
+        return -EINVAL;
+    }
+    for (int i = 0; i < 3; i++) {
+        if (v[i].x < -32768 || v[i].x > 32767 || v[i].y < -32768 || v[i].y > 32767) {
+            return -ERANGE;
+        }
+    }
+    d = (int64_t)(p1->x - p0->x) * (p2->y - p0->y) - (int64_t)(p2->x - p0->x) * (p1->y - p0->y);
+    if (d == 0 || (d > 0 && cfg->cull == SETUP_CULL_BACK)) {
+        return SETUP_CULLED;
+    }
+    t->swapped = d < 0;
+    if (d < 0) {
+        const struct setup_vertex *tmp = p1;
+
+        p1 = p2;
+        p2 = tmp;
+        d = -d;
+    }
+    t->v[0] = p0;
+    t->v[1] = p1;
+    t->v[2] = p2;
+    t->d = d;
+    xs[0] = p0->x, xs[1] = p1->x, xs[2] = p2->x;
+    ys[0] = p0->y, ys[1] = p1->y, ys[2] = p2->y;
+
+    /* Pixel i is a candidate iff its centre 16 i + 8 lies in [min, max]. */
+    xmin = xs[0] < xs[1] ? xs[0] : xs[1];
+    xmin = xs[2] < xmin ? xs[2] : xmin;
+    xmax = xs[0] > xs[1] ? xs[0] : xs[1];
+    xmax = xs[2] > xmax ? xs[2] : xmax;
+    ymin = ys[0] < ys[1] ? ys[0] : ys[1];
+    ymin = ys[2] < ymin ? ys[2] : ymin;
+    ymax = ys[0] > ys[1] ? ys[0] : ys[1];
+    ymax = ys[2] > ymax ? ys[2] : ymax;
+    xmin = (xmin + 7) >> 4;
+    xmax = ((xmax - 8) >> 4) + 1;
+    ymin = (ymin + 7) >> 4;
+    ymax = ((ymax - 8) >> 4) + 1;
+    t->bx0 = (int16_t)(xmin > cfg->scissor.x0 ? xmin : cfg->scissor.x0);
+    t->bx1 = (int16_t)(xmax < cfg->scissor.x1 ? xmax : cfg->scissor.x1);
+    t->by0 = (int16_t)(ymin > cfg->scissor.y0 ? ymin : cfg->scissor.y0);
+    t->by1 = (int16_t)(ymax < cfg->scissor.y1 ? ymax : cfg->scissor.y1);
+
+    /* Edge k from v_k to v_(k+1): E = dx (py - y_k) - dy (px - x_k) at centres (px, py). */
+    t->tl = 0;
+    for (int e = 0; e < 3; e++) {
+        int n = e == 2 ? 0 : e + 1;
+        int32_t dx = xs[n] - xs[e], dy = ys[n] - ys[e];
+        int32_t ox = 16 * t->bx0 + 8 - xs[e], oy = 16 * t->by0 + 8 - ys[e];
+        int tl = dy < 0 || (dy == 0 && dx > 0);
+
+        t->a[e] = -16 * dy;
+        t->b[e] = 16 * dx;
+        t->c[e] = (int64_t)dx * oy - (int64_t)dy * ox;
+        t->bias[e] = tl - 1;
+        t->tl |= (uint32_t)tl << (8 + e);
+    }
+
+    /* One reciprocal of d (see the top of the file). */
+    k = 64u - (uint32_t)__builtin_clzll((uint64_t)d);
+    d32 = k > 32 ? (uint32_t)((uint64_t)d >> (k - 32)) : (uint32_t)d << (32 - k);
+    t->recip = (uint32_t)((((uint64_t)1 << 63) - 1) / d32); /* d32 >= 2^31: fits */
+    t->rshift = k + 27;
+    t->mode = cfg->mode;
+    t->zflags = cfg->zflags;
+    return 0;
+}
+
+/*
+ * The plane through a[0..2] at t's vertices with F fraction bits added, at the centre of
+ * (bx0, by0). wide: the numerators may exceed int32 (|a| >= 2^8).
+ */
+static void
+plane(const struct setup_tri *t, int32_t a0, int32_t a1, int32_t a2, unsigned frac, int wide,
+      struct setup_plane *p)
+{
+    const struct setup_vertex *const *v = t->v;
+    int32_t dx1 = v[1]->x - v[0]->x, dy1 = v[1]->y - v[0]->y;
+    int32_t dx2 = v[2]->x - v[0]->x, dy2 = v[2]->y - v[0]->y;
+    int32_t da1 = a1 - a0, da2 = a2 - a0;
+    int32_t ox = 16 * t->bx0 + 8 - v[0]->x, oy = 16 * t->by0 + 8 - v[0]->y;
+    unsigned sh = t->rshift - frac;
+    int64_t nx, ny;
+
+    if (wide) {
+        nx = (int64_t)da1 * dy2 - (int64_t)da2 * dy1;
+        ny = (int64_t)da2 * dx1 - (int64_t)da1 * dx2;
+        p->dx = mul_recip_wide(nx, t->recip, sh);
+        p->dy = mul_recip_wide(ny, t->recip, sh);
+    } else {
+        int32_t nx32 = da1 * dy2 - da2 * dy1, ny32 = da2 * dx1 - da1 * dx2;
+
+        nx = nx32;
+        ny = ny32;
+        p->dx = mul_recip(nx32, t->recip, sh);
+        p->dy = mul_recip(ny32, t->recip, sh);
+    }
+    /*
+     * The start value from the exact numerators, not from the rounded gradients: a sliver's
+     * gradient may wrap int32, and only the exact offset keeps the start right modulo 2^32.
+     * (ox, oy) is the offset from v0 to the first centre in subpixels, hence sh + 4.
+     */
+    p->at0 = (int32_t)((uint32_t)a0 * (1u << frac) +
+                       (uint32_t)mul_recip_wide(nx * ox + ny * oy, t->recip, sh + 4));
+}
+
+void
+setup_plane(const struct setup_tri *t, int32_t a0, int32_t a1, int32_t a2, struct setup_plane *p)
+{
+    plane(t, a0, a1, a2, 16, 1, p);
+}
+
+void
+setup_plane_orig(const struct setup_tri *t, const int32_t a_orig[3], struct setup_plane *p)
+{
+    if (t->swapped) {
+        plane(t, a_orig[0], a_orig[2], a_orig[1], 16, 1, p);
+    } else {
+        plane(t, a_orig[0], a_orig[1], a_orig[2], 16, 1, p);
+    }
+}
+
+/* floor(n / den) and the remainder in [0, den), den > 0 */
+static void
+floor_div(int64_t n, int32_t den, int64_t *q, int32_t *r)
+{
+    int64_t qq = n / den, rr = n % den;
+
+    if (rr < 0) {
+        rr += den;
+        qq--;
+    }
+    *q = qq;
+    *r = (int32_t)rr;
+}
+
+void
+setup_span_begin(struct setup_span_iter *it, const struct setup_tri *t)
+{
+    it->t = t;
+    it->y = t->by0;
+    for (int k = 0; k < 3; k++) {
+        int64_t e = t->c[k] + t->bias[k]; /* biased value at the centre of (bx0, by0) */
+        int32_t a = t->a[k], b = t->b[k];
+
+        if (a > 0) {
+            /* covered for i >= ceil(-e / a) = floor((a - 1 - e) / a); stepping e by b */
+            it->edge[k].kind = 1;
+            it->edge[k].den = a;
+            floor_div(a - 1 - e, a, &it->edge[k].q, &it->edge[k].r);
+            floor_div(-(int64_t)b, a, &it->edge[k].sq, &it->edge[k].sr);
+        } else if (a < 0) {
+            /* covered for i <= floor(e / -a) */
+            it->edge[k].kind = -1;
+            it->edge[k].den = -a;
+            floor_div(e, -a, &it->edge[k].q, &it->edge[k].r);
+            floor_div(b, -a, &it->edge[k].sq, &it->edge[k].sr);
+        } else {
+            it->edge[k].kind = 0;
+            it->edge[k].q = e;
+            it->edge[k].sq = b;
+        }
+    }
+}
+
+bool
+setup_span_next(struct setup_span_iter *it, struct setup_span *s)
+{
+    const struct setup_tri *t = it->t;
+
+    while (it->y < t->by1) {
+        int64_t lo = 0, hi = t->bx1 - t->bx0; /* relative to bx0, half-open */
+        int ok = 1;
+
+        for (int k = 0; k < 3; k++) {
+            __typeof__(it->edge[0]) *e = &it->edge[k];
+
+            if (e->kind > 0) {
+                lo = e->q > lo ? e->q : lo;
+            } else if (e->kind < 0) {
+                hi = e->q + 1 < hi ? e->q + 1 : hi;
+            } else if (e->q < 0) {
+                ok = 0;
+            }
+            /* next row */
+            if (e->kind != 0) {
+                e->q += e->sq;
+                e->r += e->sr;
+                if (e->r >= e->den) {
+                    e->r -= e->den;
+                    e->q++;
+                }
+            } else {
+                e->q += e->sq;
+            }
+        }
+        s->y = (int16_t)it->y++;
+        if (ok && lo < hi) {
+            s->x0 = (int16_t)(t->bx0 + lo);
+            s->x1 = (int16_t)(t->bx0 + hi);
+            return true;
+        }
+    }
+    return false;
+}
+
+int
+setup_emit_tri(struct rast_dev *dev, const struct setup_tri *t)
+{
+    const struct setup_vertex *const *v = t->v;
+    struct setup_plane p;
+    uint32_t *w;
+    int err = rast_reserve(dev, RAST_TRI_WORDS, &w);
+
+    if (err < 0) {
+        return err;
+    }
+    w[0] = RAST_CMD_HDR(RAST_OP_TRI, RAST_TRI_WORDS);
+    w[RAST_TRI_BBOX_X] = RAST_PACK16(t->bx0, t->bx1);
+    w[RAST_TRI_BBOX_Y] = RAST_PACK16(t->by0, t->by1);
+    w[RAST_TRI_FLAGS] = t->mode | t->zflags | t->tl;
+    for (int k = 0; k < 3; k++) {
+        uint32_t *e = &w[RAST_TRI_EDGE + 4 * k];
+
+        e[0] = (uint32_t)t->a[k];
+        e[1] = (uint32_t)t->b[k];
+        e[2] = (uint32_t)(uint64_t)t->c[k];
+        e[3] = (uint32_t)((uint64_t)t->c[k] >> 32);
+        w[RAST_TRI_VERT + k] = RAST_PACK16(v[k]->x, v[k]->y);
+    }
+    /* Colours Q8.16 and depth Q24.7, with half an LSB added so the device's truncation rounds. */
+    plane(t, v[0]->r, v[1]->r, v[2]->r, RAST_COLOR_FRAC, 0, &p);
+    w[RAST_TRI_ATTR + 0] = (uint32_t)p.at0 + (1u << (RAST_COLOR_FRAC - 1));
+    w[RAST_TRI_ATTR + 1] = (uint32_t)p.dx;
+    w[RAST_TRI_ATTR + 2] = (uint32_t)p.dy;
+    plane(t, v[0]->g, v[1]->g, v[2]->g, RAST_COLOR_FRAC, 0, &p);
+    w[RAST_TRI_ATTR + 3] = (uint32_t)p.at0 + (1u << (RAST_COLOR_FRAC - 1));
+    w[RAST_TRI_ATTR + 4] = (uint32_t)p.dx;
+    w[RAST_TRI_ATTR + 5] = (uint32_t)p.dy;
+    plane(t, v[0]->b, v[1]->b, v[2]->b, RAST_COLOR_FRAC, 0, &p);
+    w[RAST_TRI_ATTR + 6] = (uint32_t)p.at0 + (1u << (RAST_COLOR_FRAC - 1));
+    w[RAST_TRI_ATTR + 7] = (uint32_t)p.dx;
+    w[RAST_TRI_ATTR + 8] = (uint32_t)p.dy;
+    plane(t, (int32_t)(v[0]->z & RAST_Z_MAX), (int32_t)(v[1]->z & RAST_Z_MAX),
+          (int32_t)(v[2]->z & RAST_Z_MAX), RAST_Z_FRAC, 1, &p);
+    w[RAST_TRI_ATTR + 9] = (uint32_t)p.at0 + (1u << (RAST_Z_FRAC - 1));
+    w[RAST_TRI_ATTR + 10] = (uint32_t)p.dx;
+    w[RAST_TRI_ATTR + 11] = (uint32_t)p.dy;
+    rast_commit(dev, RAST_TRI_WORDS);
+    return 0;
+}
+
+int
+setup_draw(struct rast_dev *dev, const struct setup_vertex v[3], const struct setup_cfg *cfg)
+{
+    struct setup_tri t;
+    int err = setup_triangle(&t, v, cfg);
+
+    if (err != 0) {
+        return err;
+    }
+    if (t.bx0 >= t.bx1 || t.by0 >= t.by1) {
+        return SETUP_CULLED;
+    }
+    return setup_emit_tri(dev, &t);
+}
+
+int
+setup_emit_pixels(struct rast_dev *dev, int y, int x0, int n, const uint8_t *rgb)
+{
+    uint32_t chunk_max = dev->ring_words / 2 - 1 - RAST_PIXELS_HDR_WORDS;
+
+    if (n < 0 || y < 0 || (uint32_t)y >= dev->fb.height || x0 < 0 ||
+        (uint32_t)x0 + (uint32_t)n > dev->fb.width) {
+        return -EINVAL;
+    }
+    while (n > 0) {
+        uint32_t c = (uint32_t)n < chunk_max ? (uint32_t)n : chunk_max;
+        uint32_t *w;
+        int err = rast_reserve(dev, RAST_PIXELS_HDR_WORDS + c, &w);
+
+        if (err < 0) {
+            return err;
+        }
+        w[0] = RAST_CMD_HDR(RAST_OP_PIXELS, RAST_PIXELS_HDR_WORDS + c);
+        w[RAST_PIXELS_XY] = RAST_PACK16(x0, y);
+        w[RAST_PIXELS_COUNT] = c;
+        for (uint32_t i = 0; i < c; i++, rgb += 3) {
+            w[RAST_PIXELS_HDR_WORDS + i] = (uint32_t)rgb[0] << 16 | (uint32_t)rgb[1] << 8 | rgb[2];
+        }
+        rast_commit(dev, RAST_PIXELS_HDR_WORDS + c);
+        x0 += (int)c;
+        n -= (int)c;
+    }
+    return 0;
+}
