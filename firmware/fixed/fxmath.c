@@ -32,25 +32,26 @@ fx_isqrt32(uint32_t x)
 uint32_t
 fx_isqrt64(uint64_t x)
 {
-    uint64_t res = 0;
-    uint64_t bit = 1ull << 62;
+    uint32_t r;
+    uint32_t v;
+    int sh;
+    int k;
 
     if (x < (1ull << 32)) {
         return fx_isqrt32((uint32_t)x);
     }
-    while (bit > x) {
-        bit >>= 2;
+    /* sqrt(x) = x * rsqrt(x) = (x >> k) * r >> (sh - k), with x >> k holding 32 bits. */
+    r = fx_rsqrt64(x, 2, &sh);
+    k = 32 - q_clz64(x);
+    v = (uint32_t)((((x >> k) * (uint64_t)r) >> (sh - k)));
+    /* The estimate is within a few units; fix up to the exact floor. */
+    while ((uint64_t)v * v > x) {
+        v--;
     }
-    while (bit != 0) {
-        if (x >= res + bit) {
-            x -= res + bit;
-            res = (res >> 1) + bit;
-        } else {
-            res >>= 1;
-        }
-        bit >>= 2;
+    while (v != 0xffffffffu && (uint64_t)(v + 1) * (v + 1) <= x) {
+        v++;
     }
-    return (uint32_t)res;
+    return v;
 }
 
 uint32_t
@@ -232,7 +233,7 @@ fx_atan2(int32_t y, int32_t x)
     }
     xi = (int32_t)xx;
     yi = (int32_t)yy;
-    for (i = 1; i < FX_CORDIC_ITERS; i++) {
+    for (i = 0; i < FX_CORDIC_ITERS; i++) {
         int32_t xs = xi >> i;
         int32_t ys = yi >> i;
 
@@ -254,34 +255,38 @@ fx_atan2(int32_t y, int32_t x)
 void
 fx_sincos(angle_t a, q2_30_t *s, q2_30_t *c)
 {
-    int32_t z = (int32_t)a;
-    int64_t x = fx_cordic_inv_gain_q61;
-    int64_t y = 0;
-    int flip = 0;
-    int i;
+    /* Quadrant, nearest table node (1024 per quadrant) and a residual |delta| <= 3.8e-4 rad:
+     * sin(t + d) = sin t cos d + cos t sin d, with cos d = 1 - d^2/2 and sin d = d - d^3/6
+     * (the next terms are below 2^-40). */
+    uint32_t quad = a >> 30;
+    uint32_t t = a & ((1u << 30) - 1u);
+    uint32_t idx = (t + (1u << 19)) >> 20;
+    int32_t r = (int32_t)(t - (idx << 20));
+    int64_t d = ((int64_t)r * FX_TWO_PI_Q30 + (1ll << 31)) >> 32;   /* Q2.30 radians */
+    int64_t d2 = (d * d) >> 30;
+    int64_t sd = d - ((d2 * d) >> 30) / 6;
+    int64_t cd = Q30_ONE - (d2 >> 1);
+    int64_t s0 = fx_cos_lut[FX_COS_LUT_SIZE - idx];
+    int64_t c0 = fx_cos_lut[idx];
+    int32_t sv = (int32_t)((s0 * cd + c0 * sd + (1 << 29)) >> 30);
+    int32_t cv = (int32_t)((c0 * cd - s0 * sd + (1 << 29)) >> 30);
 
-    /* Reduce to [-pi/2, pi/2] by a half turn (exact in turns). */
-    if (z > (int32_t)(ANGLE_PI >> 1) || z < -(int32_t)(ANGLE_PI >> 1)) {
-        z = (int32_t)((uint32_t)z + ANGLE_PI);
-        flip = 1;
+    switch (quad) {
+    case 0:
+        *s = sv;
+        *c = cv;
+        break;
+    case 1:
+        *s = cv;
+        *c = -sv;
+        break;
+    case 2:
+        *s = -sv;
+        *c = -cv;
+        break;
+    default:
+        *s = -cv;
+        *c = sv;
+        break;
     }
-    /* Start at angle 0 with x = 1/gain; the 0th step (atan 1 = pi/4) is included. */
-    for (i = 0; i < FX_CORDIC_ITERS; i++) {
-        int64_t xs = x >> i;
-        int64_t ys = y >> i;
-
-        if (z >= 0) {
-            x -= ys;
-            y += xs;
-            z -= (int32_t)fx_cordic_atan[i];
-        } else {
-            x += ys;
-            y -= xs;
-            z += (int32_t)fx_cordic_atan[i];
-        }
-    }
-    x = (x + (1ll << 30)) >> 31;
-    y = (y + (1ll << 30)) >> 31;
-    *c = (q2_30_t)(flip ? -x : x);
-    *s = (q2_30_t)(flip ? -y : y);
 }

@@ -4,11 +4,11 @@
  *
  * Accuracy (measured by tests/shade/test_fixed.c against double, over random and edge inputs):
  *   fx_isqrt32/fx_isqrt64     exact floor(sqrt(x))
- *   fx_rsqrt64 (2 Newton)     relative error < 2^-29;  (1 Newton) < 2^-16
+ *   fx_rsqrt64 (2 Newton)     relative error < 2^-29;  (1 Newton) < 2^-15
  *   fx_normalize3             each component within 2 ulp of Q2.30 of the exact unit vector
- *   fx_pow_q30                |error| <= 8e-7 absolute on [0, 1] for n in [1, 1000] (Q16.16 n)
+ *   fx_pow_q30                |error| <= 2e-6 absolute (0.0005 level) on [0, 1] for n in [1, 1000] (Q16.16 n)
  *   fx_atan2                  |error| <= 64 turns-ulp (2^-32 turn) ~ 1e-7 rad
- *   fx_sincos                 |error| <= 2 ulp of Q2.30
+ *   fx_sincos                 |error| <= 2 ulp of Q2.30 (1025-entry cos table + Taylor residual)
  */
 #ifndef FIRMWARE_FIXED_FXMATH_H
 #define FIRMWARE_FIXED_FXMATH_H
@@ -16,6 +16,9 @@
 #include <stdint.h>
 
 #include "firmware/fixed/q.h"
+
+/* 2 pi in Q2.30 as a 64-bit constant: round(2 pi * 2^30). */
+#define FX_TWO_PI_Q30 6746518852ll
 
 /* floor(sqrt(x)). */
 uint32_t fx_isqrt32(uint32_t x);
@@ -50,7 +53,7 @@ q2_30_t fx_pow_q30(q2_30_t x, q16_16_t n);
 /* atan2(y, x) in turns (2^32 = 2 pi), in [0, 2 pi); atan2(0, 0) = 0. */
 angle_t fx_atan2(int32_t y, int32_t x);
 
-/* sin and cos of an angle in turns, Q2.30 (64-bit CORDIC). */
+/* sin and cos of an angle in turns, Q2.30. */
 void fx_sincos(angle_t a, q2_30_t *s, q2_30_t *c);
 
 #endif /* FIRMWARE_FIXED_FXMATH_H */

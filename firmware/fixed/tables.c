@@ -19,9 +19,6 @@ const uint32_t fx_cordic_atan[FX_CORDIC_ITERS] = {
     3u, 1u, 1u, 0u,
 };
 
-/* 1 / prod_{i<32} sqrt(1 + 2^-2i), scaled by 2^61 */
-const int64_t fx_cordic_inv_gain_q61 = 1400229935014726656LL;
-
 /* fx_rsqrt_lut[i - 64] = round(2^31 / sqrt((i + 0.5) / 64)), i = 64..255 (m in [1, 4)) */
 const uint32_t fx_rsqrt_lut[FX_RSQRT_LUT_SIZE] = {
     2139143874u, 2122751726u, 2106730729u, 2091067086u, 2075747707u, 2060760163u,

@@ -16,7 +16,6 @@
 #define FX_COS_LUT_SIZE    (1 << FX_COS_LUT_BITS)   /* cos over [0, pi/2], plus one guard entry */
 
 extern const uint32_t fx_cordic_atan[FX_CORDIC_ITERS];
-extern const int64_t fx_cordic_inv_gain_q61;
 extern const uint32_t fx_rsqrt_lut[FX_RSQRT_LUT_SIZE];
 extern const uint32_t fx_exp2_neg_lut[FX_EXP2_BITS];
 extern const int32_t fx_cos_lut[FX_COS_LUT_SIZE + 1];

@@ -74,9 +74,10 @@ struct shade_material {
     q8_16_t amb[3];          /* C_c * ka, Q8.16                                        */
     uq9_23_t dif[3];         /* C_c * kd, UQ9.23 (used as mulhu(dif, UQ1.31 N.L) >> 6) */
     uq9_23_t spec;           /* 255 * ks, UQ9.23                                       */
-    /* table: pow_lut[i] = (1 - u/n)^n at u = i * u_max / SIZE, Q2.30, u = n * lambda */
-    uint32_t u_scale;        /* index = (lambda * u_scale) >> 32 ... see brdf.c         */
-    uint32_t lambda_max;     /* Q2.30: lambda beyond which the table (and x^n) is ~0    */
+    /* table: pow_lut[i] = (1 - lambda_i)^n, lambda_i = i * lambda_max / SIZE, Q2.30, with
+     * lambda_max = min(1, 16 / n); position (Q.16) = (lambda * pow_mult) >> pow_shift */
+    uint32_t pow_mult;
+    uint8_t pow_shift;
     int32_t pow_lut[SHADE_POW_LUT_SIZE + 1];
     /* cosk: alpha(n) (UQ8.24, radians per radian), k in {1, 3} */
     uint32_t cosk_alpha;

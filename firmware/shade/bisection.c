@@ -1,0 +1,119 @@
+/*
+ * firmware/shade/bisection.c - adaptive normalization by angle bisection (METHODS.md 9), the
+ * scalar variant: N.L and N.H are linear in N, so a dyadic node is x_mid = (x_l + x_r) / z_i
+ * with one divisor per level, z_1 = |N_l + N_r| = 2 cos(psi/2), z_{i+1} = sqrt(2 + z_i). Below
+ * the first level whose length deficit d_i = 1 - z_i/2 is under the tolerance (delta for the
+ * diffuse part, delta / (255 ks n) for the specular part) plain averaging (1/z = 1/2) is used.
+ * The span is cut into power-of-two segments of at most 2^SHADE_BIS_LEVELS pixels whose two ends
+ * are exact unit normals; nodes equal slerp at t = j / 2^M between them. Every node is an
+ * average, so rounding never amplifies (METHODS 9: unconditionally stable).
+ */
+#include "firmware/shade/span.h"
+
+#include "firmware/fixed/fxmath.h"
+
+#define SEG_MAX (1 << SHADE_BIS_LEVELS)
+
+static int32_t node_l[SEG_MAX + 1];
+static int32_t node_h[SEG_MAX + 1];
+
+/* 1/z in Q2.30 for z in (0, 2] Q2.30 (2 Newton steps). */
+static int32_t
+inv_q30(uint32_t z)
+{
+    int sh;
+    uint32_t r = fx_rsqrt64((uint64_t)z * z, 2, &sh);    /* 1/z = r 2^-sh, z^2 in Q.60 */
+
+    return (int32_t)(((uint64_t)r << 30) >> (sh - 30));
+}
+
+/* The tolerance on d_i: delta for the diffuse term, delta / (255 ks n) if specular, Q2.30. */
+static uint32_t
+deficit_tolerance(const struct shade_env *env)
+{
+    const struct shade_material *m = env->m;
+    uint64_t lvl = (uint64_t)((m->spec >> 7) * (uint64_t)(m->p.n >> 16 ? m->p.n >> 16 : 1));
+    uint64_t dif = (uint64_t)((m->dif[0] > m->dif[1] ? m->dif[0] : m->dif[1]) >> 7);
+
+    /* delta / levels-at-stake, with levels in Q.16: tol = delta * 2^30 / levels */
+    if (dif > lvl) {
+        lvl = dif;
+    }
+    if (lvl == 0) {
+        return Q30_ONE;
+    }
+    return (uint32_t)(((uint64_t)(uint32_t)env->delta << 30) / lvl);
+}
+
+static void
+segment(struct shade_env *env, const struct shade_span_in *s, int j0, int lg, uint32_t tol,
+        uint8_t *rgb)
+{
+    int len = 1 << lg;
+    int32_t nl[3];
+    int32_t nr[3];
+    int32_t sum[3];
+    uint64_t zz;
+    uint32_t z;
+    int i;
+    int k;
+
+    span_unit_normal(s, j0, nl);
+    span_unit_normal(s, j0 + len, nr);
+    env->exact_evals += 2;
+    node_l[0] = q30_dot3(nl, env->lt->l);
+    node_h[0] = q30_dot3(nl, env->lt->h);
+    node_l[len] = q30_dot3(nr, env->lt->l);
+    node_h[len] = q30_dot3(nr, env->lt->h);
+    for (k = 0; k < 3; k++) {
+        sum[k] = nl[k] + nr[k];
+    }
+    zz = (uint64_t)((int64_t)sum[0] * sum[0] + (int64_t)sum[1] * sum[1] +
+                    (int64_t)sum[2] * sum[2]);
+    z = fx_isqrt64(zz);                                       /* z_1 = |N_l + N_r|, Q2.30 */
+    for (i = 1; i <= lg; i++) {
+        int step = len >> i;
+        /* d_i = 1 - z_i / 2; below the tolerance the plain average is as good */
+        uint32_t def = (uint32_t)Q30_ONE - (z >> 1);
+        int32_t inv = (def < tol || z == 0) ? (Q30_ONE >> 1) : inv_q30(z);
+
+        for (k = step; k < len; k += 2 * step) {
+            node_l[k] = (int32_t)((((int64_t)node_l[k - step] + node_l[k + step]) * inv) >> 30);
+            node_h[k] = (int32_t)((((int64_t)node_h[k - step] + node_h[k + step]) * inv) >> 30);
+        }
+        z = fx_isqrt64(((uint64_t)z + (2u << 30)) << 30);      /* z_{i+1} = sqrt(2 + z_i) */
+    }
+    for (k = 0; k < len; k++) {
+        q8_16_t out[3];
+
+        shade_combine(env->m, node_l[k],
+                      brdf_spec(env->m, env->brdf, Q30_ONE - node_h[k]), out);
+        span_put(rgb + 3 * (j0 + k), out);
+    }
+}
+
+void
+span_bisection(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
+{
+    uint32_t tol = deficit_tolerance(env);
+    int w = s->w;
+    int j = 0;
+
+    while (j < w - 1) {
+        int lg = SHADE_BIS_LEVELS;
+
+        while ((1 << lg) > w - 1 - j) {
+            lg--;
+        }
+        segment(env, s, j, lg, tol, rgb);
+        j += 1 << lg;
+    }
+    {
+        int32_t n[3];
+        q8_16_t out[3];
+
+        span_unit_normal(s, w - 1, n);
+        shade_eval_unit(env, n, out);
+        span_put(rgb + 3 * (w - 1), out);
+    }
+}

@@ -1,0 +1,59 @@
+/*
+ * firmware/shade/eval.h - the full lighting model at one normal, and the shading tail shared by
+ * every per-pixel kernel (combine the diffuse and specular scalars with the material).
+ *
+ * Formats: N.L and spec as Q2.30 scalars (clamped to [0, 1] here), intensities Q8.16 per
+ * channel (unclamped: clamping happens once, at the output, METHODS.md 1 and H17). Rounding: each product truncates (mulhu), the final level rounds half up.
+ */
+#ifndef FIRMWARE_SHADE_EVAL_H
+#define FIRMWARE_SHADE_EVAL_H
+
+#include <stdint.h>
+
+#include "firmware/fixed/q.h"
+#include "firmware/shade/brdf.h"
+#include "firmware/shade/shade.h"
+
+/* Everything a kernel needs besides its geometry. */
+struct shade_env {
+    const struct shade_material *m;
+    enum shade_brdf brdf;
+    const struct shade_light *lt;
+    q8_16_t delta;          /* tolerance for adaptive kernels, levels Q8.16 */
+    uint32_t exact_evals;   /* incremented by kernels: full-model evaluations */
+};
+
+/* I_c = C_c ka + C_c kd d + 255 ks s, Q8.16 (d, s in [0, 1] Q2.30; negative d means 0). */
+static inline void
+shade_combine(const struct shade_material *m, q2_30_t d, q2_30_t s, q8_16_t out[3])
+{
+    uint32_t du = d > 0 ? (uint32_t)d << 1 : 0u;
+    uint32_t su = s > 0 ? (uint32_t)s << 1 : 0u;
+    q8_16_t sp = (q8_16_t)(q_mulhu(m->spec, su) >> 6);
+    int c;
+
+    for (c = 0; c < 3; c++) {
+        out[c] = m->amb[c] + (q8_16_t)(q_mulhu(m->dif[c], du) >> 6) + sp;
+    }
+}
+
+/* lambda = |N - H|^2 / 2 for a unit N (Q2.30), in 64 bits. */
+static inline q2_30_t
+shade_lambda(const int32_t n[3], const int32_t h[3])
+{
+    int64_t a = n[0] - h[0];
+    int64_t b = n[1] - h[1];
+    int64_t c = n[2] - h[2];
+
+    return (q2_30_t)((a * a + b * b + c * c + (1ll << 30)) >> 31);
+}
+
+/* The full model at a unit normal n (Q2.30): Q8.16 per channel. Counts one exact evaluation.
+ * Returns N.L (Q2.30, before the max(0, .)), which callers use to find the terminator. */
+q2_30_t shade_eval_unit(struct shade_env *env, const int32_t n[3], q8_16_t out[3]);
+
+/* The same for any non-zero normal (normalized first, 2 Newton steps); a zero normal gives the
+ * ambient term only. */
+void shade_eval(struct shade_env *env, const int32_t n[3], q8_16_t out[3]);
+
+#endif /* FIRMWARE_SHADE_EVAL_H */

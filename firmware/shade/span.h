@@ -1,0 +1,85 @@
+/*
+ * firmware/shade/span.h - the per-span kernels: one row of covered pixels in, 8-bit RGB out.
+ *
+ * The triangle driver (tri.c) walks the rasterizer's exact coverage (firmware/setup) and calls
+ * one of these per span; tests and the bench call them directly. Inputs are the screen-space
+ * linearly interpolated normal (not unit) at the first pixel centre and its per-pixel
+ * increment, both Q2.30 (setup's plane of Q1.14 normals scaled by 2^16), so the normal at pixel
+ * j is n0 + j * dn (wrapping adds). Output: rgb[3 * w] bytes R, G, B per pixel, as the PIXELS
+ * writer takes them. w >= 1; w <= SHADE_SPAN_MAX.
+ *
+ * Each kernel's accuracy against the double reference (per-pixel renormalized Blinn-Phong, same
+ * normals) and its instructions per pixel under QEMU are stated at its declaration; the numbers
+ * come from tests/shade/test_span.c (host) and tests/shade/shade_target_test.c (rv32, -icount).
+ */
+#ifndef FIRMWARE_SHADE_SPAN_H
+#define FIRMWARE_SHADE_SPAN_H
+
+#include <stdint.h>
+
+#include "firmware/fixed/q.h"
+#include "firmware/shade/eval.h"
+
+#define SHADE_SPAN_MAX 4096
+
+struct shade_span_in {
+    int w;              /* pixels, 1..SHADE_SPAN_MAX */
+    q2_30_t n0[3];      /* interpolated normal at the first pixel centre, Q2.30, not unit */
+    q2_30_t dn[3];      /* per-pixel increment, Q2.30 */
+};
+
+/*
+ * Gouraud span (METHODS 1): I = i0 + j * di per channel, Q8.16, wrapping adds, output rounded
+ * half up and clamped (the rasterizer's convention: S carries the half LSB, so pass the plane
+ * value + 0x8000 ... see tri.c). Bit-identical to the rasterizer's TRI for the same planes.
+ */
+void span_gouraud(const q8_16_t i0[3], const q8_16_t di[3], int w, uint8_t *rgb);
+
+/*
+ * Classic per-pixel Phong baseline: N += dN; |N|^2 from 16-bit components; rsqrt by LUT + one
+ * Newton step in 64 bits (H16); N.L and lambda = |N/|N| - H|^2 / 2; the BRDF of env.
+ */
+void span_phong(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);
+
+/*
+ * Spherical-angular interpolation (METHODS 10): the unit end normals N_a (pixel 0) and N_b
+ * (pixel w - 1) span psi; N.L and N.H follow x(j+1) = 2 cos(phi) x(j) - x(j-1), phi = psi/(w-1),
+ * run as D -= k x, x += D with k = 2 (1 - cos phi) in a normalized fixed-point format (Q2.30
+ * data, mulh), restarted from exact seeds every SHADE_SLERP_RESTART pixels, last pixel exact.
+ * psi < psi_min (1e-3 rad): linear interpolation of the dot products (no 0/0 in U);
+ * psi > 2 pi / 3: the span is split at its middle pixel (H10).
+ */
+#define SHADE_SLERP_RESTART 256
+void span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);
+
+/*
+ * Gouraud/Phong segments of 2^m pixels (METHODS 8): exact model at segment ends, Q8.16 linear
+ * fill between; m from the bound 2^(2m) omega^2 B <= 8 delta with B = 255 (C kd + ks n R^n),
+ * R of the span's great circle; a segment whose ends disagree in the sign of N.L (terminator,
+ * H18) is shaded per pixel.
+ */
+#define SHADE_SEG_M_MAX 6
+void span_segments(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);
+
+/*
+ * Adaptive normalization by bisection (METHODS 9), scalar variant: N.L and N.H at dyadic nodes
+ * x_mid = (x_l + x_r) / z_i with z_i = 2 cos(psi / 2^i), plain averaging below the level i* where
+ * the length deficit d_i drops under delta; spans are cut into power-of-two segments of at most
+ * 2^SHADE_BIS_LEVELS pixels whose ends are exact.
+ */
+#define SHADE_BIS_LEVELS 8
+void span_bisection(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);
+
+/* The unit normal at pixel j of s (lerp, then normalized with 2 Newton steps). */
+void span_unit_normal(const struct shade_span_in *s, int j, int32_t out[3]);
+
+/* Write one pixel from Q8.16 intensities. */
+static inline void
+span_put(uint8_t *rgb, const q8_16_t v[3])
+{
+    rgb[0] = (uint8_t)q8_16_to_u8_sat(v[0]);
+    rgb[1] = (uint8_t)q8_16_to_u8_sat(v[1]);
+    rgb[2] = (uint8_t)q8_16_to_u8_sat(v[2]);
+}
+
+#endif /* FIRMWARE_SHADE_SPAN_H */
