@@ -203,13 +203,19 @@ for b in $BOARDS; do
     for elf in "$small" "$fw"; do
         [ -f "$elf" ] || continue
         name=$(basename "$elf")
+        bytes=$(${CROSS}size "$elf" | awk 'NR == 2 { print $1 + $2 }')
+        # Measured: ~11 KiB/s written and read back over bitbang; keep the test short.
+        if [ "$bytes" -gt $((192 * 1024)) ]; then
+            ok "$b: make flash of its own $name # skip: $bytes bytes, ~$((bytes / 11000)) s over bitbang"
+            continue
+        fi
         base=$(sym "$elf" __flash)
         start_model "own-$b" --tap "$(tap_of "$b")" --ram "$base:0x1000000"
         flash_via_model "own-$b" "$b" "$elf"
         rc=$?
         wait_model
         [ $rc -eq 0 ] && segments_match "$elf" "$tmp/own-$b.bin" "$base"
-        check $? "$b: make flash of its own $name ($(${CROSS}size "$elf" | awk 'NR == 2 { print $1 + $2 }') bytes) loads and verifies"
+        check $? "$b: make flash of its own $name ($bytes bytes) loads and verifies"
     done
 done
 
@@ -238,6 +244,31 @@ ${MAKE:-make} -s --no-print-directory O="$O" BOARD=qemu-virt FLASH_ELF="$BOOT_EL
 rc=$?
 [ $rc -ne 0 ] && grep -q "not flashed over JTAG" "$tmp/qv.log"
 check $? "qemu-virt has no JTAG: clear message, exit $rc"
+
+# Bitstreams: openFPGALoader needs a bitstream and an FPGA board.
+${MAKE:-make} -s --no-print-directory O="$O" BOARD=arty-a7 bitstream >"$tmp/bs.log" 2>&1
+rc=$?
+[ $rc -ne 0 ] && grep -q "give the gateware's bitstream" "$tmp/bs.log"
+check $? "make bitstream without BITSTREAM: clear message, exit $rc"
+${MAKE:-make} -s --no-print-directory O="$O" BOARD=qemu-virt BITSTREAM="$BOOT_ELF" bitstream \
+    >"$tmp/bs2.log" 2>&1
+rc=$?
+[ $rc -ne 0 ] && grep -q "has no FPGA" "$tmp/bs2.log"
+check $? "make bitstream BOARD=qemu-virt: clear message, exit $rc"
+
+# The boards' real adapters, absent here: the unchanged `make flash` fails cleanly. Skipped when
+# an FTDI device (vendor 0403) is plugged in, so a developer's board is never touched by tests.
+if grep -qs '^0403$' /sys/bus/usb/devices/*/idVendor; then
+    ok "real adapters # skip: an FTDI device is connected"
+else
+    for b in $BOARDS; do
+        ${MAKE:-make} -s --no-print-directory O="$O" BOARD="$b" FLASH_ELF="$BOOT_ELF" flash \
+            >"$tmp/real-$b.log" 2>&1
+        rc=$?
+        [ $rc -ne 0 ] && grep -q 'no JTAG adapter' "$tmp/real-$b.log"
+        check $? "$b: make flash with the board's own adapter absent: clear message, exit $rc"
+    done
+fi
 
 echo "$pass passed, $fail failed"
 [ $fail -eq 0 ]
