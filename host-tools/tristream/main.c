@@ -1,0 +1,621 @@
+/*
+ * host-tools/tristream/main.c - the command line of tristream: `render`, `ref`, `info`,
+ * `ports` and the help texts. Parses options, loads the scene, and hands the work to the
+ * modules (view, stream, session, devmodel, host-tools/ref); prints the summary.
+ *
+ * The commands, options and exit codes are an interface (DESIGN.md section 10; README.md).
+ */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "firmware/shade/shade.h"
+#include "host-tools/ref/metrics.h"
+#include "host-tools/ref/png_io.h"
+#include "host-tools/ref/ref.h"
+#include "host-tools/tristream/devmodel.h"
+#include "host-tools/tristream/fb.h"
+#include "host-tools/tristream/mesh.h"
+#include "host-tools/tristream/port.h"
+#include "host-tools/tristream/ports.h"
+#include "host-tools/tristream/progress.h"
+#include "host-tools/tristream/session.h"
+#include "host-tools/tristream/stream.h"
+#include "host-tools/tristream/tool.h"
+#include "host-tools/tristream/trifile.h"
+#include "host-tools/tristream/view.h"
+
+struct opts {
+    const char *scene, *port, *out, *ref, *diff, *firmware, *runner;
+    int model, json, verbose, size_given;
+    int method, brdf;
+    double max_err;
+    unsigned timeout_s;
+    struct view_opts view;
+    struct screen_light light;
+};
+
+static const char usage_main[] =
+    "usage: tristream COMMAND [options]   (tristream COMMAND --help for details)\n"
+    "\n"
+    "commands:\n"
+    "  render SCENE --port PORT --out F.png   stream SCENE to a device, read the frame back\n"
+    "  render SCENE --model --out F.png       render with the firmware's code on the host\n"
+    "  ref SCENE --out F.png                  the double-precision reference image\n"
+    "  info --port PORT                       the device's capabilities and link counters\n"
+    "  ports                                  serial ports with their USB ids\n"
+    "\n"
+    "SCENE: a mesh file (OBJ, PLY, STL, glTF, Collada, ... through assimp), a .tri raw\n"
+    "  triangle list, or a generated shape: sphere[:N] (N segments, default 32) or\n"
+    "  torus[:N] (default 48).\n"
+    "PORT: tcp:HOST:PORT | serial:DEVICE[@BAUD] (default 115200) | qemu\n"
+    "\n"
+    "exit codes: 0 ok, 1 internal error, 2 usage, 3 bad input scene, 4 cannot write output,\n"
+    "  5 link/device unreachable or silent, 6 device refused or failed, 7 result mismatch\n";
+
+static const char usage_render[] =
+    "usage: tristream render SCENE (--port PORT | --model) [--out F.png] [options]\n"
+    "       tristream ref SCENE --out F.png [options]\n"
+    "\n"
+    "output:\n"
+    "  --out F.png          the frame (render) or the reference (ref)\n"
+    "  --ref REF.png        also write the host reference image (render)\n"
+    "  --diff DIFF.png      also write |frame - reference| x 8 (render)\n"
+    "  --max-err E          exit 7 if the max error against the reference exceeds E levels\n"
+    "  --json               one JSON summary on stdout instead of the text summary\n"
+    "device:\n"
+    "  --port PORT          tcp:HOST:PORT, serial:DEVICE[@BAUD] or qemu\n"
+    "  --model              no device: firmware kernels + rasterizer model on the host\n"
+    "  --firmware ELF       image for --port qemu (default build/qemu-virt/firmware.elf)\n"
+    "  --runner SCRIPT      QEMU runner for --port qemu (default boards/qemu-virt/run)\n"
+    "  --timeout S          give up after S s without an answer (default 20)\n"
+    "  -v, --verbose        log link events on stderr\n"
+    "shading (DESIGN.md section 7):\n"
+    "  --shading METHOD     vertex flat gouraud gouraud-sw highlight phong bishop-weimer\n"
+    "                       segments bisection slerp adaptive (default adaptive)\n"
+    "  --brdf B             exact table cosk schlick schlick-mod poly2 poly3 lyon (default table)\n"
+    "  --light LX,LY,LZ     direction toward the light, screen axes x right, y down, z away\n"
+    "                       from the viewer; normalized (default -1,-1,-2)\n"
+    "  --material KA,KD,KS,N  coefficients in [0, 2], shininess in [1, 1000]\n"
+    "                       (default 0.1,0.7,0.5,32)\n"
+    "  --color R,G,B        material colour 0-255 (default 200,150,90)\n"
+    "view (meshes and shapes; .tri files are already in screen space):\n"
+    "  --width W --height H framebuffer size (default 320x240, or the .tri `size` line)\n"
+    "  --fov DEG            vertical field of view (default 40)\n"
+    "  --rotate RX,RY,RZ    model rotation in degrees about x, then y, then z (default 0,0,0)\n"
+    "  --eye X,Y,Z --target X,Y,Z --up X,Y,Z   look-at camera (default: fit the mesh,\n"
+    "                       looking along -z at its centre, up +y)\n"
+    "  --no-cull            keep back faces\n";
+
+static const char usage_info[] =
+    "usage: tristream info --port PORT [--json] [--timeout S] [--firmware ELF] [-v]\n"
+    "  handshake with the device and print its capabilities and link counters\n";
+
+static const char usage_ports[] =
+    "usage: tristream ports [--json]\n"
+    "  list serial ports (libserialport) with USB vendor:product and description; ptys are\n"
+    "  not listed but can be used as serial:/dev/pts/N\n";
+
+enum {
+    OPT_PORT = 256, OPT_MODEL, OPT_OUT, OPT_REF, OPT_DIFF, OPT_JSON, OPT_SHADING, OPT_BRDF,
+    OPT_WIDTH, OPT_HEIGHT, OPT_LIGHT, OPT_MATERIAL, OPT_COLOR, OPT_FOV, OPT_ROTATE, OPT_EYE,
+    OPT_TARGET, OPT_UP, OPT_NOCULL, OPT_FIRMWARE, OPT_RUNNER, OPT_TIMEOUT, OPT_MAXERR, OPT_HELP
+};
+
+static const struct option longopts[] = {
+    {"port", required_argument, 0, OPT_PORT},     {"model", no_argument, 0, OPT_MODEL},
+    {"out", required_argument, 0, OPT_OUT},       {"ref", required_argument, 0, OPT_REF},
+    {"diff", required_argument, 0, OPT_DIFF},     {"json", no_argument, 0, OPT_JSON},
+    {"shading", required_argument, 0, OPT_SHADING}, {"brdf", required_argument, 0, OPT_BRDF},
+    {"width", required_argument, 0, OPT_WIDTH},   {"height", required_argument, 0, OPT_HEIGHT},
+    {"light", required_argument, 0, OPT_LIGHT},   {"material", required_argument, 0, OPT_MATERIAL},
+    {"color", required_argument, 0, OPT_COLOR},   {"fov", required_argument, 0, OPT_FOV},
+    {"rotate", required_argument, 0, OPT_ROTATE}, {"eye", required_argument, 0, OPT_EYE},
+    {"target", required_argument, 0, OPT_TARGET}, {"up", required_argument, 0, OPT_UP},
+    {"no-cull", no_argument, 0, OPT_NOCULL},      {"firmware", required_argument, 0, OPT_FIRMWARE},
+    {"runner", required_argument, 0, OPT_RUNNER}, {"timeout", required_argument, 0, OPT_TIMEOUT},
+    {"max-err", required_argument, 0, OPT_MAXERR}, {"verbose", no_argument, 0, 'v'},
+    {"help", no_argument, 0, OPT_HELP},           {0, 0, 0, 0},
+};
+
+/* "a,b,c": exactly N finite numbers. */
+static int
+parse_list(const char *opt, const char *s, double *v, int n)
+{
+    const char *p = s;
+    char *end;
+    int i;
+
+    for (i = 0; i < n; i++) {
+        errno = 0;
+        v[i] = strtod(p, &end);
+        if (end == p || errno || !isfinite(v[i]) || (i < n - 1 && *end != ',') ||
+            (i == n - 1 && *end != '\0')) {
+            return tool_error(EXIT_USAGE, "--%s %s: expected %d comma-separated numbers", opt,
+                              s, n);
+        }
+        p = end + 1;
+    }
+    return 0;
+}
+
+static int
+parse_dim(const char *opt, const char *s, int *out)
+{
+    double v;
+    int rc = parse_list(opt, s, &v, 1);
+
+    if (rc) {
+        return rc;
+    }
+    if (v != floor(v) || v < 1 || v > SCREEN_MAX_DIM) {
+        return tool_error(EXIT_USAGE, "--%s %s: expected a whole number in 1..%d", opt, s,
+                          SCREEN_MAX_DIM);
+    }
+    *out = (int)v;
+    return 0;
+}
+
+static int
+parse_opt(struct opts *o, int c, const char *arg)
+{
+    double v[4];
+    int rc = 0, i;
+
+    switch (c) {
+    case OPT_PORT:
+        o->port = arg;
+        break;
+    case OPT_MODEL:
+        o->model = 1;
+        break;
+    case OPT_OUT:
+        o->out = arg;
+        break;
+    case OPT_REF:
+        o->ref = arg;
+        break;
+    case OPT_DIFF:
+        o->diff = arg;
+        break;
+    case OPT_JSON:
+        o->json = 1;
+        break;
+    case OPT_FIRMWARE:
+        o->firmware = arg;
+        break;
+    case OPT_RUNNER:
+        o->runner = arg;
+        break;
+    case 'v':
+        o->verbose = 1;
+        break;
+    case OPT_NOCULL:
+        o->view.cull = 0;
+        break;
+    case OPT_SHADING:
+        o->method = shade_method_from_name(arg);
+        if (o->method < 0) {
+            return tool_error(EXIT_USAGE, "--shading %s: unknown method (see --help)", arg);
+        }
+        break;
+    case OPT_BRDF:
+        o->brdf = shade_brdf_from_name(arg);
+        if (o->brdf < 0) {
+            return tool_error(EXIT_USAGE, "--brdf %s: unknown specular function (see --help)",
+                              arg);
+        }
+        break;
+    case OPT_WIDTH:
+        o->size_given = 1;
+        return parse_dim("width", arg, &o->view.width);
+    case OPT_HEIGHT:
+        o->size_given = 1;
+        return parse_dim("height", arg, &o->view.height);
+    case OPT_TIMEOUT:
+        rc = parse_list("timeout", arg, v, 1);
+        if (rc == 0 && (v[0] < 1 || v[0] > 3600)) {
+            rc = tool_error(EXIT_USAGE, "--timeout %s: expected 1..3600 seconds", arg);
+        }
+        o->timeout_s = (unsigned)v[0];
+        return rc;
+    case OPT_MAXERR:
+        rc = parse_list("max-err", arg, &o->max_err, 1);
+        if (rc == 0 && o->max_err < 0) {
+            rc = tool_error(EXIT_USAGE, "--max-err %s: expected a level >= 0", arg);
+        }
+        return rc;
+    case OPT_LIGHT:
+        rc = parse_list("light", arg, v, 3);
+        if (rc == 0) {
+            double l = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+
+            if (!(l > 0) || (v[0] == 0 && v[1] == 0 && v[2] > 0)) {
+                return tool_error(EXIT_USAGE, "--light %s: need a non-zero direction that is "
+                                  "not straight behind the scene (0,0,+z)", arg);
+            }
+            for (i = 0; i < 3; i++) {
+                o->light.dir[i] = v[i] / l;
+            }
+        }
+        return rc;
+    case OPT_MATERIAL:
+        rc = parse_list("material", arg, v, 4);
+        if (rc == 0) {
+            if (v[0] < 0 || v[0] > 2 || v[1] < 0 || v[1] > 2 || v[2] < 0 || v[2] > 2 ||
+                v[3] < 1 || v[3] > 1000) {
+                return tool_error(EXIT_USAGE, "--material %s: need ka, kd, ks in [0, 2] and "
+                                  "n in [1, 1000]", arg);
+            }
+            o->light.ka = v[0];
+            o->light.kd = v[1];
+            o->light.ks = v[2];
+            o->light.shininess = v[3];
+        }
+        return rc;
+    case OPT_COLOR:
+        rc = parse_list("color", arg, v, 3);
+        for (i = 0; rc == 0 && i < 3; i++) {
+            if (v[i] < 0 || v[i] > 255) {
+                return tool_error(EXIT_USAGE, "--color %s: components must be 0-255", arg);
+            }
+            o->light.color[i] = v[i];
+        }
+        return rc;
+    case OPT_FOV:
+        rc = parse_list("fov", arg, &o->view.fov_deg, 1);
+        if (rc == 0 && (o->view.fov_deg < 1 || o->view.fov_deg > 170)) {
+            rc = tool_error(EXIT_USAGE, "--fov %s: expected 1..170 degrees", arg);
+        }
+        return rc;
+    case OPT_ROTATE:
+        return parse_list("rotate", arg, o->view.rotate, 3);
+    case OPT_EYE:
+        o->view.have_eye = 1;
+        return parse_list("eye", arg, o->view.eye, 3);
+    case OPT_TARGET:
+        o->view.have_target = 1;
+        return parse_list("target", arg, o->view.target, 3);
+    case OPT_UP:
+        return parse_list("up", arg, o->view.up, 3);
+    default:
+        return EXIT_USAGE;
+    }
+    return 0;
+}
+
+/* Parses argv (after the command word). Returns 0, EXIT_USAGE, or -1 for --help. */
+static int
+parse_args(int argc, char **argv, struct opts *o)
+{
+    int c, rc;
+
+    memset(o, 0, sizeof(*o));
+    view_opts_default(&o->view);
+    screen_light_default(&o->light);
+    o->method = SHADE_ADAPTIVE;
+    o->brdf = SHADE_BRDF_TABLE;
+    o->max_err = -1;
+    optind = 1;
+    opterr = 0;
+    for (;;) {
+        c = getopt_long(argc, argv, "+v", longopts, NULL);
+        if (c == -1) {
+            /* A positional argument (the scene) may sit between options. */
+            if (optind >= argc) {
+                break;
+            }
+            if (o->scene) {
+                return tool_error(EXIT_USAGE, "unexpected argument '%s'", argv[optind]);
+            }
+            o->scene = argv[optind++];
+            continue;
+        }
+        if (c == OPT_HELP) {
+            return -1;
+        }
+        if (c == '?') {
+            return tool_error(EXIT_USAGE, "unknown or incomplete option '%s' (see --help)",
+                              argv[optind - 1]);
+        }
+        rc = parse_opt(o, c, optarg);
+        if (rc) {
+            return rc;
+        }
+    }
+    return 0;
+}
+
+static int
+load_scene(const struct opts *o, struct screen *s)
+{
+    struct mesh m;
+    int rc;
+
+    if (trifile_match(o->scene)) {
+        return trifile_load(o->scene, o->view.width, o->view.height, o->size_given, s);
+    }
+    rc = mesh_load(o->scene, &m);
+    if (rc) {
+        return rc;
+    }
+    rc = view_project(&m, &o->view, s);
+    mesh_free(&m);
+    return rc;
+}
+
+static int
+write_png(const char *path, const uint8_t *rgb, int w, int h)
+{
+    int rc = ref_png_write(path, rgb, w, h);
+
+    if (rc) {
+        return tool_error(EXIT_OUTPUT, "%s: cannot write the PNG: %s", path, strerror(-rc));
+    }
+    return 0;
+}
+
+static int
+render_ref(const struct stream *f, struct ref_image *img)
+{
+    struct ref_scene rs;
+    int rc;
+
+    stream_ref_scene(f, &rs);
+    memset(img, 0, sizeof(*img));
+    rc = ref_render(&rs, img);
+    stream_ref_scene_free(&rs);
+    if (rc) {
+        return tool_error(EXIT_INTERNAL, "reference renderer refused the scene: %s",
+                          strerror(-rc));
+    }
+    return 0;
+}
+
+static void
+print_summary(const struct opts *o, const struct screen *s, const struct session_result *r,
+              const struct ref_metrics *m)
+{
+    const struct msg_frame_result *fr = &r->fr;
+    double px = (double)fr->fb_w * fr->fb_h;
+    double tps = r->seconds > 0 ? s->ntri / r->seconds : 0.0;
+
+    if (o->json) {
+        printf("{\"scene\": \"%s\", \"port\": \"%s\", \"method\": \"%s\", \"brdf\": \"%s\", "
+               "\"width\": %d, \"height\": %d, \"source_triangles\": %zu, \"culled\": %zu, "
+               "\"clipped_away\": %zu, \"clip_split\": %zu, \"triangles\": %zu, "
+               "\"tris_drawn\": %lu, \"rast_pixels\": %lu, \"cpu_instr\": %llu, "
+               "\"link_instr\": %llu, \"cpu_instr_per_px\": %.3f, \"rast_cycles\": %llu, "
+               "\"stream_crc\": \"%08lx\", \"fb_crc\": \"%08lx\", \"seconds\": %.4f, "
+               "\"readback_seconds\": %.4f, \"tris_per_s\": %.1f, \"retransmissions\": %lu, "
+               "\"device_resets\": %lu, \"replays\": %lu, \"mismatches\": %lu, "
+               "\"device_errors\": %lu, \"metrics\": ",
+               o->scene, o->model ? "model" : o->port, shade_method_name(o->method),
+               shade_brdf_name(o->brdf), fr->fb_w, fr->fb_h, s->src_tris, s->culled,
+               s->clipped_away, s->clip_split, s->ntri, (unsigned long)fr->tris_drawn,
+               (unsigned long)fr->rast_pixels, (unsigned long long)fr->cpu_instr,
+               (unsigned long long)fr->link_instr, px > 0 ? fr->cpu_instr / px : 0.0,
+               (unsigned long long)fr->rast_cycles, (unsigned long)fr->stream_crc,
+               (unsigned long)fr->fb_crc, r->seconds, r->readback_seconds, tps,
+               (unsigned long)r->retx, (unsigned long)r->device_resets,
+               (unsigned long)r->replays, (unsigned long)r->mismatches,
+               (unsigned long)r->errors);
+        ref_metrics_fprint_json(stdout, m);
+        printf("}\n");
+        return;
+    }
+    printf("scene    %s: %zu triangles sent", o->scene, s->ntri);
+    if (s->src_tris) {
+        printf(" (of %zu: %zu back-facing or empty, %zu clipped away, %zu cut by clipping)",
+               s->src_tris, s->culled, s->clipped_away, s->clip_split);
+    }
+    printf("\nframe    %ux%u, %s/%s, %lu triangles drawn, %lu pixels written, fb crc %08lx\n",
+           fr->fb_w, fr->fb_h, shade_method_name(o->method), shade_brdf_name(o->brdf),
+           (unsigned long)fr->tris_drawn, (unsigned long)fr->rast_pixels,
+           (unsigned long)fr->fb_crc);
+    if (o->model) {
+        printf("device   host model (instruction counts are only meaningful under QEMU)\n");
+    } else {
+        printf("link     %s: %.2f s for the frame = %.0f triangles/s, readback %.2f s, "
+               "%lu retransmissions, %lu device resets, %lu replays\n",
+               o->port, r->seconds, tps, r->readback_seconds, (unsigned long)r->retx,
+               (unsigned long)r->device_resets, (unsigned long)r->replays);
+        printf("cpu      %llu instructions per frame, %.1f per framebuffer pixel, %.1f per "
+               "pixel written (link work excluded: %llu)\n",
+               (unsigned long long)fr->cpu_instr, px > 0 ? fr->cpu_instr / px : 0.0,
+               fr->rast_pixels ? (double)fr->cpu_instr / fr->rast_pixels : 0.0,
+               (unsigned long long)fr->link_instr);
+    }
+    printf("raster   %llu rasterizer cycles\n", (unsigned long long)fr->rast_cycles);
+    printf("error    ");
+    ref_metrics_fprint(stdout, m);
+    printf("\n");
+}
+
+static int
+cmd_render(const struct opts *o)
+{
+    struct screen s;
+    struct stream f;
+    struct session_result r;
+    struct ref_image ref;
+    struct ref_metrics m;
+    uint8_t *rgb = NULL;
+    int rc;
+
+    if (!o->scene) {
+        return tool_error(EXIT_USAGE, "render: no SCENE given (see tristream render --help)");
+    }
+    if (!o->model == !o->port) {
+        return tool_error(EXIT_USAGE, "render: give exactly one of --port PORT and --model");
+    }
+    rc = load_scene(o, &s);
+    if (rc) {
+        return rc;
+    }
+    stream_build(&f, &s, &o->light, o->method, o->brdf);
+    memset(&r, 0, sizeof(r));
+    memset(&ref, 0, sizeof(ref));
+    if (o->model) {
+        rc = devmodel_render(&f, &r);
+    } else {
+        struct port_opts po = {o->firmware, o->runner, o->verbose};
+        struct session_opts so = {o->verbose, !o->json && progress_wanted(), o->timeout_s};
+        struct session ss;
+        struct port p;
+
+        rc = port_open(o->port, &po, &p);
+        if (rc == 0) {
+            rc = session_open(&ss, &p, &so);
+            if (rc == 0) {
+                rc = session_render(&ss, &f, &r);
+                session_close(&ss);
+            }
+            port_close(&p);
+        }
+    }
+    if (rc == 0 && (r.fb_w != f.width || r.fb_h != f.height)) {
+        rc = tool_error(EXIT_DEVICE, "the device rendered %dx%d, not the requested %dx%d",
+                        r.fb_w, r.fb_h, f.width, f.height);
+    }
+    if (rc == 0) {
+        rgb = tool_calloc((size_t)r.fb_w * r.fb_h, 3);
+        rc = fb_to_rgb(r.fb, r.fb_len, r.fb_w, r.fb_h, r.fb_bpp, r.fb_format, rgb);
+    }
+    if (rc == 0) {
+        rc = render_ref(&f, &ref);
+    }
+    if (rc == 0 && ref_metrics_compute(&ref, rgb, r.fb_w, r.fb_h, NULL, &m) != 0) {
+        rc = tool_error(EXIT_INTERNAL, "cannot compute the error metrics");
+    }
+    if (rc == 0 && o->out) {
+        rc = write_png(o->out, rgb, r.fb_w, r.fb_h);
+    }
+    if (rc == 0 && o->ref) {
+        rc = write_png(o->ref, ref.rgb, ref.width, ref.height);
+    }
+    if (rc == 0 && o->diff) {
+        uint8_t *d = tool_calloc((size_t)r.fb_w * r.fb_h, 3);
+
+        ref_diff_image(&ref, rgb, r.fb_w, r.fb_h, 8, NULL, d);
+        rc = write_png(o->diff, d, r.fb_w, r.fb_h);
+        free(d);
+    }
+    if (rc == 0) {
+        print_summary(o, &s, &r, &m);
+        if (o->max_err >= 0 && m.max_err[3] > o->max_err) {
+            rc = tool_error(EXIT_MISMATCH, "max error %.2f levels exceeds --max-err %.2f",
+                            m.max_err[3], o->max_err);
+        }
+    }
+    free(rgb);
+    free(r.fb);
+    ref_image_free(&ref);
+    stream_free(&f);
+    screen_free(&s);
+    return rc;
+}
+
+static int
+cmd_ref(const struct opts *o)
+{
+    struct screen s;
+    struct stream f;
+    struct ref_image ref;
+    int rc;
+
+    if (!o->scene || !o->out) {
+        return tool_error(EXIT_USAGE, "ref: need SCENE and --out F.png (see --help)");
+    }
+    rc = load_scene(o, &s);
+    if (rc) {
+        return rc;
+    }
+    stream_build(&f, &s, &o->light, o->method, o->brdf);
+    rc = render_ref(&f, &ref);
+    if (rc == 0) {
+        rc = write_png(o->out, ref.rgb, ref.width, ref.height);
+        ref_image_free(&ref);
+    }
+    if (rc == 0 && !o->json) {
+        printf("reference %dx%d of %zu triangles written to %s\n", f.width, f.height, f.ntri,
+               o->out);
+    }
+    stream_free(&f);
+    screen_free(&s);
+    return rc;
+}
+
+static int
+cmd_info(const struct opts *o)
+{
+    struct port_opts po = {o->firmware, o->runner, o->verbose};
+    struct session_opts so = {o->verbose, 0, o->timeout_s};
+    struct session ss;
+    struct port p;
+    int rc;
+
+    if (!o->port || o->scene) {
+        return tool_error(EXIT_USAGE, "info: need --port PORT and no SCENE");
+    }
+    rc = port_open(o->port, &po, &p);
+    if (rc) {
+        return rc;
+    }
+    rc = session_open(&ss, &p, &so);
+    if (rc == 0) {
+        rc = session_info(&ss, stdout, o->json);
+        session_close(&ss);
+    }
+    port_close(&p);
+    return rc;
+}
+
+int
+main(int argc, char **argv)
+{
+    const char *cmd = argc > 1 ? argv[1] : NULL;
+    struct opts o;
+    const char *help;
+    int rc;
+
+    /* A device that closes the connection must give an error message, not SIGPIPE. */
+    signal(SIGPIPE, SIG_IGN);
+    if (!cmd || strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 ||
+        strcmp(cmd, "help") == 0) {
+        fputs(usage_main, cmd ? stdout : stderr);
+        return cmd ? EXIT_OK : EXIT_USAGE;
+    }
+    if (strcmp(cmd, "render") == 0 || strcmp(cmd, "ref") == 0) {
+        help = usage_render;
+    } else if (strcmp(cmd, "info") == 0) {
+        help = usage_info;
+    } else if (strcmp(cmd, "ports") == 0) {
+        help = usage_ports;
+    } else {
+        fputs(usage_main, stderr);
+        return tool_error(EXIT_USAGE, "unknown command '%s'", cmd);
+    }
+    rc = parse_args(argc - 1, argv + 1, &o);
+    if (rc < 0) {
+        fputs(help, stdout);
+        return EXIT_OK;
+    }
+    if (rc) {
+        return rc;
+    }
+    if (strcmp(cmd, "render") == 0) {
+        return cmd_render(&o);
+    }
+    if (strcmp(cmd, "ref") == 0) {
+        return cmd_ref(&o);
+    }
+    if (strcmp(cmd, "info") == 0) {
+        return cmd_info(&o);
+    }
+    return ports_list(o.json);
+}

@@ -1,0 +1,54 @@
+/*
+ * host-tools/tristream/port.h - byte transports to the device: TCP (QEMU's chardev), serial
+ * devices through POSIX termios (USB-UART bridges, CDC-ACM, ptys) and a QEMU child process.
+ *
+ * PORT syntax (DESIGN.md section 10):
+ *   tcp:HOST:PORT            connect to HOST:PORT (QEMU -serial tcp:...,server=on)
+ *   serial:DEVICE[@BAUD]     open DEVICE raw, 8N1, no flow control, BAUD default 115200
+ *   qemu                     start QEMU (through boards/qemu-virt/run) with the firmware on a
+ *                            free local TCP port, connect, and stop QEMU when the port closes
+ * Every operation is bounded in time; nothing here blocks without a timeout.
+ */
+#ifndef TRISTREAM_PORT_H
+#define TRISTREAM_PORT_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <sys/types.h>
+
+#define PORT_DEFAULT_BAUD 115200u
+#define PORT_CONNECT_MS 5000 /* TCP connect and QEMU start-up bound */
+
+struct port_opts {
+    const char *firmware; /* for `qemu`: the ELF to boot (default build/qemu-virt/firmware.elf) */
+    const char *runner;   /* for `qemu`: the board's QEMU script (default boards/qemu-virt/run;
+                             it honours $QEMU for the emulator binary) */
+    int verbose;
+};
+
+struct port {
+    int fd;
+    uint32_t byte_time_ns; /* one byte on the line, for the link's timers (0: not a UART) */
+    char name[160];        /* for messages */
+    pid_t qemu_pid;        /* > 0 when we started QEMU */
+    char qemu_log[64];     /* QEMU's stderr, kept for error messages */
+};
+
+/* Opens SPEC. Returns 0, or EXIT_USAGE (bad syntax) / EXIT_LINK (cannot open or connect) after
+ * printing why. */
+int port_open(const char *spec, const struct port_opts *o, struct port *p);
+
+/* Reads what is available, waiting at most timeout_ms. Returns the byte count, 0 on timeout,
+ * or -1 when the port failed or was closed by the peer (message printed). */
+ssize_t port_read(struct port *p, uint8_t *buf, size_t cap, int timeout_ms);
+
+/* Writes all N bytes within timeout_ms. Returns 0 or -1 (message printed). */
+int port_write(struct port *p, const uint8_t *buf, size_t n, int timeout_ms);
+
+/* 1 while a QEMU child is still running (always 1 for other ports). */
+int port_alive(struct port *p);
+
+/* Closes the port; stops QEMU (SIGTERM, then SIGKILL after a bounded wait). */
+void port_close(struct port *p);
+
+#endif

@@ -1,0 +1,18 @@
+/*
+ * host-tools/tristream/progress.h - the one-line progress bar of `render` on a terminal.
+ */
+#ifndef TRISTREAM_PROGRESS_H
+#define TRISTREAM_PROGRESS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+/* Redraws "[####    ] sent/total sent, acked acked, N tri/s, R retx" on stderr; final ends
+ * the line. Callers decide whether stderr is a terminal (progress_wanted). */
+void progress_draw(size_t sent, size_t acked, size_t total, double tris_per_s, uint32_t retx,
+                   int final);
+
+/* 1 when stderr is a terminal and TRISTREAM_NO_PROGRESS is not set. */
+int progress_wanted(void);
+
+#endif

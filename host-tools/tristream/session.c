@@ -1,0 +1,593 @@
+/*
+ * host-tools/tristream/session.c - host side of a TRILINK session (see session.h).
+ *
+ * One event loop: write every frame link_tx() has, wait for bytes (bounded by the link's next
+ * timer), feed them to link_rx(), handle delivered messages and link events. The frame's
+ * messages are produced on demand from a cursor into the stream, so a replay is just "cursor
+ * back to the start with a new frame id".
+ */
+#include "host-tools/tristream/session.h"
+
+#include <errno.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "firmware/link/crc32c.h"
+#include "host-tools/tristream/progress.h"
+#include "host-tools/tristream/tool.h"
+
+#define HOST_RX_SLOTS 16u
+#define WRITE_TIMEOUT_MS 2000
+
+enum phase {
+    PH_STATE,  /* SET_STATE next */
+    PH_BEGIN,  /* BEGIN_FRAME next */
+    PH_TRIS,   /* TRI_BATCH from tri index `next` */
+    PH_END,    /* END_FRAME next */
+    PH_RESULT, /* waiting for FRAME_RESULT */
+    PH_RBREQ,  /* READBACK_REQ next */
+    PH_RBDATA, /* receiving READBACK_DATA */
+    PH_DONE
+};
+
+struct run {
+    const struct stream *f;
+    struct session_result *r;
+    enum phase ph;
+    uint32_t frame_id;
+    size_t next;          /* next triangle to batch */
+    size_t rb_got;        /* readback bytes received */
+    size_t rb_len;
+    /* Triangles carried by the reliable messages of this attempt, in send order, for the
+     * "acked" figure of the progress bar. */
+    size_t *msg_tris;
+    size_t nmsg, msg_cap;
+    double t_start, t_result;
+};
+
+static double
+now_s(void)
+{
+    struct timespec ts;
+
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+static uint32_t
+now_us(void)
+{
+    struct timespec ts;
+
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint32_t)((uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u);
+}
+
+static void vlog(const struct session *ss, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+
+static void
+vlog(const struct session *ss, const char *fmt, ...)
+{
+    va_list ap;
+
+    if (ss->o.verbose) {
+        va_start(ap, fmt);
+        fprintf(stderr, "tristream: ");
+        vfprintf(stderr, fmt, ap);
+        fputc('\n', stderr);
+        va_end(ap);
+    }
+}
+
+/* Sends what the link has, waits up to wait_ms for bytes, feeds them. Returns the link events
+ * (LINK_EV_*), or -1 when the port failed. */
+static int
+pump(struct session *ss, int wait_ms)
+{
+    uint8_t wire[LINK_MAX_WIRE + 1], buf[4096];
+    uint32_t t = now_us(), due;
+    ssize_t n;
+    int len;
+
+    while ((len = link_tx(ss->link, t, wire, sizeof(wire))) > 0) {
+        if (port_write(ss->port, wire, (size_t)len, WRITE_TIMEOUT_MS) != 0) {
+            return -1;
+        }
+    }
+    due = link_next_timeout(ss->link, t) / 1000u;
+    if (due < (uint32_t)wait_ms) {
+        wait_ms = (int)due;
+    }
+    n = port_read(ss->port, buf, sizeof(buf), wait_ms < 1 ? 1 : wait_ms);
+    if (n < 0) {
+        return -1;
+    }
+    if (n > 0) {
+        link_rx(ss->link, buf, (size_t)n, now_us());
+    }
+    if (!port_alive(ss->port)) {
+        tool_error(EXIT_LINK, "%s: the emulator exited", ss->port->name);
+        return -1;
+    }
+    return (int)link_events(ss->link);
+}
+
+static int
+handshake(struct session *ss)
+{
+    double deadline = now_s() + ss->o.timeout_s;
+    unsigned tries = 0;
+    int ev;
+
+    link_connect(ss->link, now_us());
+    while (now_s() < deadline) {
+        ev = pump(ss, 50);
+        if (ev < 0) {
+            return EXIT_LINK;
+        }
+        if (ev & LINK_EV_VERSION) {
+            return tool_error(EXIT_LINK,
+                              "%s: the device speaks another TRILINK major version (this tool "
+                              "speaks %u)",
+                              ss->port->name, LINK_PROTO_MAJOR);
+        }
+        if (ev & LINK_EV_UP) {
+            ss->caps = *link_peer_caps(ss->link);
+            vlog(ss, "link up with %s (boot id %lu)", ss->port->name,
+                 (unsigned long)ss->caps.boot_id);
+            return 0;
+        }
+        if (ev & LINK_EV_HELLO_FAIL) {
+            tries++;
+            link_connect(ss->link, now_us());
+        }
+    }
+    return tool_error(EXIT_LINK,
+                      "%s: no answer from the device within %u s (%u rounds of HELLO); is the "
+                      "firmware running and is this the right port?",
+                      ss->port->name, ss->o.timeout_s, tries + 1);
+}
+
+int
+session_open(struct session *ss, struct port *p, const struct session_opts *o)
+{
+    struct link_config cfg;
+
+    memset(ss, 0, sizeof(*ss));
+    ss->port = p;
+    ss->o = *o;
+    if (!ss->o.timeout_s) {
+        ss->o.timeout_s = SESSION_DEFAULT_TIMEOUT_S;
+    }
+    ss->link = tool_calloc(1, sizeof(*ss->link));
+    memset(&cfg, 0, sizeof(cfg));
+    cfg.role = LINK_ROLE_HOST;
+    cfg.rx_slots = HOST_RX_SLOTS;
+    cfg.byte_time_ns = p->byte_time_ns;
+    cfg.nonce_seed = (uint16_t)(now_us() ^ (uint32_t)getpid());
+    link_init(ss->link, &cfg, now_us());
+    return handshake(ss);
+}
+
+static size_t
+outstanding(const struct link *l)
+{
+    size_t i, n = 0;
+
+    for (i = 0; i < LINK_MAX_SLOTS; i++) {
+        n += l->tx[i].used != 0;
+    }
+    return n;
+}
+
+static size_t
+acked_tris(const struct session *ss, const struct run *run)
+{
+    size_t out = outstanding(ss->link), acked = 0, i;
+
+    for (i = 0; i + out < run->nmsg; i++) {
+        acked += run->msg_tris[i];
+    }
+    return acked;
+}
+
+static int
+send_msg(struct session *ss, struct run *run, uint8_t type, const uint8_t *p, size_t len,
+         size_t tris)
+{
+    int rc = link_send(ss->link, type, p, len);
+
+    if (rc == 0) {
+        if (run->nmsg == run->msg_cap) {
+            run->msg_cap = run->msg_cap ? 2 * run->msg_cap : 256;
+            run->msg_tris = tool_realloc_array(run->msg_tris, run->msg_cap, sizeof(size_t));
+        }
+        run->msg_tris[run->nmsg++] = tris;
+    }
+    return rc;
+}
+
+/* Queues as many of the frame's messages as the window takes. Returns 0 or EXIT_INTERNAL. */
+static int
+feed(struct session *ss, struct run *run)
+{
+    uint8_t p[LINK_MAX_PAYLOAD];
+    size_t len = 0, count = 0;
+    uint8_t type = 0;
+    int n;
+
+    while (link_send_space(ss->link) > 0) {
+        switch (run->ph) {
+        case PH_STATE:
+            len = stream_state_payload(run->f, p, sizeof(p));
+            type = LINK_T_SET_STATE;
+            break;
+        case PH_BEGIN: {
+            struct msg_begin_frame b = {run->frame_id, run->f->begin_flags};
+
+            n = msg_begin_frame_put(p, sizeof(p), &b);
+            len = (size_t)n;
+            type = LINK_T_BEGIN_FRAME;
+            break;
+        }
+        case PH_TRIS:
+            len = stream_batch_payload(run->f, run->frame_id, run->next, p, sizeof(p), &count);
+            type = LINK_T_TRI_BATCH;
+            break;
+        case PH_END: {
+            struct msg_end_frame e = {run->frame_id, (uint32_t)run->f->ntri,
+                                      run->f->stream_crc};
+
+            n = msg_end_frame_put(p, sizeof(p), &e);
+            len = (size_t)n;
+            type = LINK_T_END_FRAME;
+            break;
+        }
+        case PH_RBREQ: {
+            struct msg_readback_req q = {run->frame_id, 0, (uint32_t)run->rb_len};
+
+            n = msg_readback_req_put(p, sizeof(p), &q);
+            len = (size_t)n;
+            type = LINK_T_READBACK_REQ;
+            break;
+        }
+        default:
+            return 0;
+        }
+        n = send_msg(ss, run, type, p, len, count);
+        if (n == -EAGAIN) {
+            return 0;
+        }
+        if (n != 0) {
+            return tool_error(EXIT_INTERNAL, "cannot queue message type 0x%02x: %s", type,
+                              strerror(-n));
+        }
+        switch (run->ph) {
+        case PH_STATE:
+            run->ph = PH_BEGIN;
+            break;
+        case PH_BEGIN:
+            run->ph = run->f->ntri ? PH_TRIS : PH_END;
+            break;
+        case PH_TRIS:
+            run->next += count;
+            count = 0;
+            if (run->next >= run->f->ntri) {
+                run->ph = PH_END;
+            }
+            break;
+        case PH_END:
+            run->ph = PH_RESULT;
+            break;
+        case PH_RBREQ:
+            run->ph = PH_RBDATA;
+            break;
+        default:
+            break;
+        }
+    }
+    return 0;
+}
+
+static const char *
+fr_status_name(unsigned s)
+{
+    static const char *names[] = {"ok", "mismatch", "rasterizer error", "rasterizer timeout",
+                                  "commands rejected"};
+
+    return s < sizeof(names) / sizeof(names[0]) ? names[s] : "unknown status";
+}
+
+/* Restart the frame under a new id (after a reset or MISMATCH). */
+static void
+restart(struct run *run)
+{
+    run->ph = PH_STATE;
+    run->frame_id++;
+    run->next = 0;
+    run->rb_got = 0;
+    run->nmsg = 0;
+    run->t_start = now_s();
+}
+
+/* Handles one delivered message. Returns 0, -1 to restart the frame, or an EXIT_* code. */
+static int
+handle(struct session *ss, struct run *run, const struct link_msg *m)
+{
+    struct session_result *r = run->r;
+
+    if (m->type == LINK_T_FRAME_RESULT) {
+        struct msg_frame_result fr;
+
+        if (msg_frame_result_get(m->payload, m->len, &fr) != 0) {
+            return tool_error(EXIT_DEVICE, "malformed FRAME_RESULT from the device");
+        }
+        if (fr.frame_id != run->frame_id || run->ph != PH_RESULT) {
+            return 0; /* a result of an abandoned attempt */
+        }
+        if (fr.status == MSG_FR_MISMATCH) {
+            r->mismatches++;
+            vlog(ss, "%s: FRAME_RESULT says the stream differs; re-sending (%lu)",
+                 ss->port->name, (unsigned long)r->mismatches);
+            return r->mismatches > SESSION_MAX_REPLAYS
+                       ? tool_error(EXIT_DEVICE, "the device keeps reporting a stream mismatch")
+                       : -1;
+        }
+        if (fr.status != MSG_FR_OK) {
+            return tool_error(EXIT_DEVICE,
+                              "the device could not render the frame: %s (rasterizer status "
+                              "0x%04x, %lu commands rejected)",
+                              fr_status_name(fr.status), fr.rast_status,
+                              (unsigned long)fr.rejected);
+        }
+        if (fr.tri_count != run->f->ntri || fr.stream_crc != run->f->stream_crc) {
+            return tool_error(EXIT_MISMATCH,
+                              "FRAME_RESULT(ok) for %lu triangles with stream CRC %08lx, but "
+                              "%zu were sent with CRC %08lx",
+                              (unsigned long)fr.tri_count, (unsigned long)fr.stream_crc,
+                              run->f->ntri, (unsigned long)run->f->stream_crc);
+        }
+        if (fr.fb_w == 0 || fr.fb_h == 0 || fr.fb_w > SCREEN_MAX_DIM ||
+            fr.fb_h > SCREEN_MAX_DIM || ss->caps.fb_bpp == 0 || ss->caps.fb_bpp > 4) {
+            return tool_error(EXIT_DEVICE, "the device reports an unusable framebuffer %ux%u, "
+                              "%u bytes per pixel", fr.fb_w, fr.fb_h, ss->caps.fb_bpp);
+        }
+        r->fr = fr;
+        run->t_result = now_s();
+        r->fb_w = fr.fb_w;
+        r->fb_h = fr.fb_h;
+        r->fb_bpp = ss->caps.fb_bpp;
+        r->fb_format = ss->caps.fb_format;
+        run->rb_len = (size_t)fr.fb_w * fr.fb_h * ss->caps.fb_bpp;
+        free(r->fb);
+        r->fb = tool_calloc(run->rb_len, 1);
+        r->fb_len = run->rb_len;
+        run->rb_got = 0;
+        run->ph = PH_RBREQ;
+        return 0;
+    }
+    if (m->type == LINK_T_READBACK_DATA && run->ph == PH_RBDATA) {
+        struct msg_readback_data d;
+
+        if (msg_readback_data_get(m->payload, m->len, &d) != 0) {
+            return tool_error(EXIT_DEVICE, "malformed READBACK_DATA from the device");
+        }
+        /* Untrusted: the chunk must continue exactly where the last one ended. */
+        if (d.offset != run->rb_got || d.n > run->rb_len - run->rb_got) {
+            return tool_error(EXIT_DEVICE,
+                              "READBACK_DATA at offset %lu (+%u) does not continue the %zu "
+                              "bytes received of %zu",
+                              (unsigned long)d.offset, d.n, run->rb_got, run->rb_len);
+        }
+        memcpy(r->fb + run->rb_got, d.data, d.n);
+        run->rb_got += d.n;
+        if (run->rb_got == run->rb_len) {
+            run->ph = PH_DONE;
+        }
+        return 0;
+    }
+    return 0; /* STATUS or a late message of an earlier attempt */
+}
+
+static void
+draw_progress(struct session *ss, struct run *run, int final)
+{
+    if (ss->o.progress) {
+        double dt = now_s() - run->t_start;
+        size_t acked = acked_tris(ss, run);
+
+        progress_draw(run->next, acked, run->f->ntri, dt > 0 ? acked / dt : 0.0,
+                      link_get_stats(ss->link)->c[LINK_C_RETX], final);
+    }
+}
+
+int
+session_render(struct session *ss, const struct stream *f, struct session_result *r)
+{
+    struct run run;
+    double last_rx = now_s(), last_draw = 0.0;
+    uint32_t rx_ok = 0;
+    int rc = 0, ev;
+    struct link_msg m;
+
+    memset(r, 0, sizeof(*r));
+    memset(&run, 0, sizeof(run));
+    run.f = f;
+    run.r = r;
+    run.frame_id = (uint32_t)time(NULL) << 8;
+    restart(&run);
+    while (run.ph != PH_DONE) {
+        rc = feed(ss, &run);
+        if (rc) {
+            break;
+        }
+        ev = pump(ss, 20);
+        if (ev < 0) {
+            rc = EXIT_LINK;
+            break;
+        }
+        while (rc == 0 && link_recv(ss->link, &m) > 0) {
+            int h = handle(ss, &run, &m);
+
+            link_recv_done(ss->link);
+            if (h < 0) {
+                restart(&run);
+            } else {
+                rc = h;
+            }
+        }
+        if (rc) {
+            break;
+        }
+        if (ev & LINK_EV_ERROR) {
+            const struct msg_error *e = link_last_error(ss->link);
+
+            r->errors++;
+            vlog(ss, "%s: the device sent ERROR code %lu", ss->port->name,
+                 (unsigned long)e->code);
+        }
+        if (ev & (LINK_EV_PEER_RESET | LINK_EV_LOST)) {
+            r->device_resets += (ev & LINK_EV_PEER_RESET) != 0;
+            if (++r->replays > SESSION_MAX_REPLAYS) {
+                rc = tool_error(EXIT_DEVICE, "%s: the device reset or dropped the link %u "
+                                "times during one frame; giving up", ss->port->name,
+                                r->replays);
+                break;
+            }
+            vlog(ss, "%s: %s; reconnecting and replaying the frame (replay %u)",
+                 ss->port->name,
+                 (ev & LINK_EV_PEER_RESET) ? "the device restarted" : "link lost", r->replays);
+            rc = handshake(ss);
+            if (rc) {
+                break;
+            }
+            restart(&run);
+        }
+        if (link_get_stats(ss->link)->c[LINK_C_FRAMES_RX_OK] != rx_ok) {
+            rx_ok = link_get_stats(ss->link)->c[LINK_C_FRAMES_RX_OK];
+            last_rx = now_s();
+        } else if (now_s() - last_rx > ss->o.timeout_s) {
+            rc = tool_error(EXIT_LINK, "%s: the device stopped answering (nothing for %u s)",
+                            ss->port->name, ss->o.timeout_s);
+            break;
+        }
+        if (now_s() - last_draw > 0.1) {
+            draw_progress(ss, &run, 0);
+            last_draw = now_s();
+        }
+    }
+    if (ss->o.progress) {
+        draw_progress(ss, &run, 1);
+    }
+    r->retx = link_get_stats(ss->link)->c[LINK_C_RETX];
+    if (rc == 0) {
+        r->seconds = run.t_result - run.t_start;
+        r->readback_seconds = now_s() - run.t_result;
+        if (crc32c(r->fb, r->fb_len) != r->fr.fb_crc) {
+            rc = tool_error(EXIT_MISMATCH,
+                            "the framebuffer read back has CRC %08lx, FRAME_RESULT said %08lx",
+                            (unsigned long)crc32c(r->fb, r->fb_len),
+                            (unsigned long)r->fr.fb_crc);
+        }
+    }
+    free(run.msg_tris);
+    return rc;
+}
+
+int
+session_info(struct session *ss, FILE *out, int json)
+{
+    const struct msg_hello_ack *c = &ss->caps;
+    uint8_t p[LINK_MAX_PAYLOAD];
+    double deadline = now_s() + ss->o.timeout_s;
+    struct link_msg m;
+    int sent = 0, ev, first = 1;
+
+    if (json) {
+        fprintf(out,
+                "{\"port\": \"%s\", \"proto\": \"%u.%u\", \"boot_id\": %lu, \"board\": "
+                "\"%04x:%04x rev %u\", \"firmware\": \"%s\", \"max_frame\": %u, \"rx_slots\": %u, "
+                "\"features\": %lu, \"max_tris\": %lu, \"materials\": %u, \"lights\": %u, "
+                "\"fb\": [%u, %u], \"fb_format\": %u, \"fb_bpp\": %u, \"rast_id\": %lu, "
+                "\"rast_version\": %lu, \"status\": {",
+                ss->port->name, c->major, c->minor, (unsigned long)c->boot_id, c->board_vendor,
+                c->board_id, c->board_rev, c->fw_id, c->max_frame, c->rx_slots,
+                (unsigned long)c->features, (unsigned long)c->max_tris, c->n_materials,
+                c->n_lights, c->fb_w, c->fb_h, c->fb_format, c->fb_bpp,
+                (unsigned long)c->rast_id, (unsigned long)c->rast_version);
+    } else {
+        fprintf(out,
+                "port          %s\nprotocol      TRILINK %u.%u\nboot id       %lu\n"
+                "board         %04x:%04x rev %u\nfirmware      %s\nmax frame     %u bytes, "
+                "%u receive slots\nfeatures      0x%08lx\nlimits        %lu triangles per "
+                "frame, %u materials, %u lights\nframebuffer   %ux%u, format %u, %u bytes per "
+                "pixel\nrasterizer    id 0x%08lx version 0x%08lx\n",
+                ss->port->name, c->major, c->minor, (unsigned long)c->boot_id, c->board_vendor,
+                c->board_id, c->board_rev, c->fw_id, c->max_frame, c->rx_slots,
+                (unsigned long)c->features, (unsigned long)c->max_tris, c->n_materials,
+                c->n_lights, c->fb_w, c->fb_h, c->fb_format, c->fb_bpp,
+                (unsigned long)c->rast_id, (unsigned long)c->rast_version);
+    }
+    while (now_s() < deadline) {
+        if (!sent && link_send(ss->link, LINK_T_STATUS_REQ, p, 0) == 0) {
+            sent = 1;
+        }
+        ev = pump(ss, 50);
+        if (ev < 0) {
+            break;
+        }
+        while (link_recv(ss->link, &m) > 0) {
+            if (m.type == LINK_T_STATUS) {
+                size_t off = 0;
+                uint8_t id;
+                uint32_t v;
+
+                while (msg_status_next(m.payload, m.len, &off, &id, &v) > 0) {
+                    if (json) {
+                        fprintf(out, "%s\"%u\": %lu", first ? "" : ", ", id, (unsigned long)v);
+                    } else {
+                        fprintf(out, "%scounter %u=%lu", first ? "status       " : ", ", id,
+                                (unsigned long)v);
+                    }
+                    first = 0;
+                }
+                link_recv_done(ss->link);
+                fprintf(out, json ? "}}\n" : "\n");
+                return 0;
+            }
+            link_recv_done(ss->link);
+        }
+    }
+    fprintf(out, json ? "}}\n" : "\n");
+    return tool_error(EXIT_LINK, "%s: no STATUS from the device within %u s", ss->port->name,
+                      ss->o.timeout_s);
+}
+
+void
+session_close(struct session *ss)
+{
+    uint8_t wire[LINK_MAX_WIRE + 1];
+    int len, i;
+
+    if (!ss->link) {
+        return;
+    }
+    /* Let the last acks out, then tell the device we are gone. */
+    for (i = 0; i < 5 && !link_tx_idle(ss->link); i++) {
+        if (pump(ss, 20) < 0) {
+            break;
+        }
+    }
+    link_reset(ss->link, LINK_RESET_HOST_CLOSE);
+    while ((len = link_tx(ss->link, now_us(), wire, sizeof(wire))) > 0) {
+        if (port_write(ss->port, wire, (size_t)len, 200) != 0) {
+            break;
+        }
+    }
+    free(ss->link);
+    ss->link = NULL;
+}

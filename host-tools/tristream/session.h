@@ -1,0 +1,62 @@
+/*
+ * host-tools/tristream/session.h - the host side of a TRILINK session over a port: handshake,
+ * streaming one frame (stream.h) with replay after device resets, FRAME_RESULT, READBACK, and
+ * the `info` query. Drives the shared sans-IO endpoint of firmware/link/link.h.
+ *
+ * Delivery rule (PROTOCOL.md "Resets"): a frame counts as done only when its FRAME_RESULT(ok)
+ * and its complete readback have arrived. Any device reset, lost link or MISMATCH before that
+ * re-handshakes and replays the whole frame (state, BEGIN_FRAME, every batch, END_FRAME) under
+ * a new frame id, so nothing sent is ever lost. Every wait is bounded: the handshake by
+ * timeout_s, the rest by timeout_s without any valid frame from the device.
+ */
+#ifndef TRISTREAM_SESSION_H
+#define TRISTREAM_SESSION_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "firmware/link/link.h"
+#include "host-tools/tristream/port.h"
+#include "host-tools/tristream/stream.h"
+
+#define SESSION_DEFAULT_TIMEOUT_S 20u
+#define SESSION_MAX_REPLAYS 5u
+
+struct session_opts {
+    int verbose;        /* log link events on stderr */
+    int progress;       /* progress bar on stderr (only when it is a terminal) */
+    unsigned timeout_s; /* bound on any wait for the device (0: default) */
+};
+
+struct session_result {
+    struct msg_frame_result fr;
+    uint8_t *fb;         /* readback, fb_len bytes (free()) */
+    size_t fb_len;
+    int fb_w, fb_h, fb_bpp, fb_format;
+    double seconds;      /* first byte of the frame to FRAME_RESULT(ok) of the last attempt */
+    double readback_seconds;
+    uint32_t retx, device_resets, replays, mismatches, errors;
+};
+
+struct session {
+    struct link *link;
+    struct port *port;
+    struct session_opts o;
+    struct msg_hello_ack caps;
+};
+
+/* Handshake on P. Returns 0, or EXIT_LINK (no answer within the bound, version mismatch). */
+int session_open(struct session *ss, struct port *p, const struct session_opts *o);
+
+/* Streams F, waits for its result and reads the framebuffer back. Returns 0 or an EXIT_* code
+ * (EXIT_LINK: device gone; EXIT_DEVICE: rejected, rasterizer error, too many resets;
+ * EXIT_MISMATCH: the readback's CRC differs from FRAME_RESULT's). */
+int session_render(struct session *ss, const struct stream *f, struct session_result *r);
+
+/* Prints the device's capabilities and STATUS counters (text or JSON) on out. */
+int session_info(struct session *ss, FILE *out, int json);
+
+/* Sends RESET(host close), best effort, and frees the endpoint (the port stays open). */
+void session_close(struct session *ss);
+
+#endif

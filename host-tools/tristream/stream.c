@@ -1,0 +1,155 @@
+/*
+ * host-tools/tristream/stream.c - the frame's wire form (see stream.h).
+ */
+#include "host-tools/tristream/stream.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "firmware/link/crc32c.h"
+#include "host-tools/tristream/quant.h"
+#include "host-tools/tristream/tool.h"
+
+void
+stream_build(struct stream *f, const struct screen *s, const struct screen_light *l, int method,
+             int brdf)
+{
+    struct screen_light snapped = *l;
+    struct msg_state_item *it;
+    uint32_t crc = CRC32C_INIT;
+    size_t i;
+
+    memset(f, 0, sizeof(*f));
+    f->width = s->width;
+    f->height = s->height;
+    f->ntri = s->ntri;
+    f->tri = tool_calloc(s->ntri, sizeof(*f->tri));
+    f->rec = tool_calloc(s->ntri, MSG_TRI_LIT_SIZE);
+    for (i = 0; i < s->ntri; i++) {
+        int n;
+
+        quant_tri(&s->tri[i], &f->tri[i]);
+        n = msg_tri_put(f->rec + i * MSG_TRI_LIT_SIZE, MSG_TRI_LIT_SIZE, &f->tri[i]);
+        crc = crc32c_update(crc, f->rec + i * MSG_TRI_LIT_SIZE, (size_t)(n > 0 ? n : 0));
+    }
+    f->stream_crc = crc ^ CRC32C_XOROUT;
+
+    it = &f->item[f->nitems++];
+    it->type = MSG_ST_VIEWPORT;
+    it->u.viewport.w = (uint16_t)s->width;
+    it->u.viewport.h = (uint16_t)s->height;
+    it = &f->item[f->nitems++];
+    it->type = MSG_ST_SHADING;
+    it->u.shading.method = (uint8_t)method;
+    it->u.shading.brdf = (uint8_t)brdf;
+    it = &f->item[f->nitems++];
+    it->type = MSG_ST_LIGHT;
+    quant_light(l, &it->u.light);
+    it = &f->item[f->nitems++];
+    it->type = MSG_ST_MATERIAL;
+    quant_material(l, &it->u.material);
+    it = &f->item[f->nitems++];
+    it->type = MSG_ST_CLEAR;
+    memset(it->u.clear.rgb, 0, sizeof(it->u.clear.rgb));
+    it->u.clear.depth = 0xFFFFFFFFu;
+    f->begin_flags = MSG_BEGIN_CLEAR_COLOR | MSG_BEGIN_CLEAR_DEPTH;
+
+    /* The reference sees the quantized light and material, as the device does. */
+    quant_snap_light(&snapped);
+    memcpy(f->ref_light, snapped.dir, sizeof(f->ref_light));
+    f->ref_mat.ka = snapped.ka;
+    f->ref_mat.kd = snapped.kd;
+    f->ref_mat.ks = snapped.ks;
+    f->ref_mat.n = snapped.shininess;
+    for (i = 0; i < 3; i++) {
+        f->ref_mat.rgb[i] = (uint8_t)snapped.color[i];
+    }
+}
+
+size_t
+stream_state_payload(const struct stream *f, uint8_t *buf, size_t cap)
+{
+    size_t len = 0;
+    int i;
+
+    for (i = 0; i < f->nitems; i++) {
+        if (msg_state_append(buf, cap, &len, &f->item[i]) < 0) {
+            break; /* cannot happen: 5 items fit in one payload */
+        }
+    }
+    return len;
+}
+
+size_t
+stream_batch_payload(const struct stream *f, uint32_t frame_id, size_t first, uint8_t *buf,
+                     size_t cap, size_t *count)
+{
+    struct msg_tri_batch b;
+    uint8_t format = f->tri[first].format;
+    size_t size = msg_tri_size(format), max = (cap - MSG_TRI_BATCH_HDR) / size, n = 0, len;
+
+    while (n < max && n < 255 && first + n < f->ntri && f->tri[first + n].format == format) {
+        n++;
+    }
+    memset(&b, 0, sizeof(b));
+    b.frame_id = frame_id;
+    b.first_index = (uint32_t)first;
+    b.count = (uint8_t)n;
+    b.format = format;
+    msg_tri_batch_hdr_put(buf, cap, &b);
+    len = MSG_TRI_BATCH_HDR;
+    for (size_t i = 0; i < n; i++) {
+        memcpy(buf + len, f->rec + (first + i) * MSG_TRI_LIT_SIZE, size);
+        len += size;
+    }
+    *count = n;
+    return len;
+}
+
+void
+stream_ref_scene(const struct stream *f, struct ref_scene *rs)
+{
+    struct ref_tri *t = tool_calloc(f->ntri, sizeof(*t));
+    size_t i;
+    int k, c;
+
+    memset(rs, 0, sizeof(*rs));
+    for (i = 0; i < f->ntri; i++) {
+        const struct msg_tri *q = &f->tri[i];
+
+        t[i].lit = q->format == MSG_TRI_FMT_LIT;
+        t[i].material = 0;
+        for (k = 0; k < 3; k++) {
+            t[i].v[k].x = q->v[k].x;
+            t[i].v[k].y = q->v[k].y;
+            /* The rasterizer keeps the top 24 bits of the Q0.32 depth. */
+            t[i].v[k].z = q->v[k].z >> 8;
+            for (c = 0; c < 3; c++) {
+                t[i].v[k].n[c] = q->v[k].n[c];
+                t[i].v[k].rgb[c] = q->v[k].rgb[c];
+            }
+        }
+    }
+    rs->width = f->width;
+    rs->height = f->height;
+    memcpy(rs->light, f->ref_light, sizeof(rs->light));
+    rs->materials = &f->ref_mat;
+    rs->n_materials = 1;
+    rs->tris = t;
+    rs->n_tris = f->ntri;
+}
+
+void
+stream_ref_scene_free(struct ref_scene *rs)
+{
+    free((void *)rs->tris);
+    memset(rs, 0, sizeof(*rs));
+}
+
+void
+stream_free(struct stream *f)
+{
+    free(f->tri);
+    free(f->rec);
+    memset(f, 0, sizeof(*f));
+}

@@ -1,0 +1,36 @@
+/*
+ * host-tools/tristream/view.h - camera, model transform, culling, clipping and projection:
+ * a world-space mesh in, a screen-space scene out (double precision throughout).
+ *
+ * World space is right-handed and y-up (assimp's convention); front faces are
+ * counter-clockwise. The camera looks from EYE at TARGET with UP; by default it looks along -z
+ * at the centre of the mesh's bounding box, from the distance where the bounding sphere fills
+ * the smaller field of view (fit). Clipping is done in homogeneous space against the near and
+ * far planes and the guard band (VIEW_GUARD pixels around the framebuffer), so every projected
+ * vertex is finite and inside the Q12.4 range of the wire record.
+ */
+#ifndef TRISTREAM_VIEW_H
+#define TRISTREAM_VIEW_H
+
+#include "host-tools/tristream/mesh.h"
+#include "host-tools/tristream/screen.h"
+
+/* Pixels beyond each framebuffer edge that geometry may reach before it is clipped. */
+#define VIEW_GUARD 256
+
+struct view_opts {
+    int width, height;
+    double fov_deg;   /* vertical field of view, default 40 */
+    double rotate[3]; /* model rotation in degrees about x, then y, then z, about the centre */
+    int have_eye, have_target;
+    double eye[3], target[3], up[3];
+    int cull;         /* back-face culling, default on */
+};
+
+void view_opts_default(struct view_opts *o);
+
+/* Projects MESH into S (initialised here to o->width x o->height). Returns 0, or an EXIT_*
+ * code after printing why (eye at the target, nothing visible). */
+int view_project(const struct mesh *mesh, const struct view_opts *o, struct screen *s);
+
+#endif
