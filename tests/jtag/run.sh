@@ -78,6 +78,24 @@ flash_via_model() {
         FLASH_ELF="$3" OPENOCD_ADAPTER=tests/jtag/remote_bitbang.cfg flash >"$tmp/$1.log" 2>&1
 }
 
+# flash_model NAME BOARD ELF MODEL-OPTIONS...: a model session with one `make flash`; sets rc.
+flash_model() {
+    n=$1 fb=$2 fe=$3; shift 3
+    start_model "$n" "$@"
+    flash_via_model "$n" "$fb" "$fe"
+    rc=$?
+    wait_model
+}
+# refused LOG MESSAGE: the last command ($rc) failed and LOG says MESSAGE.
+refused() { [ "$rc" -ne 0 ] && grep -q "$2" "$1"; }
+# make_refuses NAME MESSAGE MAKE-ARGS...: make fails and says MESSAGE; sets rc.
+make_refuses() {
+    n=$1 msg=$2; shift 2
+    ${MAKE:-make} -s --no-print-directory O="$O" "$@" >"$tmp/$n.log" 2>&1
+    rc=$?
+    refused "$tmp/$n.log" "$msg"
+}
+
 # segments_match ELF DUMP [BASE]: every PT_LOAD with file bytes is at its physical address in
 # DUMP, the model's RAM image starting at BASE (default RAM_BASE).
 segments_match() {
@@ -109,10 +127,8 @@ entry=$(${CROSS}readelf -h "$BOOT_ELF" | sed -n 's/^ *Entry point address: *//p'
 for b in $BOARDS; do
     tap=$(tap_of "$b")
     # --- the flash recipe through the model ------------------------------------------------
-    start_model "$b" --tap "$tap" --ram "$RAM_BASE:$RAM_SIZE" --reset-vector $RESET_VECTOR
-    flash_via_model "$b" "$b" "$BOOT_ELF"
-    rc=$?
-    wait_model
+    model="--tap $tap --ram $RAM_BASE:$RAM_SIZE --reset-vector $RESET_VECTOR"
+    flash_model "$b" "$b" "$BOOT_ELF" $model
     check $rc "$b: make flash (OpenOCD over remote_bitbang, $tap TAP) loads, verifies, starts"
     [ $rc -eq 0 ] || sed 's/^/  | /' "$tmp/$b.log" | tail -n 15
     segments_match "$BOOT_ELF" "$tmp/$b.bin"
@@ -126,34 +142,21 @@ for b in $BOARDS; do
     check $(( rc != 0 || $? != 0 )) "$b: the image loaded over JTAG boots in QEMU (exit $rc)"
 
     # --- a stuck bit: verify fails and the firmware is not started ---------------------------
-    start_model "$b-corrupt" --tap "$tap" --ram "$RAM_BASE:$RAM_SIZE" \
-        --reset-vector $RESET_VECTOR --corrupt $((RAM_BASE + 0x400))
-    flash_via_model "$b-corrupt" "$b" "$BOOT_ELF"
-    rc=$?
-    wait_model
-    [ $rc -ne 0 ] && grep -q 'verify FAILED' "$tmp/$b-corrupt.log" &&
-        [ "$(stat_of "$b-corrupt" halted)" = 1 ]
+    flash_model "$b-corrupt" "$b" "$BOOT_ELF" $model --corrupt $((RAM_BASE + 0x400))
+    refused "$tmp/$b-corrupt.log" 'verify FAILED' && [ "$(stat_of "$b-corrupt" halted)" = 1 ]
     check $? "$b: a corrupted word fails verify (exit $rc), clear message, core left halted"
 
     # --- bad input ---------------------------------------------------------------------------
     rm -f "$tmp/none.sock"
     flash_via_model none "$b" "$BOOT_ELF"
     rc=$?
-    [ $rc -ne 0 ] && grep -q 'no JTAG adapter' "$tmp/none.log"
+    refused "$tmp/none.log" 'no JTAG adapter'
     check $? "$b: no adapter: clear message, exit $rc"
-
-    start_model "$b-notap" --tap none --ram "$RAM_BASE:$RAM_SIZE"
-    flash_via_model "$b-notap" "$b" "$BOOT_ELF"
-    rc=$?
-    wait_model
-    [ $rc -ne 0 ] && grep -q 'no JTAG target' "$tmp/$b-notap.log"
+    flash_model "$b-notap" "$b" "$BOOT_ELF" --tap none --ram "$RAM_BASE:$RAM_SIZE"
+    refused "$tmp/$b-notap.log" 'no JTAG target'
     check $? "$b: no target on the chain: clear message, exit $rc"
-
-    start_model "$b-nodm" --tap "$tap" --no-dm --ram "$RAM_BASE:$RAM_SIZE"
-    flash_via_model "$b-nodm" "$b" "$BOOT_ELF"
-    rc=$?
-    wait_model
-    [ $rc -ne 0 ] && grep -q 'no RISC-V debug module' "$tmp/$b-nodm.log"
+    flash_model "$b-nodm" "$b" "$BOOT_ELF" $model --no-dm
+    refused "$tmp/$b-nodm.log" 'no RISC-V debug module'
     check $? "$b: FPGA without the soft core: clear message, exit $rc"
 
     # --- the board's own configuration -------------------------------------------------------
@@ -210,10 +213,7 @@ for b in $BOARDS; do
             continue
         fi
         base=$(sym "$elf" __flash)
-        start_model "own-$b" --tap "$(tap_of "$b")" --ram "$base:0x1000000"
-        flash_via_model "own-$b" "$b" "$elf"
-        rc=$?
-        wait_model
+        flash_model "own-$b" "$b" "$elf" --tap "$(tap_of "$b")" --ram "$base:0x1000000"
         [ $rc -eq 0 ] && segments_match "$elf" "$tmp/own-$b.bin" "$base"
         check $? "$b: make flash of its own $name ($bytes bytes) loads and verifies"
     done
@@ -234,26 +234,14 @@ if [ -f "$good" ]; then
     check $? "a dump with one flipped bit does not pass the boot check (exit $rc)"
 fi
 
-# Unknown board and a board without JTAG: make and the recipe refuse with a clear message.
-${MAKE:-make} -s --no-print-directory O="$O" BOARD=no-such-board flash >"$tmp/unk.log" 2>&1
-rc=$?
-[ $rc -ne 0 ] && grep -q "Unknown BOARD 'no-such-board'" "$tmp/unk.log"
+# Unknown board, a board without JTAG or FPGA, no bitstream: make refuses with a clear message.
+make_refuses unk "Unknown BOARD 'no-such-board'" BOARD=no-such-board flash
 check $? "unknown board: clear message, exit $rc"
-${MAKE:-make} -s --no-print-directory O="$O" BOARD=qemu-virt FLASH_ELF="$BOOT_ELF" flash \
-    >"$tmp/qv.log" 2>&1
-rc=$?
-[ $rc -ne 0 ] && grep -q "not flashed over JTAG" "$tmp/qv.log"
+make_refuses qv "not flashed over JTAG" BOARD=qemu-virt FLASH_ELF="$BOOT_ELF" flash
 check $? "qemu-virt has no JTAG: clear message, exit $rc"
-
-# Bitstreams: openFPGALoader needs a bitstream and an FPGA board.
-${MAKE:-make} -s --no-print-directory O="$O" BOARD=arty-a7 bitstream >"$tmp/bs.log" 2>&1
-rc=$?
-[ $rc -ne 0 ] && grep -q "give the gateware's bitstream" "$tmp/bs.log"
+make_refuses bs "give the gateware's bitstream" BOARD=arty-a7 bitstream
 check $? "make bitstream without BITSTREAM: clear message, exit $rc"
-${MAKE:-make} -s --no-print-directory O="$O" BOARD=qemu-virt BITSTREAM="$BOOT_ELF" bitstream \
-    >"$tmp/bs2.log" 2>&1
-rc=$?
-[ $rc -ne 0 ] && grep -q "has no FPGA" "$tmp/bs2.log"
+make_refuses bs2 "has no FPGA" BOARD=qemu-virt BITSTREAM="$BOOT_ELF" bitstream
 check $? "make bitstream BOARD=qemu-virt: clear message, exit $rc"
 
 # The boards' real adapters, absent here: the unchanged `make flash` fails cleanly. Skipped when
@@ -262,10 +250,7 @@ if grep -qs '^0403$' /sys/bus/usb/devices/*/idVendor; then
     ok "real adapters # skip: an FTDI device is connected"
 else
     for b in $BOARDS; do
-        ${MAKE:-make} -s --no-print-directory O="$O" BOARD="$b" FLASH_ELF="$BOOT_ELF" flash \
-            >"$tmp/real-$b.log" 2>&1
-        rc=$?
-        [ $rc -ne 0 ] && grep -q 'no JTAG adapter' "$tmp/real-$b.log"
+        make_refuses "real-$b" 'no JTAG adapter' BOARD="$b" FLASH_ELF="$BOOT_ELF" flash
         check $? "$b: make flash with the board's own adapter absent: clear message, exit $rc"
     done
 fi
