@@ -113,10 +113,12 @@ segments_match() {
     }
 }
 
-# boot_dump DUMP PC: QEMU starts paused with DUMP in RAM and the pc at PC, then continues.
+# boot_dump DUMP PC [SECONDS]: QEMU starts paused with DUMP in RAM and the pc at PC, then the
+# monitor continues it; the UART goes to $tmp/uart.log. Exit: the guest's (semihosting), 124
+# when it was still running after SECONDS.
 boot_dump() {
-    printf 'cont\n' | timeout 30 "$QEMU" -machine virt -m 128M -bios none -display none \
-        -monitor stdio -serial "file:$tmp/uart.log" -S \
+    printf 'cont\n' | timeout "${3:-30}" "$QEMU" -machine virt -m 128M -bios none -display none \
+        -monitor stdio -serial "file:$tmp/uart.log" -S -icount shift=0,sleep=off \
         -semihosting-config enable=on,target=native \
         -device "loader,file=$1,addr=$RAM_BASE,force-raw=on" \
         -device "loader,addr=$2,cpu-num=0" >/dev/null 2>"$tmp/qemu.err"
@@ -163,6 +165,30 @@ for b in $BOARDS; do
     openocd -f "boards/$b/openocd.cfg" -c shutdown >"$tmp/parse.log" 2>&1
     check $? "$b: boards/$b/openocd.cfg parses (openocd -f ... -c shutdown)"
 done
+
+# --- the real firmware (qemu-virt build) through the model boots like the ELF itself --------
+fw=$BUILD/firmware.elf
+if [ -f "$fw" ]; then
+    bytes=$(${CROSS}size "$fw" | awk 'NR == 2 { print $1 + $2 }')
+    if [ "$bytes" -gt $((192 * 1024)) ]; then
+        ok "firmware.elf through the model # skip: $bytes bytes, ~$((bytes / 11000)) s over bitbang"
+    else
+        flash_model fw arty-a7 "$fw" --tap xc7 --ram "$RAM_BASE:$RAM_SIZE"
+        [ $rc -eq 0 ] && segments_match "$fw" "$tmp/fw.bin"
+        check $? "firmware.elf ($bytes bytes) loads and verifies through the model"
+        # The firmware serves its link forever: compare its first 3 s (fixed instruction
+        # counts with -icount) of UART output booted from the dump and booted from the ELF.
+        boot_dump "$tmp/fw.bin" "$(stat_of fw resume_pc)" 3
+        mv "$tmp/uart.log" "$tmp/uart-jtag.log"
+        timeout 3 "$QEMU" -machine virt -m 128M -bios none -display none -monitor none \
+            -serial "file:$tmp/uart-elf.log" -icount shift=0,sleep=off \
+            -semihosting-config enable=on,target=native -kernel "$fw" >/dev/null 2>&1
+        n1=$(wc -c <"$tmp/uart-jtag.log") n2=$(wc -c <"$tmp/uart-elf.log")
+        n=$((n1 < n2 ? n1 : n2))
+        [ "$n" -gt 0 ] && cmp -s -n "$n" "$tmp/uart-jtag.log" "$tmp/uart-elf.log"
+        check $? "firmware.elf loaded over JTAG boots in QEMU and says what the ELF says ($n bytes compared)"
+    fi
+fi
 
 # --- each board's own build: links for its ISA, fits its memory, integer only, flashes ------
 sym() { ${CROSS}nm "$1" | awk -v s="$2" '$3 == s { print "0x" $1 }'; }
