@@ -74,7 +74,7 @@ stat_of() { sed -n "s/^$2=//p" "$tmp/$1.stats"; }
 
 # flash_via_model NAME BOARD ELF: the same `make flash` a user runs, adapter swapped.
 flash_via_model() {
-    JTAG_MODEL_SOCKET=$tmp/$1.sock ${MAKE:-make} -s --no-print-directory O="$O" BOARD="$2" \
+    JTAG_MODEL_SOCKET=$tmp/$1.sock OPENOCD_TIMEOUT=60 ${MAKE:-make} -s --no-print-directory O="$O" BOARD="$2" \
         FLASH_ELF="$3" OPENOCD_ADAPTER=tests/jtag/remote_bitbang.cfg flash >"$tmp/$1.log" 2>&1
 }
 
