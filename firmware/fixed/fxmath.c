@@ -225,8 +225,8 @@ fx_atan2(int32_t y, int32_t x)
     mx = (uint64_t)(xx > (yy < 0 ? -yy : yy) ? xx : (yy < 0 ? -yy : yy));
     sh = q_clz64(mx) - 35;
     if (sh >= 0) {
-        xx <<= sh;
-        yy <<= sh;
+        xx *= (int64_t)1 << sh;          /* multiply: a left shift of a negative is UB */
+        yy *= (int64_t)1 << sh;
     } else {
         xx >>= -sh;
         yy >>= -sh;

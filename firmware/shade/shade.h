@@ -111,7 +111,7 @@ int shade_light_set(struct shade_light *lt, const int32_t dir[3]);
 struct shade_vertex {
     q12_4_t x, y;    /* Q12.4 pixels, y down, pixel (i, j) centred at (i + 0.5, j + 0.5)    */
     uint32_t z;      /* depth Q0.32 (the rasterizer keeps its top 24 bits), smaller nearer */
-    q1_14_t n[3];    /* normal Q1.14, any length (normalized here)                        */
+    q1_14_t n[3];    /* normal Q1.14, ~unit (the host normalizes; zero means "toward V")  */
     uint8_t rgb[3];  /* vertex colour, used only by SHADE_VERTEX                           */
 };
 
@@ -147,17 +147,21 @@ struct shade_ctx {
 void shade_ctx_init(struct shade_ctx *ctx);
 void shade_stats_reset(struct shade_ctx *ctx);
 
-/* The command sink of firmware/setup/setup.h (triangle setup, spans, PIXELS writer). */
-struct setup_sink;
+struct rast_dev;
+struct setup_cfg;
 
 /*
- * Shade one screen-space triangle with ctx->method / ctx->brdf and emit its rasterizer commands
- * into out. Either winding is accepted; zero-area triangles are culled before any division.
- * Returns 0 (drawn or culled: see ctx->last), or a negative errno from firmware/setup
- * (e.g. -ENOSPC when the command ring is full: nothing of this triangle was lost silently,
- * the caller may retry after draining), or -EINVAL for a bad method/brdf id.
+ * Shade one screen-space triangle with ctx->method / ctx->brdf and queue its rasterizer
+ * commands on dev through firmware/setup (TRI for vertex/flat/gouraud/highlight, PIXELS spans
+ * for the CPU methods; the caller rings the doorbell). cfg: scissor, culling, traversal mode and
+ * z flags as setup_triangle() takes them (PIXELS spans are not z-tested by the rasterizer).
+ * Zero-area and back-facing (per cfg) triangles are culled before any division.
+ * Returns 0 (drawn or culled: see ctx->last), -EINVAL for a bad method/brdf id, -ERANGE for a
+ * vertex outside Q12.4, or a negative errno from the driver (-EAGAIN ring full, -EIO device
+ * stopped); the triangle may then be partly queued.
  */
 int shade_triangle(struct shade_ctx *ctx, const struct shade_material *mat,
-                   const struct shade_vertex v[3], struct setup_sink *out);
+                   const struct shade_vertex v[3], struct rast_dev *dev,
+                   const struct setup_cfg *cfg);
 
 #endif /* FIRMWARE_SHADE_SHADE_H */

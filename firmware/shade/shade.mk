@@ -1,0 +1,9 @@
+# firmware/shade/shade.mk: the fixed-point library and the shading kernels (linked into the
+# firmware; the host's `render --model` path links $(SHADE_SRC) as well).
+SHADE_SRC := firmware/fixed/fxmath.c firmware/fixed/tables.c \
+             firmware/shade/names.c firmware/shade/state.c firmware/shade/brdf.c \
+             firmware/shade/eval.c firmware/shade/gouraud_sw.c firmware/shade/phong.c \
+             firmware/shade/slerp.c firmware/shade/segments.c firmware/shade/bisection.c \
+             firmware/shade/bishop_weimer.c firmware/shade/highlight.c firmware/shade/plan.c \
+             firmware/shade/tri.c
+FW_SRC += $(SHADE_SRC)

@@ -1,0 +1,52 @@
+/*
+ * firmware/shade/tri.h - internal interfaces between the triangle driver (tri.c) and the
+ * per-triangle methods: highlight splitting (highlight.c), the adaptive plan (plan.c) and
+ * Bishop-Weimer (bishop_weimer.c). Not part of the public API (shade.h).
+ */
+#ifndef FIRMWARE_SHADE_TRI_H
+#define FIRMWARE_SHADE_TRI_H
+
+#include <stdint.h>
+
+#include "firmware/setup/setup.h"
+#include "firmware/shade/eval.h"
+#include "firmware/shade/shade.h"
+
+/* One triangle being shaded. */
+struct tri_job {
+    struct shade_env env;
+    const struct shade_vertex *v;     /* the caller's vertices */
+    int32_t nu[3][3];                 /* unit vertex normals, Q2.30 */
+    struct rast_dev *dev;
+    const struct setup_cfg *cfg;
+    struct shade_tri_stats *st;
+};
+
+/* Queue one TRI with the given (already lit) vertex colours at positions xy (Q12.4) and depth z
+ * (24 bit). Returns 0 (queued, culled or clipped away) or a negative errno. */
+int tri_emit_rgb(struct tri_job *j, const int32_t xy[3][2], const uint32_t z[3],
+                 const uint8_t rgb[3][3]);
+
+/* Highlight-preserving Gouraud (METHODS 4): split at the edge maxima t1..t3, TRIs. */
+int highlight_draw(struct tri_job *j);
+
+/* Bishop-Weimer (2nd-order Taylor of N.L/|N| and N.H/|N| about the centroid), PIXELS.
+ * Returns 0, -errno, or BW_FALLBACK (nothing queued) when the normal spread is too large for
+ * the expansion; the caller then uses phong. */
+#define BW_FALLBACK 1
+int bishop_weimer_draw(struct tri_job *j);
+
+/* The adaptive plan (METHODS 11): which method to use for this triangle. */
+enum shade_method plan_choose(const struct tri_job *j);
+
+/*
+ * Highlight tests of METHODS 11 with cap cos^2(gamma0) = (1 - cap_lambda)^2 (Q2.30):
+ * bit 0: a vertex is inside the cap; bit 1: an edge arc reaches it; bit 2: H lies inside the
+ * spherical triangle of the vertex normals. 0: no highlight anywhere on the triangle.
+ */
+#define PLAN_HL_VERTEX 1u
+#define PLAN_HL_EDGE   2u
+#define PLAN_HL_INSIDE 4u
+unsigned plan_highlight_tests(const int32_t nu[3][3], const int32_t h[3], q2_30_t cap_lambda);
+
+#endif /* FIRMWARE_SHADE_TRI_H */
