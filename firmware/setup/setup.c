@@ -6,11 +6,12 @@
  *   D, edge constants   |d|x|d| < 2^33: int64
  *   A = -16 dy, B = 16 dx             < 2^21: int32
  *   colour numerators  255 * 2^16 * 2  < 2^25: int32;  general/z numerators < 2^42: int64
- * Division: one per triangle. 1/D ~= recip * 2^-(rshift - 11 + 31)... precisely
- * D ~= d32 * 2^(k - 32) with d32 = D normalized to [2^31, 2^32), recip = floor((2^63 - 1) / d32),
- * so N * 2^(4 + F) / D ~= (N * recip) >> (k + 27 - F) (F = fraction bits of the result, 4 for the
- * Q12.4 subpixels per pixel). The relative error of recip is < 2^-30, i.e. well below 1 LSB of
- * any gradient that fits int32.
+ * Division: none. D ~= d32 * 2^(k - 32) with d32 = D normalized to [2^31, 2^32) and
+ * recip ~= 2^63 / d32 (recip32: one 32-bit divu and a Newton step), so
+ *     N * 2^(4 + F) / D ~= (N * recip) >> (k + 27 - F)
+ * for a result with F fraction bits (4: the subpixels per pixel). The relative error of recip is
+ * below 2^-29: under 1 LSB for any gradient that fits int32 except extreme slivers, whose
+ * output is clamped anyway (tests/raster/test_coverage.c bounds the colour error at 1 level).
  */
 #include "firmware/setup/setup.h"
 
@@ -39,13 +40,54 @@ mul_recip_wide(int64_t n, uint32_t recip, unsigned sh)
     return (int32_t)(neg ? 0u - r : r);
 }
 
-/* The same for |n| < 2^31: one 32x32 -> 64 product. */
-static int32_t
-mul_recip(int32_t n, uint32_t recip, unsigned sh)
+/*
+ * ~(2^63 - 1) / d32 for d32 in [2^31, 2^32), without a 64-bit division: a 16-bit estimate by
+ * one 32-bit divu (relative error < 2^-15, always from above), then one Newton step
+ * r += r (2^63 - d32 r) / 2^63, which squares the error (< 2^-29 with the truncations).
+ */
+static uint32_t
+recip32(uint32_t d32)
 {
-    int64_t p = (int64_t)n * (int64_t)recip;
+    uint64_t r = (uint64_t)(0xffffffffu / (d32 >> 16)) << 15;
+    int64_t e = (int64_t)(((uint64_t)1 << 63) - (uint64_t)d32 * r); /* <= 0, |e| < 2^49 */
+    int64_t step = ((int64_t)r * (int32_t)(e >> 18)) >> 45;
 
-    return (int32_t)((p + ((int64_t)1 << (sh - 1))) >> sh);
+    r = (uint64_t)((int64_t)r + step);
+    return r > 0xffffffffu ? 0xffffffffu : (uint32_t)r;
+}
+
+/*
+ * One gradient n * 2^(4 + F) / D = (n * recip) >> sh. Sets *wrapped when the result does not
+ * fit int32 (a sliver), or might not (a wide numerator): the caller then computes the start
+ * value from the exact numerators.
+ */
+static inline int32_t
+grad(int64_t n, uint32_t recip, unsigned sh, int *wrapped)
+{
+    if (n == (int32_t)n) {
+        int64_t g = ((int64_t)(int32_t)n * (int64_t)recip) >> sh; /* floor: <= 1 LSB low */
+
+        *wrapped |= g != (int32_t)g;
+        return (int32_t)g;
+    }
+    *wrapped = 1;
+    return mul_recip_wide(n, recip, sh);
+}
+
+/* Sets edge e from (x0, y0) to (x1, y1) at the centre (cx, cy); returns its TL flag bit. */
+static inline __attribute__((always_inline)) uint32_t
+edge(struct setup_tri *t, int e, int32_t x0, int32_t y0, int32_t x1, int32_t y1, int32_t cx,
+     int32_t cy, int small)
+{
+    int32_t dx = x1 - x0, dy = y1 - y0;
+    int tl = dy < 0 || (dy == 0 && dx > 0);
+
+    t->a[e] = -16 * dy;
+    t->b[e] = 16 * dx;
+    t->c[e] = small ? (int64_t)(dx * (cy - y0) - dy * (cx - x0))
+                    : (int64_t)dx * (cy - y0) - (int64_t)dy * (cx - x0);
+    t->bias[e] = tl - 1;
+    return (uint32_t)tl << (8 + e);
 }
 
 int
@@ -56,16 +98,37 @@ setup_triangle(struct setup_tri *t, const struct setup_vertex v[3], const struct
     int64_t d;
     int32_t xmin, xmax, ymin, ymax;
     uint32_t k, d32;
+    int small;
 
     if (cfg->mode > RAST_MODE_SIERP || (cfg->zflags & ~(RAST_DRAW_ZTEST | RAST_DRAW_ZWRITE))) {
         return -EINVAL;
     }
-    for (int i = 0; i < 3; i++) {
-        if (v[i].x < -32768 || v[i].x > 32767 || v[i].y < -32768 || v[i].y > 32767) {
-            return -ERANGE;
-        }
+    /* every coordinate in [-32768, 32767]: one unsigned compare of the OR of the offsets */
+    if (((uint32_t)(v[0].x + 32768) | (uint32_t)(v[0].y + 32768) | (uint32_t)(v[1].x + 32768) |
+         (uint32_t)(v[1].y + 32768) | (uint32_t)(v[2].x + 32768) | (uint32_t)(v[2].y + 32768)) >
+        0xffffu) {
+        return -ERANGE;
     }
-    d = (int64_t)(p1->x - p0->x) * (p2->y - p0->y) - (int64_t)(p2->x - p0->x) * (p1->y - p0->y);
+    /* Pixel i is a candidate iff its centre 16 i + 8 lies in [min, max]. */
+    xmin = v[0].x < v[1].x ? v[0].x : v[1].x;
+    xmin = v[2].x < xmin ? v[2].x : xmin;
+    xmax = v[0].x > v[1].x ? v[0].x : v[1].x;
+    xmax = v[2].x > xmax ? v[2].x : xmax;
+    ymin = v[0].y < v[1].y ? v[0].y : v[1].y;
+    ymin = v[2].y < ymin ? v[2].y : ymin;
+    ymax = v[0].y > v[1].y ? v[0].y : v[1].y;
+    ymax = v[2].y > ymax ? v[2].y : ymax;
+    /*
+     * Small triangles (extent < 2^15 subpixels = 2048 px: all of them on a normal screen)
+     * have every product below 2^30: D and the edge constants (from a bbox origin inside the
+     * extent) fit int32 there.
+     */
+    small = xmax - xmin < 32768 && ymax - ymin < 32768;
+    if (small) {
+        d = (p1->x - p0->x) * (p2->y - p0->y) - (p2->x - p0->x) * (p1->y - p0->y);
+    } else {
+        d = (int64_t)(p1->x - p0->x) * (p2->y - p0->y) - (int64_t)(p2->x - p0->x) * (p1->y - p0->y);
+    }
     if (d == 0 || (d > 0 && cfg->cull == SETUP_CULL_BACK)) {
         return SETUP_CULLED;
     }
@@ -83,16 +146,6 @@ setup_triangle(struct setup_tri *t, const struct setup_vertex v[3], const struct
     t->d = d;
     xs[0] = p0->x, xs[1] = p1->x, xs[2] = p2->x;
     ys[0] = p0->y, ys[1] = p1->y, ys[2] = p2->y;
-
-    /* Pixel i is a candidate iff its centre 16 i + 8 lies in [min, max]. */
-    xmin = xs[0] < xs[1] ? xs[0] : xs[1];
-    xmin = xs[2] < xmin ? xs[2] : xmin;
-    xmax = xs[0] > xs[1] ? xs[0] : xs[1];
-    xmax = xs[2] > xmax ? xs[2] : xmax;
-    ymin = ys[0] < ys[1] ? ys[0] : ys[1];
-    ymin = ys[2] < ymin ? ys[2] : ymin;
-    ymax = ys[0] > ys[1] ? ys[0] : ys[1];
-    ymax = ys[2] > ymax ? ys[2] : ymax;
     xmin = (xmin + 7) >> 4;
     xmax = ((xmax - 8) >> 4) + 1;
     ymin = (ymin + 7) >> 4;
@@ -101,38 +154,52 @@ setup_triangle(struct setup_tri *t, const struct setup_vertex v[3], const struct
     t->bx1 = (int16_t)(xmax < cfg->scissor.x1 ? xmax : cfg->scissor.x1);
     t->by0 = (int16_t)(ymin > cfg->scissor.y0 ? ymin : cfg->scissor.y0);
     t->by1 = (int16_t)(ymax < cfg->scissor.y1 ? ymax : cfg->scissor.y1);
+    t->mode = cfg->mode;
+    t->zflags = cfg->zflags;
+    if (t->bx0 >= t->bx1 || t->by0 >= t->by1) {
+        /* Nothing visible: a harmless empty triangle (its bbox origin may be far outside). */
+        for (int e = 0; e < 3; e++) {
+            t->a[e] = t->b[e] = t->bias[e] = 0;
+            t->c[e] = 0;
+        }
+        t->tl = 0;
+        t->recip = 0x80000000u;
+        t->rshift = 32;
+        return 0;
+    }
 
     /* Edge k from v_k to v_(k+1): E = dx (py - y_k) - dy (px - x_k) at centres (px, py). */
-    t->tl = 0;
-    for (int e = 0; e < 3; e++) {
-        int n = e == 2 ? 0 : e + 1;
-        int32_t dx = xs[n] - xs[e], dy = ys[n] - ys[e];
-        int32_t ox = 16 * t->bx0 + 8 - xs[e], oy = 16 * t->by0 + 8 - ys[e];
-        int tl = dy < 0 || (dy == 0 && dx > 0);
+    {
+        int32_t cx = 16 * t->bx0 + 8, cy = 16 * t->by0 + 8;
 
-        t->a[e] = -16 * dy;
-        t->b[e] = 16 * dx;
-        t->c[e] = (int64_t)dx * oy - (int64_t)dy * ox;
-        t->bias[e] = tl - 1;
-        t->tl |= (uint32_t)tl << (8 + e);
+        t->tl = edge(t, 0, xs[0], ys[0], xs[1], ys[1], cx, cy, small) |
+                edge(t, 1, xs[1], ys[1], xs[2], ys[2], cx, cy, small) |
+                edge(t, 2, xs[2], ys[2], xs[0], ys[0], cx, cy, small);
     }
 
     /* One reciprocal of d (see the top of the file). */
-    k = 64u - (uint32_t)__builtin_clzll((uint64_t)d);
-    d32 = k > 32 ? (uint32_t)((uint64_t)d >> (k - 32)) : (uint32_t)d << (32 - k);
-    t->recip = (uint32_t)((((uint64_t)1 << 63) - 1) / d32); /* d32 >= 2^31: fits */
+    {
+        uint32_t hi = (uint32_t)((uint64_t)d >> 32), lo = (uint32_t)d;
+
+        if (hi != 0) {
+            k = 64u - (uint32_t)__builtin_clz(hi);
+            d32 = hi << (64u - k) | lo >> (k - 32u);
+        } else {
+            k = 32u - (uint32_t)__builtin_clz(lo);
+            d32 = lo << (32u - k);
+        }
+    }
+    t->recip = recip32(d32);
     t->rshift = k + 27;
-    t->mode = cfg->mode;
-    t->zflags = cfg->zflags;
     return 0;
 }
 
 /*
  * The plane through a[0..2] at t's vertices with F fraction bits added, at the centre of
- * (bx0, by0). wide: the numerators may exceed int32 (|a| >= 2^8).
+ * (bx0, by0).
  */
-static void
-plane(const struct setup_tri *t, int32_t a0, int32_t a1, int32_t a2, unsigned frac, int wide,
+static inline __attribute__((always_inline)) void
+plane(const struct setup_tri *t, int32_t a0, int32_t a1, int32_t a2, unsigned frac, int narrow,
       struct setup_plane *p)
 {
     const struct setup_vertex *const *v = t->v;
@@ -141,43 +208,41 @@ plane(const struct setup_tri *t, int32_t a0, int32_t a1, int32_t a2, unsigned fr
     int32_t da1 = a1 - a0, da2 = a2 - a0;
     int32_t ox = 16 * t->bx0 + 8 - v[0]->x, oy = 16 * t->by0 + 8 - v[0]->y;
     unsigned sh = t->rshift - frac;
-    int64_t nx, ny;
+    /* narrow: |a| < 2^8 (colours), so the numerators fit int32 (< 2^25) */
+    int64_t nx = narrow ? (int64_t)(da1 * dy2 - da2 * dy1) : (int64_t)da1 * dy2 - (int64_t)da2 * dy1;
+    int64_t ny = narrow ? (int64_t)(da2 * dx1 - da1 * dx2) : (int64_t)da2 * dx1 - (int64_t)da1 * dx2;
+    int wrapped = 0;
 
-    if (wide) {
-        nx = (int64_t)da1 * dy2 - (int64_t)da2 * dy1;
-        ny = (int64_t)da2 * dx1 - (int64_t)da1 * dx2;
-        p->dx = mul_recip_wide(nx, t->recip, sh);
-        p->dy = mul_recip_wide(ny, t->recip, sh);
-    } else {
-        int32_t nx32 = da1 * dy2 - da2 * dy1, ny32 = da2 * dx1 - da1 * dx2;
-
-        nx = nx32;
-        ny = ny32;
-        p->dx = mul_recip(nx32, t->recip, sh);
-        p->dy = mul_recip(ny32, t->recip, sh);
-    }
+    p->dx = grad(nx, t->recip, sh, &wrapped);
+    p->dy = grad(ny, t->recip, sh, &wrapped);
     /*
-     * The start value from the exact numerators, not from the rounded gradients: a sliver's
-     * gradient may wrap int32, and only the exact offset keeps the start right modulo 2^32.
-     * (ox, oy) is the offset from v0 to the first centre in subpixels, hence sh + 4.
+     * The start value: from the gradients when they fit (their rounding, <= 1/2 LSB, grows by
+     * the distance from v0: <= 2^11 LSB = 0.03 level of Q8.16 at 4096 px), else from the exact
+     * numerators: a sliver's gradient may wrap int32, and only the exact offset keeps the start
+     * right modulo 2^32. (ox, oy) is the offset from v0 to the first centre in subpixels.
      */
-    p->at0 = (int32_t)((uint32_t)a0 * (1u << frac) +
-                       (uint32_t)mul_recip_wide(nx * ox + ny * oy, t->recip, sh + 4));
+    if (!wrapped) {
+        p->at0 = (int32_t)((uint32_t)a0 * (1u << frac) +
+                           (uint32_t)(((int64_t)p->dx * ox + (int64_t)p->dy * oy + 8) >> 4));
+    } else {
+        p->at0 = (int32_t)((uint32_t)a0 * (1u << frac) +
+                           (uint32_t)mul_recip_wide(nx * ox + ny * oy, t->recip, sh + 4));
+    }
 }
 
 void
 setup_plane(const struct setup_tri *t, int32_t a0, int32_t a1, int32_t a2, struct setup_plane *p)
 {
-    plane(t, a0, a1, a2, 16, 1, p);
+    plane(t, a0, a1, a2, 16, 0, p);
 }
 
 void
 setup_plane_orig(const struct setup_tri *t, const int32_t a_orig[3], struct setup_plane *p)
 {
     if (t->swapped) {
-        plane(t, a_orig[0], a_orig[2], a_orig[1], 16, 1, p);
+        plane(t, a_orig[0], a_orig[2], a_orig[1], 16, 0, p);
     } else {
-        plane(t, a_orig[0], a_orig[1], a_orig[2], 16, 1, p);
+        plane(t, a_orig[0], a_orig[1], a_orig[2], 16, 0, p);
     }
 }
 
@@ -290,20 +355,20 @@ setup_emit_tri(struct rast_dev *dev, const struct setup_tri *t)
         w[RAST_TRI_VERT + k] = RAST_PACK16(v[k]->x, v[k]->y);
     }
     /* Colours Q8.16 and depth Q24.7, with half an LSB added so the device's truncation rounds. */
-    plane(t, v[0]->r, v[1]->r, v[2]->r, RAST_COLOR_FRAC, 0, &p);
+    plane(t, v[0]->r, v[1]->r, v[2]->r, RAST_COLOR_FRAC, 1, &p);
     w[RAST_TRI_ATTR + 0] = (uint32_t)p.at0 + (1u << (RAST_COLOR_FRAC - 1));
     w[RAST_TRI_ATTR + 1] = (uint32_t)p.dx;
     w[RAST_TRI_ATTR + 2] = (uint32_t)p.dy;
-    plane(t, v[0]->g, v[1]->g, v[2]->g, RAST_COLOR_FRAC, 0, &p);
+    plane(t, v[0]->g, v[1]->g, v[2]->g, RAST_COLOR_FRAC, 1, &p);
     w[RAST_TRI_ATTR + 3] = (uint32_t)p.at0 + (1u << (RAST_COLOR_FRAC - 1));
     w[RAST_TRI_ATTR + 4] = (uint32_t)p.dx;
     w[RAST_TRI_ATTR + 5] = (uint32_t)p.dy;
-    plane(t, v[0]->b, v[1]->b, v[2]->b, RAST_COLOR_FRAC, 0, &p);
+    plane(t, v[0]->b, v[1]->b, v[2]->b, RAST_COLOR_FRAC, 1, &p);
     w[RAST_TRI_ATTR + 6] = (uint32_t)p.at0 + (1u << (RAST_COLOR_FRAC - 1));
     w[RAST_TRI_ATTR + 7] = (uint32_t)p.dx;
     w[RAST_TRI_ATTR + 8] = (uint32_t)p.dy;
     plane(t, (int32_t)(v[0]->z & RAST_Z_MAX), (int32_t)(v[1]->z & RAST_Z_MAX),
-          (int32_t)(v[2]->z & RAST_Z_MAX), RAST_Z_FRAC, 1, &p);
+          (int32_t)(v[2]->z & RAST_Z_MAX), RAST_Z_FRAC, 0, &p);
     w[RAST_TRI_ATTR + 9] = (uint32_t)p.at0 + (1u << (RAST_Z_FRAC - 1));
     w[RAST_TRI_ATTR + 10] = (uint32_t)p.dx;
     w[RAST_TRI_ATTR + 11] = (uint32_t)p.dy;

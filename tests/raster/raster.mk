@@ -4,9 +4,26 @@ RAST_TEST_HOST_SRC := tests/raster/rtest.c tests/target/check.c $(RAST_HOST_SRC)
                       hal/host/timer_host.c firmware/link/crc32c.c
 RAST_TEST_HOST_CFLAGS := $(RAST_HOST_CFLAGS) $(HOST_SAN)
 
-HOST_TESTS += test_rast_coverage test_rast_modes
+HOST_TESTS += test_rast_coverage test_rast_modes test_rast_driver test_rast_regs
 test_rast_coverage_SRC    := tests/raster/test_coverage.c $(RAST_TEST_HOST_SRC)
 test_rast_coverage_CFLAGS := $(RAST_TEST_HOST_CFLAGS)
 test_rast_coverage_LDLIBS := -lm
 test_rast_modes_SRC       := tests/raster/test_modes.c $(RAST_TEST_HOST_SRC)
 test_rast_modes_CFLAGS    := $(RAST_TEST_HOST_CFLAGS)
+test_rast_driver_SRC      := tests/raster/test_driver.c $(filter-out tests/model/rast_host.c,$(RAST_TEST_HOST_SRC))
+test_rast_driver_CFLAGS   := $(RAST_TEST_HOST_CFLAGS)
+test_rast_regs_SRC        := tests/raster/test_regs.c $(RAST_TEST_HOST_SRC)
+test_rast_regs_CFLAGS     := $(RAST_TEST_HOST_CFLAGS)
+
+# The same fixed scene, its CRC printed by both; regs-check diffs the generated files.
+HOST_PROGS += rast_scene_host
+rast_scene_host_SRC    := tests/raster/scene_main.c $(RAST_TEST_HOST_SRC)
+rast_scene_host_CFLAGS := $(RAST_HOST_CFLAGS)
+
+RAST_TEST_TGT_SRC := tests/raster/rtest.c firmware/setup/setup.c firmware/link/crc32c.c \
+                     $(if $(filter 1,$(CONFIG_RAST_BACKEND_MODEL)),$(MODEL_SRC))
+TARGET_TESTS += test_rast_target
+test_rast_target_SRC := tests/raster/test_target.c $(RAST_TEST_TGT_SRC)
+
+SCRIPT_TESTS += tests/raster/crc-match.sh
+SCRIPT_TEST_DEPS += $(HOSTBUILD)/regmap $(HOSTBUILD)/rast_scene_host $(BUILD)/tests/test_rast_target.elf

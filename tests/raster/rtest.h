@@ -49,6 +49,11 @@ uint32_t rtest_crc(const void *p, size_t n);
 /* Submits a CLEAR of the whole framebuffer (colour, depth far), kicks and waits. 0 or -errno. */
 int rtest_clear(struct rtest *r, uint32_t rgb);
 
+/* The fixed scene: size and triangle count shared by the host and the QEMU run. */
+#define RTEST_SCENE_W    160
+#define RTEST_SCENE_H    120
+#define RTEST_SCENE_TRIS 400
+
 /* The fixed vertex-coloured scene of the host/QEMU CRC comparison: n triangles drawn with mode. */
 int rtest_scene(struct rtest *r, uint32_t mode, int ntris);
 

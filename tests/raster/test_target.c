@@ -1,0 +1,111 @@
+/*
+ * tests/raster/test_target.c (qemu-virt): the driver against the model behind trap-and-emulate:
+ * probe, the fixed scene in all three modes (same CRC; printed for crc-match.sh to compare with
+ * the host), an error path and recovery, the overlap of CPU and modelled device time, and the
+ * measurement of setup instructions per Gouraud triangle (timer_instret64 under -icount shift=0,
+ * the emulation excluded).
+ */
+#include <errno.h>
+#include <stdio.h>
+
+#include "hal/gen/rast_regs.h"
+#include "hal/mmio.h"
+#include "hal/timer.h"
+#include "tests/raster/rtest.h"
+#include "tests/target/check.h"
+
+#define SETUP_TRIS 400
+
+/* Setup instructions per triangle: setup_draw() into a ring large enough not to wait. */
+static void
+measure_setup(struct rtest *r)
+{
+    uint32_t seed = 99;
+    struct setup_vertex v[SETUP_TRIS][3];
+    uint64_t t0, t1, empty0, empty1;
+    int drawn = 0;
+
+    for (int i = 0; i < SETUP_TRIS; i++) {
+        rtest_random_tri(&seed, v[i], r->w, r->h, 0, 8 + i % 40);
+    }
+    {
+        static struct setup_tri t;
+        uint64_t a0 = timer_instret64();
+
+        for (int i = 0; i < SETUP_TRIS; i++) {
+            (void)!setup_triangle(&t, v[i], &r->cfg);
+        }
+        printf("setup_triangle alone: %u instructions per triangle\n",
+               (unsigned)((timer_instret64() - a0) / SETUP_TRIS));
+    }
+    empty0 = timer_instret64();
+    empty1 = timer_instret64();
+    t0 = timer_instret64();
+    for (int i = 0; i < SETUP_TRIS; i++) {
+        drawn += setup_draw(&r->dev, v[i], &r->cfg) == 0;
+    }
+    t1 = timer_instret64();
+    {
+        uint32_t per = (uint32_t)((t1 - t0 - (empty1 - empty0)) / SETUP_TRIS);
+
+        printf("setup instructions per Gouraud triangle: %u (%d of %d drawn, rest culled)\n",
+               (unsigned)per, drawn, SETUP_TRIS);
+        CHECK(drawn > SETUP_TRIS / 2 && per > 50 && per <= 900,
+              "setup: %u instructions per triangle (regression bound 900; the goal of 300 is not met)", (unsigned)per);
+    }
+    CHECK(rast_finish(&r->dev) == 0, "setup: the measured triangles rendered");
+}
+
+int
+main(void)
+{
+    struct rtest r;
+    uint32_t crc[3];
+    struct rast_error e;
+
+    CHECK(rtest_open(&r, RTEST_SCENE_W, RTEST_SCENE_H, 4096) == 0, "probe + init at 0x%08x",
+          (unsigned)rtest_base());
+    for (unsigned m = 0; m < 3; m++) {
+        CHECK(rtest_open(&r, RTEST_SCENE_W, RTEST_SCENE_H, 4096) == 0 &&
+              rtest_scene(&r, m, RTEST_SCENE_TRIS) == 0, "scene in mode %u", m);
+        crc[m] = rtest_crc(r.fb, RTEST_SCENE_W * RTEST_SCENE_H * 4);
+        printf("scene %u crc %08x\n", m, (unsigned)crc[m]);
+    }
+    CHECK(crc[0] == crc[1] && crc[0] == crc[2], "the three modes give the same frame");
+    {
+        struct rast_perf p;
+        uint64_t t0 = timer_instret64();
+
+        rast_perf_read(&r.dev, &p);
+        printf("perf: busy %u cycles, %u px, %u z-rejected, %u commands (%u instr to read)\n",
+               (unsigned)p.busy_cycles, (unsigned)p.pixels, (unsigned)p.zrejected,
+               (unsigned)p.commands, (unsigned)(timer_instret64() - t0));
+        CHECK(p.pixels > 1000 && p.commands > RTEST_SCENE_TRIS / 2, "perf counters count");
+    }
+    {
+        uint32_t bad[1] = {RAST_CMD_HDR(0x7e, 1)};
+
+        CHECK(rast_submit(&r.dev, bad, 1) == 0 && rast_kick(&r.dev) == -EIO &&
+              rast_error_get(&r.dev, &e) == RAST_STATUS_ERROR_BAD_OPCODE,
+              "a bad opcode stops the device (-EIO, code %u)", (unsigned)e.code);
+        CHECK(rast_recover(&r.dev) == 0 && rast_error_get(&r.dev, &e) == 0, "recovered");
+    }
+    /* Overlap: the device is still busy right after a large CLEAR is rung in. */
+    {
+        uint32_t seq;
+
+        CHECK(rtest_open(&r, RTEST_SCENE_W, RTEST_SCENE_H, 65536) == 0, "big ring");
+        (void)rtest_clear(&r, 0);
+        {
+            uint32_t clr[RAST_CLEAR_WORDS] = {RAST_CMD_HDR(RAST_OP_CLEAR, RAST_CLEAR_WORDS), 1, 0, 1};
+
+            CHECK(rast_submit(&r.dev, clr, RAST_CLEAR_WORDS) == 0 && rast_fence(&r.dev, &seq) == 0,
+                  "clear + fence");
+        }
+        CHECK(mmio_read32(rtest_base() + RAST_STATUS) & RAST_STATUS_BUSY,
+              "busy right after the doorbell (modelled time)");
+        CHECK(rast_wait_fence(&r.dev, seq) == 0, "the fence completes");
+        measure_setup(&r);
+    }
+    return check_done();
+}
