@@ -7,7 +7,9 @@
  * a - bc = -d.H + b |d|^2/2. Skip rule: n psi^2 / 8 < delta / (255 ks) (no visible gain, and the
  * ill-conditioned small-psi case). A point is accepted when its exact intensity exceeds both
  * ends by more than 2 delta; accepted points split the triangle into 2, 3 or 4 Gouraud TRIs whose
- * new vertices carry their exact intensity.
+ * new vertices carry their exact intensity. A highlight wholly inside the triangle (H inside the
+ * spherical triangle of the vertex normals, METHODS 11 (c)) has no edge maximum: its peak point
+ * (barycentric weights from the determinants) becomes a vertex of a fan over the (split) edges.
  *
  * Consistency (no T-junction cracks, H15): t, the point and the acceptance depend only on the
  * edge, evaluated from a canonical order of its two vertices (smaller (y, x) first, then the
@@ -183,6 +185,92 @@ emit3(struct tri_job *j, const int32_t (*p[3]), const uint32_t zz[3], const uint
     return tri_emit_rgb(j, xy, z, rgb);
 }
 
+static int64_t
+cross2(int64_t ax, int64_t ay, int64_t bx, int64_t by)
+{
+    return ax * by - ay * bx;
+}
+
+/*
+ * Move the interior point in->xy to the nearest pixel centre if that centre is strictly inside
+ * the triangle, and return in nn the unit lerp normal there (from the vertex normals, like the
+ * per-pixel reference); otherwise keep the point and return H (the peak normal).
+ */
+static void
+snap_inside(struct tri_job *j, int32_t vxy[3][2], struct edge_pt *in, int32_t nn[3])
+{
+    int32_t px = (in->xy[0] & ~15) + 8;
+    int32_t py = (in->xy[1] & ~15) + 8;
+    int64_t d = cross2(vxy[1][0] - vxy[0][0], vxy[1][1] - vxy[0][1], vxy[2][0] - vxy[0][0],
+                       vxy[2][1] - vxy[0][1]);
+    int64_t w1 = cross2(px - vxy[0][0], py - vxy[0][1], vxy[2][0] - vxy[0][0], vxy[2][1] - vxy[0][1]);
+    int64_t w2 = cross2(vxy[1][0] - vxy[0][0], vxy[1][1] - vxy[0][1], px - vxy[0][0], py - vxy[0][1]);
+    int k;
+
+    nn[0] = j->env.lt->h[0];
+    nn[1] = j->env.lt->h[1];
+    nn[2] = j->env.lt->h[2];
+    if (d == 0) {
+        return;
+    }
+    /* barycentrics b1 = w1 / d, b2 = w2 / d; strictly inside iff 0 < b1, b2 and b1 + b2 < 1 */
+    if (d < 0) {
+        d = -d;
+        w1 = -w1;
+        w2 = -w2;
+    }
+    if (w1 <= 0 || w2 <= 0 || w1 + w2 >= d) {
+        return;
+    }
+    {
+        int32_t n[3];
+        int64_t b1 = (w1 << 30) / d;
+        int64_t b2 = (w2 << 30) / d;
+
+        for (k = 0; k < 3; k++) {
+            int64_t n0 = j->v[0].n[k];
+
+            n[k] = (int32_t)(n0 * 65536 + (((j->v[1].n[k] - n0) * b1 + (j->v[2].n[k] - n0) * b2) >> 14));
+        }
+        if (fx_normalize3(n, nn) != 0) {
+            return;
+        }
+        in->xy[0] = px;
+        in->xy[1] = py;
+    }
+}
+
+/* Fan around an interior peak point: per edge (v_k, [p_k], v_k+1, I). */
+static int
+fan(struct tri_job *j, int32_t vxy[3][2], const uint32_t vz[3], uint8_t vrgb[3][3],
+    const struct edge_pt e[3], const struct edge_pt *in)
+{
+    int err = 0;
+    int k;
+
+    for (k = 0; k < 3 && err == 0; k++) {
+        int k1 = (k + 1) % 3;
+
+        if (e[k].ok) {
+            const int32_t *pa[2][3] = {{vxy[k], e[k].xy, in->xy}, {e[k].xy, vxy[k1], in->xy}};
+            const uint32_t za[2][3] = {{vz[k], e[k].z, in->z}, {e[k].z, vz[k1], in->z}};
+            const uint8_t *ca[2][3] = {{vrgb[k], e[k].rgb, in->rgb}, {e[k].rgb, vrgb[k1], in->rgb}};
+
+            err = emit3(j, pa[0], za[0], ca[0]);
+            if (err == 0) {
+                err = emit3(j, pa[1], za[1], ca[1]);
+            }
+        } else {
+            const int32_t *pa[3] = {vxy[k], vxy[k1], in->xy};
+            const uint32_t za[3] = {vz[k], vz[k1], in->z};
+            const uint8_t *ca[3] = {vrgb[k], vrgb[k1], in->rgb};
+
+            err = emit3(j, pa, za, ca);
+        }
+    }
+    return err;
+}
+
 int
 highlight_draw(struct tri_job *j)
 {
@@ -203,6 +291,35 @@ highlight_draw(struct tri_job *j)
     for (k = 0; k < 3; k++) {
         edge_point(j, k, (k + 1) % 3, vrgb[k], vrgb[(k + 1) % 3], &e[k]);
         n += e[k].ok;
+    }
+    {
+        int32_t lam[3];
+
+        if (plan_peak_barycentric(j->nu, j->env.lt->h, lam)) {
+            struct edge_pt in;
+            int32_t nn[3];
+
+            in.xy[0] = in.xy[1] = 0;
+            in.z = 0;
+            for (k = 0; k < 3; k++) {
+                in.xy[0] += (int32_t)(((int64_t)vxy[k][0] * lam[k] + (1 << 29)) >> 30);
+                in.xy[1] += (int32_t)(((int64_t)vxy[k][1] * lam[k] + (1 << 29)) >> 30);
+                in.z += (uint32_t)(((int64_t)vz[k] * lam[k]) >> 30);
+            }
+            /* Snap to the nearest pixel centre when it is inside: that pixel then gets the exact
+             * model at its own normal (Gouraud reproduces vertex values at vertices), so the
+             * highlight's peak pixel is kept to rounding. */
+            snap_inside(j, vxy, &in, nn);
+            lit_u8(j, nn, in.rgb);
+            int vmax = max3(vrgb[0]);
+
+            vmax = max3(vrgb[1]) > vmax ? max3(vrgb[1]) : vmax;
+            vmax = max3(vrgb[2]) > vmax ? max3(vrgb[2]) : vmax;
+            /* accepted like an edge point: visibly above every vertex */
+            if (((int32_t)max3(in.rgb) - vmax) * 65536 > 2 * j->env.delta) {
+                return fan(j, vxy, vz, vrgb, e, &in);
+            }
+        }
     }
     if (n == 0) {
         return tri_emit_rgb(j, vxy, vz, vrgb);

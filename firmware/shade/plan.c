@@ -89,6 +89,43 @@ plan_highlight_tests(const int32_t nu[3][3], const int32_t h[3], q2_30_t cap_lam
     return hits;
 }
 
+int
+plan_peak_barycentric(const int32_t nu[3][3], const int32_t h[3], int32_t lam[3])
+{
+    int64_t d[3];
+    int64_t dm;
+    int64_t sum;
+    int k;
+    int sh = 0;
+
+    d[0] = det3(h, nu[1], nu[2]);
+    d[1] = det3(nu[0], h, nu[2]);
+    d[2] = det3(nu[0], nu[1], h);
+    /* inside iff all three have one sign (then Sum d = det(A, B, C) up to rounding); H must be
+     * on the front of the cone, not the antipode */
+    if (q30_dot3(nu[0], h) <= 0 || !((d[0] > 0 && d[1] > 0 && d[2] > 0) ||
+                                      (d[0] < 0 && d[1] < 0 && d[2] < 0))) {
+        return 0;
+    }
+    dm = 0;
+    for (k = 0; k < 3; k++) {
+        int64_t a = d[k] < 0 ? -d[k] : d[k];
+
+        dm = a > dm ? a : dm;
+    }
+    while ((dm >> sh) >= ((int64_t)1 << 30)) {
+        sh++;
+    }
+    sum = (d[0] >> sh) + (d[1] >> sh) + (d[2] >> sh);
+    if (sum == 0) {
+        return 0;
+    }
+    for (k = 0; k < 3; k++) {
+        lam[k] = (int32_t)(((d[k] >> sh) * ((int64_t)1 << 30)) / sum);
+    }
+    return 1;
+}
+
 enum shade_method
 plan_choose(const struct tri_job *j)
 {

@@ -47,6 +47,10 @@ enum shade_method plan_choose(const struct tri_job *j);
 #define PLAN_HL_VERTEX 1u
 #define PLAN_HL_EDGE   2u
 #define PLAN_HL_INSIDE 4u
+/* When H lies strictly inside the spherical triangle nu (METHODS 11 (c)), the barycentric
+ * weights (Q2.30, sum 1) of the point whose lerp normal is parallel to H: returns 1; else 0. */
+int plan_peak_barycentric(const int32_t nu[3][3], const int32_t h[3], int32_t lam[3]);
+
 unsigned plan_highlight_tests(const int32_t nu[3][3], const int32_t h[3], q2_30_t cap_lambda);
 
 #endif /* FIRMWARE_SHADE_TRI_H */
