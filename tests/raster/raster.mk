@@ -25,5 +25,5 @@ RAST_TEST_TGT_SRC := tests/raster/rtest.c firmware/setup/setup.c firmware/link/c
 TARGET_TESTS += test_rast_target
 test_rast_target_SRC := tests/raster/test_target.c $(RAST_TEST_TGT_SRC)
 
-SCRIPT_TESTS += tests/raster/crc-match.sh
+SCRIPT_TESTS += tests/raster/regs-check.sh tests/raster/crc-match.sh
 SCRIPT_TEST_DEPS += $(HOSTBUILD)/regmap $(HOSTBUILD)/rast_scene_host $(BUILD)/tests/test_rast_target.elf
