@@ -1,0 +1,28 @@
+# host-tools/bench/bench.mk - `make bench` and `make bench-quick` (issue 7, DESIGN.md 8 and 10).
+#
+# The host program build/host/bench writes scene blobs and turns the firmware's results into
+# the reports; the firmware image $(BUILD)/tests/bench_fw.elf (tests/bench/bench.mk) renders
+# them under QEMU; host-tools/bench/run.sh drives the two. Outputs: $(O)/bench/results.csv,
+# report.md, stability.md, stability.csv, pareto.png (bench-quick: $(O)/bench-quick/).
+HOST_PROGS += bench
+bench_SRC = host-tools/bench/main.c host-tools/bench/eval.c host-tools/bench/scenes.c \
+            host-tools/bench/report.c firmware/shade/names.c \
+            host-tools/tristream/mesh.c host-tools/tristream/shapes.c \
+            host-tools/tristream/view.c host-tools/tristream/screen.c \
+            host-tools/tristream/quant.c host-tools/tristream/tool.c $(REF_SRC)
+bench_LDLIBS = -lassimp $(REF_LDLIBS)
+DEPS_PKGS += libassimp-dev assimp-testmodels gnuplot-nox
+
+BENCH_ENV = BENCH=$(HOSTBUILD)/bench FW=$(BUILD)/tests/bench_fw.elf RUNNER=$(RUNNER) QEMU=$(QEMU)
+
+.PHONY: bench bench-quick bench-check-ready
+bench: bench-check-ready $(DEPS_STAMP) $(HOSTBUILD)/bench $(BUILD)/tests/bench_fw.elf
+	$(Q)$(BENCH_ENV) host-tools/bench/run.sh full $(O)/bench
+
+bench-quick: bench-check-ready $(DEPS_STAMP) $(HOSTBUILD)/bench $(BUILD)/tests/bench_fw.elf
+	$(Q)$(BENCH_ENV) host-tools/bench/run.sh quick $(O)/bench-quick
+
+# BENCH_FW_READY is set by tests/bench/bench.mk once the kernels are part of FW_SRC.
+bench-check-ready:
+	$(Q)test -n "$(BENCH_FW_READY)" || { echo "bench: firmware/shade is not in FW_SRC yet:" \
+	    "no bench firmware to run" >&2; exit 1; }
