@@ -400,14 +400,12 @@ build_h16(struct screen *s)
     push(s, p, n, 0.5);
 }
 
-/* H17: the terminator (N.L from +0.8 to -0.2) inside triangles, and sliver edges whose centres
- * lie outside the ideal triangle. */
+/* Normals for which N.L runs from +0.8 (nl) to -0.2 (nr): the terminator between them. */
 static void
-build_h17(struct screen *s)
+terminator_normals(double nl[3], double nr[3])
 {
     struct screen_light l;
-    double perp[3], nl[3], nr[3];
-    double a0 = acos(0.8), a1 = acos(-0.2);
+    double perp[3], a0 = acos(0.8), a1 = acos(-0.2);
     int c;
 
     bench_light(&l);
@@ -419,6 +417,16 @@ build_h17(struct screen *s)
         nl[c] = cos(a0) * l.dir[c] + sin(a0) * perp[c];
         nr[c] = cos(a1) * l.dir[c] + sin(a1) * perp[c];
     }
+}
+
+/* H17: the terminator (N.L from +0.8 to -0.2) inside triangles, and sliver edges whose centres
+ * lie outside the ideal triangle. */
+static void
+build_h17(struct screen *s)
+{
+    double nl[3], nr[3];
+
+    terminator_normals(nl, nr);
     push_quad(s, 2, 2, 62, 40, nl, nr);
     {
         const double p[3][2] = {{2, 44}, {62, 45}, {2, 45.1}};
@@ -433,20 +441,9 @@ build_h17(struct screen *s)
 static void
 build_h18(struct screen *s)
 {
-    struct screen_light l;
-    double perp[3], nl[3], nr[3];
-    double a0 = acos(0.8), a1 = acos(-0.2);
-    int c;
+    double nl[3], nr[3];
 
-    bench_light(&l);
-    perp[0] = -l.dir[2];
-    perp[1] = 0.0;
-    perp[2] = l.dir[0];
-    unit(perp);
-    for (c = 0; c < 3; c++) {
-        nl[c] = cos(a0) * l.dir[c] + sin(a0) * perp[c];
-        nr[c] = cos(a1) * l.dir[c] + sin(a1) * perp[c];
-    }
+    terminator_normals(nl, nr);
     push_quad(s, 0.5, 1, 256.5, 9, nl, nr);
 }
 
