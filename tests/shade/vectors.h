@@ -1,0 +1,32 @@
+/*
+ * tests/shade/vectors.h - deterministic integer-only inputs for the shading kernels, compiled
+ * into the host program shade_vectors_host and the qemu-virt test test_shade_target, so that
+ * tests/shade/crc-match.sh can compare their output CRCs (host and rv32 bit-identical).
+ */
+#ifndef TESTS_SHADE_VECTORS_H
+#define TESTS_SHADE_VECTORS_H
+
+#include <stdint.h>
+
+#include "firmware/shade/span.h"
+
+enum { VEC_GOURAUD, VEC_PHONG, VEC_SLERP, VEC_SEGMENTS, VEC_BISECTION, VEC_KERNELS };
+#define VEC_SPANS 24
+
+extern const char *const vec_kernel_names[VEC_KERNELS];
+
+/* Scene idx (0..3): material with n = 1, 1.5, 40, 1000 and a light. */
+void vec_scene(int idx, struct shade_material *m, struct shade_light *lt);
+
+/* Span i of width w: normals near H, spread up to ~0.6 rad. */
+void vec_span(int i, int w, const struct shade_light *lt, struct shade_span_in *s);
+
+/* Run one kernel (VEC_*) on s into rgb (3 * w bytes). */
+void vec_run_kernel(int kernel, struct shade_env *env, const struct shade_span_in *s,
+                    uint8_t *rgb);
+
+/* CRC-32C of every output byte (and exact-evaluation count) of kernel x brdf over all scenes and
+ * VEC_SPANS spans; buf holds 3 * 160 bytes. */
+uint32_t vec_crc(int kernel, int brdf, uint8_t *buf);
+
+#endif /* TESTS_SHADE_VECTORS_H */

@@ -1,0 +1,24 @@
+/*
+ * tests/shade/vectors_host.c - prints "crc KERNEL BRDF HEX" for every kernel x BRDF of
+ * tests/shade/vectors.c (host build), for crc-match.sh to compare with QEMU's lines.
+ */
+#include <stdio.h>
+
+#include "tests/shade/vectors.h"
+
+static uint8_t buf[3 * 160];
+
+int
+main(void)
+{
+    int k;
+    int b;
+
+    for (k = 0; k < VEC_KERNELS; k++) {
+        for (b = 0; b < SHADE_BRDF_COUNT; b++) {
+            printf("crc %s %s %08lx\n", vec_kernel_names[k], shade_brdf_name(b),
+                   (unsigned long)vec_crc(k, b, buf));
+        }
+    }
+    return 0;
+}
