@@ -4,7 +4,7 @@ RAST_TEST_HOST_SRC := tests/raster/rtest.c tests/target/check.c $(RAST_HOST_SRC)
                       hal/host/timer_host.c firmware/link/crc32c.c
 RAST_TEST_HOST_CFLAGS := $(RAST_HOST_CFLAGS) $(HOST_SAN)
 
-HOST_TESTS += test_rast_coverage test_rast_modes test_rast_driver test_rast_regs
+HOST_TESTS += test_rast_coverage test_rast_modes test_rast_driver test_rast_regs test_rast_mesh
 test_rast_coverage_SRC    := tests/raster/test_coverage.c $(RAST_TEST_HOST_SRC)
 test_rast_coverage_CFLAGS := $(RAST_TEST_HOST_CFLAGS)
 test_rast_coverage_LDLIBS := -lm
@@ -14,6 +14,10 @@ test_rast_driver_SRC      := tests/raster/test_driver.c $(filter-out tests/model
 test_rast_driver_CFLAGS   := $(RAST_TEST_HOST_CFLAGS)
 test_rast_regs_SRC        := tests/raster/test_regs.c $(RAST_TEST_HOST_SRC)
 test_rast_regs_CFLAGS     := $(RAST_TEST_HOST_CFLAGS)
+test_rast_mesh_SRC        := tests/raster/test_mesh.c $(RAST_TEST_HOST_SRC)
+test_rast_mesh_CFLAGS     := $(RAST_TEST_HOST_CFLAGS)
+test_rast_mesh_LDLIBS     := -lassimp -lm
+DEPS_PKGS += libassimp-dev assimp-testmodels
 
 # The same fixed scene, its CRC printed by both; regs-check diffs the generated files.
 HOST_PROGS += rast_scene_host
