@@ -1,0 +1,199 @@
+/*
+ * tests/tristream/fakedev.c - misbehaving "devices" and a noisy line for tristream's bad-input
+ * tests (tests/tristream/run.sh).
+ *
+ *   fakedev tcp silent|garbage|close    listen on 127.0.0.1, print the port, accept once:
+ *                                       silent: read and never answer; garbage: answer with
+ *                                       random bytes (zeros included); close: hang up at once
+ *   fakedev pty silent|garbage          open a pty, print its name (for serial:NAME)
+ *   fakedev proxy PORT EVERY            listen, print the port, forward to 127.0.0.1:PORT and
+ *                                       inject a burst of 1-16 random bytes after every EVERY
+ *                                       bytes, in both directions
+ * Every mode exits after FAKEDEV_SECONDS (default 60) at the latest; never hangs a test.
+ */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+static unsigned long rng = 12345;
+
+static unsigned
+rnd(void)
+{
+    rng = rng * 6364136223846793005ul + 1442695040888963407ul;
+    return (unsigned)(rng >> 33);
+}
+
+static int
+listen_any(void)
+{
+    struct sockaddr_in a;
+    socklen_t len = sizeof(a);
+    int fd = socket(AF_INET, SOCK_STREAM, 0), one = 1;
+
+    memset(&a, 0, sizeof(a));
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof(one));
+    if (fd < 0 || bind(fd, (struct sockaddr *)&a, sizeof(a)) || listen(fd, 1) ||
+        getsockname(fd, (struct sockaddr *)&a, &len)) {
+        perror("fakedev: listen");
+        exit(1);
+    }
+    printf("%d\n", ntohs(a.sin_port));
+    fflush(stdout);
+    return fd;
+}
+
+static int
+connect_port(int port)
+{
+    struct sockaddr_in a;
+    int fd = socket(AF_INET, SOCK_STREAM, 0), one = 1;
+
+    memset(&a, 0, sizeof(a));
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons((uint16_t)port);
+    if (fd < 0 || connect(fd, (struct sockaddr *)&a, sizeof(a))) {
+        perror("fakedev: connect");
+        exit(1);
+    }
+    setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
+    return fd;
+}
+
+/* silent / garbage on fd until the peer goes away. */
+static void
+misbehave(int fd, int garbage)
+{
+    uint8_t buf[512];
+
+    for (;;) {
+        struct pollfd p = {fd, POLLIN, 0};
+        int rc = poll(&p, 1, 10);
+
+        if (rc > 0 && read(fd, buf, sizeof(buf)) <= 0) {
+            return;
+        }
+        if (garbage) {
+            size_t i, n = 1 + rnd() % sizeof(buf);
+
+            for (i = 0; i < n; i++) {
+                buf[i] = (uint8_t)rnd();
+            }
+            if (write(fd, buf, n) < 0 && errno != EAGAIN) {
+                return;
+            }
+        }
+    }
+}
+
+/* Copies what is readable on from to to, with a burst after every `every` bytes. */
+static int
+relay(int from, int to, unsigned every, unsigned *count)
+{
+    uint8_t buf[4096], junk[16];
+    ssize_t n = read(from, buf, sizeof(buf)), i;
+
+    if (n <= 0) {
+        return -1;
+    }
+    for (i = 0; i < n; i++) {
+        if (write(to, &buf[i], 1) != 1) {
+            return -1;
+        }
+        if (++*count % every == 0) {
+            unsigned k, m = 1 + rnd() % sizeof(junk);
+
+            for (k = 0; k < m; k++) {
+                junk[k] = (uint8_t)rnd();
+            }
+            if (write(to, junk, m) != (ssize_t)m) {
+                return -1;
+            }
+        }
+    }
+    return 0;
+}
+
+static void
+proxy(int lfd, int port, unsigned every)
+{
+    int a = accept(lfd, NULL, NULL), b = connect_port(port), one = 1;
+    unsigned up = 0, down = 0;
+
+    setsockopt(a, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
+    for (;;) {
+        struct pollfd p[2] = {{a, POLLIN, 0}, {b, POLLIN, 0}};
+
+        if (poll(p, 2, 1000) < 0) {
+            return;
+        }
+        if ((p[0].revents & (POLLIN | POLLHUP)) && relay(a, b, every, &up)) {
+            return;
+        }
+        if ((p[1].revents & (POLLIN | POLLHUP)) && relay(b, a, every, &down)) {
+            return;
+        }
+    }
+}
+
+int
+main(int argc, char **argv)
+{
+    const char *secs = getenv("FAKEDEV_SECONDS");
+    int fd;
+
+    signal(SIGPIPE, SIG_IGN);
+    alarm(secs ? (unsigned)atoi(secs) : 60u);
+    rng ^= (unsigned long)time(NULL);
+    if (argc == 3 && strcmp(argv[1], "tcp") == 0) {
+        int lfd = listen_any();
+
+        fd = accept(lfd, NULL, NULL);
+        if (strcmp(argv[2], "close") == 0) {
+            close(fd);
+            sleep(1);
+            return 0;
+        }
+        misbehave(fd, strcmp(argv[2], "garbage") == 0);
+        return 0;
+    }
+    if (argc == 3 && strcmp(argv[1], "pty") == 0) {
+        fd = posix_openpt(O_RDWR | O_NOCTTY);
+        if (fd < 0 || grantpt(fd) || unlockpt(fd)) {
+            perror("fakedev: pty");
+            return 1;
+        }
+        /* Hold the slave open ourselves, so the master never reads EIO (no slave) before
+         * tristream opens it. */
+        if (open(ptsname(fd), O_RDWR | O_NOCTTY) < 0) {
+            perror("fakedev: pty slave");
+            return 1;
+        }
+        printf("%s\n", ptsname(fd));
+        fflush(stdout);
+        misbehave(fd, strcmp(argv[2], "garbage") == 0);
+        return 0;
+    }
+    if (argc == 4 && strcmp(argv[1], "proxy") == 0) {
+        int lfd = listen_any();
+
+        proxy(lfd, atoi(argv[2]), (unsigned)atoi(argv[3]) ? (unsigned)atoi(argv[3]) : 1000u);
+        return 0;
+    }
+    fprintf(stderr, "usage: fakedev tcp silent|garbage|close | pty silent|garbage | "
+                    "proxy PORT EVERY\n");
+    return 2;
+}

@@ -1,0 +1,115 @@
+#!/usr/bin/env bash
+# tests/tristream/qemu.sh - tristream against the real firmware in QEMU: `--port qemu`, a
+# firmware started separately with its UART on TCP (the command `make run
+# QEMU_SERIAL=tcp:127.0.0.1:PORT` runs), the serial path over a pty (QEMU -serial pty), a line
+# with garbage bursts injected (fakedev proxy), and a device reset in the middle of a frame
+# (QMP system_reset: the host must replay and lose nothing). Every frame's framebuffer CRC must
+# equal the one `render --model` computes on the host for the same scene.
+set -u
+. "$(dirname "$0")/lib.sh"
+BUILD=${BUILD:-build/qemu-virt}
+FW=$BUILD/firmware.elf
+RUN=boards/qemu-virt/run
+if [ ! -f "$FW" ]; then
+    echo "# $FW does not exist (the firmware app has no sources yet): nothing to test"
+    finish
+fi
+json_field() { sed -nE "s/.*\"$1\": \"?([^\",}]*)\"?.*/\1/p" "$2"; }
+
+# A scene with both record kinds, and a mesh.
+cat >"$WORK/s.tri" <<'TRI'
+size 96 64
+tri  2 2 0.5 255 0 0   90 4 0.5 0 255 0   10 60 0.5 0 0 255
+trin 20 10 0.25 -0.3 -0.2 -1   80 20 0.25 0.4 0 -1   40 62 0.25 0 0.5 -1
+TRI
+SCENES=("$WORK/s.tri" "sphere:24")
+declare -A MODEL_CRC
+for s in "${SCENES[@]}"; do
+    expect_rc 0 "render $s --model" $TS render "$s" --model --json --out "$WORK/m.png"
+    MODEL_CRC[$s]=$(json_field fb_crc "$WORK/out")
+done
+
+for s in "${SCENES[@]}"; do
+    expect_rc 0 "render $s --port qemu" $TS render "$s" --port qemu --firmware "$FW" --json \
+        --out "$WORK/q.png" --timeout 30
+    crc=$(json_field fb_crc "$WORK/out")
+    check "  framebuffer CRC $crc equals the host model's ${MODEL_CRC[$s]}" test "$crc" = "${MODEL_CRC[$s]}"
+done
+check "  frame.png written" test -s "$WORK/q.png"
+
+free_port() { # a free local TCP port (bound by fakedev's listener for a moment)
+    local p; coproc FP { FAKEDEV_SECONDS=1 exec "$FAKEDEV" tcp close; }; read -r -t 5 p <&"${FP[0]}"
+    kill "$FP_PID" 2>/dev/null; wait "$FP_PID" 2>/dev/null; echo "$p"
+}
+start_qemu() { # serial [extra QEMU args]: boots the firmware like `make run`; sets QPID
+    QEMU_SERIAL=$1 "$RUN" "$FW" "${@:2}" >"$WORK/qemu.log" 2>&1 &
+    QPID=$!
+}
+stop_qemu() { kill "$QPID" 2>/dev/null; wait "$QPID" 2>/dev/null; }
+wait_listen() { # port: until QEMU listens (bounded)
+    local i; for i in $(seq 50); do (exec 3<>/dev/tcp/127.0.0.1/$1) 2>/dev/null && return 0; sleep 0.1; done; return 1
+}
+
+# --- TCP to a firmware started separately ------------------------------------------------------
+P=$(free_port)
+start_qemu "tcp:127.0.0.1:$P,server=on,wait=off"
+wait_listen "$P"
+expect_rc 0 "render over tcp:127.0.0.1:$P (make run QEMU_SERIAL=tcp:...)" \
+    $TS render sphere:24 --port tcp:127.0.0.1:$P --json --out "$WORK/t.png" --timeout 30
+crc=$(json_field fb_crc "$WORK/out")
+check "  framebuffer CRC equals the model's" test "$crc" = "${MODEL_CRC[sphere:24]}"
+expect_rc 0 "info over the same firmware (second session)" $TS info --port tcp:127.0.0.1:$P --json
+check "  info reports the protocol" grep -q '"proto": "1\.' "$WORK/out"
+stop_qemu
+
+# --- serial over a pty -----------------------------------------------------------------------------
+start_qemu pty
+for i in $(seq 50); do
+    PTY=$(sed -nE 's/.*char device redirected to (\/dev\/pts\/[0-9]+).*/\1/p' "$WORK/qemu.log")
+    [ -n "$PTY" ] && break; sleep 0.1
+done
+check "QEMU -serial pty printed its pty ($PTY)" test -n "$PTY"
+expect_rc 0 "render over serial:$PTY" $TS render "$WORK/s.tri" --port serial:$PTY --json \
+    --out "$WORK/p.png" --timeout 30
+crc=$(json_field fb_crc "$WORK/out")
+check "  framebuffer CRC equals the model's" test "$crc" = "${MODEL_CRC[$WORK/s.tri]}"
+stop_qemu
+
+# --- garbage on the line ------------------------------------------------------------------------
+P=$(free_port)
+start_qemu "tcp:127.0.0.1:$P,server=on,wait=off"
+wait_listen "$P"
+coproc PROXY { FAKEDEV_SECONDS=60 exec "$FAKEDEV" proxy "$P" 700; }
+read -r -t 5 PP <&"${PROXY[0]}"
+expect_rc 0 "render through a line with a garbage burst every 700 bytes" \
+    $TS render sphere:24 --port tcp:127.0.0.1:$PP --json --out "$WORK/g.png" --timeout 30
+crc=$(json_field fb_crc "$WORK/out")
+check "  framebuffer CRC still equals the model's" test "$crc" = "${MODEL_CRC[sphere:24]}"
+retx=$(json_field retransmissions "$WORK/out")
+check "  the damage was repaired by retransmission ($retx)" test "${retx:-0}" -gt 0
+kill "$PROXY_PID" 2>/dev/null; wait "$PROXY_PID" 2>/dev/null
+stop_qemu
+
+# --- the device resets in the middle of a frame ----------------------------------------------------
+P=$(free_port)
+QP=$(free_port)
+start_qemu "tcp:127.0.0.1:$P,server=on,wait=off" -qmp "tcp:127.0.0.1:$QP,server=on,wait=off"
+wait_listen "$P"
+expect_rc 0 "reference render of sphere:96 --model" $TS render sphere:96 --model --json
+want=$(json_field fb_crc "$WORK/out")
+$TS render sphere:96 --port tcp:127.0.0.1:$P --json -v --timeout 30 >"$WORK/r.json" 2>"$WORK/r.err" &
+TPID=$!
+for i in $(seq 100); do grep -q "link up" "$WORK/r.err" && break; sleep 0.1; done
+sleep 0.5
+exec 5<>/dev/tcp/127.0.0.1/$QP
+printf '{"execute":"qmp_capabilities"}\n{"execute":"system_reset"}\n' >&5
+wait $TPID
+rc=$?
+exec 5>&-
+check "render survives a system_reset mid-frame (exit $rc)" test $rc = 0
+resets=$(json_field device_resets "$WORK/r.json")
+check "  the reset was seen ($resets) and the frame replayed" test "${resets:-0}" -ge 1
+crc=$(json_field fb_crc "$WORK/r.json")
+check "  nothing lost: framebuffer CRC $crc equals the model's $want" test "$crc" = "$want"
+stop_qemu
+finish

@@ -1,0 +1,13 @@
+# tests/tristream/tristream.mk - tests of the host tool: the scene path (host test, ASan/UBSan),
+# the command line's bad-input behaviour against misbehaving fake devices (run.sh), and the
+# real link against the firmware in QEMU over TCP, a pty and `--port qemu` (qemu.sh).
+HOST_TESTS += test_tristream_scene
+test_tristream_scene_SRC    = tests/tristream/test_scene.c $(TRISTREAM_SCENE_SRC) tests/target/check.c
+test_tristream_scene_CFLAGS = $(HOST_SAN)
+test_tristream_scene_LDLIBS = -lassimp -lm
+
+HOST_PROGS += fakedev
+fakedev_SRC := tests/tristream/fakedev.c
+
+SCRIPT_TESTS     += tests/tristream/run.sh tests/tristream/qemu.sh
+SCRIPT_TEST_DEPS += $(HOSTBUILD)/tristream $(HOSTBUILD)/fakedev $(FIRMWARE_ELF)
