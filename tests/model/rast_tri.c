@@ -8,7 +8,8 @@
  *   Sierp.   four units, one per sub-triangle of the midline split (METHODS §2). Each unit has
  *            its own edge constants (the parent edges and the midlines, in doubled units) and
  *            seeds its interpolators from the plane at its own start pixel; the triangle takes
- *            as long as its slowest unit.
+ *            as long as its slowest unit. Where it is valid (even edge vectors, unclipped) the
+ *            paper's replay runs instead: T1 walked, T2/T3 translated, T4 reflected.
  *
  * Every pixel value is S + DX*(x - x0) + DY*(y - y0) modulo 2^32 however it is reached (DDA
  * steps, even/odd streams or per-unit seeds), so all modes give the same framebuffer, bit for
@@ -43,6 +44,7 @@ struct tri {
 struct unit {
     int64_t a[3], b[3];
     int64_t c[3];          /* biased, at (x0, y0): covered iff >= 0 */
+    int64_t br[3];         /* added to c for the dual (bottom-right) mask of the replay */
     int x0, y0, x1, y1;
 };
 
@@ -203,6 +205,8 @@ sierp_units(const struct tri *t, int64_t dd, const struct unit *clip, struct uni
             u[k].a[j] = 2 * (int64_t)t->a[j];
             u[k].b[j] = 2 * (int64_t)t->b[j];
             u[k].c[j] = j == k ? 2 * ej - dd + t->bias[j] : 2 * ej + 2 * t->bias[j];
+            /* The dual mask: w > 0, or w == 0 on a non-top-left edge (in doubled units). */
+            u[k].br[j] = j == k ? -1 - 2 * t->bias[j] : -1 - 4 * t->bias[j];
         }
     }
     for (int j = 0; j < 3; j++) {
@@ -212,6 +216,108 @@ sierp_units(const struct tri *t, int64_t dd, const struct unit *clip, struct uni
         u[3].b[j] = -2 * (int64_t)t->b[j];
         u[3].c[j] = dd - 2 * ej - 1 - t->bias[j];
     }
+}
+
+/*
+ * The replay of the paper (METHODS §2), valid only when it maps pixel centres onto pixel
+ * centres: both edge vectors from v0 even in pixels (multiples of 32 subpixels), the
+ * reflection centre c = v0 + (v1 + v2) / 2 on the pixel-corner lattice (v0 a multiple of 8
+ * subpixels), and nothing clipped (the replayed pixels must land inside the clip rectangle).
+ */
+static int
+replay_valid(const struct tri *t, const struct unit *clip)
+{
+    int32_t ux = t->vx[1] - t->vx[0], uy = t->vy[1] - t->vy[0];
+    int32_t wx = t->vx[2] - t->vx[0], wy = t->vy[2] - t->vy[0];
+    int32_t px[3] = {2 * t->vx[0], 2 * t->vx[1], 2 * t->vx[2]};
+    int32_t py[3] = {2 * t->vy[0], 2 * t->vy[1], 2 * t->vy[2]};
+    struct unit full;
+    struct unit huge = {.x0 = -GUARD_PX, .y0 = -GUARD_PX, .x1 = GUARD_PX, .y1 = GUARD_PX};
+
+    if (((ux | uy | wx | wy) & 31) != 0 || ((t->vx[0] | t->vy[0]) & 7) != 0) {
+        return 0;
+    }
+    unit_box(&full, px, py, &huge);
+    return full.x0 >= clip->x0 && full.x1 <= clip->x1 && full.y0 >= clip->y0 && full.y1 <= clip->y1;
+}
+
+/*
+ * Walks T1 (the unit at v0) only. Its top-left mask, translated by (v1 - v0) / 2 and
+ * (v2 - v0) / 2, gives T2 and T3; its dual mask, reflected through c, gives T4, whose values
+ * are K - V (V affine, so V(c - p) = K - V(p) modulo 2^32). All four run in lockstep: a row
+ * costs max(1, the longer of the two runs).
+ */
+static uint32_t
+replay(struct rast_draw *d, const struct tri *t, const struct unit *u, uint32_t npix[4])
+{
+    int tx[2] = {(t->vx[1] - t->vx[0]) / 32, (t->vx[2] - t->vx[0]) / 32};
+    int ty[2] = {(t->vy[1] - t->vy[0]) / 32, (t->vy[2] - t->vy[0]) / 32};
+    /* pixel index of the reflection: q = (cx - 1) - p with cx = c / 16 */
+    int rx = (2 * t->vx[0] + (t->vx[1] - t->vx[0] + t->vx[2] - t->vx[0]) / 2) / 16 - 1;
+    int ry = (2 * t->vy[0] + (t->vy[1] - t->vy[0] + t->vy[2] - t->vy[0]) / 2) / 16 - 1;
+    uint32_t off[2][RAST_ATTRS], k4[RAST_ATTRS], vr[RAST_ATTRS];
+    int64_t er[3];
+    uint32_t cycles = 0;
+
+    if (u->x0 >= u->x1 || u->y0 >= u->y1) {
+        return 0;
+    }
+    for (int a = 0; a < RAST_ATTRS; a++) {
+        for (int i = 0; i < 2; i++) {
+            off[i][a] = t->dx[a] * (uint32_t)tx[i] + t->dy[a] * (uint32_t)ty[i];
+        }
+        k4[a] = plane_at(t, a, u->x0, u->y0) + plane_at(t, a, rx - u->x0, ry - u->y0);
+        vr[a] = plane_at(t, a, u->x0, u->y0);
+    }
+    for (int k = 0; k < 3; k++) {
+        er[k] = u->c[k];
+    }
+    for (int y = u->y0; y < u->y1; y++) {
+        int64_t e[3] = {er[0], er[1], er[2]};
+        uint32_t v[RAST_ATTRS], w[RAST_ATTRS];
+        uint32_t ntl = 0, nbr = 0;
+
+        for (int a = 0; a < RAST_ATTRS; a++) {
+            v[a] = vr[a];
+        }
+        for (int x = u->x0; x < u->x1; x++) {
+            if (e[0] >= 0 && e[1] >= 0 && e[2] >= 0) {
+                ntl++;
+                emit(d, x, y, v);
+                for (int i = 0; i < 2; i++) {
+                    for (int a = 0; a < RAST_ATTRS; a++) {
+                        w[a] = v[a] + off[i][a];
+                    }
+                    emit(d, x + tx[i], y + ty[i], w);
+                }
+            }
+            if (e[0] + u->br[0] >= 0 && e[1] + u->br[1] >= 0 && e[2] + u->br[2] >= 0) {
+                nbr++;
+                for (int a = 0; a < RAST_ATTRS; a++) {
+                    w[a] = k4[a] - v[a];
+                }
+                emit(d, rx - x, ry - y, w);
+            }
+            for (int k = 0; k < 3; k++) {
+                e[k] += u->a[k];
+            }
+            for (int a = 0; a < RAST_ATTRS; a++) {
+                v[a] += t->dx[a];
+            }
+        }
+        cycles += (ntl > nbr ? ntl : nbr) > 0 ? (ntl > nbr ? ntl : nbr) : 1u;
+        npix[0] += ntl;
+        npix[1] += ntl;
+        npix[2] += ntl;
+        npix[3] += nbr;
+        for (int k = 0; k < 3; k++) {
+            er[k] += u->b[k];
+        }
+        for (int a = 0; a < RAST_ATTRS; a++) {
+            vr[a] += t->dy[a];
+        }
+    }
+    return cycles;
 }
 
 static int
@@ -289,9 +395,17 @@ rast_tri_exec(struct rast_model *m, struct rast_draw *d, const uint32_t *w)
             return -(int)RAST_STATUS_ERROR_BAD_CONFIG;
         }
         sierp_units(&t, dd, &box, u);
-        for (int i = 0; i < 4; i++) {
-            st->unit_cycles[i] = walk(d, &t, &u[i], 1, &st->unit_pixels[i]);
-            slowest = st->unit_cycles[i] > slowest ? st->unit_cycles[i] : slowest;
+        if (replay_valid(&t, &box)) {
+            st->replay = 1;
+            slowest = replay(d, &t, &u[1], st->unit_pixels);
+            for (int i = 0; i < 4; i++) {
+                st->unit_cycles[i] = slowest;
+            }
+        } else {
+            for (int i = 0; i < 4; i++) {
+                st->unit_cycles[i] = walk(d, &t, &u[i], 1, &st->unit_pixels[i]);
+                slowest = st->unit_cycles[i] > slowest ? st->unit_cycles[i] : slowest;
+            }
         }
     } else {
         slowest = walk(d, &t, &box, mode == RAST_MODE_EVENODD ? 2 : 1, &st->unit_pixels[0]);

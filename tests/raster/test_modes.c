@@ -105,7 +105,7 @@ main(void)
 {
     struct rtest r;
     uint32_t seed = 777, px;
-    int bad = 0, n = 0;
+    int bad = 0, n = 0, replays = 0;
     uint32_t crc[3];
 
     CHECK(rtest_open(&r, 128, 112, 8192) == 0, "bring-up 128x112");
@@ -131,8 +131,10 @@ main(void)
             }
         }
         bad += !same_in_all_modes(&r, v);
+        replays += (int)rast_host_model.last_tri.replay;
     }
     CHECK(bad == 0, "H21/H22: %d triangles identical in all modes, units partition (%d not)", n, bad);
+    CHECK(replays > 100, "the Sierpinski replay ran on %d of them (even vectors, unclipped)", replays);
 
     /* H5 (even edge vectors) and H6 (odd): 148 and 149 px, identical in all modes. */
     {
@@ -144,10 +146,12 @@ main(void)
         for (int k = 0; k < 3; k++) {
             h5[k].x += 160, h5[k].y += 160, h6[k].x += 160, h6[k].y += 160; /* off the edge */
         }
-        CHECK(same_in_all_modes(&r, h5), "H5: even vectors identical in all modes");
+        CHECK(same_in_all_modes(&r, h5) && rast_host_model.last_tri.replay,
+              "H5: even vectors: the replay is used, identical in all modes");
         draw_alone(&r, h5, RAST_MODE_SERIAL, &px);
         CHECK(px == 148, "H5: 148 px (%u)", px);
-        CHECK(same_in_all_modes(&r, h6), "H6: odd vectors identical in all modes");
+        CHECK(same_in_all_modes(&r, h6) && !rast_host_model.last_tri.replay,
+              "H6: odd vectors: the replay is refused, per-unit constants identical in all modes");
         draw_alone(&r, h6, RAST_MODE_SERIAL, &px);
         CHECK(px == 149, "H6: 149 px (%u)", px);
     }
