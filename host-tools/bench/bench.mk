@@ -15,12 +15,16 @@ DEPS_PKGS += libassimp-dev assimp-testmodels gnuplot-nox
 
 BENCH_ENV = BENCH=$(HOSTBUILD)/bench FW=$(BUILD)/tests/bench_fw.elf RUNNER=$(RUNNER) QEMU=$(QEMU)
 
-.PHONY: bench bench-quick bench-check-ready
+.PHONY: bench bench-quick bench-check-ready bench-readme
 bench: bench-check-ready $(DEPS_STAMP) $(HOSTBUILD)/bench $(BUILD)/tests/bench_fw.elf
 	$(Q)$(BENCH_ENV) host-tools/bench/run.sh full $(O)/bench
 
 bench-quick: bench-check-ready $(DEPS_STAMP) $(HOSTBUILD)/bench $(BUILD)/tests/bench_fw.elf
 	$(Q)$(BENCH_ENV) host-tools/bench/run.sh quick $(O)/bench-quick
+
+# The README's summary table, from the last `make bench` (a tracked file: commit the result).
+bench-readme:
+	$(Q)host-tools/bench/update-readme.sh $(O)/bench/summary.md host-tools/bench/README.md
 
 # BENCH_FW_READY is set by tests/bench/bench.mk once the kernels are part of FW_SRC.
 bench-check-ready:

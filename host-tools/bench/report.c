@@ -492,6 +492,58 @@ write_report(const struct bench_rows *rows, const char *path, const struct bench
     return 0;
 }
 
+/* ---- summary.md: the table the README shows ---- */
+
+static int
+write_summary(const struct bench_rows *rows, const char *path, const struct bench_facts *fa)
+{
+    static const double want[3] = {10, 100, 1000};
+    const char *labels[64];
+    size_t nl = labels_of(rows, labels, COUNT(labels)), k;
+    FILE *f = fopen(path, "w");
+    int j;
+
+    if (f == NULL) {
+        return tool_error(EXIT_OUTPUT, "%s: %s", path, strerror(errno));
+    }
+    fprintf(f, "| method | CPU instr/px | frame cycles/px | max err n=10 | max err n=100 | "
+               "max err n=1000 | PSNR n=1000 (dB) | peak loss n=1000 |\n"
+               "|---|---|---|---|---|---|---|---|\n");
+    for (k = 0; k < nl; k++) {
+        struct agg a[3];
+
+        for (j = 0; j < 3; j++) {
+            aggregate(rows, labels[k], want[j], &a[j]);
+        }
+        if (a[1].rows == 0 || a[1].pixels == 0) {
+            continue;
+        }
+        fprintf(f, "| %s%s | %.1f | %.1f |", labels[k], is_baseline(labels[k]) ? " (baseline)" : "",
+                a[1].cpu_instr / a[1].pixels, a[1].frame_cycles / a[1].pixels);
+        for (j = 0; j < 3; j++) {
+            if (a[j].rows) {
+                fprintf(f, " %.2f |", a[j].max_err);
+            } else {
+                fputs(" - |", f);
+            }
+        }
+        if (a[2].rows) {
+            put_num(f, a[2].min_psnr, " %.1f");
+            fprintf(f, " | %.2f |\n", a[2].peak_loss);
+        } else {
+            fputs(" - | - |\n", f);
+        }
+    }
+    fprintf(f, "\nCosts at n = 100, summed over the scenes; errors: the worst scene (8-bit levels "
+               "against the exact double reference). %s CPU: %s; %s; frame cycles with CPI = %u. "
+               "Command: `%s`.\n",
+            SUMMARY_NOTE, fa->isa, fa->qemu, fa->cpi, fa->command);
+    if (fclose(f) != 0) {
+        return tool_error(EXIT_OUTPUT, "%s: write failed", path);
+    }
+    return 0;
+}
+
 /* ---- Pareto plot ---- */
 
 static int
@@ -864,6 +916,10 @@ bench_report(const struct bench_rows *rows, const char *dir, const struct bench_
     if (err == 0) {
         snprintf(path, sizeof(path), "%s/stability.md", dir);
         err = write_stability(rows, path, failed);
+    }
+    if (err == 0) {
+        snprintf(path, sizeof(path), "%s/summary.md", dir);
+        err = write_summary(rows, path, f);
     }
     if (err == 0) {
         err = write_pareto(rows, dir);

@@ -5,6 +5,7 @@
  *   report.md      tables, the cheapest method per error level, what dominates each cost,
  *                  the paper's claims and the project's goals next to the measurements
  *   stability.md   H1-H22 with the measured result, the bound and pass/fail
+ *   summary.md     the per-method table of host-tools/bench/README.md (make bench-readme)
  *   pareto.dat, pareto.gp   gnuplot input for pareto.png (the script runs gnuplot)
  */
 #ifndef HOST_TOOLS_BENCH_REPORT_H
