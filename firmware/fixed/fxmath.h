@@ -16,6 +16,7 @@
 #include <stdint.h>
 
 #include "firmware/fixed/q.h"
+#include "firmware/fixed/tables.h"
 
 /* 2 pi in Q2.30 as a 64-bit constant: round(2 pi * 2^30). */
 #define FX_TWO_PI_Q30 6746518852ll
@@ -31,6 +32,25 @@ uint32_t fx_isqrt64(uint64_t x);
  * x == 0 returns 0 with *shift = 0 (callers check for zero first).
  */
 uint32_t fx_rsqrt64(uint64_t x, int newton, int *shift);
+
+/*
+ * 32-bit reciprocal square root for the per-pixel loops: x > 0 (UQ2.30 |N|^2 or any scale).
+ * LUT + one Newton step in 32-bit mulhu arithmetic (each product's high word, so no overflow;
+ * H16). Returns r (UQ1.31, < 2^31) and *half_shift = s/2 with 1/sqrt(x / 2^30) = r 2^(s/2) / 2^31.
+ * Relative error < 2^-15 (tests/shade/test_fixed.c).
+ */
+static inline uint32_t
+fx_rsqrt32(uint32_t x, int *half_shift)
+{
+    int s = q_clz32(x) & ~1;
+    uint32_t m = x << s;                                   /* UQ2.30 mantissa in [1, 4) */
+    uint32_t r = fx_rsqrt_lut[(m >> 24) - 64];              /* UQ1.31 */
+    uint32_t t = q_mulhu(m, q_mulhu(r, r));                /* m r^2, UQ4.28 */
+
+    r = q_mulhu(r, (3u << 28) - t) << 3;                   /* r (3 - m r^2) / 2, UQ1.31 */
+    *half_shift = s >> 1;
+    return r > 0x7fffffffu ? 0x7fffffffu : r;
+}
 
 /*
  * Normalize v (any scale, |v_i| < 2^31) to a Q2.30 unit vector in out.

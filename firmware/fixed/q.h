@@ -105,19 +105,17 @@ q_clamp(int32_t v, int32_t lo, int32_t hi)
     return v;
 }
 
-/* Q8.16 intensity to an 8-bit level: round half up, saturate to [0, 255]. */
+/* Q8.16 intensity to an 8-bit level: round half up, saturate to [0, 255].
+ * Precondition: v < 2^31 - 2^15 (intensities stay below 2^27 here). One compare when in range. */
 static inline uint32_t
 q8_16_to_u8_sat(q8_16_t v)
 {
     int32_t r = q_add_wrap(v, 1 << 15) >> 16;
 
-    if (v > (255 << 16)) {
-        return 255u;
+    if ((uint32_t)r > 255u) {
+        return r < 0 ? 0u : 255u;
     }
-    if (r < 0) {
-        return 0u;
-    }
-    return (uint32_t)(r > 255 ? 255 : r);
+    return (uint32_t)r;
 }
 
 /* Count leading zeros of a non-zero 32-bit value (rv32imac has no clz: a short loop). */

@@ -83,12 +83,15 @@ segment(struct shade_env *env, const struct shade_span_in *s, int j0, int lg, ui
         }
         z = fx_isqrt64(((uint64_t)z + (2u << 30)) << 30);      /* z_{i+1} = sqrt(2 + z_i) */
     }
-    for (k = 0; k < len; k++) {
-        q8_16_t out[3];
+    {
+        struct shade_tail tail;
+        uint8_t *p = rgb + 3 * j0;
 
-        shade_combine(env->m, node_l[k],
-                      brdf_spec(env->m, env->brdf, Q30_ONE - node_h[k]), out);
-        span_put(rgb + 3 * (j0 + k), out);
+        shade_tail_load(&tail, env);
+        for (k = 0; k < len; k++) {
+            shade_tail_pixel(&tail, node_l[k], Q30_ONE - node_h[k], p);
+            p += 3;
+        }
     }
 }
 

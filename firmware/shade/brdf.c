@@ -37,23 +37,6 @@ square_n(q2_30_t v, unsigned times)
 }
 
 static q2_30_t
-spec_table(const struct shade_material *m, q2_30_t lambda)
-{
-    uint32_t pos = (uint32_t)(((uint64_t)(uint32_t)lambda * m->pow_mult) >> m->pow_shift);
-    uint32_t i = pos >> 16;
-    int32_t a;
-    int32_t b;
-
-    if (i >= SHADE_POW_LUT_SIZE) {
-        /* H20: clamp, never wrap; the last entry is the far tail (0 or < e^-16). */
-        return m->pow_lut[SHADE_POW_LUT_SIZE];
-    }
-    a = m->pow_lut[i];
-    b = m->pow_lut[i + 1];
-    return a + (int32_t)(((int64_t)(b - a) * (int32_t)(pos & 0xffffu)) >> 16);
-}
-
-static q2_30_t
 spec_cosk(const struct shade_material *m, q2_30_t lambda)
 {
     /* gamma = 2 asin(sqrt(lambda / 2)) = c (1 + lambda/12 + ...), c = sqrt(2 lambda) */
@@ -133,7 +116,7 @@ spec_poly3(const struct shade_material *m, q2_30_t lambda)
 }
 
 q2_30_t
-brdf_spec(const struct shade_material *m, enum shade_brdf b, q2_30_t lambda)
+brdf_spec_other(const struct shade_material *m, enum shade_brdf b, q2_30_t lambda)
 {
     if (lambda < 0) {
         lambda = 0;                           /* rounding of |N - H|^2 / 2 can't go below 0 */
@@ -145,7 +128,7 @@ brdf_spec(const struct shade_material *m, enum shade_brdf b, q2_30_t lambda)
     case SHADE_BRDF_EXACT:
         return fx_pow_q30(Q30_ONE - lambda, m->p.n);
     case SHADE_BRDF_TABLE:
-        return spec_table(m, lambda);
+        return brdf_spec_table(m, lambda);
     case SHADE_BRDF_COSK:
         return spec_cosk(m, lambda);
     case SHADE_BRDF_SCHLICK:
@@ -185,11 +168,10 @@ brdf_prepare(struct shade_material *m)
 
     /* power table over lambda in [0, min(1, 16/n)] */
     if (n >= (Q16_ONE << POW_U_MAX_LOG2)) {
-        m->pow_mult = (uint32_t)n;
-        m->pow_shift = (uint8_t)(30 - (SHADE_POW_LUT_BITS - POW_U_MAX_LOG2));
+        /* SIZE 2^16 / (16 / n) = n_q16 * SIZE / 16 */
+        m->pow_mult = (uint32_t)n << (SHADE_POW_LUT_BITS - POW_U_MAX_LOG2);
     } else {
-        m->pow_mult = 1;
-        m->pow_shift = (uint8_t)(14 - SHADE_POW_LUT_BITS);
+        m->pow_mult = (uint32_t)1 << (SHADE_POW_LUT_BITS + 16);
     }
     for (i = 0; i <= SHADE_POW_LUT_SIZE; i++) {
         q2_30_t lam;

@@ -22,11 +22,49 @@
 #ifndef FIRMWARE_SHADE_BRDF_H
 #define FIRMWARE_SHADE_BRDF_H
 
+#include <stdint.h>
+
 #include "firmware/fixed/q.h"
 #include "firmware/shade/shade.h"
 
-/* Specular value in [0, 1] (Q2.30) for lambda (Q2.30) with brdf b of material m. */
-q2_30_t brdf_spec(const struct shade_material *m, enum shade_brdf b, q2_30_t lambda);
+/* The table BRDF: linear interpolation in the per-material table (index clamped, H20). */
+static inline q2_30_t
+brdf_table_lookup(const int32_t *lut, uint32_t mult, q2_30_t lambda)
+{
+    /* lambda in [0, 1): lambda << 2 is UQ0.32; pos is the table position in Q.16 */
+    uint32_t pos = q_mulhu((uint32_t)lambda << 2, mult);
+    uint32_t i = pos >> 16;
+    int32_t a;
+
+    if (i >= SHADE_POW_LUT_SIZE) {
+        return lut[SHADE_POW_LUT_SIZE];             /* clamp, never wrap (H20) */
+    }
+    a = lut[i];
+    return a + q_mulh(lut[i + 1] - a, (int32_t)((pos & 0xffffu) << 15)) * 2;
+}
+
+static inline q2_30_t
+brdf_spec_table(const struct shade_material *m, q2_30_t lambda)
+{
+    return brdf_table_lookup(m->pow_lut, m->pow_mult, lambda);
+}
+
+/* Every other BRDF (and the table, for completeness), see the file comment. */
+q2_30_t brdf_spec_other(const struct shade_material *m, enum shade_brdf b, q2_30_t lambda);
+
+/* Specular value in [0, 1] (Q2.30) for lambda (Q2.30) with brdf b of material m. The table
+ * path is inlined into the per-pixel loops; the others are one call. */
+static inline q2_30_t
+brdf_spec(const struct shade_material *m, enum shade_brdf b, q2_30_t lambda)
+{
+    if (b == SHADE_BRDF_TABLE) {
+        if ((uint32_t)lambda >= (uint32_t)Q30_ONE) {
+            return lambda < 0 ? Q30_ONE : 0;         /* rounding below 0, or N.H <= 0 */
+        }
+        return brdf_spec_table(m, lambda);
+    }
+    return brdf_spec_other(m, b, lambda);
+}
 
 /* Internal: fill the per-BRDF constants and the power table of m (called by
  * shade_material_prepare after validation). */

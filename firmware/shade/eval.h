@@ -37,6 +37,62 @@ shade_combine(const struct shade_material *m, q2_30_t d, q2_30_t s, q8_16_t out[
     }
 }
 
+/*
+ * The per-pixel shading tail with the material's constants copied into a local (so that the
+ * byte stores of the output, which may alias anything, do not force reloads every pixel):
+ * load it once per span with shade_tail_load(), then shade_tail_pixel() per pixel.
+ */
+struct shade_tail {
+    q8_16_t amb0, amb1, amb2;
+    uint32_t dif0, dif1, dif2;
+    uint32_t spec;
+    uint32_t pow_mult;
+    const int32_t *lut;
+    const struct shade_material *m;
+    enum shade_brdf brdf;
+};
+
+static inline void
+shade_tail_load(struct shade_tail *t, const struct shade_env *env)
+{
+    const struct shade_material *m = env->m;
+
+    t->amb0 = m->amb[0];
+    t->amb1 = m->amb[1];
+    t->amb2 = m->amb[2];
+    t->dif0 = m->dif[0];
+    t->dif1 = m->dif[1];
+    t->dif2 = m->dif[2];
+    t->spec = m->spec;
+    t->pow_mult = m->pow_mult;
+    t->lut = m->pow_lut;
+    t->m = m;
+    t->brdf = env->brdf;
+}
+
+/* d = N.L and lambda (Q2.30) -> three bytes at rgb. Same arithmetic as shade_combine. */
+static inline void
+shade_tail_pixel(const struct shade_tail *t, q2_30_t d, q2_30_t lambda, uint8_t *rgb)
+{
+    q2_30_t s;
+    uint32_t du = d > 0 ? (uint32_t)d << 1 : 0u;
+    q8_16_t sp;
+
+    if (t->brdf == SHADE_BRDF_TABLE) {
+        if ((uint32_t)lambda >= (uint32_t)Q30_ONE) {
+            s = lambda < 0 ? Q30_ONE : 0;
+        } else {
+            s = brdf_table_lookup(t->lut, t->pow_mult, lambda);
+        }
+    } else {
+        s = brdf_spec_other(t->m, t->brdf, lambda);
+    }
+    sp = (q8_16_t)(q_mulhu(t->spec, s > 0 ? (uint32_t)s << 1 : 0u) >> 6);
+    rgb[0] = (uint8_t)q8_16_to_u8_sat(t->amb0 + (q8_16_t)(q_mulhu(t->dif0, du) >> 6) + sp);
+    rgb[1] = (uint8_t)q8_16_to_u8_sat(t->amb1 + (q8_16_t)(q_mulhu(t->dif1, du) >> 6) + sp);
+    rgb[2] = (uint8_t)q8_16_to_u8_sat(t->amb2 + (q8_16_t)(q_mulhu(t->dif2, du) >> 6) + sp);
+}
+
 /* lambda = |N - H|^2 / 2 for a unit N (Q2.30), in 64 bits. */
 static inline q2_30_t
 shade_lambda(const int32_t n[3], const int32_t h[3])

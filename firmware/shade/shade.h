@@ -75,9 +75,9 @@ struct shade_material {
     uq9_23_t dif[3];         /* C_c * kd, UQ9.23 (used as mulhu(dif, UQ1.31 N.L) >> 6) */
     uq9_23_t spec;           /* 255 * ks, UQ9.23                                       */
     /* table: pow_lut[i] = (1 - lambda_i)^n, lambda_i = i * lambda_max / SIZE, Q2.30, with
-     * lambda_max = min(1, 16 / n); position (Q.16) = (lambda * pow_mult) >> pow_shift */
+     * lambda_max = min(1, 16 / n); position (Q.16) = mulhu(lambda << 2, pow_mult), i.e.
+     * pow_mult = SIZE * 2^16 / lambda_max (<= 2^31 for n <= 1000) */
     uint32_t pow_mult;
-    uint8_t pow_shift;
     int32_t pow_lut[SHADE_POW_LUT_SIZE + 1];
     /* cosk: alpha(n) (UQ8.24, radians per radian), k in {1, 3} */
     uint32_t cosk_alpha;

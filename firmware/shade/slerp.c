@@ -86,7 +86,6 @@ seed(const struct circle *c, angle_t t, angle_t t_half, int32_t s_half, int e, s
 void
 span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
 {
-    const struct shade_material *m = env->m;
     int32_t na[3];
     int32_t nb[3];
     int32_t dif[3];
@@ -154,6 +153,7 @@ span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
         int shift;
         int32_t km;
         struct circle cl[2];
+        struct shade_tail tail;
         const int32_t *vec[2] = {env->lt->l, env->lt->h};
         int v;
         int j0;
@@ -187,6 +187,7 @@ span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
             cl[v].a = (int32_t)((a + (1 << 29)) >> 30);
             cl[v].u = (int32_t)((num * (int64_t)rs) >> (sh - 31));
         }
+        shade_tail_load(&tail, env);
         for (j0 = 0; j0 < w - 1; j0 += SHADE_SLERP_RESTART) {
             int jend = j0 + SHADE_SLERP_RESTART < w - 1 ? j0 + SHADE_SLERP_RESTART : w - 1;
             angle_t t = (angle_t)((phi_ext * (uint64_t)j0 + (1u << 15)) >> 16);
@@ -198,16 +199,21 @@ span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
 
             seed(&cl[0], t, th, s_half, e, &rl);
             seed(&cl[1], t, th, s_half, e, &rh);
-            for (j = j0; j < jend; j++) {
-                q8_16_t out[3];
+            {
+                /* locals, so the byte stores cannot force reloads (they may alias anything) */
+                int32_t xl = rl.x;
+                int32_t dl = rl.dq;
+                int32_t xh = rh.x;
+                int32_t dh = rh.dq;
 
-                shade_combine(m, rl.x, brdf_spec(m, env->brdf, Q30_ONE - rh.x), out);
-                span_put(p, out);
-                p += 3;
-                rl.x += rl.dq >> e;
-                rl.dq -= q_mulh(km, rl.x) >> shift;
-                rh.x += rh.dq >> e;
-                rh.dq -= q_mulh(km, rh.x) >> shift;
+                for (j = j0; j < jend; j++) {
+                    shade_tail_pixel(&tail, xl, Q30_ONE - xh, p);
+                    p += 3;
+                    xl += dl >> e;
+                    dl -= q_mulh(km, xl) >> shift;
+                    xh += dh >> e;
+                    dh -= q_mulh(km, xh) >> shift;
+                }
             }
         }
         {

@@ -55,11 +55,16 @@ test_isqrt(void)
 static void
 test_rsqrt(void)
 {
-    double worst2 = 0, worst1 = 0;
+    double worst2 = 0, worst1 = 0, worst32 = 0;
     int i;
 
     for (i = 0; i < 100000; i++) {
         uint64_t x = (tcheck_rand64() >> (tcheck_rand64() % 63)) | 1;
+
+        if (i & 1) {
+            x >>= 32;
+            x |= 1;
+        }
         int sh;
         uint32_t r2 = fx_rsqrt64(x, 2, &sh);
         double e2 = fabs(ldexp(r2, -sh) * sqrt((double)x) - 1);
@@ -67,10 +72,17 @@ test_rsqrt(void)
         double e1 = fabs(ldexp(r1, -sh) * sqrt((double)x) - 1);
 
         worst2 = fmax(worst2, e2);
+        if ((x >> 32) == 0 && x != 0) {
+            int hs;
+            uint32_t r32 = fx_rsqrt32((uint32_t)x, &hs);
+
+            worst32 = fmax(worst32, fabs(ldexp(r32, hs - 31) * sqrt(x / 1073741824.0) - 1));
+        }
         worst1 = fmax(worst1, e1);
     }
     TCHECK(worst2 < ldexp(1, -29), "test_fixed_rsqrt_2newton_rel_err %.3g < 2^-29", worst2);
     TCHECK(worst1 < ldexp(1, -15), "test_fixed_rsqrt_1newton_rel_err %.3g < 2^-15", worst1);
+    TCHECK(worst32 < ldexp(1, -15), "test_fixed_rsqrt32_rel_err %.3g < 2^-15", worst32);
 }
 
 static double
