@@ -398,12 +398,18 @@ claims(FILE *f, const struct bench_rows *rows)
     }
     aggregate(rows, "phong+cosk", 100, &cosk);
     if (cosk.rows) {
-        /* 3 % of the specular peak 255 ks (ks = 0.3 here: 76.5 levels) is 2.3 levels. */
+        struct screen_light l;
+        double peak;
+
+        bench_light(&l);
+        peak = 255.0 * l.ks; /* the BRDF's 3 % is relative to the specular peak */
         fprintf(f,
                 "| paper: cos^k(alpha gamma), k in {1, 3}, within 3 %% | phong+cosk max err %.2f "
-                "levels = %.1f %% of the specular peak (255 ks = 76.5), all scenes, n = 100; the "
-                "function-space error is tested in tests/shade | %s |\n",
-                cosk.max_err, 100.0 * cosk.max_err / 76.5, verdict(cosk.max_err <= 0.03 * 76.5 + 0.5));
+                "levels = %.1f %% of the specular peak (255 ks = %.1f), all scenes, n = 100 (the "
+                "0.5 level of output rounding included; the function-space error is tested in "
+                "tests/shade) | %s |\n",
+                cosk.max_err, 100.0 * cosk.max_err / peak, peak,
+                verdict(cosk.max_err <= 0.03 * peak + 0.5));
     }
     aggregate(rows, "highlight", 1000, &hi);
     aggregate(rows, "gouraud", 1000, &gou_hi);

@@ -61,8 +61,8 @@ bench_light(struct screen_light *l)
 {
     screen_light_default(l); /* direction (-1, -1, -2)/sqrt(6), colour (200, 150, 90) */
     l->ka = 0.1;
-    l->kd = 0.7;
-    l->ks = 0.3;
+    l->kd = 0.4;
+    l->ks = 0.5;
 }
 
 static void

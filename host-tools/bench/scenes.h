@@ -48,8 +48,9 @@ const struct bench_scene *bench_scenes(size_t *count);
 const struct bench_scene *bench_scene_find(const char *name);
 
 /* The bench's light and material (DESIGN.md 7 model): tristream's default light and colour
- * (200, 150, 90) with ka 0.1, kd 0.7, ks 0.3, chosen so that no channel clamps at the
- * highlight peak (200 * 0.8 + 255 * 0.3 = 236.5 < 255), which would hide peak loss. */
+ * (200, 150, 90) with ka 0.1, kd 0.4, ks 0.5: a specular peak of 127.5 levels (as in METHODS.md
+ * 12, where Gouraud loses 123 of it at n = 1000) and no channel clamping at the highlight
+ * (200 * 0.5 + 127.5 = 227.5 < 255), which would hide peak loss. */
 void bench_light(struct screen_light *l);
 
 /* Builds the screen-space scene s (width and height set) for sc. Mesh scenes are sorted far to
