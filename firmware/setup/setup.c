@@ -194,55 +194,79 @@ setup_triangle(struct setup_tri *t, const struct setup_vertex v[3], const struct
     return 0;
 }
 
-/*
- * The plane through a[0..2] at t's vertices with F fraction bits added, at the centre of
- * (bx0, by0).
- */
-static inline __attribute__((always_inline)) void
-plane(const struct setup_tri *t, int32_t a0, int32_t a1, int32_t a2, unsigned frac, int narrow,
-      struct setup_plane *p)
+/* What every plane of a triangle shares: vertex differences and the first centre's offset. */
+struct geom {
+    int32_t a0x, a0y;          /* v0 */
+    int32_t dx1, dy1, dx2, dy2; /* v1 - v0, v2 - v0 */
+    int32_t ox, oy;            /* centre of (bx0, by0) - v0, subpixels */
+    uint32_t recip;
+    unsigned rshift;
+};
+
+static inline void
+geom_of(const struct setup_tri *t, struct geom *g)
 {
     const struct setup_vertex *const *v = t->v;
-    int32_t dx1 = v[1]->x - v[0]->x, dy1 = v[1]->y - v[0]->y;
-    int32_t dx2 = v[2]->x - v[0]->x, dy2 = v[2]->y - v[0]->y;
+
+    g->dx1 = v[1]->x - v[0]->x;
+    g->dy1 = v[1]->y - v[0]->y;
+    g->dx2 = v[2]->x - v[0]->x;
+    g->dy2 = v[2]->y - v[0]->y;
+    g->ox = 16 * t->bx0 + 8 - v[0]->x;
+    g->oy = 16 * t->by0 + 8 - v[0]->y;
+    g->recip = t->recip;
+    g->rshift = t->rshift;
+}
+
+/*
+ * The plane through a0, a1, a2 at the vertices with F fraction bits added, at the centre of
+ * (bx0, by0). narrow: |a| < 2^8 (colours), so the numerators fit int32 (< 2^25).
+ */
+static inline __attribute__((always_inline)) void
+plane(const struct geom *g, int32_t a0, int32_t a1, int32_t a2, unsigned frac, int narrow,
+      struct setup_plane *p)
+{
     int32_t da1 = a1 - a0, da2 = a2 - a0;
-    int32_t ox = 16 * t->bx0 + 8 - v[0]->x, oy = 16 * t->by0 + 8 - v[0]->y;
-    unsigned sh = t->rshift - frac;
-    /* narrow: |a| < 2^8 (colours), so the numerators fit int32 (< 2^25) */
-    int64_t nx = narrow ? (int64_t)(da1 * dy2 - da2 * dy1) : (int64_t)da1 * dy2 - (int64_t)da2 * dy1;
-    int64_t ny = narrow ? (int64_t)(da2 * dx1 - da1 * dx2) : (int64_t)da2 * dx1 - (int64_t)da1 * dx2;
+    unsigned sh = g->rshift - frac;
+    int64_t nx = narrow ? (int64_t)(da1 * g->dy2 - da2 * g->dy1)
+                        : (int64_t)da1 * g->dy2 - (int64_t)da2 * g->dy1;
+    int64_t ny = narrow ? (int64_t)(da2 * g->dx1 - da1 * g->dx2)
+                        : (int64_t)da2 * g->dx1 - (int64_t)da1 * g->dx2;
     int wrapped = 0;
 
-    p->dx = grad(nx, t->recip, sh, &wrapped);
-    p->dy = grad(ny, t->recip, sh, &wrapped);
+    p->dx = grad(nx, g->recip, sh, &wrapped);
+    p->dy = grad(ny, g->recip, sh, &wrapped);
     /*
-     * The start value: from the gradients when they fit (their rounding, <= 1/2 LSB, grows by
-     * the distance from v0: <= 2^11 LSB = 0.03 level of Q8.16 at 4096 px), else from the exact
+     * The start value: from the gradients when they fit (their rounding, <= 1 LSB, grows by
+     * the distance from v0: <= 2^12 LSB = 0.06 level of Q8.16 at 4096 px), else from the exact
      * numerators: a sliver's gradient may wrap int32, and only the exact offset keeps the start
-     * right modulo 2^32. (ox, oy) is the offset from v0 to the first centre in subpixels.
+     * right modulo 2^32.
      */
     if (!wrapped) {
         p->at0 = (int32_t)((uint32_t)a0 * (1u << frac) +
-                           (uint32_t)(((int64_t)p->dx * ox + (int64_t)p->dy * oy + 8) >> 4));
+                           (uint32_t)(((int64_t)p->dx * g->ox + (int64_t)p->dy * g->oy + 8) >> 4));
     } else {
         p->at0 = (int32_t)((uint32_t)a0 * (1u << frac) +
-                           (uint32_t)mul_recip_wide(nx * ox + ny * oy, t->recip, sh + 4));
+                           (uint32_t)mul_recip_wide(nx * g->ox + ny * g->oy, g->recip, sh + 4));
     }
 }
 
 void
 setup_plane(const struct setup_tri *t, int32_t a0, int32_t a1, int32_t a2, struct setup_plane *p)
 {
-    plane(t, a0, a1, a2, 16, 0, p);
+    struct geom g;
+
+    geom_of(t, &g);
+    plane(&g, a0, a1, a2, 16, 0, p);
 }
 
 void
 setup_plane_orig(const struct setup_tri *t, const int32_t a_orig[3], struct setup_plane *p)
 {
     if (t->swapped) {
-        plane(t, a_orig[0], a_orig[2], a_orig[1], 16, 0, p);
+        setup_plane(t, a_orig[0], a_orig[2], a_orig[1], p);
     } else {
-        plane(t, a_orig[0], a_orig[1], a_orig[2], 16, 0, p);
+        setup_plane(t, a_orig[0], a_orig[1], a_orig[2], p);
     }
 }
 
@@ -333,11 +357,20 @@ setup_span_next(struct setup_span_iter *it, struct setup_span *s)
 int
 setup_emit_tri(struct rast_dev *dev, const struct setup_tri *t)
 {
-    const struct setup_vertex *const *v = t->v;
-    struct setup_plane p;
+    const struct setup_vertex *v0 = t->v[0], *v1 = t->v[1], *v2 = t->v[2];
+    struct setup_plane pl[RAST_ATTRS];
+    struct geom g;
     uint32_t *w;
-    int err = rast_reserve(dev, RAST_TRI_WORDS, &w);
+    int err;
 
+    /* All planes first, into locals: stores into the ring could alias t and the vertices. */
+    geom_of(t, &g);
+    plane(&g, v0->r, v1->r, v2->r, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_R]);
+    plane(&g, v0->g, v1->g, v2->g, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_G]);
+    plane(&g, v0->b, v1->b, v2->b, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_B]);
+    plane(&g, (int32_t)(v0->z & RAST_Z_MAX), (int32_t)(v1->z & RAST_Z_MAX),
+          (int32_t)(v2->z & RAST_Z_MAX), RAST_Z_FRAC, 0, &pl[RAST_ATTR_Z]);
+    err = rast_reserve(dev, RAST_TRI_WORDS, &w);
     if (err < 0) {
         return err;
     }
@@ -352,26 +385,18 @@ setup_emit_tri(struct rast_dev *dev, const struct setup_tri *t)
         e[1] = (uint32_t)t->b[k];
         e[2] = (uint32_t)(uint64_t)t->c[k];
         e[3] = (uint32_t)((uint64_t)t->c[k] >> 32);
-        w[RAST_TRI_VERT + k] = RAST_PACK16(v[k]->x, v[k]->y);
     }
+    w[RAST_TRI_VERT + 0] = RAST_PACK16(v0->x, v0->y);
+    w[RAST_TRI_VERT + 1] = RAST_PACK16(v1->x, v1->y);
+    w[RAST_TRI_VERT + 2] = RAST_PACK16(v2->x, v2->y);
     /* Colours Q8.16 and depth Q24.7, with half an LSB added so the device's truncation rounds. */
-    plane(t, v[0]->r, v[1]->r, v[2]->r, RAST_COLOR_FRAC, 1, &p);
-    w[RAST_TRI_ATTR + 0] = (uint32_t)p.at0 + (1u << (RAST_COLOR_FRAC - 1));
-    w[RAST_TRI_ATTR + 1] = (uint32_t)p.dx;
-    w[RAST_TRI_ATTR + 2] = (uint32_t)p.dy;
-    plane(t, v[0]->g, v[1]->g, v[2]->g, RAST_COLOR_FRAC, 1, &p);
-    w[RAST_TRI_ATTR + 3] = (uint32_t)p.at0 + (1u << (RAST_COLOR_FRAC - 1));
-    w[RAST_TRI_ATTR + 4] = (uint32_t)p.dx;
-    w[RAST_TRI_ATTR + 5] = (uint32_t)p.dy;
-    plane(t, v[0]->b, v[1]->b, v[2]->b, RAST_COLOR_FRAC, 1, &p);
-    w[RAST_TRI_ATTR + 6] = (uint32_t)p.at0 + (1u << (RAST_COLOR_FRAC - 1));
-    w[RAST_TRI_ATTR + 7] = (uint32_t)p.dx;
-    w[RAST_TRI_ATTR + 8] = (uint32_t)p.dy;
-    plane(t, (int32_t)(v[0]->z & RAST_Z_MAX), (int32_t)(v[1]->z & RAST_Z_MAX),
-          (int32_t)(v[2]->z & RAST_Z_MAX), RAST_Z_FRAC, 0, &p);
-    w[RAST_TRI_ATTR + 9] = (uint32_t)p.at0 + (1u << (RAST_Z_FRAC - 1));
-    w[RAST_TRI_ATTR + 10] = (uint32_t)p.dx;
-    w[RAST_TRI_ATTR + 11] = (uint32_t)p.dy;
+    for (int a = 0; a < RAST_ATTRS; a++) {
+        uint32_t half = a == RAST_ATTR_Z ? 1u << (RAST_Z_FRAC - 1) : 1u << (RAST_COLOR_FRAC - 1);
+
+        w[RAST_TRI_ATTR + 3 * a] = (uint32_t)pl[a].at0 + half;
+        w[RAST_TRI_ATTR + 3 * a + 1] = (uint32_t)pl[a].dx;
+        w[RAST_TRI_ATTR + 3 * a + 2] = (uint32_t)pl[a].dy;
+    }
     rast_commit(dev, RAST_TRI_WORDS);
     return 0;
 }

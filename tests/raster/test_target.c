@@ -16,44 +16,60 @@
 
 #define SETUP_TRIS 400
 
-/* Setup instructions per triangle: setup_draw() into a ring large enough not to wait. */
+/*
+ * Setup instructions per Gouraud triangle: setup_draw() (setup, four planes, the TRI written
+ * into the ring) into a ring large enough not to wait. Two depth fields: random 24-bit depth
+ * per vertex (the worst case: wide numerators) and a mesh-like smooth depth.
+ */
+static uint32_t
+setup_cost(struct rtest *r, struct setup_vertex (*v)[3], int *drawn)
+{
+    uint64_t t0, t1, e0, e1;
+
+    *drawn = 0;
+    e0 = timer_instret64();
+    e1 = timer_instret64();
+    t0 = timer_instret64();
+    for (int i = 0; i < SETUP_TRIS; i++) {
+        *drawn += setup_draw(&r->dev, v[i], &r->cfg) == 0;
+    }
+    t1 = timer_instret64();
+    CHECK(rast_finish(&r->dev) == 0, "setup: the measured triangles rendered");
+    return (uint32_t)((t1 - t0 - (e1 - e0)) / SETUP_TRIS);
+}
+
 static void
 measure_setup(struct rtest *r)
 {
-    uint32_t seed = 99;
-    struct setup_vertex v[SETUP_TRIS][3];
-    uint64_t t0, t1, empty0, empty1;
-    int drawn = 0;
+    static struct setup_vertex v[SETUP_TRIS][3];
+    static struct setup_tri t;
+    uint32_t seed = 99, worst, mesh;
+    uint64_t a0;
+    int drawn;
 
     for (int i = 0; i < SETUP_TRIS; i++) {
         rtest_random_tri(&seed, v[i], r->w, r->h, 0, 8 + i % 40);
     }
-    {
-        static struct setup_tri t;
-        uint64_t a0 = timer_instret64();
-
-        for (int i = 0; i < SETUP_TRIS; i++) {
-            (void)!setup_triangle(&t, v[i], &r->cfg);
-        }
-        printf("setup_triangle alone: %u instructions per triangle\n",
-               (unsigned)((timer_instret64() - a0) / SETUP_TRIS));
-    }
-    empty0 = timer_instret64();
-    empty1 = timer_instret64();
-    t0 = timer_instret64();
+    a0 = timer_instret64();
     for (int i = 0; i < SETUP_TRIS; i++) {
-        drawn += setup_draw(&r->dev, v[i], &r->cfg) == 0;
+        (void)!setup_triangle(&t, v[i], &r->cfg);
     }
-    t1 = timer_instret64();
-    {
-        uint32_t per = (uint32_t)((t1 - t0 - (empty1 - empty0)) / SETUP_TRIS);
-
-        printf("setup instructions per Gouraud triangle: %u (%d of %d drawn, rest culled)\n",
-               (unsigned)per, drawn, SETUP_TRIS);
-        CHECK(drawn > SETUP_TRIS / 2 && per > 50 && per <= 900,
-              "setup: %u instructions per triangle (regression bound 900; the goal of 300 is not met)", (unsigned)per);
+    printf("setup_triangle() alone: %u instructions per triangle\n",
+           (unsigned)((timer_instret64() - a0) / SETUP_TRIS));
+    worst = setup_cost(r, v, &drawn);
+    printf("setup_draw(), random 24-bit depth per vertex: %u instructions per triangle (%d of %d "
+           "drawn)\n", (unsigned)worst, drawn, SETUP_TRIS);
+    for (int i = 0; i < SETUP_TRIS; i++) {
+        for (int k = 0; k < 3; k++) {
+            v[i][k].z = 0x400000u + (uint32_t)v[i][k].x * 40u + (uint32_t)v[i][k].y * 25u;
+        }
     }
-    CHECK(rast_finish(&r->dev) == 0, "setup: the measured triangles rendered");
+    mesh = setup_cost(r, v, &drawn);
+    printf("setup_draw(), smooth (mesh-like) depth: %u instructions per triangle\n", (unsigned)mesh);
+    CHECK(drawn > SETUP_TRIS / 2 && mesh > 50 && mesh <= 800 && worst <= 900,
+          "setup: %u (mesh-like depth) / %u (random depth) instructions per Gouraud triangle "
+          "(regression bounds 800 / 900; the goal of 300 is not met)", (unsigned)mesh,
+          (unsigned)worst);
 }
 
 int
