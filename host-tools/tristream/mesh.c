@@ -12,13 +12,21 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "host-tools/tristream/shapes.h"
 #include "host-tools/tristream/tool.h"
 
 /* Largest mesh accepted; a bound so a malformed header cannot make us allocate gigabytes. */
 #define MESH_MAX_TRIS (16u * 1024u * 1024u)
+
+/* Address space the importer may add. Some malformed files (assimp-testmodels'
+ * invalid/OutOfMemory.off declares 353535235358 vertices) make assimp reserve and touch
+ * tens of gigabytes for minutes before it notices; with this limit the allocation fails at
+ * once and assimp reports the file as broken. */
+#define MESH_IMPORT_AS_LIMIT (4ull << 30)
 
 static double
 len3(const double v[3])
@@ -197,6 +205,43 @@ append_ai_mesh(struct mesh *m, const struct aiMesh *am, size_t *vcap, size_t *tc
     }
 }
 
+/* Current size of our address space, from /proc (0 if unknown). */
+static unsigned long long
+vm_size(void)
+{
+    unsigned long long pages = 0;
+    FILE *f = fopen("/proc/self/statm", "r");
+
+    if (f) {
+        if (fscanf(f, "%llu", &pages) != 1) {
+            pages = 0;
+        }
+        fclose(f);
+    }
+    return pages * (unsigned long long)sysconf(_SC_PAGESIZE);
+}
+
+static const struct aiScene *
+import_bounded(const char *path, unsigned flags)
+{
+    struct rlimit old, lim;
+    unsigned long long cur = vm_size();
+    const struct aiScene *sc;
+    int limited = 0;
+
+    if (cur && getrlimit(RLIMIT_AS, &old) == 0 &&
+        (old.rlim_cur == RLIM_INFINITY || old.rlim_cur > cur + MESH_IMPORT_AS_LIMIT)) {
+        lim = old;
+        lim.rlim_cur = cur + MESH_IMPORT_AS_LIMIT;
+        limited = setrlimit(RLIMIT_AS, &lim) == 0;
+    }
+    sc = aiImportFile(path, flags);
+    if (limited) {
+        setrlimit(RLIMIT_AS, &old);
+    }
+    return sc;
+}
+
 static int
 load_assimp(const char *path, struct mesh *m)
 {
@@ -215,7 +260,7 @@ load_assimp(const char *path, struct mesh *m)
                           "and more; .tri is the raw triangle list)",
                           path);
     }
-    sc = aiImportFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+    sc = import_bounded(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                 aiProcess_PreTransformVertices | aiProcess_SortByPType |
                                 aiProcess_ValidateDataStructure);
     if (!sc) {

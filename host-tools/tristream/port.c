@@ -342,11 +342,11 @@ port_read(struct port *p, uint8_t *buf, size_t cap, int timeout_ms)
     if (n < 0 && (errno == EAGAIN || errno == EINTR)) {
         return 0;
     }
-    if (n < 0) {
+    if (n < 0 && errno != ECONNRESET) {
         tool_error(EXIT_LINK, "%s: read: %s", p->name, strerror(errno));
         return -1;
     }
-    if (n == 0) {
+    if (n <= 0) {
         tool_error(EXIT_LINK, "%s: the device closed the connection", p->name);
         return -1;
     }

@@ -125,9 +125,11 @@ test_shapes(void)
 static void
 test_mesh_files(void)
 {
+    /* invalid/OutOfMemory.off is tested through the tool (tests/tristream/run.sh): its
+     * allocation guard does not mix with ASan's allocator. */
     static const char *invalid[] = {"empty.3ds", "empty.obj", "empty.ply", "empty.off",
                                     "empty.x", "malformed.obj", "malformed2.obj",
-                                    "OutOfMemory.off", "empty.smd", "empty.lwo"};
+                                    "empty.smd", "empty.lwo"};
     struct mesh m;
     const char *p;
     size_t i;
