@@ -13,18 +13,6 @@
 
 #define REG(m, name) ((m)->regs[RAST_##name / 4u])
 
-static int
-imin(int a, int b)
-{
-    return a < b ? a : b;
-}
-
-static int
-imax(int a, int b)
-{
-    return a > b ? a : b;
-}
-
 int
 rast_draw_begin(struct rast_model *m, struct rast_draw *d, uint32_t flags)
 {

@@ -19,6 +19,18 @@ struct rast_draw {
     uint32_t pixels, zrejected;   /* counters of this command */
 };
 
+static inline int
+imin(int a, int b)
+{
+    return a < b ? a : b;
+}
+
+static inline int
+imax(int a, int b)
+{
+    return a > b ? a : b;
+}
+
 /* Negative model error codes are -(RAST_STATUS_ERROR_* value). */
 
 /* Prepares d for a command drawing with flags; maps the buffers. 0 or -error code. */

@@ -48,18 +48,6 @@ struct unit {
     int x0, y0, x1, y1;
 };
 
-static int
-imin(int a, int b)
-{
-    return a < b ? a : b;
-}
-
-static int
-imax(int a, int b)
-{
-    return a > b ? a : b;
-}
-
 static int64_t
 edge_at(const struct tri *t, int k, int x, int y)
 {
