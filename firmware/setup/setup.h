@@ -26,7 +26,7 @@
  *     struct setup_span s;
  *     setup_span_begin(&it, &t);
  *     while (setup_span_next(&it, &s)) {
- *         int32_t a = setup_plane_at(&nx, s.x0, s.y);        // value at the first pixel centre
+ *         int32_t a = setup_plane_at(&nx, s.x0 - t.bx0, s.y - t.by0); // at the first centre
  *         for (int x = s.x0; x < s.x1; x++, a += nx.dx) ...  // shade, fill rgb[]
  *         setup_emit_pixels(dev, s.y, s.x0, s.x1 - s.x0, rgb); // or pack into your own buffer
  *     }
@@ -115,11 +115,14 @@ void setup_plane(const struct setup_tri *t, int32_t a0, int32_t a1, int32_t a2,
 /* Same, for attributes given in the caller's original vertex order (undoes the facing swap). */
 void setup_plane_orig(const struct setup_tri *t, const int32_t a_orig[3], struct setup_plane *p);
 
-/* The plane value at the centre of pixel (x, y) (wrapping arithmetic, any x, y). */
+/*
+ * The plane value at the centre of pixel (bx0 + i, by0 + j): offsets from the bbox origin of
+ * the setup_tri the plane came from (wrapping arithmetic, any i, j).
+ */
 static inline int32_t
-setup_plane_at(const struct setup_plane *p, int x, int y)
+setup_plane_at(const struct setup_plane *p, int i, int j)
 {
-    return (int32_t)((uint32_t)p->at0 + (uint32_t)p->dx * (uint32_t)x + (uint32_t)p->dy * (uint32_t)y);
+    return (int32_t)((uint32_t)p->at0 + (uint32_t)p->dx * (uint32_t)i + (uint32_t)p->dy * (uint32_t)j);
 }
 
 /*

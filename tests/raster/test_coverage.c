@@ -112,6 +112,55 @@ one(struct rtest *r, const struct setup_vertex v[3], struct result *res)
     }
 }
 
+/*
+ * setup_plane_orig for arbitrary attributes (e.g. Q1.14 normals, |a| < 2^15) against the exact
+ * plane in double, at every covered centre: bound 1/64 of an attribute unit (1024 LSB of the
+ * 2^16-scaled value) on triangles at least 1 px high.
+ */
+static void
+test_planes(struct rtest *r, uint32_t *seed)
+{
+    int bad = 0, n = 0;
+    double worst = 0;
+
+    for (int k = 0; k < 2000; k++) {
+        struct setup_vertex v[3];
+        struct setup_tri t;
+        struct setup_plane p;
+        struct setup_span_iter it;
+        struct setup_span sp;
+        int32_t a[3];
+        double d;
+
+        rtest_random_tri(seed, v, r->w, r->h, 10, 4 + k % 60);
+        for (int q = 0; q < 3; q++) {
+            a[q] = (int32_t)(rtest_rand(seed) % 32767u) - 16383;
+        }
+        d = (double)(v[1].x - v[0].x) * (v[2].y - v[0].y) - (double)(v[2].x - v[0].x) * (v[1].y - v[0].y);
+        if (setup_triangle(&t, v, &r->cfg) != 0 || fabs(d) < 16.0 * 16.0 * 8) {
+            continue; /* culled, or too thin for the stated bound */
+        }
+        n++;
+        setup_plane_orig(&t, a, &p);
+        setup_span_begin(&it, &t);
+        while (setup_span_next(&it, &sp)) {
+            for (int x = sp.x0; x < sp.x1; x++) {
+                double px = 16.0 * x + 8, py = 16.0 * sp.y + 8;
+                double l1 = ((px - v[0].x) * (v[2].y - v[0].y) - (v[2].x - v[0].x) * (py - v[0].y)) / d;
+                double l2 = ((v[1].x - v[0].x) * (py - v[0].y) - (px - v[0].x) * (v[1].y - v[0].y)) / d;
+                double want = a[0] + l1 * (a[1] - a[0]) + l2 * (a[2] - a[0]);
+                double got = setup_plane_at(&p, x - t.bx0, sp.y - t.by0) / 65536.0;
+                double e = fabs(got - want);
+
+                worst = e > worst ? e : worst;
+                bad += e > 1.0 / 64;
+            }
+        }
+    }
+    CHECK(bad == 0 && n > 1000, "setup_plane_orig: %d triangles, Q1.14-range attributes within 1/64 "
+          "unit of the exact plane (%d off, worst %.5f)", n, bad, worst);
+}
+
 static struct setup_vertex
 vtx(double x, double y, int r, int g, int b)
 {
@@ -175,6 +224,7 @@ main(int argc, char **argv)
         one(&r, v, &res);
     }
     report("half-pixel grid", &res);
+    test_planes(&r, &seed);
 
     /* H1: zero area is culled before any division; D = +-1 subpixel^2 draws what the rule says. */
     {
