@@ -20,4 +20,4 @@ regmap_SRC := host-tools/regmap/regmap.c
 .PHONY: regs
 regs: $(HOSTBUILD)/regmap
 	$(HOSTBUILD)/regmap header > hal/gen/rast_regs.h
-	tests/raster/regs-check.sh --update
+	HOSTBUILD=$(HOSTBUILD) tests/raster/regs-check.sh --update
