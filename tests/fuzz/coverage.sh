@@ -12,7 +12,7 @@ O=${O:-build}
 PROFDATA=$(command -v llvm-profdata || command -v llvm-profdata-14)
 COV=$(command -v llvm-cov || command -v llvm-cov-14)
 if [ -z "${FUZZ_HARNESSES:-}" ]; then
-    FUZZ_HARNESSES=$(ls tests/fuzz/fz_*.c | sed -e 's|.*/fz_||' -e 's|\.c$||' | grep -v '^util$')
+    FUZZ_HARNESSES=$(ls tests/fuzz/fz_*.c | sed -e 's|.*/fz_||' -e 's|\.c$||')
 fi
 out=$O/fuzz/coverage
 rm -rf "$out"

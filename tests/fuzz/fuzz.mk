@@ -15,15 +15,30 @@ FUZZ_COV_CFLAGS := -std=gnu11 -g -O0 -I. -fprofile-instr-generate -fcoverage-map
 
 FUZZ_LINK_SRC := firmware/link/cobs.c firmware/link/crc32c.c firmware/link/wire.c \
                  firmware/link/msg.c firmware/link/link.c
-FUZZ_COMMON   := tests/fuzz/fz_util.c
+FUZZ_COMMON   := tests/fuzz/lib_util.c
 
-FUZZ_SCRIPT   := tests/fuzz/fz_script.c tests/fuzz/fz_msg.c
+FUZZ_SCRIPT   := tests/fuzz/lib_script.c tests/fuzz/lib_msg.c
 
-FUZZ_HARNESSES := link_rx dev_cmds host_replies
+FUZZ_HARNESSES := link_rx dev_cmds host_replies model_ring trifile mesh
 
 fz_link_rx_SRC      := tests/fuzz/fz_link_rx.c $(FUZZ_COMMON) $(FUZZ_LINK_SRC)
 fz_dev_cmds_SRC     := tests/fuzz/fz_dev_cmds.c $(FUZZ_SCRIPT) $(FUZZ_COMMON) $(FUZZ_LINK_SRC)
 fz_host_replies_SRC := tests/fuzz/fz_host_replies.c $(FUZZ_SCRIPT) $(FUZZ_COMMON) $(FUZZ_LINK_SRC)
+# The rasterizer model alone (tests/model), with the host DMA pool and timer it links against.
+fz_model_ring_SRC    := tests/fuzz/fz_model_ring.c $(FUZZ_COMMON) $(FUZZ_LINK_SRC) \
+                        tests/model/rast_model.c tests/model/rast_draw.c tests/model/rast_tri.c \
+                        hal/dma.c hal/host/timer_host.c
+fz_model_ring_CFLAGS := -DHAL_MMIO_MODEL
+# tristream's loaders, with the few modules they call (listed here: host-tools/*.mk fragments
+# are read after this one).
+fz_trifile_SRC    := tests/fuzz/fz_trifile.c tests/fuzz/lib_file.c $(FUZZ_COMMON) $(FUZZ_LINK_SRC) \
+                     host-tools/tristream/trifile.c host-tools/tristream/screen.c \
+                     host-tools/tristream/tool.c
+fz_trifile_LDLIBS := -lm
+fz_mesh_SRC       := tests/fuzz/fz_mesh.c tests/fuzz/lib_file.c $(FUZZ_COMMON) $(FUZZ_LINK_SRC) \
+                     host-tools/tristream/mesh.c host-tools/tristream/shapes.c \
+                     host-tools/tristream/tool.c
+fz_mesh_LDLIBS    := -lassimp -lm
 
 # --- the fuzzers -----------------------------------------------------------------------------
 FUZZ_BINS := $(FUZZ_HARNESSES:%=$(HOSTBUILD)/fuzz/fz_%)
@@ -69,7 +84,9 @@ fuzz-cov: $(FUZZ_HARNESSES:%=$(HOSTBUILD)/fuzz/cov_%)
 
 # The link harnesses' seeds are written by a program with the real encoders (checked in).
 HOST_PROGS += fuzz_mkseeds
-fuzz_mkseeds_SRC := tests/fuzz/mkseeds.c $(FUZZ_LINK_SRC)
+fuzz_mkseeds_SRC := tests/fuzz/mkseeds.c $(FUZZ_LINK_SRC) $(RAST_HOST_SRC) hal/mmio.c \
+                    hal/host/timer_host.c
+fuzz_mkseeds_CFLAGS := $(RAST_HOST_CFLAGS)
 .PHONY: fuzz-seeds
 fuzz-seeds: $(HOSTBUILD)/fuzz_mkseeds
 	$(Q)$< tests/fuzz/corpus

@@ -4,12 +4,12 @@
  * the header, window and payload parsers) and raw bytes go to a DEVICE endpoint in a session;
  * every message it delivers goes to the device's command decoders (SET_STATE TLVs,
  * BEGIN_FRAME, TRI_BATCH records, END_FRAME, READBACK_REQ, STATUS_REQ) and the payload oracle
- * of fz_msg.c. Script format: fz_script.c. Oracles: ASan/UBSan, fz_link_check after every
+ * of lib_msg.c. Script format: lib_script.c. Oracles: ASan/UBSan, fz_link_check after every
  * operation, fz_msg_check on every delivered message, only device-bound types delivered.
  */
 #include "tests/fuzz/fuzz.h"
-#include "tests/fuzz/fz_msg.h"
-#include "tests/fuzz/fz_script.h"
+#include "tests/fuzz/lib_msg.h"
+#include "tests/fuzz/lib_script.h"
 
 static const uint8_t rx_types[] = {LINK_T_SET_STATE, LINK_T_BEGIN_FRAME, LINK_T_TRI_BATCH,
                                    LINK_T_END_FRAME, LINK_T_READBACK_REQ, LINK_T_STATUS_REQ};

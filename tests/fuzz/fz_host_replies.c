@@ -4,14 +4,14 @@
  * HELLO_ACK with its capability TLVs, ANNOUNCE, ERROR, ACK/SACK, PING/PONG, RESET) and raw
  * bytes go to a HOST endpoint in a session, which re-handshakes on resets as tristream's
  * session does; every delivered message goes through the host's decoders and the payload
- * oracle of fz_msg.c, and a READBACK_DATA chunk is copied into a framebuffer exactly as
+ * oracle of lib_msg.c, and a READBACK_DATA chunk is copied into a framebuffer exactly as
  * host-tools/tristream/session.c does, against the length FRAME_RESULT announced.
  */
 #include <string.h>
 
 #include "tests/fuzz/fuzz.h"
-#include "tests/fuzz/fz_msg.h"
-#include "tests/fuzz/fz_script.h"
+#include "tests/fuzz/lib_msg.h"
+#include "tests/fuzz/lib_script.h"
 
 static const uint8_t rx_types[] = {LINK_T_FRAME_RESULT, LINK_T_READBACK_DATA, LINK_T_STATUS};
 static const uint8_t tx_types[] = {LINK_T_SET_STATE, LINK_T_BEGIN_FRAME, LINK_T_TRI_BATCH,

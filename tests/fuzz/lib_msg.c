@@ -1,5 +1,5 @@
 /*
- * tests/fuzz/fz_msg.c - the payload oracle shared by the device and host harnesses: decodes a
+ * tests/fuzz/lib_msg.c - the payload oracle shared by the device and host harnesses: decodes a
  * payload of a given frame type with the firmware/link/msg.h decoder the receiving side uses,
  * and checks what a successful decode promises:
  *   - lengths are exact (fixed layouts) or every TLV lies inside the payload;
@@ -13,7 +13,7 @@
 
 #include "firmware/link/msg.h"
 #include "tests/fuzz/fuzz.h"
-#include "tests/fuzz/fz_msg.h"
+#include "tests/fuzz/lib_msg.h"
 
 /* get -> put -> get -> put; both encodings must be equal. */
 #define ROUNDTRIP(T, get, put, p, len)                                                          \

@@ -1,5 +1,5 @@
 /*
- * tests/fuzz/fz_script.c - the link event-script interpreter (see fz_script.h).
+ * tests/fuzz/lib_script.c - the link event-script interpreter (see lib_script.h).
  *
  * Script: a sequence of operations, each an op byte followed by its arguments (missing bytes
  * read as 0). op & 7:
@@ -21,7 +21,7 @@
  *      link_ping, link_send_error, link_rx_mark_bad.
  * Every operation also advances time by 100 us.
  */
-#include "tests/fuzz/fz_script.h"
+#include "tests/fuzz/lib_script.h"
 
 #include <errno.h>
 #include <string.h>

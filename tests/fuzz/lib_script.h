@@ -1,5 +1,5 @@
 /*
- * tests/fuzz/fz_script.h - the link event-script interpreter shared by the session harnesses
+ * tests/fuzz/lib_script.h - the link event-script interpreter shared by the session harnesses
  * (fz_dev_cmds: the device is the target; fz_host_replies: the host is the target).
  *
  * A pair of real endpoints is brought to a session; then the fuzzer's bytes are read as a
@@ -9,8 +9,8 @@
  * application sends, resets, pings and line errors. Endpoint invariants (fz_link_check) are
  * checked after every operation. Script format: tests/fuzz/README.md.
  */
-#ifndef TESTS_FUZZ_FZ_SCRIPT_H
-#define TESTS_FUZZ_FZ_SCRIPT_H
+#ifndef TESTS_FUZZ_LIB_SCRIPT_H
+#define TESTS_FUZZ_LIB_SCRIPT_H
 
 #include <stddef.h>
 #include <stdint.h>
@@ -32,4 +32,4 @@ struct fz_script {
 /* Runs the script in data[0..size) against a fresh pair of endpoints. */
 void fz_script_run(const struct fz_script *s, const uint8_t *data, size_t size);
 
-#endif /* TESTS_FUZZ_FZ_SCRIPT_H */
+#endif /* TESTS_FUZZ_LIB_SCRIPT_H */

@@ -1,5 +1,5 @@
 /*
- * tests/fuzz/fz_util.c - the shared harness helpers of fuzz.h: input cursor, failure report,
+ * tests/fuzz/lib_util.c - the shared harness helpers of fuzz.h: input cursor, failure report,
  * and the link helpers (handshake between two real endpoints, CRC-correct frame injection,
  * endpoint invariants).
  */

@@ -1,7 +1,9 @@
 /*
  * tests/fuzz/mkseeds.c - writes the seed inputs of the link harnesses (tests/fuzz/corpus/
  * {link_rx,dev_cmds,host_replies}/seed-*) with the real encoders of firmware/link, so the
- * committed seeds are valid protocol traffic that the fuzzer then mutates. Run by hand after a
+ * committed seeds are valid protocol traffic that the fuzzer then mutates; and the seeds of the
+ * rasterizer model harness (model_ring) with command words written by the real triangle setup
+ * and ring driver (firmware/setup, hal/rast), never kicked: the ring is only captured. Run by hand after a
  * wire format change: `make O=... fuzz-seeds` (the output is checked in; it is small).
  *
  * Usage: fuzz_mkseeds OUTDIR   (creates OUTDIR/<harness>/seed-<name>)
@@ -15,6 +17,10 @@
 #include "firmware/link/link.h"
 #include "firmware/link/msg.h"
 #include "firmware/link/wire.h"
+#include "firmware/setup/setup.h"
+#include "hal/rast.h"
+#include "hal/rast_cmd.h"
+#include "tests/model/rast_model.h"
 
 struct buf {
     uint8_t b[8192];
@@ -148,7 +154,7 @@ frame_result_payload(uint8_t *p)
     return (size_t)msg_frame_result_put(p, LINK_MAX_PAYLOAD, &r);
 }
 
-/* ---- script ops (fz_script.c) ---- */
+/* ---- script ops (lib_script.c) ---- */
 
 static void
 op_frame(struct buf *o, uint8_t idx, const uint8_t *p, size_t len)
@@ -364,6 +370,103 @@ seeds_link_rx(void)
     save("link_rx", "handshake", &o);
 }
 
+/* ---- model_ring: config + ring words + operations (fz_model_ring.c) ---- */
+
+static void
+put32(struct buf *o, uint32_t v)
+{
+    uint8_t b[4];
+
+    wire_put32(b, v);
+    put(o, b, 4);
+}
+
+static void
+tri(struct rast_dev *dev, uint32_t mode, uint32_t zflags, int x0, int y0, int x1, int y1,
+    int x2, int y2, uint32_t z)
+{
+    struct setup_vertex v[3] = {{16 * x0, 16 * y0, z, 255, 0, 0},
+                                {16 * x1, 16 * y1, z / 2, 0, 255, 0},
+                                {16 * x2, 16 * y2, z, 0, 0, 255}};
+    struct setup_cfg cfg = {{0, 0, 64, 48}, SETUP_CULL_NONE, mode, zflags};
+    struct setup_tri t;
+
+    if (setup_triangle(&t, v, &cfg) != 0 || setup_emit_tri(dev, &t) != 0) {
+        fprintf(stderr, "mkseeds: triangle setup failed\n");
+        exit(1);
+    }
+}
+
+static void
+emit(struct rast_dev *dev, const uint32_t *w, uint32_t n)
+{
+    uint32_t *out;
+
+    if (rast_reserve(dev, n, &out) != 0) {
+        fprintf(stderr, "mkseeds: ring full\n");
+        exit(1);
+    }
+    memcpy(out, w, n * 4u);
+    rast_commit(dev, n);
+}
+
+static void
+seeds_model_ring(void)
+{
+    static uint32_t ring[256];
+    struct rast_dev dev;
+    struct buf o = {.n = 0};
+    const uint32_t clear[] = {RAST_CMD_HDR(RAST_OP_CLEAR, RAST_CLEAR_WORDS), 0x202020u, RAST_Z_MAX,
+                              RAST_CLEAR_COLOR_BIT | RAST_CLEAR_DEPTH_BIT};
+    const uint32_t span[] = {RAST_CMD_HDR(RAST_OP_SPAN, RAST_SPAN_WORDS), RAST_PACK16(2, 40),
+                             20u | RAST_SPAN_FLAGS(RAST_DRAW_ZTEST | RAST_DRAW_ZWRITE),
+                             200u << 16, 1u << 16, 0, 0, 0, 0, 100u << 7, 0};
+    const uint32_t pixels[] = {RAST_CMD_HDR(RAST_OP_PIXELS, RAST_PIXELS_HDR_WORDS + 3),
+                               RAST_PACK16(60, 47), 3, 0xff0000u, 0x00ff00u, 0x0000ffu};
+    const uint32_t fence[] = {RAST_CMD_HDR(RAST_OP_FENCE, RAST_FENCE_WORDS), 42};
+    const uint8_t cfgs[2][2] = {{0, 0}, {1, 1}}; /* (format, stride pad) */
+
+    for (int c = 0; c < 2; c++) {
+        memset(&dev, 0, sizeof(dev));
+        memset(ring, 0, sizeof(ring));
+        dev.base = RAST_MODEL_HOST_BASE;
+        dev.ring = ring;
+        dev.ring_words = 256;
+        dev.timeout_instr = 1000;
+        emit(&dev, clear, RAST_CLEAR_WORDS);
+        tri(&dev, RAST_MODE_SERIAL, RAST_DRAW_ZTEST | RAST_DRAW_ZWRITE, 2, 2, 60, 8, 20, 44,
+            0x400000u);
+        tri(&dev, RAST_MODE_EVENODD, 0, -10, 30, 70, 20, 30, 60, 0x100000u);
+        tri(&dev, RAST_MODE_SIERP, RAST_DRAW_ZTEST, 5, 40, 30, 1, 63, 47, 0x200000u);
+        emit(&dev, span, RAST_SPAN_WORDS);
+        emit(&dev, pixels, RAST_PIXELS_HDR_WORDS + 3);
+        emit(&dev, fence, RAST_FENCE_WORDS);
+        o.n = 0;
+        put8(&o, 63);              /* width 64 */
+        put8(&o, 47);              /* height 48 */
+        put8(&o, cfgs[c][0]);      /* format */
+        put8(&o, cfgs[c][1]);      /* stride padding words */
+        put32(&o, 64u << 16);      /* scissor x [0, 64) */
+        put32(&o, 48u << 16);      /* scissor y [0, 48) */
+        put8(&o, (uint8_t)dev.tail);
+        put8(&o, 0);
+        put8(&o, 0x0F);            /* every base valid, ring size = words */
+        for (uint32_t i = 0; i < dev.tail; i++) {
+            put32(&o, ring[i]);
+        }
+        put8(&o, 0);               /* doorbell at the half, then at the end */
+        put8(&o, (uint8_t)(RAST_CLEAR_WORDS + RAST_TRI_WORDS));
+        put8(&o, 0);
+        put8(&o, 1);               /* time */
+        put8(&o, 0);
+        put8(&o, 16);
+        put8(&o, 0);
+        put8(&o, (uint8_t)(dev.tail - 1)); /* not the end: the last word stays unexecuted */
+        put8(&o, 0);
+        save("model_ring", c == 0 ? "draw-xrgb" : "draw-rgb565", &o);
+    }
+}
+
 int
 main(int argc, char **argv)
 {
@@ -376,5 +479,6 @@ main(int argc, char **argv)
     seeds_link_rx();
     seeds_dev_cmds();
     seeds_host_replies();
+    seeds_model_ring();
     return 0;
 }

@@ -18,7 +18,7 @@ secs=${FUZZ_TEST_SECONDS:-10}
 seed=${FUZZ_SEED:-1}
 itimeout=${FUZZ_INPUT_TIMEOUT:-5}
 if [ -z "${FUZZ_HARNESSES:-}" ]; then
-    FUZZ_HARNESSES=$(ls tests/fuzz/fz_*.c | sed -e 's|.*/fz_||' -e 's|\.c$||' | grep -v '^util$')
+    FUZZ_HARNESSES=$(ls tests/fuzz/fz_*.c | sed -e 's|.*/fz_||' -e 's|\.c$||')
 fi
 pass=0
 fail=0
