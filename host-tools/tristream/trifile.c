@@ -93,6 +93,9 @@ vertex(const struct parser *p, const double *v, int lit, int k, struct screen_ve
         if (!(len > 1e-12)) {
             return perr(p, "the %s vertex has a zero normal%.0s", names[k], 0);
         }
+        if (!isfinite(len)) { /* e.g. 1e308: the squares overflow (tests/fuzz/regress/trifile) */
+            return perr(p, "the %s vertex has a normal too long to normalize%.0s", names[k], 0);
+        }
         for (i = 0; i < 3; i++) {
             out->n[i] = v[3 + i] / len;
         }
