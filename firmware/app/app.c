@@ -50,6 +50,8 @@ app_init(struct app *a, const struct app_config *cfg, uint32_t now_us)
     lc.boot_id = cfg->boot_id;
     lc.board = cfg->board;
     lc.caps = &a->caps;
+    lc.on_frame = cfg->on_frame;
+    lc.hook_ctx = cfg->hook_ctx;
     link_init(&a->link, &lc, now_us);
     a->last_now = now_us;
 }
@@ -123,11 +125,11 @@ on_tri_batch(struct app *a, const struct link_msg *m)
         reject(a, m, LINK_E_BAD_PAYLOAD, 0);
         return;
     }
-    if (!a->frame_open || b.frame_id != a->frame_id) {
+    if (!a->frame_open || b.frame_id != (a->frame_id & MSG_TRI_BATCH_ID_MASK)) {
         reject(a, m, LINK_E_BAD_FRAME_ID, b.frame_id);
         return;
     }
-    if (b.first_index != a->tri_count) {
+    if (b.first_index != (a->tri_count & MSG_TRI_BATCH_INDEX_MASK)) {
         /* The link delivers exactly once and in order, so this is a host bug: refuse the
          * batch rather than draw it twice or leave a hole. END_FRAME will then mismatch. */
         reject(a, m, LINK_E_BAD_INDEX, a->tri_count);
@@ -144,7 +146,7 @@ on_tri_batch(struct app *a, const struct link_msg *m)
         code = frame_draw(&a->scene, &t);
         if (code != 0) {
             a->frame_rejects++;
-            reject(a, m, (uint16_t)code, b.first_index + i);
+            reject(a, m, (uint16_t)code, a->tri_count - 1u);
         }
     }
 }

@@ -29,6 +29,9 @@ struct app_config {
     const char *fw_id;     /* firmware id for HELLO_ACK (e.g. git describe), may be NULL */
     uint32_t rast_id, rast_version; /* as read at boot */
     uint32_t (*uart_overflows)(void); /* for STATUS, may be NULL */
+    /* test hook, passed to link_config.on_frame (NULL in the firmware) */
+    void (*on_frame)(void *ctx, const uint8_t *frame, size_t n);
+    void *hook_ctx;
 };
 
 struct app {

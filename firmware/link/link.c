@@ -119,6 +119,8 @@ tx_clear(struct link *l)
         l->tx[i].used = 0;
     }
     l->tx_next = 0;
+    l->sack_high = 0;
+    l->rack_valid = 0;
     l->peer_ack = 0;
     l->peer_edge = 0;
     l->srtt = 0;
@@ -283,14 +285,24 @@ process_ack(struct link *l, uint16_t ack, uint8_t cr, uint32_t now_us)
         struct link_txslot *s = slot_of(l, l->peer_ack);
 
         if (s != NULL) {
-            if (s->sent && !s->retx) {
+            /* Karn: no sample from a retransmitted frame; none either from one the peer
+             * already SACKed (it waited for a hole, its sample was taken at the SACK). */
+            if (s->sent && !s->retx && !s->sacked) {
                 sample = now_us - s->sent_at;
                 have_sample = 1;
             }
+            if (s->sent && (!l->rack_valid || time_ge(s->sent_at, l->rack_sent))) {
+                l->rack_sent = s->sent_at; /* newest transmission known delivered (RACK) */
+                l->rack_valid = 1;
+            }
             s->used = 0;
+            l->fer -= l->fer >> 5; /* an acked frame: a success for the error estimate */
         }
         l->peer_ack++;
         advanced = 1;
+    }
+    if (wire_seq_diff(l->sack_high, l->peer_ack) < 0) {
+        l->sack_high = l->peer_ack;
     }
     /* The right edge never moves backwards (a reordered frame may carry an older one). */
     if (wire_seq_diff(edge, l->peer_edge) > 0) {
@@ -318,8 +330,18 @@ process_sack(struct link *l, uint16_t ack, uint32_t sack, uint32_t now_us)
         if (sack & (1u << i)) {
             struct link_txslot *s = slot_of(l, (uint16_t)(ack + 1u + (unsigned)i));
 
-            if (s != NULL) {
+            if (s != NULL && !s->sacked) {
                 s->sacked = 1;
+                if (s->sent && (!l->rack_valid || time_ge(s->sent_at, l->rack_sent))) {
+                    l->rack_sent = s->sent_at;
+                    l->rack_valid = 1;
+                }
+                if (wire_seq_diff(s->seq, l->sack_high) > 0) {
+                    l->sack_high = s->seq;
+                }
+                if (s->sent && !s->retx) {
+                    rtt_sample(l, now_us - s->sent_at);
+                }
             }
             highest = i;
         }
@@ -952,10 +974,34 @@ timers(struct link *l, uint32_t now_us)
     }
 }
 
+/* Tail-loss probe threshold: with nothing new to send (so no later frame can reveal a loss
+ * by SACK), an unacked frame older than this is presumed lost instead of waiting for the
+ * RTO. Twice the smoothed RTT leaves room for the peer's delayed ack. */
+static uint32_t
+tlp_time(const struct link *l)
+{
+    return 2u * l->srtt + 4u * l->rttvar + l->frame_us / 4u;
+}
+
+/* 1 if a new frame could go out now (queued and inside the peer's window). */
+static int
+can_send_fresh(struct link *l)
+{
+    for (uint16_t q = l->peer_ack; q != l->tx_next; q++) {
+        struct link_txslot *s = slot_of(l, q);
+
+        if (s != NULL && !s->sent) {
+            return wire_seq_diff(l->peer_edge, q) > 0;
+        }
+    }
+    return 0;
+}
+
 static int
 tx_data(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
 {
     struct link_txslot *s, *fresh = NULL;
+    int idle = l->srtt != 0 && !can_send_fresh(l);
 
     /* Retransmissions first, oldest first. */
     for (uint16_t q = l->peer_ack; q != l->tx_next; q++) {
@@ -971,6 +1017,18 @@ tx_data(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
         }
         if (s->sacked) {
             continue;
+        }
+        /* A hole below a SACKed frame, still unacked a full RTT after its last
+         * transmission, is lost: resend it without waiting for the RTO (the window may be
+         * blocked on it, so no further SACK would trigger a fast retransmit). */
+        if (!s->fast && l->srtt != 0 &&
+            (wire_seq_diff(l->sack_high, q) > 0 ||
+             (int32_t)(l->rack_sent - s->sent_at) > (int32_t)(l->frame_us / 8u)) &&
+            time_ge(now_us, s->sent_at + l->srtt + 4u * l->rttvar + l->frame_us / 8u)) {
+            s->fast = 1;
+        }
+        if (!s->fast && idle && time_ge(now_us, s->sent_at + tlp_time(l))) {
+            s->fast = 1;
         }
         if (s->fast || time_ge(now_us, s->sent_at + l->rto)) {
             uint8_t flags = LINK_F_RETX;
@@ -992,6 +1050,7 @@ tx_data(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
             }
             s->fast = 0;
             s->retx = 1;
+            l->fer += (65536u - l->fer) >> 5; /* a lost frame for the error estimate */
             s->sent_at = now_us;
             l->last_retx_at = now_us;
             bump(l, LINK_C_RETX);
@@ -1102,8 +1161,74 @@ link_next_timeout(const struct link *l, uint32_t now_us)
                 continue;
             }
             CONSIDER(s->fast ? now_us : s->sent_at + l->rto);
+            if (l->srtt != 0) {
+                CONSIDER(s->sent_at + tlp_time(l));
+            }
+            if (l->srtt != 0 && (wire_seq_diff(l->sack_high, q) > 0 ||
+                                 (int32_t)(l->rack_sent - s->sent_at) >
+                                     (int32_t)(l->frame_us / 8u))) {
+                CONSIDER(s->sent_at + l->srtt + 4u * l->rttvar + l->frame_us / 8u);
+            }
         }
     }
 #undef CONSIDER
     return best;
+}
+
+/* x^n for x in UQ0.32 (x < 2^32 means < 1), by squaring. */
+static uint64_t
+pow_q32(uint64_t x, unsigned n)
+{
+    uint64_t r = 1ull << 32;
+
+    while (n) {
+        if (n & 1u) {
+            r = (r * x) >> 32;
+        }
+        x = (x * x) >> 32;
+        n >>= 1;
+    }
+    return r;
+}
+
+unsigned
+link_batch_hint(struct link *l, unsigned kmax, unsigned rec_size, unsigned fixed)
+{
+    uint64_t ok, lo = 0, hi = 1ull << 32, best_v = 0, cur_v = 0;
+    unsigned best = kmax, w0;
+
+    if (kmax == 0) {
+        return 0;
+    }
+    if (l->batch_k == 0 || l->batch_k > kmax) {
+        l->batch_k = (uint8_t)kmax;
+    }
+    w0 = l->batch_k * rec_size + fixed;
+    ok = (uint64_t)(65536u - l->fer) << 16; /* P(frame ok), UQ0.32 */
+    /* Per-byte survival s with s^w0 = ok, by bisection. */
+    for (int i = 0; i < 32; i++) {
+        uint64_t mid = (lo + hi) / 2;
+
+        if (pow_q32(mid, w0) < ok) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    for (unsigned k = 1; k <= kmax; k++) {
+        unsigned w = k * rec_size + fixed;
+        uint64_t v = (k * pow_q32(hi, w)) / w;
+
+        if (v > best_v) {
+            best_v = v;
+            best = k;
+        }
+        if (k == l->batch_k) {
+            cur_v = v;
+        }
+    }
+    if (best_v > cur_v + cur_v / 50u) {
+        l->batch_k = (uint8_t)best;
+    }
+    return l->batch_k;
 }

@@ -144,6 +144,9 @@ struct link {
     uint16_t tx_next;               /* next seq to assign                             */
     uint16_t peer_ack;              /* peer's cumulative ack                          */
     uint16_t peer_edge;             /* peer's window right edge: ack + credit         */
+    uint16_t sack_high;             /* highest seq the peer SACKed (>= peer_ack)      */
+    uint32_t rack_sent;             /* send time of the newest frame known delivered  */
+    uint8_t rack_valid;
     uint32_t srtt, rttvar, rto;     /* us; srtt == 0 means "no sample yet"            */
     uint8_t rto_count;              /* consecutive RTOs without a valid frame         */
     uint32_t last_retx_at;
@@ -163,6 +166,10 @@ struct link {
 
     struct msg_error last_error;    /* last ERROR received                            */
     struct link_stats stats;
+
+    /* host: frame error rate estimate for link_batch_hint (EWMA, UQ0.16) */
+    uint32_t fer;
+    uint8_t batch_k;
 };
 
 /* Set up an endpoint (no session). The device starts announcing at once. */
@@ -216,6 +223,13 @@ void link_recv_done(struct link *l);
 
 /* Events since the last call (LINK_EV_* bits), cleared on read. */
 uint32_t link_events(struct link *l);
+
+/* Host: how many records of rec_size bytes to put in the next TRI_BATCH (1..kmax), from an
+ * EWMA of the frame error rate (retransmissions vs. acked frames): maximises
+ * k * (1 - e)^wire(k) / wire(k) with e the per-byte error rate and wire(k) = k * rec_size +
+ * fixed bytes (header, batch header, CRC, COBS), with 2 % hysteresis (PROTOCOL.md "Adaptive
+ * batch size"). Integer only. */
+unsigned link_batch_hint(struct link *l, unsigned kmax, unsigned rec_size, unsigned fixed);
 
 /* Host: ask the peer for a PONG (window probe, liveness); token is echoed. */
 void link_ping(struct link *l, uint32_t token);

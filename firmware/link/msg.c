@@ -635,10 +635,12 @@ msg_tri_batch_hdr_put(uint8_t *p, size_t cap, const struct msg_tri_batch *m)
     if (n < 0) {
         return n;
     }
-    wire_put32(p, m->frame_id);
-    wire_put32(p + 4, m->first_index);
-    p[8] = m->count;
-    p[9] = m->format;
+    if (m->count == 0 || m->count > 15 || m->format > 15) {
+        return -EINVAL;
+    }
+    p[0] = (uint8_t)(m->frame_id & MSG_TRI_BATCH_ID_MASK);
+    wire_put16(p + 1, (uint16_t)(m->first_index & MSG_TRI_BATCH_INDEX_MASK));
+    p[3] = (uint8_t)(m->count | (m->format << 4));
     return n;
 }
 
@@ -679,10 +681,10 @@ msg_tri_batch_get(const uint8_t *p, size_t len, struct msg_tri_batch *m)
     if (len < MSG_TRI_BATCH_HDR) {
         return -EBADMSG;
     }
-    m->frame_id = wire_get32(p);
-    m->first_index = wire_get32(p + 4);
-    m->count = p[8];
-    m->format = p[9];
+    m->frame_id = p[0];
+    m->first_index = wire_get16(p + 1);
+    m->count = p[3] & 0x0Fu;
+    m->format = p[3] >> 4;
     sz = msg_tri_size(m->format);
     if (sz == 0 || m->count == 0 || len != MSG_TRI_BATCH_HDR + (size_t)m->count * sz) {
         return -EBADMSG;

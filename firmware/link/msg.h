@@ -215,9 +215,17 @@ struct msg_tri {
     uint16_t material; /* LIT only */
 };
 
-/* TRI_BATCH: frame_id u32, first_index u32, count u8, format u8, then count records.
- * Payload length must equal 10 + count * record size. */
-#define MSG_TRI_BATCH_HDR 10u
+/* TRI_BATCH (4-byte header, then count records): frame_id u8 (the low 8 bits of the frame
+ * id), first_index u16 (the low 16 bits of the index of the first record in the frame),
+ * count (bits 3:0, 1..15) | format (bits 7:4). Payload length must equal 4 + count * record
+ * size. The header is short because at a BER of 1e-3 the best batch is one triangle and
+ * every byte costs throughput; the truncated id and index still catch a batch of another
+ * frame or a gap/duplicate, and END_FRAME's count and CRC-32C catch everything else.
+ * Encode: frame_id and first_index hold the full values (only the low bits travel). Decode:
+ * they hold the low bits; compare with MSG_TRI_BATCH_ID_MASK / MSG_TRI_BATCH_INDEX_MASK. */
+#define MSG_TRI_BATCH_HDR 4u
+#define MSG_TRI_BATCH_ID_MASK 0xFFu
+#define MSG_TRI_BATCH_INDEX_MASK 0xFFFFu
 #define MSG_TRI_BATCH_MAX_LIT ((LINK_MAX_PAYLOAD - MSG_TRI_BATCH_HDR) / MSG_TRI_LIT_SIZE) /* 5 */
 #define MSG_TRI_BATCH_MAX_RGB ((LINK_MAX_PAYLOAD - MSG_TRI_BATCH_HDR) / MSG_TRI_RGB_SIZE) /* 6 */
 

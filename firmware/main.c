@@ -1,0 +1,73 @@
+/*
+ * firmware/main.c - the firmware: UART bytes -> the command handler (firmware/app/app.c,
+ * which owns the link, the scene and the frames) -> UART bytes, forever.
+ *
+ * The UART RX interrupt fills hal/uart's ring; this loop drains it, lets the handler run and
+ * writes whatever frames it produces. At boot the rasterizer's ID/VERSION are checked
+ * (frame_init); a missing or incompatible rasterizer does not stop the link: HELLO_ACK reports
+ * what was found and every frame then answers FRAME_RESULT(RAST_ERROR). Nothing here blocks
+ * without a bound (uart_write waits a bounded time per byte; the handler's waits are bounded).
+ */
+#include <stdint.h>
+
+#include "firmware/app/app.h"
+#include "firmware/app/frame.h"
+#include "hal/timer.h"
+#include "hal/uart.h"
+
+#ifndef FW_BAUD
+#define FW_BAUD 115200u
+#endif
+
+/* The link's time base in cycles per microsecond. Under QEMU with -icount shift=0 one
+ * instruction is one nanosecond of virtual time, so qemu-virt passes 1000 (firmware/app/app.mk);
+ * on a board it is the CPU clock. */
+#ifndef FW_CYCLES_PER_US
+#define FW_CYCLES_PER_US (BOARD_CLOCK_HZ / 1000000u)
+#endif
+
+#ifndef FW_ID
+#define FW_ID "trilink-fw"
+#endif
+
+static struct app app;
+
+static uint32_t
+now_us(void)
+{
+    return (uint32_t)(timer_cycles64() / FW_CYCLES_PER_US);
+}
+
+int
+main(void)
+{
+    static uint8_t rx[256], tx[LINK_MAX_WIRE + 4];
+    struct app_config cfg = {0};
+    uint32_t id, version;
+    int n;
+
+    if (uart_init(FW_BAUD) < 0) {
+        return 1; /* only a bad FW_BAUD: nothing to talk over */
+    }
+    (void)frame_init(&id, &version); /* failures are reported through HELLO_ACK and results */
+    cfg.boot_id = (uint32_t)timer_cycles64() ^ 0x5EED0000u;
+    cfg.byte_time_ns = 10000000000u / FW_BAUD;
+    cfg.rx_slots = 16;
+    cfg.board = 1;
+    cfg.fw_id = FW_ID;
+    cfg.rast_id = id;
+    cfg.rast_version = version;
+    cfg.uart_overflows = uart_rx_overflows;
+    app_init(&app, &cfg, now_us());
+    for (;;) {
+        size_t got = uart_read(rx, sizeof(rx));
+
+        if (got > 0) {
+            app_rx(&app, rx, got, now_us());
+        }
+        while ((n = app_tx(&app, now_us(), tx, sizeof(tx))) > 0) {
+            (void)uart_write(tx, (size_t)n);
+        }
+    }
+    return 0;
+}

@@ -1,0 +1,36 @@
+# tests/link/link.mk: unit tests of the link, the seeded channel simulator (matrix in make test,
+# a larger soak in `make soak-link`), and the firmware boot test under QEMU.
+SIM_SRC := tests/link/sim.c tests/link/frame_sim.c $(APP_SRC) $(LINK_SRC) tests/target/check.c
+
+HOST_TESTS += test_link_framing
+test_link_framing_SRC    := tests/link/test_framing.c tests/target/check.c $(LINK_SRC)
+test_link_framing_CFLAGS := $(HOST_SAN)
+
+# The acceptance matrix (S0-S5, S9 of firmware/link/PROTOCOL.md) at 2x10^5 frames per cell;
+# the same code under ASan+UBSan at 2x10^4; the positive control with an 8-bit sum as check.
+HOST_TESTS += test_link_sim test_link_sim_asan test_link_sim_weak
+test_link_sim_SRC         := $(SIM_SRC)
+test_link_sim_CFLAGS      := -DSIM_DEFAULT_MATRIX=200000
+test_link_sim_LDLIBS      := -lm
+test_link_sim_asan_SRC    := $(SIM_SRC)
+test_link_sim_asan_CFLAGS := -DSIM_DEFAULT_MATRIX=20000 $(HOST_SAN)
+test_link_sim_asan_LDLIBS := -lm
+test_link_sim_weak_SRC    := $(SIM_SRC)
+test_link_sim_weak_CFLAGS := -DSIM_DEFAULT_MATRIX=100000 -DLINK_WEAK_CHECK=8
+test_link_sim_weak_LDLIBS := -lm
+
+# The simulator as a tool: `build/host/sim --help`-style options at the top of tests/link/sim.c.
+HOST_PROGS += sim sim_crc16
+sim_SRC          := $(SIM_SRC)
+sim_LDLIBS       := -lm
+sim_crc16_SRC    := $(SIM_SRC)
+sim_crc16_CFLAGS := -DLINK_WEAK_CHECK=16
+sim_crc16_LDLIBS := -lm
+
+# 10^6 frames per cell, and the CRC-16/CCITT positive control over 10^7 frames at BER 1e-3
+# (PROTOCOL.md measured 16 undetected per 10^7 with CRC-16; CRC-32C must stay at 0).
+SOAK_FRAMES ?= 1000000
+.PHONY: soak-link
+soak-link: $(HOSTBUILD)/sim $(HOSTBUILD)/sim_crc16
+	$(HOSTBUILD)/sim --matrix --frames $(SOAK_FRAMES)
+	$(HOSTBUILD)/sim_crc16 --matrix --frames 10000000

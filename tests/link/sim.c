@@ -1,0 +1,1007 @@
+/*
+ * tests/link/sim.c - the seeded channel simulator: the real host link endpoint and the real
+ * firmware command handler (firmware/app/app.c with its link endpoint), compiled natively,
+ * connected through a simulated full-duplex UART line with faults.
+ *
+ * Line: 8N1 symbols at the configured baud (10 bit times per byte); a frame occupies the line
+ * for its length and arrives when its last byte does. Faults, all from one seeded generator:
+ *   per bit   : BER over the 10-bit symbol; a data-bit hit flips that bit, a start/stop-bit
+ *               hit is a framing error (random byte, LSR error flag -> link_rx_mark_bad);
+ *   per byte  : drops, insertions of a random byte, bursts of 1-16 random bytes;
+ *   per frame : duplication, adjacent reordering, truncation (the tail and its delimiter lost);
+ *   device    : stalls of U[1,100] ms (bytes pile up in a 1024-byte UART ring, overflow drops
+ *               them and flags the frame), resets of either side after U[a,b] frames, a tenth of
+ *               them re-armed to hit within the next handshake.
+ * Oracle:
+ *   - every frame an endpoint accepts (the link's on_frame hook, after its CRC) must equal,
+ *     byte for byte (64-bit hash), a frame the other side emitted recently: otherwise it is an
+ *     UNDETECTED corrupted frame;
+ *   - every FRAME_RESULT(ok) the host accepts must certify, through the simulated rasterizer's
+ *     framebuffer CRC (tests/link/frame_sim.c), exactly the triangles the host sent for that
+ *     frame, once each and in order; frames complete in order, each once; MISMATCH results
+ *     (the device's own end-to-end check) are counted and must be 0 with CRC-32C.
+ * Figures: triangles/s delivered in FRAME_RESULT(ok) frames per simulated second, as a share
+ * of the line's byte rate, retransmissions, resets and handshake attempts per recovery.
+ *
+ * Usage: sim [--frames N] [--baud B] [--ber P] [--drop P] [--insert P] [--burst P] [--dup P]
+ *            [--reorder P] [--trunc P] [--stall A:B] [--reset-dev A:B] [--reset-host A:B]
+ *            [--tris N] [--rgb-every N] [--window W] [--seed S] [--matrix] [--quick]
+ * --matrix runs the acceptance matrix (make test; --quick for a smaller count) and prints one
+ * check line per figure; otherwise one run is reported.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "firmware/app/app.h"
+#include "firmware/link/cobs.h"
+#include "firmware/link/crc32c.h"
+#include "firmware/link/link.h"
+#include "tests/link/sim_tri.h"
+#include "tests/target/check.h"
+
+#ifndef LINK_WEAK_CHECK
+#define LINK_WEAK_CHECK 0
+#endif
+
+/* ---- configuration and results ---- */
+
+struct sim_cfg {
+    uint64_t seed;
+    uint32_t baud;
+    double ber, p_drop, p_insert, p_burst, p_dup, p_reorder, p_trunc;
+    uint32_t stall_a, stall_b;   /* frames between stalls (0 = none) */
+    uint32_t rdev_a, rdev_b;     /* frames between device resets (0 = none) */
+    uint32_t rhost_a, rhost_b;   /* frames between host resets (0 = none) */
+    uint64_t frames;             /* host link frames to emit */
+    uint32_t tris;               /* triangles per rendered frame */
+    uint32_t rgb_every;          /* every n-th rendered frame uses RGB records (0: never) */
+    uint8_t window;
+};
+
+struct sim_res {
+    uint64_t host_frames, dev_frames, sim_ns;
+    uint64_t tris_ok, frames_ok;
+    uint64_t undetected, accepted, mismatches, bad_result, rejected_results, stuck;
+    uint64_t resets_dev, resets_host, connects, max_hello_tries, stalls;
+    uint64_t retx, ring_overflow, credit_violation, damaged;
+    uint64_t bad_emit;           /* an endpoint emitted a frame that does not decode */
+};
+
+/* ---- random numbers (tests may use double) ---- */
+
+static uint64_t rs[4];
+
+static uint64_t
+rotl(uint64_t x, int k)
+{
+    return (x << k) | (x >> (64 - k));
+}
+
+static uint64_t
+rnd64(void)
+{
+    uint64_t r = rotl(rs[1] * 5, 7) * 9, t = rs[1] << 17;
+
+    rs[2] ^= rs[0];
+    rs[3] ^= rs[1];
+    rs[1] ^= rs[2];
+    rs[0] ^= rs[3];
+    rs[2] ^= t;
+    rs[3] = rotl(rs[3], 45);
+    return r;
+}
+
+static void
+rnd_seed(uint64_t s)
+{
+    for (int i = 0; i < 4; i++) {
+        s += 0x9E3779B97F4A7C15ull;
+        uint64_t z = s;
+        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+        rs[i] = z ^ (z >> 31);
+    }
+}
+
+static double
+rnd_unit(void)
+{
+    return (double)(rnd64() >> 11) * (1.0 / 9007199254740992.0);
+}
+
+static uint32_t
+rnd_range(uint32_t a, uint32_t b)
+{
+    return a + (uint32_t)(rnd64() % (uint64_t)(b - a + 1u));
+}
+
+/* Number of trials before the next event of probability p (geometric), or "never". */
+static double
+geom(double p)
+{
+    if (p <= 0) {
+        return 1e300;
+    }
+    return floor(log(1.0 - rnd_unit()) / log(1.0 - p));
+}
+
+/* ---- the line ---- */
+
+#define CHUNK_MAX 1200
+#define QMAX      64
+#define SENT_RING 256
+
+struct chunk {
+    uint64_t t;
+    uint16_t n;
+    uint8_t b[CHUNK_MAX];
+    uint8_t bad[CHUNK_MAX];
+};
+
+struct dir {
+    struct chunk q[QMAX];
+    unsigned head, count;
+    uint64_t line_free;
+    double bit_gap, drop_gap, ins_gap, burst_gap; /* trials to the next fault */
+    unsigned burst_left;
+    uint64_t sent[SENT_RING];
+    unsigned sent_at;
+    uint8_t held[LINK_MAX_WIRE + 8];
+    size_t held_n;
+    int have_held;
+};
+
+static const struct sim_cfg *cfg;
+static struct dir to_dev, to_host;
+static uint64_t trace_from, trace_to, trace_now; /* SIM_TRACE=from:to seconds (debugging) */
+static struct sim_res *res;
+static uint64_t byte_ns;
+
+static struct app dev;
+
+static uint64_t
+fnv64(const uint8_t *p, size_t n)
+{
+    uint64_t h = SIM_FNV_INIT;
+
+    for (size_t i = 0; i < n; i++) {
+        h ^= p[i];
+        h *= 0x100000001B3ull;
+    }
+    return h;
+}
+
+/* Oracle side channel: remember the decoded frame the sender emitted. */
+static void
+log_sent(struct dir *d, const uint8_t *w, size_t n)
+{
+    uint8_t dec[LINK_MAX_FRAME];
+    size_t i = 0;
+    int m;
+
+    while (i < n && w[i] == 0) {
+        i++;
+    }
+    m = cobs_decode(w + i, n - i - 1, dec, sizeof(dec));
+    if (m <= 0) {
+        res->bad_emit++; /* the sender's own output must always decode */
+    }
+    if (m > 0) {
+        struct link_hdr hh;
+        int bad = wire_frame_check(dec, (size_t)m, &hh);
+
+        if (bad != 0) {
+            res->bad_emit++;
+        }
+        d->sent[d->sent_at++ % SENT_RING] = fnv64(dec, (size_t)m);
+        if (trace_to > 0 && trace_now >= trace_from && trace_now <= trace_to) {
+            fprintf(stderr, "%.6f %s type %02x fl %02x ses %u seq %u ack %u cr %u len %u\n",
+                    trace_now / 1e9, d == &to_dev ? "H>D" : "D>H", dec[1], dec[2], dec[3],
+                    wire_get16(dec + 4), wire_get16(dec + 6), dec[8], wire_get16(dec + 10));
+        }
+    }
+}
+
+static int
+was_sent(const struct dir *d, const uint8_t *f, size_t n)
+{
+    uint64_t h = fnv64(f, n);
+
+    for (unsigned i = 0; i < SENT_RING; i++) {
+        if (d->sent[i] == h) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+static void
+hook_dev(void *ctx, const uint8_t *f, size_t n)
+{
+    (void)ctx;
+    res->accepted++;
+    if (trace_to > 0 && trace_now >= trace_from && trace_now <= trace_to) {
+        fprintf(stderr, "%.6f dev accepts type %02x seq %u (rx_ack %u credit %u dl %u)\n",
+                trace_now / 1e9, f[1], wire_get16(f + 4), dev.link.rx_ack,
+                dev.link.cfg.rx_slots - dev.link.dl_count, dev.link.dl_count);
+    }
+    if (!was_sent(&to_dev, f, n)) {
+        res->undetected++;
+    }
+}
+
+static void
+hook_host(void *ctx, const uint8_t *f, size_t n)
+{
+    (void)ctx;
+    res->accepted++;
+    if (!was_sent(&to_host, f, n)) {
+        res->undetected++;
+    }
+}
+
+/* Put one (already frame-faulted) wire frame on the line with byte and bit faults. */
+static void
+line_put(struct dir *d, uint64_t now, const uint8_t *w, size_t n)
+{
+    struct chunk *c;
+    uint64_t start = now > d->line_free ? now : d->line_free;
+
+    if (d->count == QMAX) {
+        res->bad_emit++; /* cannot happen: senders wait for the line */
+        return;
+    }
+    c = &d->q[(d->head + d->count) % QMAX];
+    c->n = 0;
+    for (size_t i = 0; i < n && c->n + 2 < CHUNK_MAX; i++) {
+        uint8_t b = w[i], bad = 0;
+
+        if (--d->drop_gap < 0) {
+            d->drop_gap = geom(cfg->p_drop);
+            continue;
+        }
+        if (--d->ins_gap < 0) {
+            d->ins_gap = geom(cfg->p_insert);
+            c->b[c->n] = (uint8_t)rnd64();
+            c->bad[c->n++] = 0;
+        }
+        if (--d->burst_gap < 0) {
+            d->burst_gap = geom(cfg->p_burst);
+            d->burst_left = rnd_range(1, 16);
+        }
+        if (d->burst_left > 0) {
+            d->burst_left--;
+            b = (uint8_t)rnd64();
+        }
+        d->bit_gap -= 10;
+        while (d->bit_gap < 0) {
+            int pos = (int)(d->bit_gap + 10); /* 0 start, 1..8 data, 9 stop */
+
+            if (pos <= 0 || pos >= 9) {
+                bad = 1;
+                b = (uint8_t)rnd64();
+            } else {
+                b ^= (uint8_t)(1u << (pos - 1));
+            }
+            d->bit_gap += geom(cfg->ber) + 1;
+        }
+        c->b[c->n] = b;
+        c->bad[c->n++] = bad;
+    }
+    d->line_free = start + (uint64_t)n * byte_ns;
+    c->t = d->line_free;
+    d->count++;
+}
+
+/* A sender emitted wire frame w: log it, then apply the frame-level faults. */
+static void
+emit(struct dir *d, uint64_t now, const uint8_t *w, size_t n)
+{
+    log_sent(d, w, n);
+    if (rnd_unit() < cfg->p_reorder && !d->have_held) {
+        memcpy(d->held, w, n);
+        d->held_n = n;
+        d->have_held = 1;
+        return;
+    }
+    if (rnd_unit() < cfg->p_trunc && n > 2) {
+        line_put(d, now, w, rnd_range(1, (uint32_t)n - 1));
+    } else {
+        line_put(d, now, w, n);
+    }
+    if (rnd_unit() < cfg->p_dup) {
+        line_put(d, now, w, n);
+    }
+    if (d->have_held) {
+        d->have_held = 0;
+        line_put(d, now, d->held, d->held_n);
+    }
+}
+
+/* Feed a byte run to a link, honouring the per-byte line error flags. */
+static void
+feed(struct link *l, struct app *a, const uint8_t *b, const uint8_t *bad, size_t n, uint32_t us)
+{
+    size_t run = 0;
+
+    for (size_t i = 0; i <= n; i++) {
+        if (i == n || bad[i]) {
+            if (i > run) {
+                if (a != NULL) {
+                    app_rx(a, b + run, i - run, us);
+                } else {
+                    link_rx(l, b + run, i - run, us);
+                }
+            }
+            if (i < n) {
+                link_rx_mark_bad(a != NULL ? &a->link : l);
+            }
+            run = i;
+        }
+    }
+}
+
+/* ---- the device: firmware app + UART RX ring ---- */
+
+#define RING 1024u
+
+static uint8_t ring_b[RING], ring_bad[RING];
+static unsigned ring_n;
+static uint8_t ring_flag_next;
+static uint64_t stall_until;
+
+static void
+dev_boot(uint64_t now)
+{
+    struct app_config ac;
+
+    memset(&ac, 0, sizeof(ac));
+    ac.boot_id = (uint32_t)rnd64();
+    ac.byte_time_ns = (uint32_t)byte_ns;
+    ac.rx_slots = cfg->window;
+    ac.board = 0x51;
+    ac.fw_id = "sim";
+    ac.on_frame = hook_dev;
+    app_init(&dev, &ac, (uint32_t)(now / 1000));
+    ring_n = 0;
+    ring_flag_next = 0;
+}
+
+static void
+ring_put(const struct chunk *c)
+{
+    for (unsigned i = 0; i < c->n; i++) {
+        if (ring_n == RING) {
+            res->ring_overflow++;
+            ring_flag_next = 1; /* the ISR marks the frame bad */
+            continue;
+        }
+        ring_b[ring_n] = c->b[i];
+        ring_bad[ring_n++] = c->bad[i] | ring_flag_next;
+        ring_flag_next = 0;
+    }
+}
+
+/* ---- the host: a frame streamer with replay ---- */
+
+enum hphase { H_CONNECT, H_WAITUP, H_STATE, H_BEGIN, H_TRIS, H_END, H_WAIT };
+
+static struct host {
+    struct link link;
+    enum hphase phase;
+    uint32_t frame_id, next_index, crc, expect_fb;
+    uint64_t wait_since;
+} host;
+
+static int
+frame_rgb(uint32_t frame_id)
+{
+    return cfg->rgb_every != 0 && frame_id % cfg->rgb_every == cfg->rgb_every - 1u;
+}
+
+static void
+gen_tri(uint32_t frame_id, uint32_t i, struct msg_tri *t)
+{
+    uint64_t h = sim_fnv(sim_fnv(cfg->seed, frame_id), i);
+
+    memset(t, 0, sizeof(*t));
+    t->format = frame_rgb(frame_id) ? MSG_TRI_FMT_RGB : MSG_TRI_FMT_LIT;
+    for (int k = 0; k < 3; k++) {
+        h = h * 6364136223846793005ull + 1442695040888963407ull;
+        t->v[k].x = (int16_t)(h >> 48);
+        t->v[k].y = (int16_t)(h >> 32);
+        t->v[k].z = (uint32_t)h;
+        h = h * 6364136223846793005ull + 1442695040888963407ull;
+        t->v[k].n[0] = (int16_t)(h >> 48);
+        t->v[k].n[1] = (int16_t)(h >> 32);
+        t->v[k].n[2] = (int16_t)(h >> 16);
+        t->v[k].rgb[0] = (uint8_t)(h >> 8);
+        t->v[k].rgb[1] = (uint8_t)(h >> 16);
+        t->v[k].rgb[2] = (uint8_t)(h >> 24);
+    }
+    t->material = t->format == MSG_TRI_FMT_LIT ? (uint16_t)(h % MSG_MAX_MATERIALS) : 0;
+}
+
+/* The fb_crc the simulated rasterizer must report for frame_id. */
+static uint32_t
+expect_fb(uint32_t frame_id)
+{
+    uint8_t fb[SIM_FB_W * SIM_FB_H * SIM_FB_BPP] = {0};
+    uint64_t h = SIM_FNV_INIT;
+    struct msg_tri t;
+
+    for (uint32_t i = 0; i < cfg->tris; i++) {
+        gen_tri(frame_id, i, &t);
+        h = sim_tri_hash(h, &t);
+    }
+    wire_put64(fb, h);
+    wire_put32(fb + 8, cfg->tris);
+    return crc32c(fb, sizeof(fb));
+}
+
+static void
+host_boot(uint64_t now)
+{
+    struct link_config lc;
+
+    memset(&lc, 0, sizeof(lc));
+    lc.role = LINK_ROLE_HOST;
+    lc.rx_slots = 16;
+    lc.byte_time_ns = (uint32_t)byte_ns;
+    lc.nonce_seed = (uint16_t)rnd64();
+    lc.on_frame = hook_host;
+    link_init(&host.link, &lc, (uint32_t)(now / 1000));
+    host.phase = H_CONNECT;
+}
+
+static void
+host_result(const struct link_msg *m)
+{
+    struct msg_frame_result r;
+
+    if (msg_frame_result_get(m->payload, m->len, &r) < 0 || host.phase != H_WAIT ||
+        r.frame_id != host.frame_id) {
+        return; /* stale (an earlier session's frame) */
+    }
+    if (r.status == MSG_FR_OK) {
+        if (r.tri_count != cfg->tris || r.stream_crc != host.crc || r.fb_crc != host.expect_fb) {
+            res->bad_result++;
+        }
+        res->frames_ok++;
+        res->tris_ok += cfg->tris;
+        host.frame_id++;
+    } else if (r.status == MSG_FR_MISMATCH) {
+        res->mismatches++;
+    } else {
+        res->rejected_results++;
+    }
+    host.phase = H_BEGIN;
+}
+
+static void
+host_step(uint64_t now)
+{
+    uint32_t ev = link_events(&host.link);
+    struct link_msg m;
+    uint8_t p[LINK_MAX_PAYLOAD];
+
+    if (ev & LINK_EV_UP) {
+        if (host.link.hello_tries > res->max_hello_tries) {
+            res->max_hello_tries = host.link.hello_tries;
+        }
+        host.phase = H_STATE;
+    }
+    if (host.phase == H_WAIT && now - host.wait_since > 3000000000ull) {
+        res->stuck++; /* the watchdog the link should never need */
+        if (getenv("SIM_DEBUG") != NULL) {
+            fprintf(stderr, "STUCK t=%.3f host: state %d tx_next %u peer_ack %u edge %u rx_ack %u "
+                    "dl %u rto %u | dev: state %d tx_next %u peer_ack %u edge %u rx_ack %u dl %u "
+                    "rto %u reorder0 %d rb %d open %d\n", now / 1e9,
+                    host.link.state, host.link.tx_next, host.link.peer_ack, host.link.peer_edge,
+                    host.link.rx_ack, host.link.dl_count, host.link.rto, dev.link.state,
+                    dev.link.tx_next, dev.link.peer_ack, dev.link.peer_edge, dev.link.rx_ack,
+                    dev.link.dl_count, dev.link.rto, dev.link.reorder[0], dev.rb_active,
+                    dev.frame_open);
+        }
+        host.phase = H_CONNECT;
+    }
+    if (link_get_state(&host.link) != LINK_S_UP && host.phase != H_WAITUP) {
+        host.phase = H_CONNECT;
+    }
+    if (link_get_state(&host.link) == LINK_S_FAILED) {
+        host.phase = H_CONNECT;
+    }
+    if (host.phase == H_CONNECT) {
+        link_connect(&host.link, (uint32_t)(now / 1000));
+        res->connects++;
+        host.phase = H_WAITUP;
+        return;
+    }
+    while (link_recv(&host.link, &m) > 0) {
+        if (m.type == LINK_T_FRAME_RESULT) {
+            host_result(&m);
+        }
+        link_recv_done(&host.link);
+    }
+    while (link_send_space(&host.link) > 0) {
+        size_t len = 0;
+        int n;
+
+        switch (host.phase) {
+        case H_STATE: {
+            struct msg_state_item it;
+
+            memset(&it, 0, sizeof(it));
+            it.type = MSG_ST_VIEWPORT;
+            it.u.viewport.w = SIM_FB_W;
+            it.u.viewport.h = SIM_FB_H;
+            msg_state_append(p, sizeof(p), &len, &it);
+            memset(&it, 0, sizeof(it));
+            it.type = MSG_ST_LIGHT;
+            it.u.light.dir[2] = -16384;
+            msg_state_append(p, sizeof(p), &len, &it);
+            (void)link_send(&host.link, LINK_T_SET_STATE, p, len);
+            host.phase = H_BEGIN;
+            break;
+        }
+        case H_BEGIN: {
+            struct msg_begin_frame b = {host.frame_id, MSG_BEGIN_CLEAR_COLOR};
+
+            n = msg_begin_frame_put(p, sizeof(p), &b);
+            (void)link_send(&host.link, LINK_T_BEGIN_FRAME, p, (size_t)n);
+            host.next_index = 0;
+            host.crc = CRC32C_INIT;
+            host.expect_fb = expect_fb(host.frame_id);
+            host.phase = H_TRIS;
+            break;
+        }
+        case H_TRIS: {
+            struct msg_tri t;
+            uint8_t fmt = frame_rgb(host.frame_id) ? MSG_TRI_FMT_RGB : MSG_TRI_FMT_LIT;
+            unsigned rec = (unsigned)msg_tri_size(fmt);
+            unsigned kmax = fmt == MSG_TRI_FMT_LIT ? MSG_TRI_BATCH_MAX_LIT : MSG_TRI_BATCH_MAX_RGB;
+            unsigned k = link_batch_hint(&host.link, kmax, rec,
+                                         LINK_OVERHEAD + MSG_TRI_BATCH_HDR + 2);
+            struct msg_tri_batch b;
+
+            if (k > cfg->tris - host.next_index) {
+                k = cfg->tris - host.next_index;
+            }
+            b.frame_id = host.frame_id;
+            b.first_index = host.next_index;
+            b.count = (uint8_t)k;
+            b.format = fmt;
+            len = (size_t)msg_tri_batch_hdr_put(p, sizeof(p), &b);
+            for (unsigned i = 0; i < k; i++) {
+                gen_tri(host.frame_id, host.next_index + i, &t);
+                n = msg_tri_put(p + len, sizeof(p) - len, &t);
+                host.crc = crc32c_update(host.crc, p + len, (size_t)n);
+                len += (size_t)n;
+            }
+            (void)link_send(&host.link, LINK_T_TRI_BATCH, p, len);
+            host.next_index += k;
+            if (host.next_index >= cfg->tris) {
+                host.phase = H_END;
+            }
+            break;
+        }
+        case H_END: {
+            struct msg_end_frame e = {host.frame_id, cfg->tris, host.crc ^ CRC32C_XOROUT};
+
+            host.crc ^= CRC32C_XOROUT;
+            n = msg_end_frame_put(p, sizeof(p), &e);
+            (void)link_send(&host.link, LINK_T_END_FRAME, p, (size_t)n);
+            host.phase = H_WAIT;
+            host.wait_since = now;
+            break;
+        }
+        default:
+            return;
+        }
+    }
+}
+
+/* ---- the event loop ---- */
+
+static void
+deliver(uint64_t now)
+{
+    while (to_dev.count > 0 && to_dev.q[to_dev.head].t <= now) {
+        ring_put(&to_dev.q[to_dev.head]);
+        to_dev.head = (to_dev.head + 1) % QMAX;
+        to_dev.count--;
+    }
+    while (to_host.count > 0 && to_host.q[to_host.head].t <= now) {
+        const struct chunk *c = &to_host.q[to_host.head];
+
+        feed(&host.link, NULL, c->b, c->bad, c->n, (uint32_t)(now / 1000));
+        to_host.head = (to_host.head + 1) % QMAX;
+        to_host.count--;
+    }
+}
+
+static void
+run(const struct sim_cfg *c, struct sim_res *r)
+{
+    uint64_t now = 0, next_stall, next_rdev, next_rhost, emitted = 0;
+    uint8_t w[LINK_MAX_WIRE + 8];
+    int n;
+
+    cfg = c;
+    res = r;
+    memset(r, 0, sizeof(*r));
+    rnd_seed(c->seed);
+    byte_ns = 10000000000ull / c->baud;
+    memset(&to_dev, 0, sizeof(to_dev));
+    memset(&to_host, 0, sizeof(to_host));
+    for (struct dir *d = &to_dev; d != NULL; d = (d == &to_dev) ? &to_host : NULL) {
+        d->bit_gap = geom(c->ber);
+        d->drop_gap = geom(c->p_drop);
+        d->ins_gap = geom(c->p_insert);
+        d->burst_gap = geom(c->p_burst);
+    }
+    stall_until = 0;
+    dev_boot(0);
+    host_boot(0);
+    memset(&host.frame_id, 0, sizeof(host.frame_id));
+    host.frame_id = 1;
+    next_stall = c->stall_a ? rnd_range(c->stall_a, c->stall_b) : UINT64_MAX;
+    next_rdev = c->rdev_a ? rnd_range(c->rdev_a, c->rdev_b) : UINT64_MAX;
+    next_rhost = c->rhost_a ? rnd_range(c->rhost_a, c->rhost_b) : UINT64_MAX;
+
+    if (getenv("SIM_TRACE") != NULL) {
+        double a, b;
+
+        if (sscanf(getenv("SIM_TRACE"), "%lf:%lf", &a, &b) == 2) {
+            trace_from = (uint64_t)(a * 1e9);
+            trace_to = (uint64_t)(b * 1e9);
+        }
+    }
+    while (r->host_frames < c->frames) {
+        uint32_t us = (uint32_t)(now / 1000);
+
+        trace_now = now;
+        uint64_t t_next = UINT64_MAX, t;
+
+        deliver(now);
+        /* device: drain the UART ring and run the firmware unless stalled */
+        if (now >= stall_until) {
+            if (ring_n > 0) {
+                feed(NULL, &dev, ring_b, ring_bad, ring_n, us);
+                ring_n = 0;
+            }
+            while (to_host.line_free <= now &&
+                   (n = app_tx(&dev, us, w, sizeof(w))) > 0) {
+                emit(&to_host, now, w, (size_t)n);
+                r->dev_frames++;
+            }
+        }
+        host_step(now);
+        while (to_dev.line_free <= now && (n = link_tx(&host.link, us, w, sizeof(w))) > 0) {
+            emit(&to_dev, now, w, (size_t)n);
+            r->host_frames++;
+            emitted++;
+            if (emitted >= next_stall) {
+                r->stalls++;
+                stall_until = now + (uint64_t)rnd_range(1, 100) * 1000000ull;
+                next_stall = emitted + rnd_range(c->stall_a, c->stall_b);
+            }
+            if (emitted >= next_rdev) {
+                r->resets_dev++;
+                dev_boot(now);
+                stall_until = 0;
+                /* a tenth of the resets hit the next handshake or the first frames */
+                next_rdev = emitted + (rnd_unit() < 0.1 ? rnd_range(1, 3)
+                                                        : rnd_range(c->rdev_a, c->rdev_b));
+            }
+            if (emitted >= next_rhost) {
+                r->resets_host++;
+                host_boot(now);
+                next_rhost = emitted + (rnd_unit() < 0.1 ? rnd_range(1, 3)
+                                                         : rnd_range(c->rhost_a, c->rhost_b));
+                break;
+            }
+        }
+        /* next event */
+        if (to_dev.count > 0) {
+            t_next = to_dev.q[to_dev.head].t;
+        }
+        if (to_host.count > 0 && to_host.q[to_host.head].t < t_next) {
+            t_next = to_host.q[to_host.head].t;
+        }
+        t = to_dev.line_free > now ? to_dev.line_free
+                                   : now + 1000ull * link_next_timeout(&host.link, us);
+        t_next = t < t_next ? t : t_next;
+        if (now < stall_until) {
+            t = stall_until;
+        } else {
+            t = to_host.line_free > now ? to_host.line_free
+                                        : now + 1000ull * app_next_timeout(&dev, us);
+        }
+        t_next = t < t_next ? t : t_next;
+        now = t_next > now ? t_next : now + 1000;
+    }
+    r->sim_ns = now;
+    if (getenv("SIM_DEBUG") != NULL) {
+        for (int i = 0; i < LINK_C_COUNT; i++) {
+            fprintf(stderr, "ctr %2d host %10u dev %10u\n", i, host.link.stats.c[i],
+                    dev.link.stats.c[i]);
+        }
+        fprintf(stderr, "host rto %u srtt %u rttvar %u fer %u k %u\n", host.link.rto,
+                host.link.srtt, host.link.rttvar, host.link.fer, host.link.batch_k);
+    }
+    r->retx = host.link.stats.c[LINK_C_RETX] + dev.link.stats.c[LINK_C_RETX];
+    r->credit_violation = dev.link.stats.c[LINK_C_CREDIT_VIOLATION];
+}
+
+/* ---- reporting ---- */
+
+static double
+tris_per_s(const struct sim_res *r)
+{
+    return r->sim_ns ? (double)r->tris_ok * 1e9 / (double)r->sim_ns : 0;
+}
+
+static void
+report(const char *name, const struct sim_cfg *c, const struct sim_res *r)
+{
+    double tps = tris_per_s(r), line = c->baud / 10.0;
+
+    printf("# %-14s baud %7u: %8llu frames, %.3f s simulated, %7.1f tri/s (%.1f%% of line as "
+           "44 B records), ok frames %llu, retx %llu, undetected %llu/%llu accepted, mismatch "
+           "%llu, bad result %llu, resets dev %llu host %llu, connects %llu, max HELLO tries "
+           "%llu, stalls %llu, ring overflow %llu, stuck %llu\n",
+           name, c->baud, (unsigned long long)r->host_frames, (double)r->sim_ns / 1e9, tps,
+           100.0 * tps * MSG_TRI_LIT_SIZE / line, (unsigned long long)r->frames_ok,
+           (unsigned long long)r->retx, (unsigned long long)r->undetected,
+           (unsigned long long)r->accepted, (unsigned long long)r->mismatches,
+           (unsigned long long)r->bad_result, (unsigned long long)r->resets_dev,
+           (unsigned long long)r->resets_host, (unsigned long long)r->connects,
+           (unsigned long long)r->max_hello_tries, (unsigned long long)r->stalls,
+           (unsigned long long)r->ring_overflow, (unsigned long long)r->stuck);
+}
+
+static void
+check_zeros(const char *name, const struct sim_res *r)
+{
+    CHECK(r->undetected == 0, "%s: 0 undetected corrupted frames (%llu of %llu accepted)", name,
+          (unsigned long long)r->undetected, (unsigned long long)r->accepted);
+    CHECK(r->bad_result == 0 && r->mismatches == 0,
+          "%s: delivered triangles = sent, once, in order (%llu frames ok, %llu bad, %llu "
+          "mismatch)",
+          name, (unsigned long long)r->frames_ok, (unsigned long long)r->bad_result,
+          (unsigned long long)r->mismatches);
+    CHECK(r->stuck == 0 && r->frames_ok > 0 && r->bad_emit == 0,
+          "%s: progress without the watchdog (%llu stuck), every emitted frame well formed (%llu "
+          "bad)",
+          name, (unsigned long long)r->stuck, (unsigned long long)r->bad_emit);
+}
+
+static struct sim_cfg
+base(uint64_t frames, uint32_t baud)
+{
+    struct sim_cfg c;
+
+    memset(&c, 0, sizeof(c));
+    c.seed = 1;
+    c.baud = baud;
+    c.frames = frames;
+    c.tris = 500;
+    c.rgb_every = 4;
+    c.window = 16;
+    return c;
+}
+
+/* PROTOCOL.md section 4.13 figures (44-byte records, 5 per frame, no batch header). */
+static double
+protocol_figure(uint32_t baud)
+{
+    return baud == 115200 ? 242 : baud == 921600 ? 1936 : 6303;
+}
+
+static int
+matrix(uint64_t frames)
+{
+    static const uint32_t bauds[] = {115200, 921600, 3000000};
+    static const double bers[] = {1e-6, 1e-5, 1e-4, 1e-3};
+    static const double retain_goal[] = {0.99, 0.95, 0.75, 0.35};
+    struct sim_cfg c;
+    struct sim_res r;
+    double clean[3];
+    char name[64];
+
+#if LINK_WEAK_CHECK
+    /* Positive control: a weak check must let corrupted frames through, and the oracle must
+     * see them. */
+    c = base(frames, 921600);
+    c.ber = 1e-3;
+    run(&c, &r);
+    report("S7 weak check", &c, &r);
+    CHECK(r.undetected > 0, "S7 positive control (LINK_WEAK_CHECK=%d): undetected corrupted "
+          "frames seen by the oracle: %llu", LINK_WEAK_CHECK, (unsigned long long)r.undetected);
+    return check_done();
+#endif
+    /* S0 and S1: 44-byte lit records only, as PROTOCOL.md's figures assume. */
+    for (int i = 0; i < 3; i++) {
+        c = base(frames, bauds[i]);
+        c.rgb_every = 0;
+        run(&c, &r);
+        snprintf(name, sizeof(name), "S0 clean");
+        report(name, &c, &r);
+        clean[i] = tris_per_s(&r);
+        check_zeros(name, &r);
+        CHECK(clean[i] >= 0.9 * protocol_figure(bauds[i]),
+              "S0 %u baud: %.1f tri/s >= 90%% of PROTOCOL.md's %.0f", bauds[i], clean[i],
+              protocol_figure(bauds[i]));
+        CHECK(r.retx == 0, "S0 %u baud: 0 retransmissions on a clean line (%llu)", bauds[i],
+              (unsigned long long)r.retx);
+    }
+    for (int k = 0; k < 4; k++) {
+        c = base(frames, 921600);
+        c.rgb_every = 0;
+        c.ber = bers[k];
+        c.seed = 10 + (uint64_t)k;
+        run(&c, &r);
+        snprintf(name, sizeof(name), "S1 BER %.0e", bers[k]);
+        report(name, &c, &r);
+        check_zeros(name, &r);
+        CHECK(tris_per_s(&r) >= retain_goal[k] * clean[1], "%s: retained %.1f%% >= %.0f%%",
+              name, 100 * tris_per_s(&r) / clean[1], 100 * retain_goal[k]);
+    }
+    for (int k = 0; k < 2; k++) {
+        c = base(frames, 921600);
+        c.p_drop = c.p_insert = c.p_burst = k == 0 ? 1e-5 : 1e-4;
+        c.ber = 1e-5;
+        c.seed = 20 + (uint64_t)k;
+        run(&c, &r);
+        snprintf(name, sizeof(name), "S2 drop/ins %.0e", c.p_drop);
+        report(name, &c, &r);
+        check_zeros(name, &r);
+        CHECK(tris_per_s(&r) >= (k == 0 ? 0.95 : 0.70) * clean[1], "%s: retained %.1f%%", name,
+              100 * tris_per_s(&r) / clean[1]);
+    }
+    c = base(frames, 921600);
+    c.p_dup = 0.05;
+    c.p_reorder = 0.05;
+    c.p_trunc = 0.01;
+    c.seed = 30;
+    run(&c, &r);
+    report("S3 dup/reord", &c, &r);
+    check_zeros("S3 dup/reorder/trunc", &r);
+    CHECK(tris_per_s(&r) >= 0.85 * clean[1], "S3: retained %.1f%% >= 85%%",
+          100 * tris_per_s(&r) / clean[1]);
+    c = base(frames, 921600);
+    c.rdev_a = 100;
+    c.rdev_b = 10000;
+    c.rhost_a = 100;
+    c.rhost_b = 10000;
+    c.seed = 40;
+    run(&c, &r);
+    report("S4 resets", &c, &r);
+    check_zeros("S4 resets", &r);
+    CHECK(r.max_hello_tries <= 3 && r.resets_dev + r.resets_host > 0,
+          "S4: %llu resets, each recovered within %llu <= 3 HELLO attempts",
+          (unsigned long long)(r.resets_dev + r.resets_host),
+          (unsigned long long)r.max_hello_tries);
+    c = base(frames, 921600);
+    c.stall_a = 10;
+    c.stall_b = 1000;
+    c.seed = 50;
+    run(&c, &r);
+    report("S5 stalls", &c, &r);
+    check_zeros("S5 stalls", &r);
+    /* During a stall the firmware's link task does not run, so the 1 KiB UART ring holds only
+     * ~4 of the 16 credited frames: the rest overflow, are flagged by the ISR and repaired by
+     * the ARQ (counted, not lost). Credits are never violated. */
+    CHECK(r.credit_violation == 0,
+          "S5: %llu stalls, credit violations %llu, UART ring overflow bytes %llu (repaired)",
+          (unsigned long long)r.stalls, (unsigned long long)r.credit_violation,
+          (unsigned long long)r.ring_overflow);
+    /* Everything at once at 115200, with resets mid-frame and mid-handshake. */
+    c = base(frames / 4, 115200);
+    c.ber = 1e-4;
+    c.p_drop = c.p_insert = c.p_burst = 1e-5;
+    c.p_dup = c.p_reorder = 0.01;
+    c.p_trunc = 0.005;
+    c.rdev_a = c.rhost_a = 50;
+    c.rdev_b = c.rhost_b = 2000;
+    c.stall_a = 50;
+    c.stall_b = 2000;
+    c.seed = 60;
+    run(&c, &r);
+    report("S9 everything", &c, &r);
+    check_zeros("S9 all faults", &r);
+    return check_done();
+}
+
+static void
+parse_pair(const char *s, uint32_t *a, uint32_t *b)
+{
+    if (sscanf(s, "%u:%u", a, b) != 2 || *a == 0 || *b < *a) {
+        fprintf(stderr, "sim: expected A:B with 0 < A <= B, got '%s'\n", s);
+        exit(2);
+    }
+}
+
+int
+main(int argc, char **argv)
+{
+    struct sim_cfg c = base(100000, 921600);
+    struct sim_res r;
+#ifdef SIM_DEFAULT_MATRIX
+    int do_matrix = 1; /* the make-test build: no arguments runs the matrix */
+    uint64_t mframes = SIM_DEFAULT_MATRIX;
+#else
+    int do_matrix = 0;
+    uint64_t mframes = 1000000;
+#endif
+
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+
+        if (strcmp(a, "--matrix") == 0) {
+            do_matrix = 1;
+            continue;
+        }
+        if (strcmp(a, "--quick") == 0) {
+            mframes = 100000;
+            continue;
+        }
+        if (v == NULL) {
+            fprintf(stderr, "sim: %s needs a value (see the comment at the top of sim.c)\n", a);
+            return 2;
+        }
+        i++;
+        if (strcmp(a, "--frames") == 0) {
+            c.frames = mframes = strtoull(v, NULL, 0);
+        } else if (strcmp(a, "--baud") == 0) {
+            c.baud = (uint32_t)strtoul(v, NULL, 0);
+        } else if (strcmp(a, "--ber") == 0) {
+            c.ber = atof(v);
+        } else if (strcmp(a, "--drop") == 0) {
+            c.p_drop = atof(v);
+        } else if (strcmp(a, "--insert") == 0) {
+            c.p_insert = atof(v);
+        } else if (strcmp(a, "--burst") == 0) {
+            c.p_burst = atof(v);
+        } else if (strcmp(a, "--dup") == 0) {
+            c.p_dup = atof(v);
+        } else if (strcmp(a, "--reorder") == 0) {
+            c.p_reorder = atof(v);
+        } else if (strcmp(a, "--trunc") == 0) {
+            c.p_trunc = atof(v);
+        } else if (strcmp(a, "--stall") == 0) {
+            parse_pair(v, &c.stall_a, &c.stall_b);
+        } else if (strcmp(a, "--reset-dev") == 0) {
+            parse_pair(v, &c.rdev_a, &c.rdev_b);
+        } else if (strcmp(a, "--reset-host") == 0) {
+            parse_pair(v, &c.rhost_a, &c.rhost_b);
+        } else if (strcmp(a, "--tris") == 0) {
+            c.tris = (uint32_t)strtoul(v, NULL, 0);
+        } else if (strcmp(a, "--rgb-every") == 0) {
+            c.rgb_every = (uint32_t)strtoul(v, NULL, 0);
+        } else if (strcmp(a, "--window") == 0) {
+            c.window = (uint8_t)strtoul(v, NULL, 0);
+        } else if (strcmp(a, "--seed") == 0) {
+            c.seed = strtoull(v, NULL, 0);
+        } else {
+            fprintf(stderr, "sim: unknown option %s\n", a);
+            return 2;
+        }
+    }
+    if (c.baud < 1200 || c.tris == 0 || c.window == 0 || c.window > LINK_MAX_SLOTS) {
+        fprintf(stderr, "sim: bad --baud, --tris or --window\n");
+        return 2;
+    }
+    if (do_matrix) {
+        return matrix(mframes);
+    }
+    run(&c, &r);
+    report("run", &c, &r);
+    check_zeros("run", &r);
+    return check_done();
+}
