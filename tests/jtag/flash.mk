@@ -11,6 +11,9 @@
 FLASH_ELF       ?= $(BUILD)/firmware.elf
 OPENOCD_ADAPTER ?=
 OPENFPGALOADER  ?= openFPGALoader
+# How openFPGALoader finds the board: its board name (cable and FPGA part). The tests swap in
+# "-c xvc-client --ip 127.0.0.1 --port N" (tests/jtag/jtag_model --xvc), like OPENOCD_ADAPTER.
+OPENFPGALOADER_CABLE ?= -b $(OPENFPGALOADER_BOARD)
 DEPS_PKGS       += openocd openfpgaloader
 
 # picolibc's dummyhost oslib (the FPGA boards') has no _exit; the boards share one.
@@ -33,18 +36,18 @@ endef
 bitstream:
 	$(need_fpga_board)
 	$(need_bitstream)
-	$(Q)$(OPENFPGALOADER) -b $(OPENFPGALOADER_BOARD) $(BITSTREAM)
+	$(Q)$(OPENFPGALOADER) $(OPENFPGALOADER_CABLE) $(BITSTREAM)
 
 bitstream-spi:
 	$(need_fpga_board)
 	$(need_bitstream)
-	$(Q)$(OPENFPGALOADER) -b $(OPENFPGALOADER_BOARD) -f --verify $(BITSTREAM)
+	$(Q)$(OPENFPGALOADER) $(OPENFPGALOADER_CABLE) -f --verify $(BITSTREAM)
 
 # The SoC's boot ROM copies this image from SPI flash to RAM at reset (boards/*/README.md).
 flash-spi: $(BUILD)/firmware.bin
 	$(need_fpga_board)
 	$(Q)n=$$(stat -c %s $<); [ $$n -le $$(($(BOARD_FW_FLASH_MAX))) ] || { echo "$@: $< is $$n bytes; the boot ROM copies at most $(BOARD_FW_FLASH_MAX)" >&2; exit 2; }
-	$(Q)$(OPENFPGALOADER) -b $(OPENFPGALOADER_BOARD) -f --verify -o $(BOARD_FW_FLASH_OFFSET) \
+	$(Q)$(OPENFPGALOADER) $(OPENFPGALOADER_CABLE) -f --verify -o $(BOARD_FW_FLASH_OFFSET) \
 	    --file-type bin $<
 
 # --- tests ---------------------------------------------------------------------------------

@@ -9,8 +9,15 @@
  * 'B'/'b' blink, 'Q' quit. Every wait is bounded by --timeout seconds.
  *
  * --tap none models a cable with nothing behind it (TDO pulled high), for the "no target" test.
+ *
+ * --xvc PORTFILE serves the same TAP as a Xilinx Virtual Cable (XVC 1.0: "getinfo:",
+ * "settck:<u32>", "shift:<u32 bits><tms bytes><tdi bytes>" answered with the tdo bytes) on a
+ * TCP port of 127.0.0.1 that it writes to PORTFILE: openFPGALoader's `-c xvc-client` drives it,
+ * and --cfg-dump writes the configuration stream the XC7 TAP received (tap.h).
  */
+#include <arpa/inet.h>
 #include <errno.h>
+#include <netinet/in.h>
 #include <poll.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -25,7 +32,7 @@
 #define MISA_RV32IM 0x40001100u /* MXL 1 (32-bit), I, M */
 
 struct options {
-    const char *socket_path, *dump_path, *stats_path;
+    const char *socket_path, *dump_path, *stats_path, *xvc_portfile, *cfg_dump_path;
     struct tap_config tap;
     bool no_tap;
     struct dm_config dm;
@@ -36,9 +43,10 @@ static void
 usage(void)
 {
     fprintf(stderr,
-            "usage: jtag_model --socket PATH --tap xc7|ecp5|none [--idcode X] [--no-dm]\n"
-            "                  --ram BASE:SIZE [--reset-vector X] [--misa X] [--corrupt ADDR]\n"
-            "                  [--dump FILE] [--stats FILE] [--timeout SECONDS]\n");
+            "usage: jtag_model (--socket PATH | --xvc PORTFILE) --tap xc7|ecp5|none [--idcode X]\n"
+            "                  [--no-dm] --ram BASE:SIZE [--reset-vector X] [--misa X]\n"
+            "                  [--corrupt ADDR] [--dump FILE] [--stats FILE] [--cfg-dump FILE]\n"
+            "                  [--timeout SECONDS]\n");
 }
 
 static int
@@ -82,6 +90,10 @@ parse_args(int argc, char **argv, struct options *o)
         i++;
         if (!strcmp(a, "--socket")) {
             o->socket_path = v;
+        } else if (!strcmp(a, "--xvc")) {
+            o->xvc_portfile = v;
+        } else if (!strcmp(a, "--cfg-dump")) {
+            o->cfg_dump_path = v;
         } else if (!strcmp(a, "--dump")) {
             o->dump_path = v;
         } else if (!strcmp(a, "--stats")) {
@@ -127,8 +139,8 @@ parse_args(int argc, char **argv, struct options *o)
             return -1;
         }
     }
-    if (!o->socket_path || !have_tap || !have_ram) {
-        fprintf(stderr, "jtag_model: --socket, --tap and --ram are required\n");
+    if (!o->socket_path == !o->xvc_portfile || !have_tap || !have_ram) {
+        fprintf(stderr, "jtag_model: one of --socket and --xvc, and --tap and --ram, are required\n");
         return -1;
     }
     if (!have_rv) {
@@ -163,6 +175,40 @@ listen_unix(const char *path)
     if (bind(fd, (struct sockaddr *)&sa, sizeof(sa)) < 0 || listen(fd, 1) < 0 ||
         rename(tmp, path) < 0) {
         perror("jtag_model: bind/listen");
+        close(fd);
+        return -1;
+    }
+    return fd;
+}
+
+/* A TCP listener on 127.0.0.1 at a free port, written to portfile (renamed into place). */
+static int
+listen_xvc(const char *portfile)
+{
+    struct sockaddr_in sa;
+    socklen_t len = sizeof(sa);
+    char tmp[4096];
+    FILE *f;
+    int fd = socket(AF_INET, SOCK_STREAM, 0);
+
+    if (fd < 0) {
+        perror("jtag_model: socket");
+        return -1;
+    }
+    memset(&sa, 0, sizeof(sa));
+    sa.sin_family = AF_INET;
+    sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (bind(fd, (struct sockaddr *)&sa, sizeof(sa)) < 0 || listen(fd, 1) < 0 ||
+        getsockname(fd, (struct sockaddr *)&sa, &len) < 0) {
+        perror("jtag_model: bind/listen");
+        close(fd);
+        return -1;
+    }
+    snprintf(tmp, sizeof(tmp), "%s.tmp", portfile);
+    f = fopen(tmp, "w");
+    if (!f || fprintf(f, "%u\n", (unsigned)ntohs(sa.sin_port)) < 0 || fclose(f) ||
+        rename(tmp, portfile) < 0) {
+        fprintf(stderr, "jtag_model: cannot write %s\n", portfile);
         close(fd);
         return -1;
     }
@@ -253,6 +299,88 @@ serve(int fd, struct tap *tap, bool no_tap, int timeout_s)
     }
 }
 
+/* Reads exactly n bytes: 0, 1 at a clean end of the session, -1 on a timeout or error. */
+static int
+read_exact(int fd, uint8_t *buf, size_t n, int timeout_s)
+{
+    size_t got = 0;
+
+    while (got < n) {
+        if (wait_readable(fd, timeout_s) < 0) {
+            fprintf(stderr, "jtag_model: no data from the XVC client for %d s\n", timeout_s);
+            return -1;
+        }
+        ssize_t r = read(fd, buf + got, n - got);
+        if (r < 0 && errno == EINTR) {
+            continue;
+        }
+        if (r <= 0) {
+            return got == 0 ? 1 : -1;
+        }
+        got += (size_t)r;
+    }
+    return 0;
+}
+
+#define XVC_MAX_BYTES 2048u /* the largest vector the server takes, announced by getinfo */
+
+/* Serves one XVC session: 0 at its end, -1 on a protocol error or a timeout. */
+static int
+serve_xvc(int fd, struct tap *tap, bool no_tap, int timeout_s)
+{
+    static uint8_t tms[XVC_MAX_BYTES], tdi[XVC_MAX_BYTES], tdo[XVC_MAX_BYTES];
+    uint8_t cmd[8];
+    int r;
+
+    for (;;) {
+        r = read_exact(fd, cmd, 2, timeout_s);
+        if (r) {
+            return r > 0 ? 0 : -1;
+        }
+        if (!memcmp(cmd, "ge", 2)) { /* getinfo: */
+            static const char info[] = "xvcServer_v1.0:2048\n";
+            if (read_exact(fd, cmd, 6, timeout_s) || memcmp(cmd, "tinfo:", 6) ||
+                write_all(fd, info, sizeof(info) - 1)) {
+                return -1;
+            }
+        } else if (!memcmp(cmd, "se", 2)) { /* settck:<period> -> the period in effect */
+            if (read_exact(fd, cmd, 5, timeout_s) || memcmp(cmd, "ttck:", 5) ||
+                read_exact(fd, cmd, 4, timeout_s) || write_all(fd, (char *)cmd, 4)) {
+                return -1;
+            }
+        } else if (!memcmp(cmd, "sh", 2)) { /* shift:<bits><tms><tdi> -> <tdo> */
+            if (read_exact(fd, cmd, 4, timeout_s) || memcmp(cmd, "ift:", 4) ||
+                read_exact(fd, cmd, 4, timeout_s)) {
+                return -1;
+            }
+            uint32_t bits = (uint32_t)cmd[0] | (uint32_t)cmd[1] << 8 | (uint32_t)cmd[2] << 16 |
+                            (uint32_t)cmd[3] << 24;
+            size_t n = (bits + 7u) / 8u;
+            if (n > XVC_MAX_BYTES) {
+                fprintf(stderr, "jtag_model: XVC shift of %u bits is over the %u-byte limit\n",
+                        (unsigned)bits, XVC_MAX_BYTES);
+                return -1;
+            }
+            if (read_exact(fd, tms, n, timeout_s) || read_exact(fd, tdi, n, timeout_s)) {
+                return -1;
+            }
+            memset(tdo, 0, n);
+            for (uint32_t i = 0; i < bits; i++) {
+                tdo[i / 8] |= (uint8_t)((no_tap || tap_tdo(tap)) << (i % 8));
+                if (!no_tap) {
+                    tap_clock(tap, (tms[i / 8] >> (i % 8)) & 1, (tdi[i / 8] >> (i % 8)) & 1);
+                }
+            }
+            if (write_all(fd, (char *)tdo, n)) {
+                return -1;
+            }
+        } else {
+            fprintf(stderr, "jtag_model: unknown XVC command\n");
+            return -1;
+        }
+    }
+}
+
 static int
 write_outputs(const struct options *o, const struct dm *dm, const struct tap *tap)
 {
@@ -260,6 +388,14 @@ write_outputs(const struct options *o, const struct dm *dm, const struct tap *ta
         FILE *f = fopen(o->dump_path, "wb");
         if (!f || fwrite(dm->ram, 1, dm->cfg.ram_size, f) != dm->cfg.ram_size || fclose(f)) {
             fprintf(stderr, "jtag_model: cannot write %s\n", o->dump_path);
+            return -1;
+        }
+    }
+    if (o->cfg_dump_path && tap->cfg_stream) {
+        FILE *f = fopen(o->cfg_dump_path, "wb");
+        size_t n = (size_t)(tap->cfg_bits / 8 < TAP_CFG_MAX ? tap->cfg_bits / 8 : TAP_CFG_MAX);
+        if (!f || fwrite(tap->cfg_stream, 1, n, f) != n || fclose(f)) {
+            fprintf(stderr, "jtag_model: cannot write %s\n", o->cfg_dump_path);
             return -1;
         }
     }
@@ -272,10 +408,12 @@ write_outputs(const struct options *o, const struct dm *dm, const struct tap *ta
         fprintf(f,
                 "ram_base=0x%08x\nram_size=%u\nhalted=%d\nresumes=%u\nresume_pc=0x%08x\n"
                 "ndmresets=%u\nsb_writes=%u\nsb_reads=%u\nabstract_cmds=%u\n"
-                "abstract_errors=%u\nir_scans=%u\ndr_scans=%u\n",
+                "abstract_errors=%u\nir_scans=%u\ndr_scans=%u\ncfg_bits=%llu\njprograms=%u\n"
+                "done=%d\n",
                 dm->cfg.ram_base, dm->cfg.ram_size, dm->halted ? 1 : 0, dm->stats.resumes,
                 dm->stats.resume_pc, dm->stats.ndmresets, dm->stats.sb_writes, dm->stats.sb_reads,
-                dm->stats.abstract_cmds, dm->stats.abstract_errors, tap->scans_ir, tap->scans_dr);
+                dm->stats.abstract_cmds, dm->stats.abstract_errors, tap->scans_ir, tap->scans_dr,
+                (unsigned long long)tap->cfg_bits, tap->jprograms, tap->done ? 1 : 0);
         if (fclose(f)) {
             return -1;
         }
@@ -299,28 +437,33 @@ main(int argc, char **argv)
         fprintf(stderr, "jtag_model: out of memory for %u bytes of RAM\n", o.dm.ram_size);
         return 1;
     }
-    tap_init(&tap, &o.tap, &dm);
-    lfd = listen_unix(o.socket_path);
+    if (tap_init(&tap, &o.tap, &dm) < 0) {
+        fprintf(stderr, "jtag_model: out of memory for the configuration buffer\n");
+        return 1;
+    }
+    const char *path = o.socket_path ? o.socket_path : o.xvc_portfile;
+    lfd = o.socket_path ? listen_unix(path) : listen_xvc(path);
     if (lfd < 0) {
         return 1;
     }
     if (wait_readable(lfd, o.timeout_s) < 0) {
         fprintf(stderr, "jtag_model: no connection within %d s\n", o.timeout_s);
-        unlink(o.socket_path);
+        unlink(path);
         return 1;
     }
     fd = accept(lfd, NULL, NULL);
     close(lfd);
-    unlink(o.socket_path);
+    unlink(path);
     if (fd < 0) {
         perror("jtag_model: accept");
         return 1;
     }
-    rc = serve(fd, &tap, o.no_tap, o.timeout_s);
+    rc = o.socket_path ? serve(fd, &tap, o.no_tap, o.timeout_s) : serve_xvc(fd, &tap, o.no_tap, o.timeout_s);
     close(fd);
     if (write_outputs(&o, &dm, &tap) < 0) {
         rc = -1;
     }
+    tap_free(&tap);
     dm_free(&dm);
     return rc < 0 ? 1 : 0;
 }

@@ -52,17 +52,20 @@ done
 tap_of() { case $1 in arty-a7) echo xc7 ;; ulx3s) echo ecp5 ;; esac; }
 
 # start_model NAME [model options]: the model listens on $tmp/NAME.sock; waits (bounded) for it.
-start_model() {
-    m=$tmp/$1; shift
-    rm -f "$m.sock"
-    "$MODEL" --socket "$m.sock" --dump "$m.bin" --stats "$m.stats" --timeout 60 "$@" \
-        2>"$m.model.err" &
+# start_xvc NAME [model options]: the same as a Xilinx Virtual Cable; its port is in $tmp/NAME.port.
+start_model() { model_session "$1" --socket sock "$@"; }
+start_xvc() { model_session "$1" --xvc port "$@"; }
+model_session() {
+    m=$tmp/$1 how=$2 ext=$3; shift 4
+    rm -f "$m.$ext"
+    "$MODEL" "$how" "$m.$ext" --dump "$m.bin" --stats "$m.stats" --cfg-dump "$m.cfg" \
+        --timeout 60 "$@" 2>"$m.model.err" &
     model_pid=$!
     i=0
-    while [ ! -S "$m.sock" ] && [ $i -lt 100 ]; do
+    while [ ! -e "$m.$ext" ] && [ $i -lt 100 ]; do
         sleep 0.05; i=$((i + 1))
     done
-    [ -S "$m.sock" ]
+    [ -e "$m.$ext" ]
 }
 wait_model() {
     [ -n "$model_pid" ] && wait "$model_pid"
@@ -113,15 +116,17 @@ segments_match() {
     }
 }
 
-# boot_dump DUMP PC [SECONDS]: QEMU starts paused with DUMP in RAM and the pc at PC, then the
-# monitor continues it; the UART goes to $tmp/uart.log. Exit: the guest's (semihosting), 124
-# when it was still running after SECONDS.
+# boot_dump DUMP [PC [SECONDS]]: QEMU starts paused with DUMP in RAM (and the pc at PC, else
+# through QEMU's own reset code to 0x80000000, as with -kernel), then the monitor continues it;
+# the UART goes to $tmp/uart.log. Exit: the guest's (semihosting), 124 if still running after
+# SECONDS.
 boot_dump() {
-    printf 'cont\n' | timeout "${3:-30}" "$QEMU" -machine virt -m 128M -bios none -display none \
+    set -- "$1" "${2:-}" "${3:-30}"
+    printf 'cont\n' | timeout "$3" "$QEMU" -machine virt -m 128M -bios none -display none \
         -monitor stdio -serial "file:$tmp/uart.log" -S -icount shift=0,sleep=off \
         -semihosting-config enable=on,target=native \
         -device "loader,file=$1,addr=$RAM_BASE,force-raw=on" \
-        -device "loader,addr=$2,cpu-num=0" >/dev/null 2>"$tmp/qemu.err"
+        ${2:+-device "loader,addr=$2,cpu-num=0"} >/dev/null 2>"$tmp/qemu.err"
 }
 
 entry=$(${CROSS}readelf -h "$BOOT_ELF" | sed -n 's/^ *Entry point address: *//p')
@@ -167,18 +172,22 @@ for b in $BOARDS; do
 done
 
 # --- the real firmware (qemu-virt build) through the model boots like the ELF itself --------
+# One load of the real image (bitbang is slow: ~11 KiB/s on an idle machine, 3x slower loaded).
 fw=$BUILD/firmware.elf
 if [ -f "$fw" ]; then
     bytes=$(${CROSS}size "$fw" | awk 'NR == 2 { print $1 + $2 }')
-    if [ "$bytes" -gt $((192 * 1024)) ]; then
+    fw_entry=$(${CROSS}readelf -h "$fw" | sed -n 's/^ *Entry point address: *//p')
+    if [ "$bytes" -gt $((128 * 1024)) ]; then
         ok "firmware.elf through the model # skip: $bytes bytes, ~$((bytes / 11000)) s over bitbang"
     else
         flash_model fw arty-a7 "$fw" --tap xc7 --ram "$RAM_BASE:$RAM_SIZE"
-        [ $rc -eq 0 ] && segments_match "$fw" "$tmp/fw.bin"
-        check $? "firmware.elf ($bytes bytes) loads and verifies through the model"
-        # The firmware serves its link forever: compare its first 3 s (fixed instruction
-        # counts with -icount) of UART output booted from the dump and booted from the ELF.
-        boot_dump "$tmp/fw.bin" "$(stat_of fw resume_pc)" 3
+        [ $rc -eq 0 ] && segments_match "$fw" "$tmp/fw.bin" &&
+            [ $(($(stat_of fw resume_pc))) -eq $((fw_entry)) ]
+        check $? "firmware.elf ($bytes bytes) loads, verifies and is started at $fw_entry"
+        # The firmware serves its link forever: compare 3 s of its UART output (fixed
+        # instruction counts under -icount) booted from the dump and booted from the ELF, both
+        # through QEMU's reset code, so even its boot id (from mcycle) must agree.
+        boot_dump "$tmp/fw.bin" "" 3
         mv "$tmp/uart.log" "$tmp/uart-jtag.log"
         timeout 3 "$QEMU" -machine virt -m 128M -bios none -display none -monitor none \
             -serial "file:$tmp/uart-elf.log" -icount shift=0,sleep=off \
@@ -228,21 +237,14 @@ for b in $BOARDS; do
         NM=${CROSS}nm tests/foundation/check-nofloat.sh "$elf" >"$tmp/nofloat.log" 2>&1
         check $? "$b: $name is integer only (no float/double, no soft-float helpers)"
     done
-    # The board's own image through its own map: make flash BOARD=$b with the default ELF.
-    for elf in "$small" "$fw"; do
-        [ -f "$elf" ] || continue
-        name=$(basename "$elf")
-        bytes=$(${CROSS}size "$elf" | awk 'NR == 2 { print $1 + $2 }')
-        # Measured: ~11 KiB/s written and read back over bitbang; keep the test short.
-        if [ "$bytes" -gt $((192 * 1024)) ]; then
-            ok "$b: make flash of its own $name # skip: $bytes bytes, ~$((bytes / 11000)) s over bitbang"
-            continue
-        fi
-        base=$(sym "$elf" __flash)
-        flash_model "own-$b" "$b" "$elf" --tap "$(tap_of "$b")" --ram "$base:0x1000000"
-        [ $rc -eq 0 ] && segments_match "$elf" "$tmp/own-$b.bin" "$base"
-        check $? "$b: make flash of its own $name ($bytes bytes) loads and verifies"
-    done
+    # A board-linked image through the board's own map (the real firmware is loaded once, above,
+    # to keep the test short).
+    if [ -f "$small" ]; then
+        base=$(sym "$small" __flash)
+        flash_model "own-$b" "$b" "$small" --tap "$(tap_of "$b")" --ram "$base:0x1000000"
+        [ $rc -eq 0 ] && segments_match "$small" "$tmp/own-$b.bin" "$base"
+        check $? "$b: make flash of jtag_boot.elf linked for $b (at $base) loads and verifies"
+    fi
 done
 
 # The boot check can fail: one flipped bit in the table of a good dump.
@@ -259,6 +261,30 @@ if [ -f "$good" ]; then
     [ $rc -ne 0 ] && grep -q 'FAIL' "$tmp/uart.log"
     check $? "a dump with one flipped bit does not pass the boot check (exit $rc)"
 fi
+
+# --- make bitstream through a fake cable: the fake's state is checked, not the exit code ----
+# A .bit file as Vivado writes it (header fields a-d, then 'e' and the 4096-byte stream).
+{ printf '\377\377\377\377\252\231\125\146'; head -c 4088 /dev/urandom; } >"$tmp/stream.bin"
+{ printf '\000\011\017\360\017\360\017\360\017\360\000\000\001'
+  printf 'a\000\011rast_soc\000b\000\0147a35tcsg324\000c\000\0132026/12/14\000'
+  printf 'd\000\01101:00:00\000e\000\000\020\000'
+  cat "$tmp/stream.bin"; } >"$tmp/soc.bit"
+bitstream_via_fake() { # NAME: make bitstream BOARD=arty-a7 with the cable swapped; sets rc
+    ${MAKE:-make} -s --no-print-directory O="$O" BOARD=arty-a7 BITSTREAM="$tmp/soc.bit" \
+        OPENFPGALOADER_CABLE="-c xvc-client --ip 127.0.0.1 --port $(cat "$tmp/$1.port")" \
+        bitstream >"$tmp/$1.log" 2>&1
+    rc=$?
+    wait_model
+}
+start_xvc xvc --tap xc7 --ram "$RAM_BASE:$RAM_SIZE"
+bitstream_via_fake xvc
+check $rc "arty-a7: make bitstream (openFPGALoader over XVC to the XC7 model) exits 0"
+cmp -s "$tmp/xvc.cfg" "$tmp/stream.bin" && [ "$(stat_of xvc done)" = 1 ] &&
+    [ "$(stat_of xvc jprograms)" = 1 ]
+check $? "arty-a7: the FPGA received exactly the bitstream's stream (JPROGRAM, CFG_IN, JSTART: DONE)"
+start_xvc xvc-none --tap none --ram "$RAM_BASE:$RAM_SIZE"
+bitstream_via_fake xvc-none
+check $(( rc == 0 )) "arty-a7: make bitstream with nothing on the cable fails (exit $rc)"
 
 # Unknown board, a board without JTAG or FPGA, no bitstream: make refuses with a clear message.
 make_refuses unk "Unknown BOARD 'no-such-board'" BOARD=no-such-board flash

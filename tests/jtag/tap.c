@@ -3,6 +3,7 @@
  */
 #include "tests/jtag/tap.h"
 
+#include <stdlib.h>
 #include <string.h>
 
 /* TAP controller states (IEEE 1149.1 figure 6-1). */
@@ -35,6 +36,11 @@ static const unsigned char next_state[16][2] = {
 #define IR_CAPTURE   0x01u
 #define XC7_IDCODE   0x09u
 #define XC7_USER4    0x23u
+#define XC7_CFG_IN   0x05u
+#define XC7_JPROGRAM 0x0bu
+#define XC7_JSTART   0x0cu
+#define XC7_INIT_COMPLETE 0x10u /* IR capture bits (UG470 table 10-3) */
+#define XC7_DONE     0x20u
 #define ECP5_IDCODE  0xe0u
 #define ECP5_ER1     0x32u
 #define ECP5_ER2     0x38u
@@ -56,6 +62,9 @@ dr_for_ir(const struct tap *tap)
         }
         if (tap->ir == XC7_USER4 && !tap->cfg.no_dm) {
             return DR_TUNNEL;
+        }
+        if (tap->ir == XC7_CFG_IN) {
+            return DR_CFG_IN;
         }
     } else {
         if (tap->ir == ECP5_IDCODE) {
@@ -79,7 +88,7 @@ tap_reset(struct tap *tap)
     tap->ir = tap->cfg.kind == TAP_XC7 ? XC7_IDCODE : ECP5_IDCODE;
 }
 
-void
+int
 tap_init(struct tap *tap, const struct tap_config *cfg, struct dm *dm)
 {
     memset(tap, 0, sizeof(*tap));
@@ -87,7 +96,21 @@ tap_init(struct tap *tap, const struct tap_config *cfg, struct dm *dm)
     tap->dm = dm;
     tap->irlen = cfg->kind == TAP_XC7 ? 6u : 8u;
     tap->nested_ir = DTM_IDCODE;
+    if (cfg->kind == TAP_XC7) {
+        tap->cfg_stream = calloc(1, TAP_CFG_MAX);
+        if (!tap->cfg_stream) {
+            return -1;
+        }
+    }
     tap_reset(tap);
+    return 0;
+}
+
+void
+tap_free(struct tap *tap)
+{
+    free(tap->cfg_stream);
+    tap->cfg_stream = NULL;
 }
 
 /* --- the BSCAN tunnel ----------------------------------------------------------------------- */
@@ -152,6 +175,47 @@ tun_update(struct tap *tap)
     }
 }
 
+/* --- configuration (XC7) -------------------------------------------------------------------- */
+
+static uint32_t
+ir_capture(const struct tap *tap)
+{
+    if (tap->cfg.kind != TAP_XC7) {
+        return IR_CAPTURE;
+    }
+    /* The configuration memory is always cleared in a model: INIT_COMPLETE is high. */
+    return IR_CAPTURE | XC7_INIT_COMPLETE | (tap->done ? XC7_DONE : 0u);
+}
+
+static void
+ir_update(struct tap *tap)
+{
+    tap->ir = tap->ir_sr;
+    tap->scans_ir++;
+    if (tap->cfg.kind != TAP_XC7) {
+        return;
+    }
+    if (tap->ir == XC7_JPROGRAM) {
+        tap->jprograms++;
+        tap->cfg_bits = 0;
+        tap->done = false;
+    } else if (tap->ir == XC7_JSTART && tap->cfg_bits > 0) {
+        tap->done = true;
+    }
+}
+
+/* UG470: the stream's bytes enter MSB first. */
+static void
+cfg_shift(struct tap *tap, int tdi)
+{
+    if (tap->cfg_bits < 8ull * TAP_CFG_MAX) {
+        uint8_t *b = &tap->cfg_stream[tap->cfg_bits / 8];
+        unsigned bit = 7u - (unsigned)(tap->cfg_bits % 8);
+        *b = (uint8_t)((*b & ~(1u << bit)) | ((unsigned)(tdi & 1) << bit));
+    }
+    tap->cfg_bits++;
+}
+
 /* --- DR and IR actions ---------------------------------------------------------------------- */
 
 static void
@@ -175,6 +239,7 @@ dr_capture(struct tap *tap)
         tap->tun_n = 0;
         tap->tun_width = 0;
         break;
+    case DR_CFG_IN:
     case DR_BYPASS:
     default:
         tap->dr_sr = 0;
@@ -195,6 +260,9 @@ dr_shift(struct tap *tap, int tdi)
             tun_header_done(tap);
         }
         return;
+    }
+    if (tap->dr == DR_CFG_IN) {
+        cfg_shift(tap, tdi);
     }
     tap->dr_sr = (tap->dr_sr >> 1) | ((uint64_t)(tdi & 1) << (tap->dr_len - 1));
 }
@@ -229,7 +297,7 @@ tap_clock(struct tap *tap, int tms, int tdi)
         dr_shift(tap, tdi);
         break;
     case CAPTURE_IR:
-        tap->ir_sr = IR_CAPTURE;
+        tap->ir_sr = ir_capture(tap);
         break;
     case SHIFT_IR:
         tap->ir_sr = (tap->ir_sr >> 1) | ((uint32_t)(tdi & 1) << (tap->irlen - 1));
@@ -241,8 +309,7 @@ tap_clock(struct tap *tap, int tms, int tdi)
     if (tap->state == UPDATE_DR) {
         dr_update(tap);
     } else if (tap->state == UPDATE_IR) {
-        tap->ir = tap->ir_sr;
-        tap->scans_ir++;
+        ir_update(tap);
     } else if (tap->state == TLR) {
         tap_reset(tap);
     }

@@ -11,6 +11,12 @@
  *            ER1 (0x32) and ER2 (0x38) instructions select the DTM's dtmcs and dmi registers
  *            (`riscv set_ir dtmcs 0x32`, `riscv set_ir dmi 0x38`).
  *
+ * The XC7 TAP also takes a bitstream the way openFPGALoader sends one (UG470 "JTAG
+ * configuration"): JPROGRAM (0x0b) clears the configuration, CFG_IN (0x05) is a data register
+ * that collects the configuration stream, JSTART (0x0c) starts the device; the IR captures
+ * INIT_COMPLETE (bit 4) and DONE (bit 5) like the real part. The stream is kept (up to
+ * TAP_CFG_MAX bytes) so a test can compare it with the bitstream it sent.
+ *
  * With no_dm the FPGA TAP is there but no soft core is (no bitstream, or a bitstream without
  * the debug module): the DTM instructions select a 1-bit bypass register.
  */
@@ -35,12 +41,14 @@ struct tap_config {
 
 enum dr_kind {
     DR_BYPASS,
+    DR_CFG_IN,
     DR_IDCODE,
     DR_DTMCS,
     DR_DMI,
     DR_TUNNEL,
 };
 
+#define TAP_CFG_MAX (8u << 20) /* the largest 7-series bitstream is ~ 4 MiB (XC7A200T: 9.7) */
 #define TUNNEL_MAX_BITS 160u /* 8 header + 127 data + 1 skew + 3 trailer, rounded up */
 
 struct tap {
@@ -58,9 +66,16 @@ struct tap {
     uint32_t nested_ir;
     uint64_t nested_cap;
     uint32_t scans_ir, scans_dr;
+    /* configuration (TAP_XC7) */
+    uint8_t *cfg_stream; /* the stream, in the order it was shifted in, MSB of each byte first */
+    uint64_t cfg_bits;   /* bits shifted into CFG_IN since the last JPROGRAM */
+    uint32_t jprograms;  /* JPROGRAM instructions seen */
+    bool done;           /* JSTART after a configuration stream: DONE goes high */
 };
 
-void tap_init(struct tap *tap, const struct tap_config *cfg, struct dm *dm);
+/* 0, or -1 when out of memory for the configuration buffer. */
+int tap_init(struct tap *tap, const struct tap_config *cfg, struct dm *dm);
+void tap_free(struct tap *tap);
 /* TRST: the TAP goes to Test-Logic-Reset. */
 void tap_reset(struct tap *tap);
 /* One rising edge of TCK with these TMS and TDI levels. */

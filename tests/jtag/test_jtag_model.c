@@ -187,7 +187,7 @@ test_taps(void)
     CHECK(dm_init(&dm, &cfg) == 0, "dm_init");
     uint32_t want = dtm_dtmcs_capture(&dm);
 
-    tap_init(&t, &ecp5, &dm);
+    CHECK(tap_init(&t, &ecp5, &dm) == 0, "tap_init ECP5");
     to_idle(&t);
     CHECK(scan(&t, 0, 0, 32) == 0x41113043u, "ECP5: IDCODE selected by Test-Logic-Reset");
     CHECK((scan(&t, 1, 0x32, 8) & 3) == 1, "ECP5: IR captures ...01");
@@ -196,7 +196,7 @@ test_taps(void)
     scan(&t, 0, ((uint64_t)0x11 << 34) | 1u, 41); /* dmi read dmstatus */
     CHECK(((scan(&t, 0, 0, 41) >> 2) & 0xf) == 2, "ECP5: ER2 is dmi (dmstatus.version 2)");
 
-    tap_init(&t, &xc7, &dm);
+    CHECK(tap_init(&t, &xc7, &dm) == 0, "tap_init XC7");
     to_idle(&t);
     CHECK(scan(&t, 0, 0, 32) == 0x0362d093u, "XC7: IDCODE selected by Test-Logic-Reset");
     scan(&t, 1, 0x23, 6);
@@ -208,12 +208,14 @@ test_taps(void)
           (unsigned)(uint32_t)(tdo >> 9));
     struct tap_config nodm = xc7;
     nodm.no_dm = true;
-    tap_init(&t, &nodm, &dm);
+    tap_free(&t);
+    CHECK(tap_init(&t, &nodm, &dm) == 0, "tap_init XC7 without a soft core");
     to_idle(&t);
     scan(&t, 1, 0x23, 6);
     scan(&t, 0, 0u | (5u << 1) | (0x10u << 8), 16);
     tdo = scan(&t, 0, 1u | (32u << 1), 44);
     CHECK((uint32_t)(tdo >> 9) == 0, "XC7 without the soft core: USER4 is a bypass bit");
+    tap_free(&t);
     dm_free(&dm);
 }
 
