@@ -1,6 +1,7 @@
 /*
- * firmware/shade/bisection.c - adaptive normalization by angle bisection (METHODS.md 9), the
- * scalar variant: N.L and N.H are linear in N, so a dyadic node is x_mid = (x_l + x_r) / z_i
+ * firmware/shade/bisection.c - adaptive normalization by angle bisection (METHODS.md 9). Vector
+ * variant: N_mid = (N_l + N_r) / z_i, then the full model per pixel. Scalar variant (the method
+ * "bisection"): N.L and N.H are linear in N, so a dyadic node is x_mid = (x_l + x_r) / z_i
  * with one divisor per level, z_1 = |N_l + N_r| = 2 cos(psi/2), z_{i+1} = sqrt(2 + z_i). Below
  * the first level whose length deficit d_i = 1 - z_i/2 is under the tolerance (delta for the
  * diffuse part, delta / (255 ks n) for the specular part) plain averaging (1/z = 1/2) is used.
@@ -14,8 +15,8 @@
 
 #define SEG_MAX (1 << SHADE_BIS_LEVELS)
 
-static int32_t node_l[SEG_MAX + 1];
-static int32_t node_h[SEG_MAX + 1];
+/* node[k]: (N.L, N.H) for the scalar variant, (Nx, Ny, Nz) for the vector variant, Q2.30 */
+static int32_t node[SEG_MAX + 1][3];
 
 /* 1/z in Q2.30 for z in (0, 2] Q2.30 (2 Newton steps). */
 static int32_t
@@ -46,9 +47,24 @@ deficit_tolerance(const struct shade_env *env)
 }
 
 static void
-segment(struct shade_env *env, const struct shade_span_in *s, int j0, int lg, uint32_t tol,
-        uint8_t *rgb)
+set_node(int k, const int32_t n[3], const struct shade_env *env, int vec)
 {
+    if (vec) {
+        node[k][0] = n[0];
+        node[k][1] = n[1];
+        node[k][2] = n[2];
+    } else {
+        node[k][0] = q30_dot3(n, env->lt->l);
+        node[k][1] = q30_dot3(n, env->lt->h);
+    }
+}
+
+static void
+segment(struct shade_env *env, const struct shade_span_in *s, int j0, int lg, uint32_t tol,
+        int vec, uint8_t *rgb)
+{
+    int ncomp = vec ? 3 : 2;
+    int q;
     int len = 1 << lg;
     int32_t nl[3];
     int32_t nr[3];
@@ -61,10 +77,8 @@ segment(struct shade_env *env, const struct shade_span_in *s, int j0, int lg, ui
     span_unit_normal(s, j0, nl);
     span_unit_normal(s, j0 + len, nr);
     env->exact_evals += 2;
-    node_l[0] = q30_dot3(nl, env->lt->l);
-    node_h[0] = q30_dot3(nl, env->lt->h);
-    node_l[len] = q30_dot3(nr, env->lt->l);
-    node_h[len] = q30_dot3(nr, env->lt->h);
+    set_node(0, nl, env, vec);
+    set_node(len, nr, env, vec);
     for (k = 0; k < 3; k++) {
         sum[k] = nl[k] + nr[k];
     }
@@ -78,8 +92,10 @@ segment(struct shade_env *env, const struct shade_span_in *s, int j0, int lg, ui
         int32_t inv = (def < tol || z == 0) ? (Q30_ONE >> 1) : inv_q30(z);
 
         for (k = step; k < len; k += 2 * step) {
-            node_l[k] = (int32_t)((((int64_t)node_l[k - step] + node_l[k + step]) * inv) >> 30);
-            node_h[k] = (int32_t)((((int64_t)node_h[k - step] + node_h[k + step]) * inv) >> 30);
+            for (q = 0; q < ncomp; q++) {
+                node[k][q] =
+                    (int32_t)((((int64_t)node[k - step][q] + node[k + step][q]) * inv) >> 30);
+            }
         }
         z = fx_isqrt64(((uint64_t)z + (2u << 30)) << 30);      /* z_{i+1} = sqrt(2 + z_i) */
     }
@@ -89,14 +105,20 @@ segment(struct shade_env *env, const struct shade_span_in *s, int j0, int lg, ui
 
         shade_tail_load(&tail, env);
         for (k = 0; k < len; k++) {
-            shade_tail_pixel(&tail, node_l[k], Q30_ONE - node_h[k], p);
+            if (vec) {
+                /* the vector variant: a (nearly) unit normal per pixel, full model */
+                shade_tail_pixel(&tail, q30_dot3(node[k], env->lt->l),
+                                 shade_lambda(node[k], env->lt->h), p);
+            } else {
+                shade_tail_pixel(&tail, node[k][0], Q30_ONE - node[k][1], p);
+            }
             p += 3;
         }
     }
 }
 
-void
-span_bisection(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
+static void
+bisect_span(struct shade_env *env, const struct shade_span_in *s, int vec, uint8_t *rgb)
 {
     uint32_t tol = deficit_tolerance(env);
     int w = s->w;
@@ -108,7 +130,7 @@ span_bisection(struct shade_env *env, const struct shade_span_in *s, uint8_t *rg
         while ((1 << lg) > w - 1 - j) {
             lg--;
         }
-        segment(env, s, j, lg, tol, rgb);
+        segment(env, s, j, lg, tol, vec, rgb);
         j += 1 << lg;
     }
     {
@@ -119,4 +141,16 @@ span_bisection(struct shade_env *env, const struct shade_span_in *s, uint8_t *rg
         shade_eval_unit(env, n, out);
         span_put(rgb + 3 * (w - 1), out);
     }
+}
+
+void
+span_bisection(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
+{
+    bisect_span(env, s, 0, rgb);
+}
+
+void
+span_bisection_vec(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
+{
+    bisect_span(env, s, 1, rgb);
 }

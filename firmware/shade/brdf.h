@@ -9,14 +9,16 @@
  * Function-space max abs error over gamma in [0, pi/2], peak 1, MEASURED by
  * tests/shade/test_brdf.c (the approximation's own error plus this fixed-point datapath), in
  * percent of the peak, n = 1 / 1.5 / 2 / 10 / 100 / 1000:
- *   exact        <= 0.0002 %  all n
- *   table        <= 0.006 %   all n (512 entries over u = n lambda in [0, min(n, 16)], linear)
- *   cosk         see test output; METHODS 5: <= 3.25 % for n >= 2 (k = 3), 0 at n = 1 (k = 1)
- *   schlick      9.0 % (n = 2) .. 20.3 % (n = 1000), as METHODS 6
- *   schlick-mod  METHODS 6 table (s = 2): 9.0 % (2), 9.0 % (10), 1.4 % (100), 0.18 % (1000)
- *   poly2        METHODS 7: about 7 % for large n (universal kappa 2.81)
- *   poly3        METHODS 7: 14.5 % (2), 3.6 % (10), 1.9 % (100), 1.8 % (1000)
- *   lyon         q = floor(log2 n): 0 at n = 1, 2; <= 6.3 % (n = 3), <= 1.7 % for n >= 8
+ *   exact        0.0000 / 0.0000 / 0.0000 / 0.0000 / 0.0000 / 0.0001
+ *   table        0.0000 / 0.0013 / 0.0001 / 0.0043 / 0.0119 / 0.0121  (512 entries over
+ *                u = n lambda in [0, min(n, 16)], linear interpolation)
+ *   cosk         0.16 / 5.39 / 2.39 / 2.45 / 3.18 / 3.25   (k = 1 below n = 1.4, else k = 3 with
+ *                alpha(n) = (0.9232 + 0.23/n) sqrt(n/3); METHODS 5: 3.24 % at n = 1000)
+ *   schlick      0.00 / 5.79 / 9.02 / 17.87 / 20.11 / 20.34
+ *   schlick-mod  0.00 / 5.79 / 9.02 / 9.03 / 1.39 / 0.18    (p = max(0, floor(log2 n) - 2))
+ *   poly2        16.4 / 3.89 / 0.00 / 5.98 / 6.90 / 6.98    (kappa2(n) = 2.81 - 1.62/n)
+ *   poly3        36.6 / 21.5 / 14.5 / 3.64 / 1.91 / 1.83    (universal cubic, meant for n >= 2)
+ *   lyon         0.00 / 19.2 / 0.00 / 0.73 / 0.15 / 0.03    (q = floor(log2 n))
  * The exact bounds per n are asserted in tests/shade/test_brdf.c.
  */
 #ifndef FIRMWARE_SHADE_BRDF_H

@@ -9,8 +9,9 @@
  * writer takes them. w >= 1; w <= SHADE_SPAN_MAX.
  *
  * Each kernel's accuracy against the double reference (per-pixel renormalized Blinn-Phong, same
- * normals) and its instructions per pixel under QEMU are stated at its declaration; the numbers
- * come from tests/shade/test_span.c (host) and tests/shade/shade_target_test.c (rv32, -icount).
+ * normals; random spans <= 300 px, spread <= 0.5 rad, highlights present, table BRDF) and its
+ * retired instructions per pixel on rv32imac (QEMU -icount shift=0, n = 40 / 1000, RGB tail)
+ * are stated at its declaration: MEASURED by tests/shade/test_span.c and test_target.c.
  */
 #ifndef FIRMWARE_SHADE_SPAN_H
 #define FIRMWARE_SHADE_SPAN_H
@@ -31,13 +32,16 @@ struct shade_span_in {
 /*
  * Gouraud span (METHODS 1): I = i0 + j * di per channel, Q8.16, wrapping adds, output rounded
  * half up and clamped (the rasterizer's convention: S carries the half LSB, so pass the plane
- * value + 0x8000 ... see tri.c). Bit-identical to the rasterizer's TRI for the same planes.
+ * value + 0x8000, see tri.c). Bit-identical to the rasterizer's TRI for the same planes
+ * (test_shade_tri). 25 instructions per pixel.
  */
 void span_gouraud(const q8_16_t i0[3], const q8_16_t di[3], int w, uint8_t *rgb);
 
 /*
  * Classic per-pixel Phong baseline: N += dN; |N|^2 from 16-bit components; rsqrt by LUT + one
- * Newton step in 64 bits (H16); N.L and lambda = |N/|N| - H|^2 / 2; the BRDF of env.
+ * Newton step without 32-bit overflow (H16); N.L and lambda = |N/|N| - H|^2 / 2 from Q1.15
+ * unit components; the BRDF of env. Max error 0.51 / 0.51 / 0.54 / 0.56 levels at
+ * n = 1 / 10 / 100 / 1000. 145 / 140 instructions per pixel.
  */
 void span_phong(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);
 
@@ -47,7 +51,11 @@ void span_phong(struct shade_env *env, const struct shade_span_in *s, uint8_t *r
  * run as D -= k x, x += D with k = 2 (1 - cos phi) in a normalized fixed-point format (Q2.30
  * data, mulh), restarted from exact seeds every SHADE_SLERP_RESTART pixels, last pixel exact.
  * psi < psi_min (1e-3 rad): linear interpolation of the dot products (no 0/0 in U);
- * psi > 2 pi / 3: the span is split at its middle pixel (H10).
+ * psi > 2 pi / 3: the span is split at its middle pixel (H10); w <= 4: every pixel exact.
+ * Against exact slerp (the recurrence alone) on 2048- and 4096-px spans: <= 0.51 level including
+ * the 0.5 output rounding. Against the renormalized-lerp reference (slerp is not lerp): 0.71 /
+ * 0.97 / 1.85 / 4.18 levels at n = 1 / 10 / 100 / 1000. 71 / 65 instructions per pixel, about
+ * 3200 per span of setup.
  */
 #define SHADE_SLERP_RESTART 256
 void span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);
@@ -56,7 +64,9 @@ void span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *r
  * Gouraud/Phong segments of 2^m pixels (METHODS 8): exact model at segment ends, Q8.16 linear
  * fill between; m from the bound 2^(2m) omega^2 B <= 8 delta with B = 255 (C kd + ks n R^n),
  * R of the span's great circle; a segment whose ends disagree in the sign of N.L (terminator,
- * H18) is shaded per pixel.
+ * H18) is shaded per pixel. Max error <= 0.94 level (delta = 0.5) with 4 / 6 / 11 / 16 % exact
+ * evaluations at n = 1 / 10 / 100 / 1000. 47 / 94 instructions per pixel (amortized exact
+ * evaluations included in the per-span figure 6500-10700).
  */
 #define SHADE_SEG_M_MAX 6
 void span_segments(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);
@@ -65,10 +75,16 @@ void span_segments(struct shade_env *env, const struct shade_span_in *s, uint8_t
  * Adaptive normalization by bisection (METHODS 9), scalar variant: N.L and N.H at dyadic nodes
  * x_mid = (x_l + x_r) / z_i with z_i = 2 cos(psi / 2^i), plain averaging below the level i* where
  * the length deficit d_i drops under delta; spans are cut into power-of-two segments of at most
- * 2^SHADE_BIS_LEVELS pixels whose ends are exact.
+ * 2^SHADE_BIS_LEVELS pixels whose ends are exact. Nodes are slerp points, so like slerp it
+ * differs from the lerp reference: 1.36 / 1.24 / 2.27 / 3.32 levels at n = 1 / 10 / 100 / 1000.
+ * 140 / 138 instructions per pixel.
  */
 #define SHADE_BIS_LEVELS 8
 void span_bisection(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);
+
+/* The vector variant of the same bisection (N_mid = (N_l + N_r) / z_i, full model per pixel):
+ * the method "bisection" uses the cheaper scalar variant; this one is for tests and the bench. */
+void span_bisection_vec(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);
 
 /* The unit normal at pixel j of s (lerp, then normalized with 2 Newton steps). */
 void span_unit_normal(const struct shade_span_in *s, int j, int32_t out[3]);

@@ -148,6 +148,7 @@ static const struct kernel kernels[] = {
     {"slerp", span_slerp},
     {"segments", span_segments},
     {"bisection", span_bisection},
+    {"bisection-vec", span_bisection_vec},
 };
 #define NKERN ((int)(sizeof(kernels) / sizeof(kernels[0])))
 
@@ -162,6 +163,7 @@ test_random(void)
         {1.0, 1.5, 3.0, 5.0},       /* slerp: slerp differs from renormalized lerp (METHODS 12) */
         {1.0, 1.0, 1.0, 1.0},       /* segments: delta = 0.5 bound + rounding */
         {1.5, 1.5, 3.0, 4.0},       /* bisection = slerp at dyadic points */
+        {1.5, 1.5, 3.0, 5.0},       /* bisection, vector variant */
     };
     int k, i, t;
 

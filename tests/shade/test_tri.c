@@ -163,16 +163,16 @@ test_methods(void)
         enum shade_method m;
         double bound[3];
     } cases[] = {
-        {SHADE_PHONG, {1.5, 1.5, 1.5}},
+        {SHADE_PHONG, {1.0, 1.0, 1.0}},
         {SHADE_SEGMENTS, {1.0, 1.0, 1.0}},
-        {SHADE_SLERP, {1.5, 3.0, 5.0}},
-        {SHADE_BISECTION, {1.5, 3.0, 5.0}},
+        {SHADE_SLERP, {1.0, 1.5, 2.0}},
+        {SHADE_BISECTION, {1.5, 1.5, 1.5}},
         {SHADE_ADAPTIVE, {1.0, 1.0, 1.0}},
-        {SHADE_BISHOP_WEIMER, {4.0, 20.0, 30.0}},
+        {SHADE_BISHOP_WEIMER, {2.0, 2.5, 4.0}},
         /* highlight and gouraud: no max-error claim (Gouraud interpolation), the bound is the
          * worst seen plus margin; highlight's claim is the peak (test_peak_loss) */
-        {SHADE_HIGHLIGHT, {60.0, 255.0, 255.0}},
-        {SHADE_GOURAUD, {60.0, 140.0, 140.0}},
+        {SHADE_HIGHLIGHT, {20.0, 60.0, 90.0}},
+        {SHADE_GOURAUD, {25.0, 70.0, 140.0}},
     };
     unsigned ci;
     int ni, t;
@@ -275,6 +275,51 @@ test_gouraud_sw_identical(void)
     crc_sw = rtest_crc(R.fb, FW * FH * 4);
     TCHECK(crc_hw == crc_sw && c.ctx.total.cpu_pixels > 0,
            "test_tri_gouraud_sw_equals_gouraud_bit_for_bit (crc %08x / %08x)", crc_hw, crc_sw);
+    /* vertex: exactly the rasterizer's Gouraud of the raw vertex colours */
+    c.ctx.method = SHADE_VERTEX;
+    draw(&c, v, 20);
+    crc_sw = rtest_crc(R.fb, FW * FH * 4);
+    {
+        int err = rtest_clear(&R, SENTINEL);
+
+        for (i = 0; i < 20 && err >= 0; i++) {
+            struct setup_vertex sv[3];
+            int k;
+
+            for (k = 0; k < 3; k++) {
+                const struct shade_vertex *q = &v[3 * i + k];
+
+                sv[k] = (struct setup_vertex){q->x, q->y, q->z >> 8, q->rgb[0], q->rgb[1], q->rgb[2]};
+            }
+            err = setup_draw(&R.dev, sv, &R.cfg);
+        }
+        if (err >= 0) {
+            err = rast_kick(&R.dev);
+        }
+        if (err >= 0) {
+            err = rast_finish(&R.dev);
+        }
+        crc_hw = err < 0 ? 0 : rtest_crc(R.fb, FW * FH * 4);
+    }
+    TCHECK(crc_hw == crc_sw, "test_tri_vertex_is_gouraud_of_vertex_colours (crc %08x / %08x)",
+           crc_hw, crc_sw);
+    /* flat: one colour over the whole triangle */
+    c.ctx.method = SHADE_FLAT;
+    draw(&c, v, 1);
+    {
+        uint32_t first = SENTINEL;
+        int same = 1, n = 0;
+
+        for (i = 0; i < FW * FH; i++) {
+            if (R.fb[i] != SENTINEL) {
+                first = first == SENTINEL ? R.fb[i] : first;
+                same &= R.fb[i] == first;
+                n++;
+            }
+        }
+        TCHECK(same && n > 0 && c.ctx.last.exact_evals == 1,
+               "test_tri_flat_one_colour_one_evaluation (%d px)", n);
+    }
 }
 
 /* H15: H = normalize(N_A + N_B) on a shared edge: both triangles split it at the same point,
