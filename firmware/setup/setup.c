@@ -368,8 +368,13 @@ setup_emit_tri(struct rast_dev *dev, const struct setup_tri *t)
     plane(&g, v0->r, v1->r, v2->r, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_R]);
     plane(&g, v0->g, v1->g, v2->g, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_G]);
     plane(&g, v0->b, v1->b, v2->b, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_B]);
-    plane(&g, (int32_t)(v0->z & RAST_Z_MAX), (int32_t)(v1->z & RAST_Z_MAX),
-          (int32_t)(v2->z & RAST_Z_MAX), RAST_Z_FRAC, 0, &pl[RAST_ATTR_Z]);
+    if (t->zflags != 0) {
+        plane(&g, (int32_t)(v0->z & RAST_Z_MAX), (int32_t)(v1->z & RAST_Z_MAX),
+              (int32_t)(v2->z & RAST_Z_MAX), RAST_Z_FRAC, 0, &pl[RAST_ATTR_Z]);
+    } else {
+        /* No z test or write: the device ignores depth, so the plane is not computed. */
+        pl[RAST_ATTR_Z] = (struct setup_plane){0, 0, 0};
+    }
     err = rast_reserve(dev, RAST_TRI_WORDS, &w);
     if (err < 0) {
         return err;

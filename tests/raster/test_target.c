@@ -56,16 +56,21 @@ measure_setup(struct rtest *r)
     }
     printf("setup_triangle() alone: %u instructions per triangle\n",
            (unsigned)((timer_instret64() - a0) / SETUP_TRIS));
+    r->cfg.zflags = RAST_DRAW_ZTEST | RAST_DRAW_ZWRITE;
     worst = setup_cost(r, v, &drawn);
-    printf("setup_draw(), random 24-bit depth per vertex: %u instructions per triangle (%d of %d "
-           "drawn)\n", (unsigned)worst, drawn, SETUP_TRIS);
+    printf("setup_draw(), z buffer on, random 24-bit depth per vertex: %u instructions per "
+           "triangle (%d of %d drawn)\n", (unsigned)worst, drawn, SETUP_TRIS);
     for (int i = 0; i < SETUP_TRIS; i++) {
         for (int k = 0; k < 3; k++) {
             v[i][k].z = 0x400000u + (uint32_t)v[i][k].x * 40u + (uint32_t)v[i][k].y * 25u;
         }
     }
     mesh = setup_cost(r, v, &drawn);
-    printf("setup_draw(), smooth (mesh-like) depth: %u instructions per triangle\n", (unsigned)mesh);
+    printf("setup_draw(), z buffer on, smooth (mesh-like) depth: %u instructions per triangle\n",
+           (unsigned)mesh);
+    r->cfg.zflags = 0;
+    printf("setup_draw(), no z buffer (colour planes only): %u instructions per triangle\n",
+           (unsigned)setup_cost(r, v, &drawn));
     CHECK(drawn > SETUP_TRIS / 2 && mesh > 50 && mesh <= 800 && worst <= 900,
           "setup: %u (mesh-like depth) / %u (random depth) instructions per Gouraud triangle "
           "(regression bounds 800 / 900; the goal of 300 is not met)", (unsigned)mesh,
