@@ -81,7 +81,8 @@ struct setup_tri {
     const struct setup_vertex *v[3]; /* the caller's vertices in rasterizer order (after any swap):
                                       * t refers to them, keep them alive while t is used */
     uint32_t swapped;                /* 1 when v1 and v2 were swapped (D < 0 on input) */
-    /* Reciprocal of d used by setup_plane: d ~= 2^(rshift - 31) / recip. Internal. */
+    /* Internal: recip ~= 2^63 / (d normalized to 32 bits); N * 2^(4+F) / d ~= (N * recip) >>
+     * (rshift - F) for a result with F fraction bits (see setup.c). */
     uint32_t recip;
     uint32_t rshift;
     uint32_t mode, zflags;
