@@ -396,11 +396,54 @@ test_hostile(void)
     CHECK(errors > 100 && errors < 3000, "hostile: the mix had both errors and good commands");
 }
 
+/* Argument errors of the driver and of setup, and PIXELS runs split over a small ring. */
+static void
+test_arguments(void)
+{
+    uint32_t *w, cmd[2] = {RAST_CMD_HDR(RAST_OP_FENCE, 3), 0};
+    struct setup_tri t;
+    struct setup_cfg cfg = r.cfg;
+    struct setup_vertex v[3] = {{0, 0, 0, 1, 1, 1}, {40000, 0, 0, 1, 1, 1}, {0, 160, 0, 1, 1, 1}};
+    static uint8_t rgb[3 * 64];
+    int ok = 1;
+
+    recover();
+    CHECK(rast_reserve(&r.dev, 0, &w) == -EINVAL, "reserve 0 words -> -EINVAL");
+    CHECK(rast_reserve(&r.dev, r.dev.ring_words / 2, &w) == -EINVAL,
+          "reserve half the ring -> -EINVAL");
+    CHECK(rast_submit(&r.dev, cmd, 2) == -EINVAL, "submit with a header length != n -> -EINVAL");
+    CHECK(setup_triangle(&t, v, &cfg) == -ERANGE, "setup: vertex beyond Q12.4 -> -ERANGE");
+    v[1].x = 160;
+    cfg.mode = 3;
+    CHECK(setup_triangle(&t, v, &cfg) == -EINVAL, "setup: unknown mode -> -EINVAL");
+    cfg.mode = 0;
+    cfg.cull = SETUP_CULL_BACK;
+    CHECK(setup_triangle(&t, v, &cfg) == SETUP_CULLED, "setup: back face culled when asked");
+    cfg.cull = SETUP_CULL_NONE;
+    CHECK(setup_emit_pixels(&r.dev, 0, r.w - 2, 3, rgb) == -EINVAL &&
+          setup_emit_pixels(&r.dev, r.h, 0, 1, rgb) == -EINVAL &&
+          setup_emit_pixels(&r.dev, 0, 0, -1, rgb) == -EINVAL,
+          "PIXELS writer: runs outside the framebuffer -> -EINVAL");
+    /* A 64-px run through a 64-word ring: split into PIXELS commands of at most 28 px. */
+    CHECK(rtest_open(&r, 64, 48, 64) == 0, "64-word ring");
+    for (int i = 0; i < 64; i++) {
+        rgb[3 * i] = (uint8_t)i, rgb[3 * i + 1] = (uint8_t)(2 * i), rgb[3 * i + 2] = (uint8_t)(3 * i + 1);
+    }
+    CHECK(setup_emit_pixels(&r.dev, 7, 0, 64, rgb) == 0 && rast_finish(&r.dev) == 0,
+          "a 64-px PIXELS run through a 64-word ring");
+    for (int i = 0; i < 64; i++) {
+        ok &= r.fb[7 * 64 + i] == ((uint32_t)i << 16 | (uint32_t)(2 * i) << 8 | (uint32_t)(3 * i + 1));
+    }
+    CHECK(ok && r.fb[6 * 64 + 5] == 0 && r.fb[8 * 64 + 5] == 0, "the run is written exactly");
+    CHECK(rtest_open(&r, 64, 48, 256) == 0, "back to the 256-word ring");
+}
+
 int
 main(void)
 {
     CHECK(rtest_open(&r, 64, 48, 256) == 0, "bring-up 64x48, 256-word ring");
     test_probe();
+    test_arguments();
     test_device_errors();
     test_timing();
     test_wrap();
