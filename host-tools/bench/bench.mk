@@ -22,9 +22,10 @@ bench: bench-check-ready $(DEPS_STAMP) $(HOSTBUILD)/bench $(BUILD)/tests/bench_f
 bench-quick: bench-check-ready $(DEPS_STAMP) $(HOSTBUILD)/bench $(BUILD)/tests/bench_fw.elf
 	$(Q)$(BENCH_ENV) host-tools/bench/run.sh quick $(O)/bench-quick
 
-# The README's summary table, from the last `make bench` (a tracked file: commit the result).
+# The README's summary table and plot, from the last `make bench` (tracked files: commit them).
 bench-readme:
 	$(Q)host-tools/bench/update-readme.sh $(O)/bench/summary.md host-tools/bench/README.md
+	$(Q)cp $(O)/bench/pareto.png host-tools/bench/pareto.png
 
 # BENCH_FW_READY is set by tests/bench/bench.mk once the kernels are part of FW_SRC.
 bench-check-ready:

@@ -540,6 +540,7 @@ write_summary(const struct bench_rows *rows, const char *path, const struct benc
             fputs(" - | - |\n", f);
         }
     }
+    claims(f, rows);
     fprintf(f, "\nCosts at n = 100, summed over the scenes; errors: the worst scene (8-bit levels "
                "against the exact double reference). %s CPU: %s; %s; frame cycles with CPI = %u. "
                "Command: `%s`.\n",
