@@ -201,12 +201,10 @@ bishop_weimer_draw(struct tri_job *j)
                     d1[k] = (int64_t)((uint64_t)d1[k] + (uint64_t)d2[k]);
                 }
             }
-            err = setup_emit_pixels(j->dev, sp.y, x, w, bw_rgb);
+            err = tri_emit_span(j, sp.y, x, w, bw_rgb);
             if (err != 0) {
                 return err;
             }
-            j->st->spans++;
-            j->st->cpu_pixels += (uint32_t)w;
         }
     }
     return 0;

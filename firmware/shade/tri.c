@@ -54,6 +54,18 @@ tri_emit_rgb(struct tri_job *j, const int32_t xy[3][2], const uint32_t z[3],
     return err;
 }
 
+int
+tri_emit_span(struct tri_job *j, int y, int x0, int w, const uint8_t *rgb)
+{
+    int err = setup_emit_pixels(j->dev, y, x0, w, rgb);
+
+    if (err == 0) {
+        j->st->spans++;
+        j->st->cpu_pixels += (uint32_t)w;
+    }
+    return err;
+}
+
 static void
 vertex_xyz(const struct tri_job *j, int32_t xy[3][2], uint32_t z[3])
 {
@@ -203,12 +215,10 @@ draw_spans(struct tri_job *j, enum shade_method m)
                     break;
                 }
             }
-            err = setup_emit_pixels(j->dev, sp.y, x, w, line_rgb);
+            err = tri_emit_span(j, sp.y, x, w, line_rgb);
             if (err != 0) {
                 return err;
             }
-            j->st->spans++;
-            j->st->cpu_pixels += (uint32_t)w;
         }
     }
     return 0;

@@ -27,6 +27,9 @@ struct tri_job {
 int tri_emit_rgb(struct tri_job *j, const int32_t xy[3][2], const uint32_t z[3],
                  const uint8_t rgb[3][3]);
 
+/* Queue one PIXELS run of w pixels at (x0, y) and count it in the statistics. 0 or -errno. */
+int tri_emit_span(struct tri_job *j, int y, int x0, int w, const uint8_t *rgb);
+
 /* Highlight-preserving Gouraud (METHODS 4): split at the edge maxima t1..t3, TRIs. */
 int highlight_draw(struct tri_job *j);
 
