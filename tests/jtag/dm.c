@@ -207,55 +207,36 @@ hart_start(struct dm *dm, uint32_t pc)
     dm->stats.resume_pc = pc;
 }
 
-/* 0 and *val, or a cmderr code. */
+/* 0 and *val, or a cmderr code. Read-only registers (x0, misa, mhartid) ignore writes. */
 static uint32_t
 reg_access(struct dm *dm, uint32_t regno, bool write, uint32_t *val)
 {
-    uint32_t *r = NULL;
-    uint32_t ro = 0;
+    uint32_t zero = 0, misa = dm->cfg.misa;
+    uint32_t writable = 0xffffffffu; /* the bits a write changes */
+    uint32_t *r;
 
-    if (regno >= REGNO_GPR0 && regno < REGNO_GPR0 + 32) {
-        if (regno == REGNO_GPR0) {
-            /* x0: reads 0, writes are ignored */
-            if (!write) {
-                *val = 0;
-            }
-            return 0;
-        }
+    if (regno == REGNO_GPR0 || regno == CSR_MHARTID) {
+        r = &zero;
+        writable = 0;
+    } else if (regno > REGNO_GPR0 && regno < REGNO_GPR0 + 32) {
         r = &dm->gpr[regno - REGNO_GPR0];
+    } else if (regno == CSR_DPC) {
+        r = &dm->dpc;
+    } else if (regno == CSR_MSTATUS) {
+        r = &dm->mstatus;
+    } else if (regno == CSR_DCSR) {
+        r = &dm->dcsr;
+        writable = DCSR_WRITABLE;
+    } else if (regno == CSR_MISA) {
+        r = &misa;
+        writable = 0;
     } else {
-        switch (regno) {
-        case CSR_DPC:
-            r = &dm->dpc;
-            break;
-        case CSR_MSTATUS:
-            r = &dm->mstatus;
-            break;
-        case CSR_DCSR:
-            if (write) {
-                dm->dcsr = (dm->dcsr & ~DCSR_WRITABLE) | (*val & DCSR_WRITABLE);
-            } else {
-                *val = dm->dcsr;
-            }
-            return 0;
-        case CSR_MISA:
-            ro = dm->cfg.misa;
-            break;
-        case CSR_MHARTID:
-            ro = 0;
-            break;
-        default:
-            return CMDERR_EXCEPTION; /* a CSR the hart does not have */
-        }
+        return CMDERR_EXCEPTION; /* a register the hart does not have */
     }
-    if (r) {
-        if (write) {
-            *r = *val;
-        } else {
-            *val = *r;
-        }
-    } else if (!write) {
-        *val = ro;
+    if (write) {
+        *r = (*r & ~writable) | (*val & writable);
+    } else {
+        *val = *r;
     }
     return 0;
 }

@@ -49,19 +49,29 @@ usage(void)
             "                  [--timeout SECONDS]\n");
 }
 
+/* A number up to 2^32 - 1 ending at the string's end or at stop (e.g. ':'). 0 or -1. */
 static int
-parse_u32(const char *s, uint32_t *v)
+parse_u32_until(const char *s, char stop, uint32_t *v)
 {
     char *end;
     unsigned long long x;
 
+    if (*s == '-') {
+        return -1;
+    }
     errno = 0;
     x = strtoull(s, &end, 0);
-    if (errno || end == s || (*end != '\0' && *end != ':') || x > 0xffffffffull) {
+    if (errno || end == s || (*end != '\0' && *end != stop) || x > 0xffffffffull) {
         return -1;
     }
     *v = (uint32_t)x;
     return 0;
+}
+
+static int
+parse_u32(const char *s, uint32_t *v)
+{
+    return parse_u32_until(s, '\0', v);
 }
 
 static int
@@ -115,7 +125,8 @@ parse_args(int argc, char **argv, struct options *o)
         } else if (!strcmp(a, "--ram")) {
             const char *colon = strchr(v, ':');
             have_ram = true;
-            bad = !colon || parse_u32(v, &o->dm.ram_base) || parse_u32(colon + 1, &o->dm.ram_size) ||
+            bad = !colon || parse_u32_until(v, ':', &o->dm.ram_base) ||
+                  parse_u32(colon + 1, &o->dm.ram_size) ||
                   o->dm.ram_size == 0 || o->dm.ram_size % 4 || o->dm.ram_size > (256u << 20) ||
                   o->dm.ram_base > 0xffffffffu - (o->dm.ram_size - 1u);
         } else if (!strcmp(a, "--reset-vector")) {

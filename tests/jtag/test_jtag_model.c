@@ -78,6 +78,10 @@ test_dm(void)
     CHECK(((RD(0x04) >> 6) & 7) == 3 && (RD(0x04) >> 28) == 4, "dcsr: cause 3 (haltreq), xdebugver 4");
     WR(0x17, CMD_READ(0x301));
     CHECK(RD(0x04) == MISA, "misa reads 0x%08x through abstract Access Register", MISA);
+    WR(0x04, 0);
+    WR(0x17, CMD_WRITE(0x301));
+    WR(0x17, CMD_READ(0x301));
+    CHECK(RD(0x04) == MISA, "misa is read-only: a write leaves it");
     WR(0x17, (3u << 20) | (1u << 17) | 0x1008u);
     CHECK(CMDERR(&dm) == 2, "a 64-bit access (aarsize 3) is not supported: cmderr 2");
     WR(0x04, 0x1234);
