@@ -309,6 +309,7 @@ process_ack(struct link *l, uint16_t ack, uint8_t cr, uint32_t now_us)
         l->peer_edge = edge;
     }
     if (advanced) {
+        l->tlp_armed = 1;
         if (have_sample) {
             rtt_sample(l, sample);
         }
@@ -1022,13 +1023,14 @@ tx_data(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
          * transmission, is lost: resend it without waiting for the RTO (the window may be
          * blocked on it, so no further SACK would trigger a fast retransmit). */
         if (!s->fast && l->srtt != 0 &&
-            (wire_seq_diff(l->sack_high, q) > 0 ||
+            ((wire_seq_diff(l->sack_high, q) > 0 && !s->retx) ||
              (int32_t)(l->rack_sent - s->sent_at) > (int32_t)(l->frame_us / 8u)) &&
             time_ge(now_us, s->sent_at + l->srtt + 4u * l->rttvar + l->frame_us / 8u)) {
             s->fast = 1;
         }
-        if (!s->fast && idle && time_ge(now_us, s->sent_at + tlp_time(l))) {
+        if (!s->fast && idle && l->tlp_armed && time_ge(now_us, s->sent_at + tlp_time(l))) {
             s->fast = 1;
+            l->tlp_armed = 0; /* one probe per progress; then the RTO and its backoff rule */
         }
         if (s->fast || time_ge(now_us, s->sent_at + l->rto)) {
             uint8_t flags = LINK_F_RETX;
@@ -1068,6 +1070,7 @@ tx_data(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
         }
         fresh->sent = 1;
         fresh->sent_at = now_us;
+        l->tlp_armed = 1;
         return emit(l, out, cap, fresh->type, flags, l->session, fresh->seq, fresh->payload,
                     fresh->len, now_us);
     }
@@ -1099,7 +1102,6 @@ tx_ack(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
     l->ack_pending = 0;
     l->ack_now = 0;
     l->rx_since_ack = 0;
-    l->err_hint = l->err_hint && !time_ge(now_us, l->hint_at + l->frame_us);
     return emit(l, out, cap, LINK_T_ACK, 0, l->session, 0, p, (size_t)n, now_us);
 }
 
@@ -1161,10 +1163,10 @@ link_next_timeout(const struct link *l, uint32_t now_us)
                 continue;
             }
             CONSIDER(s->fast ? now_us : s->sent_at + l->rto);
-            if (l->srtt != 0) {
+            if (l->srtt != 0 && l->tlp_armed) {
                 CONSIDER(s->sent_at + tlp_time(l));
             }
-            if (l->srtt != 0 && (wire_seq_diff(l->sack_high, q) > 0 ||
+            if (l->srtt != 0 && ((wire_seq_diff(l->sack_high, q) > 0 && !s->retx) ||
                                  (int32_t)(l->rack_sent - s->sent_at) >
                                      (int32_t)(l->frame_us / 8u))) {
                 CONSIDER(s->sent_at + l->srtt + 4u * l->rttvar + l->frame_us / 8u);

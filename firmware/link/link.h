@@ -147,6 +147,7 @@ struct link {
     uint16_t sack_high;             /* highest seq the peer SACKed (>= peer_ack)      */
     uint32_t rack_sent;             /* send time of the newest frame known delivered  */
     uint8_t rack_valid;
+    uint8_t tlp_armed;              /* a tail-loss probe may fire (reset by progress) */
     uint32_t srtt, rttvar, rto;     /* us; srtt == 0 means "no sample yet"            */
     uint8_t rto_count;              /* consecutive RTOs without a valid frame         */
     uint32_t last_retx_at;

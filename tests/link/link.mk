@@ -6,6 +6,11 @@ HOST_TESTS += test_link_framing
 test_link_framing_SRC    := tests/link/test_framing.c tests/target/check.c $(LINK_SRC)
 test_link_framing_CFLAGS := $(HOST_SAN)
 
+HOST_TESTS += test_link_endpoint
+test_link_endpoint_SRC    := tests/link/test_endpoint.c tests/link/frame_sim.c $(APP_SRC) \
+                             $(LINK_SRC) tests/target/check.c
+test_link_endpoint_CFLAGS := $(HOST_SAN)
+
 # The acceptance matrix (S0-S5, S9 of firmware/link/PROTOCOL.md) at 2x10^5 frames per cell;
 # the same code under ASan+UBSan at 2x10^4; the positive control with an 8-bit sum as check.
 HOST_TESTS += test_link_sim test_link_sim_asan test_link_sim_weak
