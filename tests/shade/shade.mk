@@ -18,10 +18,12 @@ test_shade_tri_CFLAGS   := $(RAST_HOST_CFLAGS) $(HOST_SAN)
 test_shade_tri_LDLIBS   := -lm
 
 # host and rv32 bit-identical: the same vectors on both sides, compared by crc-match.sh
-SHADE_VEC_SRC := tests/shade/vectors.c $(SHADE_TEST_KERNEL_SRC) firmware/link/crc32c.c
+# (spans through every kernel x BRDF, and triangles through shade_triangle and the model)
+SHADE_VEC_SRC := tests/shade/vectors.c tests/shade/vectors_tri.c $(SHADE_SRC)
 HOST_PROGS += shade_vectors_host
-shade_vectors_host_SRC := tests/shade/vectors_host.c $(SHADE_VEC_SRC)
+shade_vectors_host_SRC := $(sort tests/shade/vectors_host.c $(SHADE_VEC_SRC) $(RAST_TEST_HOST_SRC))
+shade_vectors_host_CFLAGS := $(RAST_HOST_CFLAGS)
 TARGET_TESTS += test_shade_target
-test_shade_target_SRC := tests/shade/test_target.c $(SHADE_VEC_SRC)
+test_shade_target_SRC := $(sort tests/shade/test_target.c $(SHADE_VEC_SRC) $(RAST_TEST_TGT_SRC))
 SCRIPT_TESTS += tests/shade/crc-match.sh
 SCRIPT_TEST_DEPS += $(HOSTBUILD)/shade_vectors_host $(BUILD)/tests/test_shade_target.elf

@@ -59,6 +59,15 @@ main(void)
                    (unsigned long)vec_crc(k, b, buf));
         }
     }
+    for (k = 0; k < SHADE_METHOD_COUNT; k++) {
+        /* every method with the table BRDF; the per-pixel baseline with every BRDF */
+        for (b = 0; b < SHADE_BRDF_COUNT; b++) {
+            if (b == SHADE_BRDF_TABLE || k == SHADE_PHONG) {
+                printf("tri %s %s %08lx\n", shade_method_name(k), shade_brdf_name(b),
+                       (unsigned long)vec_tri_crc(k, b));
+            }
+        }
+    }
     for (si = 0; si < 2; si++) {
         for (k = 0; k < VEC_KERNELS; k++) {
             uint64_t a = instr_for(k, SHADE_BRDF_TABLE, scenes[si], W_SHORT);

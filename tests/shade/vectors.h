@@ -29,4 +29,8 @@ void vec_run_kernel(int kernel, struct shade_env *env, const struct shade_span_i
  * VEC_SPANS spans; buf holds 3 * 160 bytes. */
 uint32_t vec_crc(int kernel, int brdf, uint8_t *buf);
 
+/* CRC-32C of the framebuffer after a fixed set of lit triangles through shade_triangle() with
+ * method x brdf (tests/shade/vectors_tri.c); 0 on a bring-up or driver error. */
+uint32_t vec_tri_crc(int method, int brdf);
+
 #endif /* TESTS_SHADE_VECTORS_H */

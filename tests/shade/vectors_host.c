@@ -20,5 +20,14 @@ main(void)
                    (unsigned long)vec_crc(k, b, buf));
         }
     }
+    for (k = 0; k < SHADE_METHOD_COUNT; k++) {
+        /* every method with the table BRDF; the per-pixel baseline with every BRDF */
+        for (b = 0; b < SHADE_BRDF_COUNT; b++) {
+            if (b == SHADE_BRDF_TABLE || k == SHADE_PHONG) {
+                printf("tri %s %s %08lx\n", shade_method_name(k), shade_brdf_name(b),
+                       (unsigned long)vec_tri_crc(k, b));
+            }
+        }
+    }
     return 0;
 }

@@ -1,0 +1,68 @@
+/*
+ * tests/shade/vectors_tri.c - a fixed set of lit triangles through shade_triangle() (setup,
+ * driver, rasterizer model), reduced to the framebuffer's CRC-32C per method and BRDF: the
+ * host build and the rv32 build (QEMU, model behind trap-and-emulate) must agree bit for bit.
+ * Integer only.
+ */
+#include "tests/shade/vectors.h"
+
+#include "firmware/fixed/fxmath.h"
+#include "hal/rast.h"
+#include "tests/raster/rtest.h"
+
+#define VT_W 96
+#define VT_H 72
+#define VT_TRIS 10
+
+static struct rtest vt;
+
+uint32_t
+vec_tri_crc(int method, int brdf)
+{
+    struct shade_ctx ctx;
+    struct shade_material m;
+    uint32_t seed = 0x7a11u;
+    int err;
+    int t;
+
+    if (rtest_open(&vt, VT_W, VT_H, 1u << 14) != 0 || rtest_clear(&vt, 0x102030) != 0) {
+        return 0;
+    }
+    shade_ctx_init(&ctx);
+    ctx.method = (enum shade_method)method;
+    ctx.brdf = (enum shade_brdf)brdf;
+    vec_scene(3, &m, &ctx.light);                   /* n = 1000 */
+    for (t = 0; t < VT_TRIS; t++) {
+        struct shade_vertex v[3];
+        int32_t cx = (int32_t)(rtest_rand(&seed) % (VT_W * 16));
+        int32_t cy = (int32_t)(rtest_rand(&seed) % (VT_H * 16));
+        int k;
+
+        for (k = 0; k < 3; k++) {
+            int32_t n[3];
+            int32_t u[3];
+            int c;
+
+            v[k].x = cx + (int32_t)(rtest_rand(&seed) % 640) - 320;
+            v[k].y = cy + (int32_t)(rtest_rand(&seed) % 640) - 320;
+            v[k].z = rtest_rand(&seed);
+            for (c = 0; c < 3; c++) {
+                n[c] = (ctx.light.h[c] >> 8) + (int32_t)(rtest_rand(&seed) % (1u << 21)) -
+                       (1 << 20);
+            }
+            (void)fx_normalize3(n, u);
+            for (c = 0; c < 3; c++) {
+                v[k].n[c] = (int16_t)(u[c] >> 16);
+                v[k].rgb[c] = (uint8_t)rtest_rand(&seed);
+            }
+        }
+        err = shade_triangle(&ctx, &m, v, &vt.dev, &vt.cfg);
+        if (err < 0) {
+            return 0;
+        }
+    }
+    if (rast_kick(&vt.dev) < 0 || rast_finish(&vt.dev) < 0) {
+        return 0;
+    }
+    return rtest_crc(vt.fb, (size_t)VT_W * VT_H * 4u);
+}
