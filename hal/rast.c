@@ -140,7 +140,7 @@ rast_set_scissor(struct rast_dev *dev, int x0, int y0, int x1, int y1)
 }
 
 int
-rast_reserve(struct rast_dev *dev, uint32_t n, uint32_t **out)
+rast_reserve_slow(struct rast_dev *dev, uint32_t n, uint32_t **out)
 {
     uint32_t to_end;
     int err;
@@ -168,12 +168,6 @@ rast_reserve(struct rast_dev *dev, uint32_t n, uint32_t **out)
     }
     *out = &dev->ring[dev->tail];
     return 0;
-}
-
-void
-rast_commit(struct rast_dev *dev, uint32_t n)
-{
-    dev->tail = (dev->tail + n) % dev->ring_words;
 }
 
 int

@@ -80,8 +80,28 @@ void rast_set_scissor(struct rast_dev *dev, int x0, int y0, int x1, int y1);
  * kicks and waits (bounded) when the ring is full. 0, -EINVAL (n == 0 or n too large for the
  * ring), -EAGAIN, -EIO.
  */
-int rast_reserve(struct rast_dev *dev, uint32_t n, uint32_t **out) HAL_MUST_CHECK;
-void rast_commit(struct rast_dev *dev, uint32_t n);
+int rast_reserve_slow(struct rast_dev *dev, uint32_t n, uint32_t **out) HAL_MUST_CHECK;
+
+static inline HAL_MUST_CHECK int
+rast_reserve(struct rast_dev *dev, uint32_t n, uint32_t **out)
+{
+    /* Fast path: the words fit before the end and are free by the last RING_HEAD read. */
+    if (n != 0 && n < dev->ring_words / 2 && dev->tail + n <= dev->ring_words &&
+        (dev->head + dev->ring_words - dev->tail - 1) % dev->ring_words >= n) {
+        *out = &dev->ring[dev->tail];
+        return 0;
+    }
+    return rast_reserve_slow(dev, n, out);
+}
+
+static inline void
+rast_commit(struct rast_dev *dev, uint32_t n)
+{
+    dev->tail += n;
+    if (dev->tail >= dev->ring_words) {
+        dev->tail -= dev->ring_words;
+    }
+}
 
 /* Copies one complete command (words[0] is its header) into the ring. */
 int rast_submit(struct rast_dev *dev, const uint32_t *words, uint32_t n) HAL_MUST_CHECK;

@@ -91,8 +91,8 @@ edge(struct setup_tri *t, int e, int32_t x0, int32_t y0, int32_t x1, int32_t y1,
     return (uint32_t)tl << (8 + e);
 }
 
-int
-setup_triangle(struct setup_tri *t, const struct setup_vertex v[3], const struct setup_cfg *cfg)
+static inline __attribute__((always_inline)) int
+triangle(struct setup_tri *t, const struct setup_vertex v[3], const struct setup_cfg *cfg)
 {
     const struct setup_vertex *p0 = &v[0], *p1 = &v[1], *p2 = &v[2];
     int32_t xs[3], ys[3];
@@ -355,8 +355,8 @@ setup_span_next(struct setup_span_iter *it, struct setup_span *s)
     return false;
 }
 
-int
-setup_emit_tri(struct rast_dev *dev, const struct setup_tri *t)
+static inline __attribute__((always_inline)) int
+emit_tri(struct rast_dev *dev, const struct setup_tri *t)
 {
     const struct setup_vertex *v0 = t->v[0], *v1 = t->v[1], *v2 = t->v[2];
     struct setup_plane pl[RAST_ATTRS];
@@ -408,10 +408,23 @@ setup_emit_tri(struct rast_dev *dev, const struct setup_tri *t)
 }
 
 int
+setup_triangle(struct setup_tri *t, const struct setup_vertex v[3], const struct setup_cfg *cfg)
+{
+    return triangle(t, v, cfg);
+}
+
+int
+setup_emit_tri(struct rast_dev *dev, const struct setup_tri *t)
+{
+    return emit_tri(dev, t);
+}
+
+/* One function with setup and emission inlined: one prologue, no reloads across calls. */
+int
 setup_draw(struct rast_dev *dev, const struct setup_vertex v[3], const struct setup_cfg *cfg)
 {
     struct setup_tri t;
-    int err = setup_triangle(&t, v, cfg);
+    int err = triangle(&t, v, cfg);
 
     if (err != 0) {
         return err;
@@ -419,7 +432,7 @@ setup_draw(struct rast_dev *dev, const struct setup_vertex v[3], const struct se
     if (t.bx0 >= t.bx1 || t.by0 >= t.by1) {
         return SETUP_CULLED;
     }
-    return setup_emit_tri(dev, &t);
+    return emit_tri(dev, &t);
 }
 
 int
