@@ -13,8 +13,7 @@ FUZZ_CFLAGS  := -std=gnu11 -g -O1 -I. -Wall -Wextra -Werror -Wshadow -Wundef \
                 -fno-omit-frame-pointer -DFUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION
 FUZZ_COV_CFLAGS := -std=gnu11 -g -O0 -I. -fprofile-instr-generate -fcoverage-mapping
 
-FUZZ_LINK_SRC := firmware/link/cobs.c firmware/link/crc32c.c firmware/link/wire.c \
-                 firmware/link/msg.c firmware/link/link.c
+FUZZ_LINK_SRC := $(sort $(wildcard firmware/link/*.c))
 FUZZ_COMMON   := tests/fuzz/lib_util.c
 
 FUZZ_SCRIPT   := tests/fuzz/lib_script.c tests/fuzz/lib_msg.c
@@ -22,7 +21,11 @@ FUZZ_SCRIPT   := tests/fuzz/lib_script.c tests/fuzz/lib_msg.c
 FUZZ_HARNESSES := link_rx dev_cmds host_replies model_ring trifile mesh
 
 fz_link_rx_SRC      := tests/fuzz/fz_link_rx.c $(FUZZ_COMMON) $(FUZZ_LINK_SRC)
-fz_dev_cmds_SRC     := tests/fuzz/fz_dev_cmds.c $(FUZZ_SCRIPT) $(FUZZ_COMMON) $(FUZZ_LINK_SRC)
+# The firmware application with its real renderer on the rasterizer model (host MMIO seam).
+fz_dev_cmds_SRC     := tests/fuzz/fz_dev_cmds.c $(FUZZ_SCRIPT) $(FUZZ_COMMON) $(FUZZ_LINK_SRC) \
+                       $(APP_SRC) $(FRAME_SRC) $(SHADE_SRC) $(RAST_HOST_SRC) hal/mmio.c \
+                       hal/host/timer_host.c
+fz_dev_cmds_CFLAGS  := $(RAST_HOST_CFLAGS)
 fz_host_replies_SRC := tests/fuzz/fz_host_replies.c $(FUZZ_SCRIPT) $(FUZZ_COMMON) $(FUZZ_LINK_SRC)
 # The rasterizer model alone (tests/model), with the host DMA pool and timer it links against.
 fz_model_ring_SRC    := tests/fuzz/fz_model_ring.c $(FUZZ_COMMON) $(FUZZ_LINK_SRC) \

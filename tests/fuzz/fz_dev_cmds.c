@@ -1,12 +1,20 @@
 /*
- * tests/fuzz/fz_dev_cmds.c - harness "dev_cmds": the firmware's side of a session under a
- * hostile host. CRC-correct frames (the CRC is recomputed after mutation, so the fuzzer reaches
- * the header, window and payload parsers) and raw bytes go to a DEVICE endpoint in a session;
- * every message it delivers goes to the device's command decoders (SET_STATE TLVs,
- * BEGIN_FRAME, TRI_BATCH records, END_FRAME, READBACK_REQ, STATUS_REQ) and the payload oracle
- * of lib_msg.c. Script format: lib_script.c. Oracles: ASan/UBSan, fz_link_check after every
- * operation, fz_msg_check on every delivered message, only device-bound types delivered.
+ * tests/fuzz/fz_dev_cmds.c - harness "dev_cmds": the firmware's command handler under a hostile
+ * host. The real firmware application (firmware/app: app.c's command handling and idempotency
+ * rules, scene.c's SET_STATE validation, frame.c rendering through firmware/shade and
+ * firmware/setup into the rasterizer model behind the host MMIO seam) runs exactly as
+ * firmware/main.c drives it (app_rx / app_tx), and receives CRC-correct frames (the CRC is
+ * recomputed after mutation, so the fuzzer reaches the header, window and payload parsers:
+ * SET_STATE TLVs, BEGIN_FRAME, TRI_BATCH records, END_FRAME, READBACK_REQ, STATUS_REQ) and
+ * raw bytes, per the script of lib_script.c. Oracles: ASan/UBSan (every buffer of the app, the
+ * scene, the shading and the model), the endpoint invariants after every operation, the
+ * payload oracle of lib_msg.c on every frame the device's link accepts, and bounded work per
+ * input (libFuzzer -timeout).
  */
+#include <string.h>
+
+#include "firmware/app/app.h"
+#include "firmware/app/frame.h"
 #include "tests/fuzz/fuzz.h"
 #include "tests/fuzz/lib_msg.h"
 #include "tests/fuzz/lib_script.h"
@@ -15,15 +23,48 @@ static const uint8_t rx_types[] = {LINK_T_SET_STATE, LINK_T_BEGIN_FRAME, LINK_T_
                                    LINK_T_END_FRAME, LINK_T_READBACK_REQ, LINK_T_STATUS_REQ};
 static const uint8_t tx_types[] = {LINK_T_FRAME_RESULT, LINK_T_READBACK_DATA, LINK_T_STATUS};
 
-static void
-app(struct link *l, const struct link_msg *m, uint32_t now)
-{
-    int r = fz_msg_check(m->type, m->payload, m->len);
+static struct app app;
 
-    (void)l;
-    (void)now;
-    FZ_CHECK(m->type == LINK_T_STATUS_REQ ? r == -1 : r >= 0,
-             "device delivered type %02x (decoder %d)", m->type, r);
+/* Every frame the device's link accepts (CRC and header sound): its payload decoders. */
+static void
+on_frame(void *ctx, const uint8_t *f, size_t n)
+{
+    struct link_hdr h;
+
+    (void)ctx;
+    wire_hdr_get(f, &h);
+    (void)fz_msg_check(h.type, f + LINK_HDR_SIZE, n - LINK_OVERHEAD);
+}
+
+static struct link *
+ep_init(uint32_t now)
+{
+    struct app_config cfg;
+    uint32_t id = 0, version = 0;
+
+    memset(&cfg, 0, sizeof(cfg));
+    (void)frame_init(&id, &version);
+    cfg.boot_id = 0x5eed;
+    cfg.rx_slots = 16;
+    cfg.board = 1;
+    cfg.fw_id = "fuzz";
+    cfg.rast_id = id;
+    cfg.rast_version = version;
+    cfg.on_frame = on_frame;
+    app_init(&app, &cfg, now);
+    return &app.link;
+}
+
+static void
+ep_rx(const uint8_t *b, size_t n, uint32_t now)
+{
+    app_rx(&app, b, n, now);
+}
+
+static int
+ep_tx(uint32_t now, uint8_t *out, size_t cap)
+{
+    return app_tx(&app, now, out, cap);
 }
 
 int
@@ -33,7 +74,7 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         .target_role = LINK_ROLE_DEVICE,
         .rx_types = rx_types, .n_rx_types = sizeof(rx_types),
         .tx_types = tx_types, .n_tx_types = sizeof(tx_types),
-        .app = app,
+        .ep_init = ep_init, .ep_rx = ep_rx, .ep_tx = ep_tx,
     };
 
     fz_script_run(&s, data, size);

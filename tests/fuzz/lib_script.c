@@ -15,8 +15,10 @@
  *   3  raw wire bytes: n u8, bytes.
  *   4  time step dt = u16 * 16 us, then the real channel: target's frames to the peer and the
  *      peer's frames back (the peer's application consumes everything).
- *   5  the target's application consumes up to u8 % 10 delivered messages.
- *   6  the target's application sends tx_types[u8 % n] with len u8 bytes of payload.
+ *   5  the target's application consumes up to u8 % 10 delivered messages (an application
+ *      target: one turn of its main loop, whatever u8 says).
+ *   6  the target's application sends tx_types[u8 % n] with len u8 bytes of payload (a bare
+ *      link target only; an application target sends its own replies).
  *   7  control, u8 % 5: link_reset, link_connect (host) or a new HELLO (device peer),
  *      link_ping, link_send_error, link_rx_mark_bad.
  * Every operation also advances time by 100 us.
@@ -49,11 +51,79 @@ to_link(void *c, const uint8_t *b, size_t n)
 }
 
 static void
+target_rx(struct ctx *x, const uint8_t *b, size_t n)
+{
+    if (x->s->ep_rx != NULL) {
+        x->s->ep_rx(b, n, x->now);
+    } else {
+        link_rx(x->t, b, n, x->now);
+    }
+}
+
+static void
 to_target(void *c, const uint8_t *b, size_t n)
 {
-    struct ctx *x = c;
+    target_rx(c, b, n);
+}
 
-    link_rx(x->t, b, n, x->now);
+/* Everything the target sends goes to sink (the peer, or nowhere); bounded like
+ * fz_link_drain. */
+static void
+target_drain(struct ctx *x, void (*sink)(void *c, const uint8_t *b, size_t n))
+{
+    uint8_t wire[LINK_MAX_WIRE + 1];
+    int n;
+
+    if (x->s->ep_tx == NULL) {
+        fz_link_drain(x->t, x->now, sink, x);
+        return;
+    }
+    for (int i = 0; i < 64 && (n = x->s->ep_tx(x->now, wire, sizeof(wire))) > 0; i++) {
+        FZ_CHECK((size_t)n <= sizeof(wire) && wire[n - 1] == 0,
+                 "the application sent %d bytes not ending with the delimiter", n);
+        if (sink != NULL) {
+            sink(x, wire, (size_t)n);
+        }
+    }
+}
+
+/* A CRC-correct frame to the target, whole or in chunks of chunk bytes. */
+static void
+feed(struct ctx *x, struct link_hdr *h, const uint8_t *p, size_t len, size_t chunk)
+{
+    uint8_t wire[LINK_MAX_WIRE + 1];
+    int n = wire_frame_encode(wire, sizeof(wire), h, p, len);
+
+    FZ_CHECK(n > 0, "a %zu-byte payload did not encode (%d)", len, n);
+    if (chunk == 0) {
+        chunk = (size_t)n;
+    }
+    for (size_t off = 0; off < (size_t)n; off += chunk) {
+        target_rx(x, wire + off, (size_t)n - off < chunk ? (size_t)n - off : chunk);
+    }
+}
+
+/* Host and target to a common session through the real handshake. */
+static void
+pair_up(struct ctx *x)
+{
+    struct link_config hc = {.role = LINK_ROLE_HOST, .rx_slots = 16, .nonce_seed = 7};
+
+    if (x->s->ep_init == NULL) {
+        fz_link_pair_up(&host, &dev, x->now);
+        return;
+    }
+    x->t = x->s->ep_init(x->now);
+    link_init(&host, &hc, x->now);
+    link_connect(&host, x->now);
+    for (int round = 0; round < 4 && link_get_state(&host) != LINK_S_UP; round++) {
+        fz_link_drain(&host, x->now, to_target, x);
+        target_drain(x, to_link);
+    }
+    FZ_CHECK(link_get_state(&host) == LINK_S_UP && link_get_state(x->t) == LINK_S_UP,
+             "clean handshake with the application failed (host %d, target %d)",
+             link_get_state(&host), link_get_state(x->t));
+    (void)link_events(&host);
 }
 
 static void
@@ -61,6 +131,10 @@ consume(struct ctx *x, unsigned max)
 {
     struct link_msg m;
 
+    if (x->s->app == NULL) {
+        target_drain(x, to_link); /* one main-loop turn: the application handles, replies */
+        return;
+    }
     for (unsigned i = 0; i < max && link_recv(x->t, &m) > 0; i++) {
         FZ_CHECK(m.len <= LINK_MAX_PAYLOAD && LINK_TYPE_IS_RELIABLE(m.type),
                  "delivered type %02x len %u", m.type, m.len);
@@ -83,7 +157,7 @@ peer_consume(struct link *p)
 static void
 events(struct ctx *x)
 {
-    uint32_t ev = link_events(x->t);
+    uint32_t ev = x->s->ep_init != NULL ? 0 : link_events(x->t); /* an app reads its own */
 
     if (x->t->cfg.role == LINK_ROLE_HOST &&
         (ev & (LINK_EV_PEER_RESET | LINK_EV_LOST | LINK_EV_HELLO_FAIL))) {
@@ -140,8 +214,7 @@ frame(struct ctx *x, struct fz_in *in, uint8_t op, int mods)
     if ((op & 0x80u) && n >= 2) {
         wire_put16(buf, x->t->nonce);
     }
-    FZ_CHECK(fz_link_feed_frame(x->t, &h, buf, n, chunk, x->now) > 0,
-             "a %zu-byte payload did not encode", n);
+    feed(x, &h, buf, n, chunk);
 }
 
 static void
@@ -178,9 +251,9 @@ fz_script_run(const struct fz_script *s, const uint8_t *data, size_t size)
     const uint8_t *p;
     int steps = 0;
 
-    fz_link_pair_up(&host, &dev, x.now);
     x.t = s->target_role == LINK_ROLE_HOST ? &host : &dev;
     x.peer = s->target_role == LINK_ROLE_HOST ? &dev : &host;
+    pair_up(&x);
     if (s->app_reset != NULL) {
         s->app_reset();
     }
@@ -209,17 +282,17 @@ fz_script_run(const struct fz_script *s, const uint8_t *data, size_t size)
             if ((op & 0x80u) && n >= 2) {
                 wire_put16(buf, x.t->nonce);
             }
-            FZ_CHECK(fz_link_feed_frame(x.t, &h, buf, n, 0, x.now) > 0, "control frame");
+            feed(&x, &h, buf, n, 0);
             break;
         }
         case 3:
             len = fz_u8(&in);
             n = fz_bytes(&in, len, &p);
-            link_rx(x.t, p, n, x.now);
+            target_rx(&x, p, n);
             break;
         case 4:
             x.now += (uint32_t)fz_u16(&in) * 16u;
-            fz_link_drain(x.t, x.now, to_link, &x);
+            target_drain(&x, to_link);
             peer_consume(x.peer);
             fz_link_drain(x.peer, x.now, to_target, &x);
             break;
@@ -232,6 +305,9 @@ fz_script_run(const struct fz_script *s, const uint8_t *data, size_t size)
 
             len = fz_u8(&in);
             n = fz_bytes(&in, len > LINK_MAX_PAYLOAD ? LINK_MAX_PAYLOAD : len, &p);
+            if (s->ep_tx != NULL) {
+                break;
+            }
             rc = link_send(x.t, type, p, n);
             FZ_CHECK(rc == 0 || rc == -EAGAIN || rc == -ENOTCONN, "link_send returned %d", rc);
             break;
@@ -249,7 +325,7 @@ fz_script_run(const struct fz_script *s, const uint8_t *data, size_t size)
     for (int i = 0; i < 8; i++) {
         consume(&x, 64);
         x.now += 20000u;
-        fz_link_drain(x.t, x.now, to_link, &x);
+        target_drain(&x, to_link);
         peer_consume(x.peer);
         fz_link_drain(x.peer, x.now, to_target, &x);
         events(&x);

@@ -27,6 +27,13 @@ struct fz_script {
     void (*app)(struct link *l, const struct link_msg *m, uint32_t now);
     /* Called once the session is up, before the script (may be NULL). */
     void (*app_reset)(void);
+    /* A target with its own application (the firmware's command handler): when ep_init is set,
+     * the interpreter talks to the target only through these, as the firmware's main loop
+     * does, and app is not used (the target consumes its messages inside ep_tx). ep_init
+     * (re)initializes the target and returns its endpoint, for the invariant checks. */
+    struct link *(*ep_init)(uint32_t now);
+    void (*ep_rx)(const uint8_t *b, size_t n, uint32_t now);
+    int (*ep_tx)(uint32_t now, uint8_t *out, size_t cap);
 };
 
 /* Runs the script in data[0..size) against a fresh pair of endpoints. */
