@@ -39,3 +39,13 @@ SOAK_FRAMES ?= 1000000
 soak-link: $(HOSTBUILD)/sim $(HOSTBUILD)/sim_crc16
 	$(HOSTBUILD)/sim --matrix --frames $(SOAK_FRAMES)
 	$(HOSTBUILD)/sim_crc16 --matrix --frames 10000000
+
+# The firmware under QEMU: boots, announces, handshakes, renders a frame equal to the host
+# model's and reads it back (tests/link/fw_talk.c over the UART's TCP chardev).
+HOST_PROGS += fw_talk
+fw_talk_SRC    := tests/link/fw_talk.c $(LINK_SRC) firmware/app/scene.c $(FRAME_SRC) \
+                  $(SHADE_SRC) $(RAST_HOST_SRC) hal/mmio.c hal/host/timer_host.c \
+                  tests/target/check.c
+fw_talk_CFLAGS := $(RAST_HOST_CFLAGS)
+SCRIPT_TESTS     += tests/link/qemu.sh
+SCRIPT_TEST_DEPS += $(HOSTBUILD)/fw_talk $(BUILD)/firmware.elf
