@@ -118,6 +118,7 @@ cmd_eval(int argc, char **argv)
 int
 main(int argc, char **argv)
 {
+    tool_progname = "bench";
     if (argc >= 2 && strcmp(argv[1], "list") == 0) {
         if (argc == 2 || (argc == 3 && strcmp(argv[2], "--quick") == 0)) {
             return cmd_list(argc == 3);

@@ -8,10 +8,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+const char *tool_progname = "tristream";
+
 static void
 vreport(const char *kind, const char *fmt, va_list ap)
 {
-    fprintf(stderr, "tristream: %s", kind);
+    fprintf(stderr, "%s: %s", tool_progname, kind);
     vfprintf(stderr, fmt, ap);
     fputc('\n', stderr);
 }

@@ -25,6 +25,10 @@ enum tool_exit {
  * `return tool_error(EXIT_INPUT, "...")`. */
 int tool_error(int code, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
+/* The name messages start with ("tristream"; other programs that link these modules, such as
+ * the bench, set their own). */
+extern const char *tool_progname;
+
 /* Warning on stderr (does not change the exit code). */
 void tool_warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 

@@ -5,7 +5,8 @@
 # twice through host-tools/bench/run.sh and checks: the CSV header is DESIGN.md 10's, every
 # expected row is there with sane counts, the two runs are identical (determinism), the
 # reference and the firmware agree where they must (phong within 2 levels; Gouraud loses more
-# of the n = 1000 highlight than Phong; H4 passes), and every output file was written.
+# of the n = 1000 highlight than Phong; H4 passes), every output file was written, and broken
+# results files are refused.
 # Environment from the test runner: O BUILD HOSTBUILD QEMU.
 set -u
 : "${O:=build}" "${BUILD:=$O/qemu-virt}" "${HOSTBUILD:=$O/host}"
@@ -70,6 +71,20 @@ check "gouraud loses more of the n = 1000 highlight than phong" \
 check "hard case H4 (shared edge, 36 + 28 px, no overlap) passes" \
     grep -q '^| H4 .*| PASS |$' "$out/a/stability.md"
 check "report.md has the cheapest-method table" grep -q 'Cheapest method' "$out/a/report.md"
+# The firmware's results are untrusted input: a truncated or foreign file is refused with exit
+# code 3 (bad input) and a message, never read past its end.
+bad=$out/bad
+mkdir -p "$bad"
+cp "$out/a"/*.blob "$out/a"/*.res "$bad/"
+res=$(ls "$bad"/*.res | head -n 1)
+head -c 1000 "$out/a/$(basename "$res")" >"$res"
+"$BENCH" eval "$bad" --quick >"$bad/eval.log" 2>&1
+check "truncated results file: bench eval exits 3" test $? -eq 3
+check "truncated results file: the message names the file" grep -q "$(basename "$res")" "$bad/eval.log"
+cp "$out/a/$(basename "$res")" "$res"
+printf 'XXXX' | dd of="$res" conv=notrunc 2>/dev/null
+"$BENCH" eval "$bad" --quick >"$bad/eval.log" 2>&1
+check "results file with a wrong magic: bench eval exits 3" test $? -eq 3
 if command -v gnuplot >/dev/null 2>&1; then
     check "pareto.png written" test -s "$out/a/pareto.png"
 fi
