@@ -78,7 +78,8 @@ void rast_set_scissor(struct rast_dev *dev, int x0, int y0, int x1, int y1);
  * Reserves n contiguous words in the ring and returns them in *out; the caller writes one whole
  * command there and calls rast_commit(dev, n). Pads with a NOP when the end of the ring is near,
  * kicks and waits (bounded) when the ring is full. 0, -EINVAL (n == 0 or n too large for the
- * ring), -EAGAIN, -EIO.
+ * ring), -EAGAIN, -EIO. rast_reserve() inlines the common case (space before the end, free by
+ * the last RING_HEAD read); rast_reserve_slow() is the complete path.
  */
 int rast_reserve_slow(struct rast_dev *dev, uint32_t n, uint32_t **out) HAL_MUST_CHECK;
 
