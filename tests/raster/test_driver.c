@@ -438,12 +438,42 @@ test_arguments(void)
     CHECK(rtest_open(&r, 64, 48, 256) == 0, "back to the 256-word ring");
 }
 
+/* RGB565: the same triangles as in XRGB8888, each pixel the truncated 5/6/5 of the other. */
+static void
+test_rgb565(void)
+{
+    static uint32_t ref[64 * 48];
+    uint16_t *fb16;
+    struct rast_fb fb;
+    int bad = 0, drawn = 0;
+
+    CHECK(rtest_scene(&r, RAST_MODE_EVENODD, 60) == 0, "XRGB8888 scene");
+    memcpy(ref, r.fb, sizeof(ref));
+    fb16 = dma_alloc(64 * 48 * 2, 64);
+    fb = r.dev.fb;
+    fb.base = dma_addr(fb16);
+    fb.stride = 64 * 2;
+    fb.format = RAST_FB_FORMAT_FMT_RGB565;
+    CHECK(fb16 != NULL && rast_init(&r.dev, r.ring, r.dev.ring_words, &fb) == 0, "RGB565 framebuffer");
+    CHECK(rtest_scene(&r, RAST_MODE_EVENODD, 60) == 0, "RGB565 scene");
+    for (int i = 0; i < 64 * 48; i++) {
+        uint32_t c = ref[i];
+        uint16_t want = (uint16_t)(((c >> 19) & 0x1f) << 11 | ((c >> 10) & 0x3f) << 5 | ((c >> 3) & 0x1f));
+
+        bad += fb16[i] != want;
+        drawn += fb16[i] != fb16[0];
+    }
+    CHECK(bad == 0 && drawn > 100, "RGB565 frame = truncated XRGB8888 frame (%d differ)", bad);
+    CHECK(rtest_open(&r, 64, 48, 256) == 0, "back to XRGB8888");
+}
+
 int
 main(void)
 {
     CHECK(rtest_open(&r, 64, 48, 256) == 0, "bring-up 64x48, 256-word ring");
     test_probe();
     test_arguments();
+    test_rgb565();
     test_device_errors();
     test_timing();
     test_wrap();
