@@ -70,13 +70,13 @@ fx_rsqrt64(uint64_t x, int newton, int *shift)
     /* Even normalizing shift so the mantissa m = (x << s) / 2^62 lies in [1, 4). */
     s = q_clz64(x) & ~1;
     m64 = x << s;
-    m30 = (uint32_t)(m64 >> 32);                         /* UQ2.30 mantissa */
-    r = fx_rsqrt_lut[(m64 >> 56) - 64];                 /* UQ1.31, top 8 bits in [64, 256) */
+    m30 = (uint32_t)(m64 >> 32);        /* UQ2.30 mantissa */
+    r = fx_rsqrt_lut[(m64 >> 56) - 64]; /* UQ1.31, top 8 bits in [64, 256) */
     for (i = 0; i < newton; i++) {
         /* r' = r * (3 - m r^2) / 2, every product in 64 bits (H16). */
-        uint64_t r2 = ((uint64_t)r * r) >> 31;           /* UQ1.31 (<= 2^31) */
-        uint64_t t = ((uint64_t)m30 * r2) >> 30;         /* m r^2, UQ1.31, about 2^31 */
-        uint64_t f = (3ull << 31) - t;                  /* UQ2.31, about 2^32 */
+        uint64_t r2 = ((uint64_t)r * r) >> 31;   /* UQ1.31 (<= 2^31) */
+        uint64_t t = ((uint64_t)m30 * r2) >> 30; /* m r^2, UQ1.31, about 2^31 */
+        uint64_t f = (3ull << 31) - t;           /* UQ2.31, about 2^32 */
         uint64_t rn = ((uint64_t)r * f + (1ull << 31)) >> 32;
 
         r = rn > 0x80000000u ? 0x80000000u : (uint32_t)rn;
@@ -225,7 +225,7 @@ fx_atan2(int32_t y, int32_t x)
     mx = (uint64_t)(xx > (yy < 0 ? -yy : yy) ? xx : (yy < 0 ? -yy : yy));
     sh = q_clz64(mx) - 35;
     if (sh >= 0) {
-        xx *= (int64_t)1 << sh;          /* multiply: a left shift of a negative is UB */
+        xx *= (int64_t)1 << sh; /* multiply: a left shift of a negative is UB */
         yy *= (int64_t)1 << sh;
     } else {
         xx >>= -sh;
@@ -262,7 +262,7 @@ fx_sincos(angle_t a, q2_30_t *s, q2_30_t *c)
     uint32_t t = a & ((1u << 30) - 1u);
     uint32_t idx = (t + (1u << 19)) >> 20;
     int32_t r = (int32_t)(t - (idx << 20));
-    int64_t d = ((int64_t)r * FX_TWO_PI_Q30 + (1ll << 31)) >> 32;   /* Q2.30 radians */
+    int64_t d = ((int64_t)r * FX_TWO_PI_Q30 + (1ll << 31)) >> 32; /* Q2.30 radians */
     int64_t d2 = (d * d) >> 30;
     int64_t sd = d - ((d2 * d) >> 30) / 6;
     int64_t cd = Q30_ONE - (d2 >> 1);

@@ -6,9 +6,9 @@
  *   fx_isqrt32/fx_isqrt64     exact floor(sqrt(x))
  *   fx_rsqrt64 (2 Newton)     relative error < 2^-29;  (1 Newton) < 2^-15
  *   fx_normalize3             each component within 2 ulp of Q2.30 of the exact unit vector
- *   fx_pow_q30                |error| <= 2e-6 absolute (0.0005 level) on [0, 1] for n in [1, 1000] (Q16.16 n)
- *   fx_atan2                  |error| <= 64 turns-ulp (2^-32 turn) ~ 1e-7 rad
- *   fx_sincos                 |error| <= 2 ulp of Q2.30 (1025-entry cos table + Taylor residual)
+ *   fx_pow_q30                |error| <= 2e-6 absolute (0.0005 level) on [0, 1] for n in [1, 1000]
+ * (Q16.16 n) fx_atan2                  |error| <= 64 turns-ulp (2^-32 turn) ~ 1e-7 rad fx_sincos
+ * |error| <= 2 ulp of Q2.30 (1025-entry cos table + Taylor residual)
  */
 #ifndef FIRMWARE_FIXED_FXMATH_H
 #define FIRMWARE_FIXED_FXMATH_H
@@ -43,11 +43,11 @@ static inline uint32_t
 fx_rsqrt32(uint32_t x, int *half_shift)
 {
     int s = q_clz32(x) & ~1;
-    uint32_t m = x << s;                                   /* UQ2.30 mantissa in [1, 4) */
-    uint32_t r = fx_rsqrt_lut[(m >> 24) - 64];              /* UQ1.31 */
-    uint32_t t = q_mulhu(m, q_mulhu(r, r));                /* m r^2, UQ4.28 */
+    uint32_t m = x << s;                       /* UQ2.30 mantissa in [1, 4) */
+    uint32_t r = fx_rsqrt_lut[(m >> 24) - 64]; /* UQ1.31 */
+    uint32_t t = q_mulhu(m, q_mulhu(r, r));    /* m r^2, UQ4.28 */
 
-    r = q_mulhu(r, (3u << 28) - t) << 3;                   /* r (3 - m r^2) / 2, UQ1.31 */
+    r = q_mulhu(r, (3u << 28) - t) << 3; /* r (3 - m r^2) / 2, UQ1.31 */
     *half_shift = s >> 1;
     return r > 0x7fffffffu ? 0x7fffffffu : r;
 }

@@ -32,15 +32,15 @@ typedef uint32_t angle_t;
 
 _Static_assert((-1 >> 1) == -1, "arithmetic right shift of signed values is required");
 
-#define Q30_ONE   ((q2_30_t)1 << 30)
-#define Q16_ONE   ((q16_16_t)1 << 16)
-#define Q14_ONE   ((int32_t)1 << 14)
-#define UQ31_ONE  ((uq1_31_t)1 << 31)
-#define ANGLE_PI  ((angle_t)1 << 31)
+#define Q30_ONE  ((q2_30_t)1 << 30)
+#define Q16_ONE  ((q16_16_t)1 << 16)
+#define Q14_ONE  ((int32_t)1 << 14)
+#define UQ31_ONE ((uq1_31_t)1 << 31)
+#define ANGLE_PI ((angle_t)1 << 31)
 
 /* Constants only, folded at compile time (never on run-time values). */
-#define Q16_C(x)  ((q16_16_t)((x) * 65536.0 + ((x) < 0 ? -0.5 : 0.5)))
-#define Q30_C(x)  ((q2_30_t)((x) * 1073741824.0 + ((x) < 0 ? -0.5 : 0.5)))
+#define Q16_C(x) ((q16_16_t)((x)*65536.0 + ((x) < 0 ? -0.5 : 0.5)))
+#define Q30_C(x) ((q2_30_t)((x)*1073741824.0 + ((x) < 0 ? -0.5 : 0.5)))
 
 /* Two's-complement wrapping add/sub, no undefined behaviour. */
 static inline int32_t
@@ -90,6 +90,26 @@ q30_dot3(const int32_t a[3], const int32_t b[3])
     int64_t s = (int64_t)a[0] * b[0] + (int64_t)a[1] * b[1] + (int64_t)a[2] * b[2];
 
     return (q2_30_t)((s + (1 << 29)) >> 30);
+}
+
+/* A 64-bit value saturated to the int32 range. */
+static inline int32_t
+q_sat_i32(int64_t v)
+{
+    if (v > INT32_MAX) {
+        return INT32_MAX;
+    }
+    if (v < INT32_MIN) {
+        return INT32_MIN;
+    }
+    return (int32_t)v;
+}
+
+/* 1 - x for x in Q2.30, saturated to the int32 range (x may be as low as -2). */
+static inline q2_30_t
+q30_one_minus_sat(q2_30_t x)
+{
+    return q_sat_i32((int64_t)Q30_ONE - x);
 }
 
 /* Clamp to [lo, hi]. */

@@ -9,11 +9,11 @@
 
 #include <stdint.h>
 
-#define FX_CORDIC_ITERS    32
-#define FX_RSQRT_LUT_SIZE  192   /* mantissa m in [1, 4) in steps of 1/64 */
-#define FX_EXP2_BITS       30
-#define FX_COS_LUT_BITS    10
-#define FX_COS_LUT_SIZE    (1 << FX_COS_LUT_BITS)   /* cos over [0, pi/2], plus one guard entry */
+#define FX_CORDIC_ITERS   32
+#define FX_RSQRT_LUT_SIZE 192 /* mantissa m in [1, 4) in steps of 1/64 */
+#define FX_EXP2_BITS      30
+#define FX_COS_LUT_BITS   10
+#define FX_COS_LUT_SIZE   (1 << FX_COS_LUT_BITS) /* cos over [0, pi/2], plus one guard entry */
 
 extern const uint32_t fx_cordic_atan[FX_CORDIC_ITERS];
 extern const uint32_t fx_rsqrt_lut[FX_RSQRT_LUT_SIZE];

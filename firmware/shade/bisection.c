@@ -23,7 +23,7 @@ static int32_t
 inv_q30(uint32_t z)
 {
     int sh;
-    uint32_t r = fx_rsqrt64((uint64_t)z * z, 2, &sh);    /* 1/z = r 2^-sh, z^2 in Q.60 */
+    uint32_t r = fx_rsqrt64((uint64_t)z * z, 2, &sh); /* 1/z = r 2^-sh, z^2 in Q.60 */
 
     return (int32_t)(((uint64_t)r << 30) >> (sh - 30));
 }
@@ -60,8 +60,8 @@ set_node(int k, const int32_t n[3], const struct shade_env *env, int vec)
 }
 
 static void
-segment(struct shade_env *env, const struct shade_span_in *s, int j0, int lg, uint32_t tol,
-        int vec, uint8_t *rgb)
+segment(struct shade_env *env, const struct shade_span_in *s, int j0, int lg, uint32_t tol, int vec,
+        uint8_t *rgb)
 {
     int ncomp = vec ? 3 : 2;
     int q;
@@ -82,9 +82,8 @@ segment(struct shade_env *env, const struct shade_span_in *s, int j0, int lg, ui
     for (k = 0; k < 3; k++) {
         sum[k] = nl[k] + nr[k];
     }
-    zz = (uint64_t)((int64_t)sum[0] * sum[0] + (int64_t)sum[1] * sum[1] +
-                    (int64_t)sum[2] * sum[2]);
-    z = fx_isqrt64(zz);                                       /* z_1 = |N_l + N_r|, Q2.30 */
+    zz = (uint64_t)((int64_t)sum[0] * sum[0] + (int64_t)sum[1] * sum[1] + (int64_t)sum[2] * sum[2]);
+    z = fx_isqrt64(zz); /* z_1 = |N_l + N_r|, Q2.30 */
     for (i = 1; i <= lg; i++) {
         int step = len >> i;
         /* d_i = 1 - z_i / 2; below the tolerance the plain average is as good */
@@ -97,7 +96,7 @@ segment(struct shade_env *env, const struct shade_span_in *s, int j0, int lg, ui
                     (int32_t)((((int64_t)node[k - step][q] + node[k + step][q]) * inv) >> 30);
             }
         }
-        z = fx_isqrt64(((uint64_t)z + (2u << 30)) << 30);      /* z_{i+1} = sqrt(2 + z_i) */
+        z = fx_isqrt64(((uint64_t)z + (2u << 30)) << 30); /* z_{i+1} = sqrt(2 + z_i) */
     }
     {
         struct shade_tail tail;
@@ -110,7 +109,7 @@ segment(struct shade_env *env, const struct shade_span_in *s, int j0, int lg, ui
                 shade_tail_pixel(&tail, q30_dot3(node[k], env->lt->l),
                                  shade_lambda(node[k], env->lt->h), p);
             } else {
-                shade_tail_pixel(&tail, node[k][0], Q30_ONE - node[k][1], p);
+                shade_tail_pixel(&tail, node[k][0], q30_one_minus_sat(node[k][1]), p);
             }
             p += 3;
         }

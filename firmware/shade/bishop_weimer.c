@@ -6,9 +6,10 @@
  * i = C.C (METHODS.md 12, with the corrected e5 = (3cg^2 - 4cdi - 4agi) / (8 i^2 sqrt i)):
  *     f(x, y) ~ e5 x^2 + e4 xy + e3 y^2 + e2 x + e1 y + e0
  * evaluated per span start directly and per pixel by forward differences (2 adds per quantity).
- * Fixed point: coefficients Q4.60 in int64, summed per pixel in Q.50 (products via a 128-bit multiply from 32-bit halves,
- * rv32 has no __int128); per pixel int64 adds. A triangle with |C|^2 < 1/2 (normal spread so
- * large that the expansion is meaningless) is drawn with phong instead (stats say so).
+ * Fixed point: coefficients Q4.60 in int64, summed per pixel in Q.50 (products via a 128-bit
+ * multiply from 32-bit halves, rv32 has no __int128); per pixel int64 adds. A triangle with |C|^2 <
+ * 1/2 (normal spread so large that the expansion is meaningless) is drawn with phong instead (stats
+ * say so).
  */
 #include "firmware/shade/tri.h"
 
@@ -66,7 +67,7 @@ dot60(const int32_t p[3], const int32_t q[3], int *bad)
 }
 
 struct quad {
-    int64_t e[6];   /* e0 .. e5, Q4.60 */
+    int64_t e[6]; /* e0 .. e5, Q4.60 */
 };
 
 int
@@ -86,6 +87,7 @@ bishop_weimer_draw(struct tri_job *j)
     const int32_t *vecs[2] = {j->env.lt->l, j->env.lt->h};
     int32_t x0;
     int32_t y0;
+    struct shade_tail tail;
     int bad = 0;
     int err;
     int k;
@@ -126,11 +128,11 @@ bishop_weimer_draw(struct tri_job *j)
     h = 2 * dot60(B, C, &bad);
     i = dot60(C, C, &bad);
     if (bad || i < ((int64_t)1 << 59)) {
-        return BW_FALLBACK;               /* |C|^2 < 1/2: the expansion is meaningless */
+        return BW_FALLBACK; /* |C|^2 < 1/2: the expansion is meaningless */
     }
     {
         int sh;
-        uint32_t r = fx_rsqrt64((uint64_t)i, 2, &sh);      /* i^-1/2 = r 2^-sh, i in Q.60 */
+        uint32_t r = fx_rsqrt64((uint64_t)i, 2, &sh); /* i^-1/2 = r 2^-sh, i in Q.60 */
 
         /* 1/|C| = r 2^(30 - sh); i >= 2^59 gives sh >= 60, so the Q.60 value fits */
         r1 = (int64_t)r << (90 - sh);
@@ -150,16 +152,17 @@ bishop_weimer_draw(struct tri_job *j)
         /* e3 = 3 c h^2 / (8 i^2 sqrt i) - (c f + b h) / (2 i sqrt i) */
         q[3] = 3 * M60(M60(M60(cc, h), h), r5) / 8 - M60(M60(cc, f) + M60(b, h), r3) / 2;
         /* e4 = 3 c g h / (4 i^2 sqrt i) - (c e + b g + a h) / (2 i sqrt i) */
-        q[4] = 3 * M60(M60(M60(cc, g), h), r5) / 4 -
-               M60(M60(cc, e) + M60(b, g) + M60(a, h), r3) / 2;
+        q[4] =
+            3 * M60(M60(M60(cc, g), h), r5) / 4 - M60(M60(cc, e) + M60(b, g) + M60(a, h), r3) / 2;
         /* e5 = 3 c g^2 / (8 i^2 sqrt i) - (c d + a g) / (2 i sqrt i)   (corrected: 3 c g^2) */
         q[5] = 3 * M60(M60(M60(cc, g), g), r5) / 8 - M60(M60(cc, d) + M60(a, g), r3) / 2;
     }
     for (k = 0; k < 2; k++) {
         for (c = 0; c < 6; c++) {
-            qv[k].e[c] >>= 10;          /* Q.50 for the per-pixel sums: room for x^2 y^2 terms */
+            qv[k].e[c] >>= 10; /* Q.50 for the per-pixel sums: room for x^2 y^2 terms */
         }
     }
+    shade_tail_load(&tail, &j->env);
     j->st->pieces = 1;
     setup_span_begin(&it, &t);
     while (setup_span_next(&it, &sp)) {
@@ -185,17 +188,17 @@ bishop_weimer_draw(struct tri_job *j)
                                    (uint64_t)q[3] * uy * uy + (uint64_t)q[4] * ux * uy +
                                    (uint64_t)q[5] * ux * ux);
                 /* f(x+1) - f(x) = e2 + e4 y + e5 (2x + 1); second difference 2 e5 */
-                d1[k] = (int64_t)((uint64_t)q[2] + (uint64_t)q[4] * uy +
-                                  (uint64_t)q[5] * (2 * ux + 1));
+                d1[k] =
+                    (int64_t)((uint64_t)q[2] + (uint64_t)q[4] * uy + (uint64_t)q[5] * (2 * ux + 1));
                 d2[k] = (int64_t)(2 * (uint64_t)q[5]);
             }
             for (p = 0; p < w; p++) {
-                q8_16_t out[3];
-                q2_30_t dl = (q2_30_t)(val[0] >> 20);
-                q2_30_t xh = (q2_30_t)(val[1] >> 20);
+                /* Q.50 -> Q2.30, saturated: far from the expansion point the quadratic runs
+                 * away (the method's known failure), which must not wrap around */
+                q2_30_t dl = q_sat_i32(val[0] >> 20);
+                q2_30_t xh = q_sat_i32(val[1] >> 20);
 
-                shade_combine(j->env.m, dl, brdf_spec(j->env.m, j->env.brdf, Q30_ONE - xh), out);
-                span_put(bw_rgb + 3 * p, out);
+                shade_tail_pixel(&tail, dl, q30_one_minus_sat(xh), bw_rgb + 3 * p);
                 for (k = 0; k < 2; k++) {
                     val[k] = (int64_t)((uint64_t)val[k] + (uint64_t)d1[k]);
                     d1[k] = (int64_t)((uint64_t)d1[k] + (uint64_t)d2[k]);

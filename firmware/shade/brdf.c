@@ -20,12 +20,12 @@
 /* METHODS.md 7 constants: kappa2(n) = 2.81 - 1.62/n (exact at n = 2, 2.49 at n = 5 against
  * the per-n minimax 2.46, 2.81 for large n); cubic kappa = 3.992, c1 = -3.565, c2 = 4.660,
  * c3 = -1 - c1 - c2 (so P3(1) = 0 exactly), coefficients Q4.28 */
-#define POLY2_KAPPA_Q16 Q16_C(2.81)
-#define POLY2_KAPPA_N_Q32 6957847020ll   /* round(1.62 * 2^32): kappa2 -= 1.62 / n */
-#define POLY3_KAPPA_Q16 Q16_C(3.992)
-static const int32_t poly3_c1 = -956972401;   /* round(-3.565 * 2^28) */
-static const int32_t poly3_c2 = 1250909225;    /* round(4.660 * 2^28)  */
-static const int32_t poly3_c3 = -562372280;    /* -2^28 - c1 - c2 (-2.095) */
+#define POLY2_KAPPA_Q16   Q16_C(2.81)
+#define POLY2_KAPPA_N_Q32 6957847020ll /* round(1.62 * 2^32): kappa2 -= 1.62 / n */
+#define POLY3_KAPPA_Q16   Q16_C(3.992)
+static const int32_t poly3_c1 = -956972401; /* round(-3.565 * 2^28) */
+static const int32_t poly3_c2 = 1250909225; /* round(4.660 * 2^28)  */
+static const int32_t poly3_c3 = -562372280; /* -2^28 - c1 - c2 (-2.095) */
 
 static q2_30_t
 square_n(q2_30_t v, unsigned times)
@@ -40,7 +40,7 @@ static q2_30_t
 spec_cosk(const struct shade_material *m, q2_30_t lambda)
 {
     /* gamma = 2 asin(sqrt(lambda / 2)) = c (1 + lambda/12 + ...), c = sqrt(2 lambda) */
-    uint64_t two_l = (uint64_t)(uint32_t)lambda << 31;   /* 2 lambda in Q4.60 */
+    uint64_t two_l = (uint64_t)(uint32_t)lambda << 31; /* 2 lambda in Q4.60 */
     q2_30_t c;
     q2_30_t gamma;
     int64_t theta;
@@ -67,12 +67,12 @@ spec_cosk(const struct shade_material *m, q2_30_t lambda)
     }
     theta = (int64_t)(((uint64_t)(uint32_t)gamma * m->cosk_alpha) >> 24);
     if (theta >= 2 * (int64_t)Q30_ONE) {
-        return 0;             /* alpha gamma >= 2 > pi/2: outside the compact support */
+        return 0; /* alpha gamma >= 2 > pi/2: outside the compact support */
     }
     pos = (uint32_t)(((uint64_t)theta * COS_IDX_MULT) >> 32);
     i = pos >> 16;
     if (i >= FX_COS_LUT_SIZE) {
-        return 0;             /* alpha gamma >= pi/2 gives 0 (METHODS.md 5), index clamped */
+        return 0; /* alpha gamma >= pi/2 gives 0 (METHODS.md 5), index clamped */
     }
     v = fx_cos_lut[i] +
         (int32_t)(((int64_t)(fx_cos_lut[i + 1] - fx_cos_lut[i]) * (int32_t)(pos & 0xffffu)) >> 16);
@@ -87,7 +87,7 @@ static q2_30_t
 schlick_quot(q16_16_t n, q2_30_t lambda)
 {
     q2_30_t x = Q30_ONE - lambda;
-    int64_t den = (((int64_t)n * lambda) >> 16) + x;     /* Q2.30 scale, > 0 */
+    int64_t den = (((int64_t)n * lambda) >> 16) + x; /* Q2.30 scale, > 0 */
 
     if (x <= 0) {
         return 0;
@@ -119,10 +119,10 @@ q2_30_t
 brdf_spec_other(const struct shade_material *m, enum shade_brdf b, q2_30_t lambda)
 {
     if (lambda < 0) {
-        lambda = 0;                           /* rounding of |N - H|^2 / 2 can't go below 0 */
+        lambda = 0; /* rounding of |N - H|^2 / 2 can't go below 0 */
     }
     if (lambda >= Q30_ONE) {
-        return 0;                             /* N.H <= 0 */
+        return 0; /* N.H <= 0 */
     }
     switch (b) {
     case SHADE_BRDF_EXACT:
@@ -138,8 +138,7 @@ brdf_spec_other(const struct shade_material *m, enum shade_brdf b, q2_30_t lambd
     case SHADE_BRDF_POLY2: {
         int64_t sigma = ((int64_t)lambda * m->poly2_k) >> 16;
 
-        return sigma >= Q30_ONE ? 0
-                                : q30_mul(Q30_ONE - (q2_30_t)sigma, Q30_ONE - (q2_30_t)sigma);
+        return sigma >= Q30_ONE ? 0 : q30_mul(Q30_ONE - (q2_30_t)sigma, Q30_ONE - (q2_30_t)sigma);
     }
     case SHADE_BRDF_POLY3:
         return spec_poly3(m, lambda);
@@ -163,7 +162,7 @@ void
 brdf_prepare(struct shade_material *m)
 {
     q16_16_t n = m->p.n;
-    unsigned lg = floor_log2_q16(n);            /* n >= 1 so lg >= 0 */
+    unsigned lg = floor_log2_q16(n); /* n >= 1 so lg >= 0 */
     int i;
 
     /* power table over lambda in [0, min(1, 16/n)] */
@@ -178,7 +177,8 @@ brdf_prepare(struct shade_material *m)
 
         if (n >= (Q16_ONE << POW_U_MAX_LOG2)) {
             lam = (q2_30_t)((((int64_t)i << (30 + 16 + POW_U_MAX_LOG2 - SHADE_POW_LUT_BITS)) +
-                             n / 2) / n);
+                             n / 2) /
+                            n);
         } else {
             lam = (q2_30_t)((int64_t)i << (30 - SHADE_POW_LUT_BITS));
         }
@@ -189,9 +189,9 @@ brdf_prepare(struct shade_material *m)
      * closed-form minimax alpha(n) = (0.9232 + 0.23/n) sqrt(n/3) (METHODS.md 5). */
     if (n < COSK_K1_BELOW) {
         m->cosk_k = 1;
-        m->cosk_alpha = fx_isqrt64((uint64_t)(uint32_t)n << 32);          /* UQ8.24 */
+        m->cosk_alpha = fx_isqrt64((uint64_t)(uint32_t)n << 32); /* UQ8.24 */
     } else {
-        uint32_t root = fx_isqrt64(((uint64_t)(uint32_t)n << 32) / 3);    /* sqrt(n/3) UQ8.24 */
+        uint32_t root = fx_isqrt64(((uint64_t)(uint32_t)n << 32) / 3); /* sqrt(n/3) UQ8.24 */
         uint32_t fac = (uint32_t)Q16_C(0.9232) + (uint32_t)(987842478u / (uint32_t)n);
 
         m->cosk_k = 3;
@@ -203,7 +203,7 @@ brdf_prepare(struct shade_material *m)
     m->smod_np = n >> m->smod_p;
 
     {
-        int64_t kappa2 = POLY2_KAPPA_Q16 - (POLY2_KAPPA_N_Q32 / n);   /* Q16.16 */
+        int64_t kappa2 = POLY2_KAPPA_Q16 - (POLY2_KAPPA_N_Q32 / n); /* Q16.16 */
 
         m->poly2_k = (q16_16_t)((((int64_t)n << 16) + kappa2 / 2) / kappa2);
     }

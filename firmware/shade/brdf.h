@@ -39,7 +39,7 @@ brdf_table_lookup(const int32_t *lut, uint32_t mult, q2_30_t lambda)
     int32_t a;
 
     if (i >= SHADE_POW_LUT_SIZE) {
-        return lut[SHADE_POW_LUT_SIZE];             /* clamp, never wrap (H20) */
+        return lut[SHADE_POW_LUT_SIZE]; /* clamp, never wrap (H20) */
     }
     a = lut[i];
     return a + q_mulh(lut[i + 1] - a, (int32_t)((pos & 0xffffu) << 15)) * 2;
@@ -61,7 +61,7 @@ brdf_spec(const struct shade_material *m, enum shade_brdf b, q2_30_t lambda)
 {
     if (b == SHADE_BRDF_TABLE) {
         if ((uint32_t)lambda >= (uint32_t)Q30_ONE) {
-            return lambda < 0 ? Q30_ONE : 0;         /* rounding below 0, or N.H <= 0 */
+            return lambda < 0 ? Q30_ONE : 0; /* rounding below 0, or N.H <= 0 */
         }
         return brdf_spec_table(m, lambda);
     }

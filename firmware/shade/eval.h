@@ -3,7 +3,8 @@
  * every per-pixel kernel (combine the diffuse and specular scalars with the material).
  *
  * Formats: N.L and spec as Q2.30 scalars (clamped to [0, 1] here), intensities Q8.16 per
- * channel (unclamped: clamping happens once, at the output, METHODS.md 1 and H17). Rounding: each product truncates (mulhu), the final level rounds half up.
+ * channel (unclamped: clamping happens once, at the output, METHODS.md 1 and H17). Rounding: each
+ * product truncates (mulhu), the final level rounds half up.
  */
 #ifndef FIRMWARE_SHADE_EVAL_H
 #define FIRMWARE_SHADE_EVAL_H
@@ -19,8 +20,8 @@ struct shade_env {
     const struct shade_material *m;
     enum shade_brdf brdf;
     const struct shade_light *lt;
-    q8_16_t delta;          /* tolerance for adaptive kernels, levels Q8.16 */
-    uint32_t exact_evals;   /* incremented by kernels: full-model evaluations */
+    q8_16_t delta;        /* tolerance for adaptive kernels, levels Q8.16 */
+    uint32_t exact_evals; /* incremented by kernels: full-model evaluations */
 };
 
 /* I_c = C_c ka + C_c kd d + 255 ks s, Q8.16 (d, s in [0, 1] Q2.30; negative d means 0). */

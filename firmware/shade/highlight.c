@@ -85,7 +85,7 @@ edge_point(struct tri_job *j, int ia, int ib, const uint8_t rgb_a[3], const uint
     int64_t b;
     int64_t bac;
     int64_t abc;
-    int64_t t;          /* Q2.30 */
+    int64_t t; /* Q2.30 */
     int32_t n[3];
     int32_t nt[3];
     uint8_t e_max;
@@ -125,7 +125,7 @@ edge_point(struct tri_job *j, int ia, int ib, const uint8_t rgb_a[3], const uint
     bac = dh + ((a * dd) >> 31);
     abc = -dh + ((b * dd) >> 31);
     if (bac <= 0 || abc <= 0 || a + b <= 0) {
-        return;                                    /* maximum at an end (H14: t = 0) */
+        return; /* maximum at an end (H14: t = 0) */
     }
     /* t = (b - ac) / ((1 - c)(a + b)) = bac / ((dd / 2) (a + b)) */
     {
@@ -172,7 +172,7 @@ set_vert(int32_t xy[2], uint32_t *z, uint8_t rgb[3], const int32_t sxy[2], uint3
 
 /* One sub-triangle from three (position, depth, colour) corners. */
 static int
-emit3(struct tri_job *j, const int32_t (*p[3]), const uint32_t zz[3], const uint8_t *(c[3]))
+emit3(struct tri_job *j, const int32_t(*p[3]), const uint32_t zz[3], const uint8_t *(c[3]))
 {
     int32_t xy[3][2];
     uint32_t z[3];
@@ -203,8 +203,10 @@ snap_inside(struct tri_job *j, int32_t vxy[3][2], struct edge_pt *in, int32_t nn
     int32_t py = (in->xy[1] & ~15) + 8;
     int64_t d = cross2(vxy[1][0] - vxy[0][0], vxy[1][1] - vxy[0][1], vxy[2][0] - vxy[0][0],
                        vxy[2][1] - vxy[0][1]);
-    int64_t w1 = cross2(px - vxy[0][0], py - vxy[0][1], vxy[2][0] - vxy[0][0], vxy[2][1] - vxy[0][1]);
-    int64_t w2 = cross2(vxy[1][0] - vxy[0][0], vxy[1][1] - vxy[0][1], px - vxy[0][0], py - vxy[0][1]);
+    int64_t w1 =
+        cross2(px - vxy[0][0], py - vxy[0][1], vxy[2][0] - vxy[0][0], vxy[2][1] - vxy[0][1]);
+    int64_t w2 =
+        cross2(vxy[1][0] - vxy[0][0], vxy[1][1] - vxy[0][1], px - vxy[0][0], py - vxy[0][1]);
     int k;
 
     nn[0] = j->env.lt->h[0];
@@ -230,7 +232,8 @@ snap_inside(struct tri_job *j, int32_t vxy[3][2], struct edge_pt *in, int32_t nn
         for (k = 0; k < 3; k++) {
             int64_t n0 = j->v[0].n[k];
 
-            n[k] = (int32_t)(n0 * 65536 + (((j->v[1].n[k] - n0) * b1 + (j->v[2].n[k] - n0) * b2) >> 14));
+            n[k] = (int32_t)(n0 * 65536 +
+                             (((j->v[1].n[k] - n0) * b1 + (j->v[2].n[k] - n0) * b2) >> 14));
         }
         if (fx_normalize3(n, nn) != 0) {
             return;
@@ -378,12 +381,10 @@ highlight_draw(struct tri_job *j)
                 /* p on edge r, q on edge r+1: (p, v_r+1, q), (v_r, p, q), (v_r, q, v_r+2) */
                 const struct edge_pt *p = &e[r];
                 const struct edge_pt *q = &e[i1];
-                const int32_t *pa[3][3] = {{p->xy, vxy[i1], q->xy},
-                                           {vxy[i0], p->xy, q->xy},
-                                           {vxy[i0], q->xy, vxy[i2]}};
-                const uint32_t za[3][3] = {{p->z, vz[i1], q->z},
-                                           {vz[i0], p->z, q->z},
-                                           {vz[i0], q->z, vz[i2]}};
+                const int32_t *pa[3][3] = {
+                    {p->xy, vxy[i1], q->xy}, {vxy[i0], p->xy, q->xy}, {vxy[i0], q->xy, vxy[i2]}};
+                const uint32_t za[3][3] = {
+                    {p->z, vz[i1], q->z}, {vz[i0], p->z, q->z}, {vz[i0], q->z, vz[i2]}};
                 const uint8_t *ca[3][3] = {{p->rgb, vrgb[i1], q->rgb},
                                            {vrgb[i0], p->rgb, q->rgb},
                                            {vrgb[i0], q->rgb, vrgb[i2]}};

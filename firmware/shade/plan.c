@@ -40,13 +40,13 @@ det3(const int32_t p[3], const int32_t q[3], const int32_t r[3])
 unsigned
 plan_highlight_tests(const int32_t nu[3][3], const int32_t h[3], q2_30_t cap_lambda)
 {
-    int64_t cg = Q30_ONE - cap_lambda;              /* cos gamma0, Q2.30 */
-    int64_t cg2 = (cg * cg) >> 30;                  /* cos^2 gamma0 */
+    int64_t cg = Q30_ONE - cap_lambda; /* cos gamma0, Q2.30 */
+    int64_t cg2 = (cg * cg) >> 30;     /* cos^2 gamma0 */
     unsigned hits = 0;
     int k;
 
     if (cap_lambda <= 0) {
-        return 0;                                   /* the specular term is never visible */
+        return 0; /* the specular term is never visible */
     }
     for (k = 0; k < 3; k++) {
         /* (a) vertex: lambda_V <= cap_lambda (the cancellation-free form) */
@@ -82,7 +82,8 @@ plan_highlight_tests(const int32_t nu[3][3], const int32_t h[3], q2_30_t cap_lam
         int64_t d2 = det3(nu[0], nu[1], h);
 
         if (d != 0 && q30_dot3(nu[0], h) > 0 &&
-            ((d > 0 && d0 >= 0 && d1 >= 0 && d2 >= 0) || (d < 0 && d0 <= 0 && d1 <= 0 && d2 <= 0))) {
+            ((d > 0 && d0 >= 0 && d1 >= 0 && d2 >= 0) ||
+             (d < 0 && d0 <= 0 && d1 <= 0 && d2 <= 0))) {
             hits |= PLAN_HL_INSIDE;
         }
     }
@@ -103,8 +104,8 @@ plan_peak_barycentric(const int32_t nu[3][3], const int32_t h[3], int32_t lam[3]
     d[2] = det3(nu[0], nu[1], h);
     /* inside iff all three have one sign (then Sum d = det(A, B, C) up to rounding); H must be
      * on the front of the cone, not the antipode */
-    if (q30_dot3(nu[0], h) <= 0 || !((d[0] > 0 && d[1] > 0 && d[2] > 0) ||
-                                      (d[0] < 0 && d[1] < 0 && d[2] < 0))) {
+    if (q30_dot3(nu[0], h) <= 0 ||
+        !((d[0] > 0 && d[1] > 0 && d[2] > 0) || (d[0] < 0 && d[1] < 0 && d[2] < 0))) {
         return 0;
     }
     dm = 0;
@@ -143,7 +144,7 @@ plan_choose(const struct tri_job *j)
         }
     }
     if (cmin < 0) {
-        return SHADE_PHONG;                          /* spread > 90 degrees (H11) */
+        return SHADE_PHONG; /* spread > 90 degrees (H11) */
     }
     if (plan_highlight_tests(j->nu, j->env.lt->h, m->cap_lambda) != 0) {
         return SHADE_SEGMENTS;

@@ -30,7 +30,7 @@ bound_b(const struct shade_env *env, const int32_t na[3], const int32_t nb[3], i
 {
     const struct shade_material *m = env->m;
     uint32_t dmax = m->dif[0] > m->dif[1] ? m->dif[0] : m->dif[1];
-    int64_t b = (int64_t)((dmax > m->dif[2] ? dmax : m->dif[2]) >> 7);   /* UQ9.23 -> Q.16 */
+    int64_t b = (int64_t)((dmax > m->dif[2] ? dmax : m->dif[2]) >> 7); /* UQ9.23 -> Q.16 */
     int64_t a30 = q30_dot3(na, env->lt->h);
     int64_t b30 = q30_dot3(nb, env->lt->h);
     int64_t c30 = q30_dot3(na, nb);
@@ -41,12 +41,12 @@ bound_b(const struct shade_env *env, const int32_t na[3], const int32_t nb[3], i
     }
     /* R^2 = (a^2 + b^2 - 2abc) / (1 - c^2): the whole great circle's maximum of N.H */
     {
-        int64_t num = a30 * a30 + b30 * b30 - 2 * ((a30 * b30) >> 30) * c30;   /* Q.60 */
+        int64_t num = a30 * a30 + b30 * b30 - 2 * ((a30 * b30) >> 30) * c30; /* Q.60 */
 
         if (one_m_c2 <= (1 << 10)) {
-            r2 = a30 > b30 ? (a30 * a30) >> 30 : (b30 * b30) >> 30;      /* psi ~ 0 */
+            r2 = a30 > b30 ? (a30 * a30) >> 30 : (b30 * b30) >> 30; /* psi ~ 0 */
         } else {
-            r2 = (num / one_m_c2);                                        /* Q2.30 */
+            r2 = (num / one_m_c2); /* Q2.30 */
         }
         if (r2 > Q30_ONE) {
             r2 = Q30_ONE;
@@ -58,7 +58,7 @@ bound_b(const struct shade_env *env, const int32_t na[3], const int32_t nb[3], i
     {
         /* 255 ks n R^n, R^n = (R^2)^(n/2) */
         int64_t rn = fx_pow_q30((q2_30_t)r2, m->p.n >> 1);
-        int64_t s = ((int64_t)m->spec >> 7) * ((int64_t)m->p.n >> 8);   /* Q.16 * Q.8 = Q.24 */
+        int64_t s = ((int64_t)m->spec >> 7) * ((int64_t)m->p.n >> 8); /* Q.16 * Q.8 = Q.24 */
 
         b += ((s >> 8) * rn) >> 30;
     }
@@ -70,10 +70,10 @@ static int
 choose_m(const struct shade_env *env, const int32_t na[3], const int32_t nb[3], int w)
 {
     int32_t dif[3] = {nb[0] - na[0], nb[1] - na[1], nb[2] - na[2]};
-    uint64_t d2 = (uint64_t)dot64(dif, dif);              /* chord^2, Q4.60 */
+    uint64_t d2 = (uint64_t)dot64(dif, dif);               /* chord^2, Q4.60 */
     uint64_t psi2 = d2 + (((d2 >> 30) * (d2 >> 30)) / 12); /* psi^2 ~ c^2 (1 + c^2/12), Q.60 */
     uint64_t w1 = (uint64_t)(w - 1);
-    uint64_t om2 = psi2 / (w1 * w1);                       /* omega^2, Q.60 */
+    uint64_t om2 = psi2 / (w1 * w1); /* omega^2, Q.60 */
     int64_t c30 = q30_dot3(na, nb);
     int64_t one_m_c2 = Q30_ONE - ((c30 * c30) >> 30);
     uint64_t b = (uint64_t)bound_b(env, na, nb, one_m_c2); /* Q.16 */
@@ -88,8 +88,8 @@ choose_m(const struct shade_env *env, const int32_t na[3], const int32_t nb[3], 
         int eb = log2_floor64(b);
         uint64_t om_m = eo > 31 ? om2 >> (eo - 31) : om2;
         uint64_t b_m = eb > 31 ? b >> (eb - 31) : b;
-        int e = (eo > 31 ? eo - 31 : 0) + (eb > 31 ? eb - 31 : 0) + 2 * m;  /* lhs = om_m b_m 2^e */
-        uint64_t lhs = om_m * b_m;                                        /* < 2^64 */
+        int e = (eo > 31 ? eo - 31 : 0) + (eb > 31 ? eb - 31 : 0) + 2 * m; /* lhs = om_m b_m 2^e */
+        uint64_t lhs = om_m * b_m;                                         /* < 2^64 */
         /* rhs = 8 delta * 2^60 (Q.16 levels with omega^2 in Q.60): compare lhs 2^e vs that */
         uint64_t rhs = (uint64_t)env->delta * 8u;
         int k = 60 - e;

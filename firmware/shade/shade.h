@@ -71,9 +71,9 @@ struct shade_material_params {
  * treat as read-only). About 2.1 KB. */
 struct shade_material {
     struct shade_material_params p;
-    q8_16_t amb[3];          /* C_c * ka, Q8.16                                        */
-    uq9_23_t dif[3];         /* C_c * kd, UQ9.23 (used as mulhu(dif, UQ1.31 N.L) >> 6) */
-    uq9_23_t spec;           /* 255 * ks, UQ9.23                                       */
+    q8_16_t amb[3];  /* C_c * ka, Q8.16                                        */
+    uq9_23_t dif[3]; /* C_c * kd, UQ9.23 (used as mulhu(dif, UQ1.31 N.L) >> 6) */
+    uq9_23_t spec;   /* 255 * ks, UQ9.23                                       */
     /* table: pow_lut[i] = (1 - lambda_i)^n, lambda_i = i * lambda_max / SIZE, Q2.30, with
      * lambda_max = min(1, 16 / n); position (Q.16) = mulhu(lambda << 2, pow_mult), i.e.
      * pow_mult = SIZE * 2^16 / lambda_max (<= 2^31 for n <= 1000) */
@@ -109,36 +109,36 @@ int shade_light_set(struct shade_light *lt, const int32_t dir[3]);
 
 /* One screen-space vertex as it arrives from the link. */
 struct shade_vertex {
-    q12_4_t x, y;    /* Q12.4 pixels, y down, pixel (i, j) centred at (i + 0.5, j + 0.5)    */
-    uint32_t z;      /* depth Q0.32 (the rasterizer keeps its top 24 bits), smaller nearer */
-    q1_14_t n[3];    /* normal Q1.14, ~unit (the host normalizes; zero means "toward V")  */
-    uint8_t rgb[3];  /* vertex colour, used only by SHADE_VERTEX                           */
+    q12_4_t x, y;   /* Q12.4 pixels, y down, pixel (i, j) centred at (i + 0.5, j + 0.5)    */
+    uint32_t z;     /* depth Q0.32 (the rasterizer keeps its top 24 bits), smaller nearer */
+    q1_14_t n[3];   /* normal Q1.14, ~unit (the host normalizes; zero means "toward V")  */
+    uint8_t rgb[3]; /* vertex colour, used only by SHADE_VERTEX                           */
 };
 
 /* Per-triangle statistics of the last shade_triangle call (for the bench). */
 struct shade_tri_stats {
-    uint8_t method;        /* the method actually used (adaptive: what the plan chose)     */
-    uint8_t pieces;        /* sub-triangles emitted (highlight splits), 0 if culled        */
-    uint8_t culled;        /* 1: zero area or no pixel centre covered                      */
-    uint32_t exact_evals;  /* full lighting-model evaluations (vertices, split points, ...) */
-    uint32_t cpu_pixels;   /* pixels shaded on the CPU (PIXELS spans)                      */
-    uint32_t spans;        /* PIXELS spans emitted                                          */
+    uint8_t method;       /* the method actually used (adaptive: what the plan chose)     */
+    uint8_t pieces;       /* sub-triangles emitted (highlight splits), 0 if culled        */
+    uint8_t culled;       /* 1: zero area or no pixel centre covered                      */
+    uint32_t exact_evals; /* full lighting-model evaluations (vertices, split points, ...) */
+    uint32_t cpu_pixels;  /* pixels shaded on the CPU (PIXELS spans)                      */
+    uint32_t spans;       /* PIXELS spans emitted                                          */
 };
 
 /* Totals since shade_ctx_init or shade_stats_reset. */
 struct shade_stats {
     uint32_t triangles;
     uint32_t culled;
-    uint32_t by_method[SHADE_METHOD_COUNT];  /* triangles per method actually used */
+    uint32_t by_method[SHADE_METHOD_COUNT]; /* triangles per method actually used */
     uint32_t exact_evals;
     uint32_t cpu_pixels;
 };
 
 struct shade_ctx {
-    enum shade_method method;      /* requested method; SHADE_ADAPTIVE by default      */
-    enum shade_brdf brdf;          /* specular function; SHADE_BRDF_TABLE by default    */
+    enum shade_method method; /* requested method; SHADE_ADAPTIVE by default      */
+    enum shade_brdf brdf;     /* specular function; SHADE_BRDF_TABLE by default    */
     struct shade_light light;
-    q8_16_t delta;                 /* tolerance of adaptive choices, levels (0.5)       */
+    q8_16_t delta; /* tolerance of adaptive choices, levels (0.5)       */
     struct shade_tri_stats last;
     struct shade_stats total;
 };

@@ -20,18 +20,18 @@
 #include "firmware/fixed/fxmath.h"
 
 /* Below this psi (rad) the dot products are interpolated linearly: error psi^2/8 < 1.3e-7. */
-#define PSI_MIN_D2 ((uint64_t)1 << 40)      /* |N_a - N_b|^2 in Q4.60: psi ~ 2^-10 = 1e-3 rad */
+#define PSI_MIN_D2 ((uint64_t)1 << 40) /* |N_a - N_b|^2 in Q4.60: psi ~ 2^-10 = 1e-3 rad */
 /* Above 2 pi / 3 the span is split (H10): |N_a - N_b|^2 > 3 */
 #define PSI_SPLIT_D2 ((uint64_t)3 << 60)
 
 struct rec {
-    int32_t x;      /* Q2.30 */
-    int32_t dq;     /* D * 2^(30 + e) */
+    int32_t x;  /* Q2.30 */
+    int32_t dq; /* D * 2^(30 + e) */
 };
 
 struct circle {
-    int32_t a;      /* x(0) = N_a . V, Q2.30 */
-    int32_t u;      /* U . V, Q2.30, U the unit tangent at N_a toward N_b */
+    int32_t a; /* x(0) = N_a . V, Q2.30 */
+    int32_t u; /* U . V, Q2.30, U the unit tangent at N_a toward N_b */
 };
 
 static int64_t
@@ -77,8 +77,8 @@ seed(const struct circle *c, angle_t t, angle_t t_half, int32_t s_half, int e, s
     fx_sincos(t, &st, &ct);
     r->x = (int32_t)(((int64_t)c->a * ct + (int64_t)c->u * st + (1 << 29)) >> 30);
     fx_sincos(t_half, &st, &ct);
-    inner = (int64_t)c->a * st - (int64_t)c->u * ct;                     /* Q4.60 */
-    inner = (inner + (1 << 29)) >> 30;                                   /* Q2.30 */
+    inner = (int64_t)c->a * st - (int64_t)c->u * ct; /* Q4.60 */
+    inner = (inner + (1 << 29)) >> 30;               /* Q2.30 */
     /* D = -2 s_half inner, Q4.60 -> D * 2^(30+e) */
     r->dq = (int32_t)((-2 * (int64_t)s_half * inner) >> (30 - e));
 }
@@ -140,8 +140,8 @@ span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
         /* sin^2 psi * 2^62 = (d2 / 2^28) (s2 / 2^32) since |a-b|^2 |a+b|^2 = 4 sin^2 psi */
         uint64_t q = (d2 >> 28) * (s2 >> 32);
         int sh;
-        uint32_t rs = fx_rsqrt64(q, 2, &sh);                        /* 1/sin psi = rs 2^(31-sh) */
-        q2_30_t spsi = (q2_30_t)((fx_isqrt64(q) + 1) >> 1);         /* sin psi, Q2.30 */
+        uint32_t rs = fx_rsqrt64(q, 2, &sh);                         /* 1/sin psi = rs 2^(31-sh) */
+        q2_30_t spsi = (q2_30_t)((fx_isqrt64(q) + 1) >> 1);          /* sin psi, Q2.30 */
         q2_30_t cpsi = (q2_30_t)(((int64_t)s2 - (int64_t)d2) >> 32); /* cos psi = (s2 - d2)/4 */
         uint64_t psi_ext = (uint64_t)fx_atan2(spsi, cpsi) << 16;     /* turns * 2^48 */
         uint64_t phi_ext = (psi_ext + (uint64_t)(w - 1) / 2) / (uint64_t)(w - 1);
@@ -161,11 +161,11 @@ span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
         /* k = 4 sin^2(phi/2), from the sine of the half angle (relative precision kept). */
         fx_sincos((angle_t)(phi_ext >> 17), &s_half, &c_half);
         (void)c_half;
-        k60 = (uint64_t)((int64_t)s_half * s_half) << 2;             /* k * 2^60 */
+        k60 = (uint64_t)((int64_t)s_half * s_half) << 2; /* k * 2^60 */
         /* normalize: km = k * 2^ks in [2^29, 2^31) */
         ks = 60 + (q_clz64(k60) - 33);
         if (ks < 32) {
-            ks = 32;          /* k > 1/8 (short span, large phi): km = k * 2^32 < 2^31 */
+            ks = 32; /* k > 1/8 (short span, large phi): km = k * 2^32 < 2^31 */
         }
         km = (int32_t)(ks >= 60 ? k60 << (ks - 60) : k60 >> (60 - ks));
         /* e: D * 2^(30+e) must stay below 2^31 with |D| <= phi ~ 2 s_half */
@@ -176,12 +176,12 @@ span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
         if (e > ks - 32) {
             e = ks - 32;
         }
-        shift = ks - 32 - e;          /* mulh(km, x) * 2^-shift = k x 2^(30+e) */
+        shift = ks - 32 - e; /* mulh(km, x) * 2^-shift = k x 2^(30+e) */
         for (v = 0; v < 2; v++) {
             /* a = N_a.V; u = (b - c a) / sin psi with b - c a = (N_b - N_a).V + (1 - c) a */
             int64_t a = dot64(na, vec[v]);
             int64_t bma = dot64(dif, vec[v]);
-            int64_t one_c = (int64_t)(d2 >> 31);                          /* (1 - cos psi) Q2.30 */
+            int64_t one_c = (int64_t)(d2 >> 31); /* (1 - cos psi) Q2.30 */
             int64_t num = ((bma + (1 << 29)) >> 30) + ((((a + (1 << 29)) >> 30) * one_c) >> 30);
 
             cl[v].a = (int32_t)((a + (1 << 29)) >> 30);
@@ -207,7 +207,7 @@ span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
                 int32_t dh = rh.dq;
 
                 for (j = j0; j < jend; j++) {
-                    shade_tail_pixel(&tail, xl, Q30_ONE - xh, p);
+                    shade_tail_pixel(&tail, xl, q30_one_minus_sat(xh), p);
                     p += 3;
                     xl += dl >> e;
                     dl -= q_mulh(km, xl) >> shift;
@@ -219,9 +219,9 @@ span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
         {
             q8_16_t out[3];
 
-            shade_eval_unit(env, nb, out);     /* the exact last pixel */
+            shade_eval_unit(env, nb, out); /* the exact last pixel */
             span_put(rgb + 3 * (w - 1), out);
-            env->exact_evals += 1;              /* N_a's seeds count as one evaluation */
+            env->exact_evals += 1; /* N_a's seeds count as one evaluation */
         }
     }
 }

@@ -24,9 +24,9 @@
 #define SHADE_SPAN_MAX 4096
 
 struct shade_span_in {
-    int w;              /* pixels, 1..SHADE_SPAN_MAX */
-    q2_30_t n0[3];      /* interpolated normal at the first pixel centre, Q2.30, not unit */
-    q2_30_t dn[3];      /* per-pixel increment, Q2.30 */
+    int w;         /* pixels, 1..SHADE_SPAN_MAX */
+    q2_30_t n0[3]; /* interpolated normal at the first pixel centre, Q2.30, not unit */
+    q2_30_t dn[3]; /* per-pixel increment, Q2.30 */
 };
 
 /*

@@ -13,9 +13,9 @@
 #include "firmware/fixed/fxmath.h"
 #include "firmware/shade/brdf.h"
 
-#define K_MAX   (2 * Q16_ONE)      /* ka, kd, ks in [0, 2] */
-#define N_MIN   Q16_ONE
-#define N_MAX   (1000 * Q16_ONE)
+#define K_MAX (2 * Q16_ONE) /* ka, kd, ks in [0, 2] */
+#define N_MIN Q16_ONE
+#define N_MAX (1000 * Q16_ONE)
 
 /* lambda at which 255 ks (1 - lambda)^n falls to 1/4 level: 1 - eps^(1/n), eps = 1/(1020 ks) */
 static q2_30_t
@@ -27,9 +27,9 @@ cap_lambda(q16_16_t ks, q16_16_t n)
     if (ks <= 0) {
         return 0;
     }
-    eps = ((uint64_t)1 << 46) / ((uint64_t)1020 * (uint32_t)ks);   /* Q2.30 */
+    eps = ((uint64_t)1 << 46) / ((uint64_t)1020 * (uint32_t)ks); /* Q2.30 */
     if (eps >= (uint64_t)Q30_ONE) {
-        return 0;                                                   /* never visible */
+        return 0; /* never visible */
     }
     /* eps^(1/n) = 2^(-(-log2 eps) / n) */
     v = ((uint64_t)fx_neglog2_q30((q2_30_t)eps) << 16) / (uint32_t)n;

@@ -280,7 +280,7 @@ shade_triangle(struct shade_ctx *ctx, const struct shade_material *mat,
         if (fx_normalize3(n, j.nu[k]) != 0) {
             j.nu[k][0] = 0;
             j.nu[k][1] = 0;
-            j.nu[k][2] = -Q30_ONE;       /* a zero normal faces the viewer */
+            j.nu[k][2] = -Q30_ONE; /* a zero normal faces the viewer */
         }
     }
     if (m == SHADE_ADAPTIVE) {

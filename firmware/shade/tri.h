@@ -15,8 +15,8 @@
 /* One triangle being shaded. */
 struct tri_job {
     struct shade_env env;
-    const struct shade_vertex *v;     /* the caller's vertices */
-    int32_t nu[3][3];                 /* unit vertex normals, Q2.30 */
+    const struct shade_vertex *v; /* the caller's vertices */
+    int32_t nu[3][3];             /* unit vertex normals, Q2.30 */
     struct rast_dev *dev;
     const struct setup_cfg *cfg;
     struct shade_tri_stats *st;

@@ -10,17 +10,17 @@
 static int tcheck_pass;
 static int tcheck_fail;
 
-#define TCHECK(cond, ...)                                                                      \
-    do {                                                                                       \
-        if (cond) {                                                                            \
-            tcheck_pass++;                                                                     \
-            printf("ok ");                                                                     \
-        } else {                                                                               \
-            tcheck_fail++;                                                                     \
-            printf("FAIL ");                                                                   \
-        }                                                                                      \
-        printf(__VA_ARGS__);                                                                   \
-        printf("\n");                                                                          \
+#define TCHECK(cond, ...)                                                                          \
+    do {                                                                                           \
+        if (cond) {                                                                                \
+            tcheck_pass++;                                                                         \
+            printf("ok ");                                                                         \
+        } else {                                                                                   \
+            tcheck_fail++;                                                                         \
+            printf("FAIL ");                                                                       \
+        }                                                                                          \
+        printf(__VA_ARGS__);                                                                       \
+        printf("\n");                                                                              \
     } while (0)
 
 static inline int

@@ -22,7 +22,7 @@ static const double bound[SHADE_BRDF_COUNT][NN] = {
     [SHADE_BRDF_COSK] = {0.3, 6.0, 2.7, 2.8, 3.4, 3.4},
     [SHADE_BRDF_SCHLICK] = {0.1, 6.0, 9.2, 18.2, 20.3, 20.5},
     [SHADE_BRDF_SCHLICK_MOD] = {0.1, 6.0, 9.2, 9.2, 1.5, 0.25},
-    [SHADE_BRDF_POLY2] = {0, 0, 0, 0, 0, 0},  /* filled in main: universal kappa, measured */
+    [SHADE_BRDF_POLY2] = {0, 0, 0, 0, 0, 0}, /* filled in main: universal kappa, measured */
     [SHADE_BRDF_POLY3] = {0, 0, 14.8, 3.8, 2.1, 2.0},
     /* q = floor(log2 n): q = 0 at n = 1.5 is a straight line, 19 % (inherent) */
     [SHADE_BRDF_LYON] = {0.1, 19.5, 0.1, 0.9, 0.3, 0.1},
@@ -54,7 +54,10 @@ main(void)
     for (b = 0; b < SHADE_BRDF_COUNT; b++) {
         for (k = 0; k < NN; k++) {
             struct shade_material m;
-            struct shade_material_params p = {{255, 255, 255}, Q16_C(0.1), Q16_C(0.5), Q16_C(1.0),
+            struct shade_material_params p = {{255, 255, 255},
+                                              Q16_C(0.1),
+                                              Q16_C(0.5),
+                                              Q16_C(1.0),
                                               (q16_16_t)llround(ns[k] * 65536)};
             double e;
             double bnd = bound[b][k];
@@ -69,10 +72,10 @@ main(void)
                 bnd = ns[k] < 2 ? 30.0 : (ns[k] < 5 ? 16.0 : 7.5);
             }
             if (b == SHADE_BRDF_POLY3 && ns[k] < 2) {
-                bnd = 37.0;   /* the universal cubic is not meant for n < 2 (METHODS 7) */
+                bnd = 37.0; /* the universal cubic is not meant for n < 2 (METHODS 7) */
             }
-            TCHECK(e <= bnd, "test_brdf_%s_n%g max abs err %.4f %% <= %.4g %%",
-                   shade_brdf_name(b), ns[k], e, bnd);
+            TCHECK(e <= bnd, "test_brdf_%s_n%g max abs err %.4f %% <= %.4g %%", shade_brdf_name(b),
+                   ns[k], e, bnd);
             /* H20: N = H (lambda = 0) must give the peak, never a wrapped-to-black entry */
             TCHECK(brdf_spec(&m, (enum shade_brdf)b, 0) >= Q30_ONE - 64,
                    "test_brdf_%s_n%g_peak_at_lambda0_h20", shade_brdf_name(b), ns[k]);

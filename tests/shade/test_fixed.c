@@ -18,7 +18,8 @@ test_tables(void)
     int i;
 
     for (i = 0; i < FX_CORDIC_ITERS; i++) {
-        bad += fx_cordic_atan[i] != (uint32_t)llround(atan(ldexp(1, -i)) / (2 * M_PI) * 4294967296.0);
+        bad +=
+            fx_cordic_atan[i] != (uint32_t)llround(atan(ldexp(1, -i)) / (2 * M_PI) * 4294967296.0);
     }
     bad += FX_TWO_PI_Q30 != (int64_t)llround(2 * M_PI * ldexp(1, 30));
     for (i = 0; i < FX_RSQRT_LUT_SIZE; i++) {
@@ -28,7 +29,8 @@ test_tables(void)
         bad += fx_exp2_neg_lut[i - 1] != (uint32_t)llround(ldexp(1, 30) * pow(2, -ldexp(1, -i)));
     }
     for (i = 0; i <= FX_COS_LUT_SIZE; i++) {
-        bad += fx_cos_lut[i] != (int32_t)llround(ldexp(1, 30) * cos(i * M_PI / 2 / FX_COS_LUT_SIZE));
+        bad +=
+            fx_cos_lut[i] != (int32_t)llround(ldexp(1, 30) * cos(i * M_PI / 2 / FX_COS_LUT_SIZE));
     }
     TCHECK(bad == 0, "test_fixed_tables_match_their_formulas (%d mismatches)", bad);
 }
@@ -44,7 +46,8 @@ test_isqrt(void)
         uint32_t r32 = fx_isqrt32((uint32_t)x);
         uint64_t r = fx_isqrt64(x);
 
-        bad += !((uint64_t)r32 * r32 <= (uint32_t)x && ((uint64_t)r32 + 1) * (r32 + 1) > (uint32_t)x);
+        bad +=
+            !((uint64_t)r32 * r32 <= (uint32_t)x && ((uint64_t)r32 + 1) * (r32 + 1) > (uint32_t)x);
         bad += !(r * r <= x && (r + 1) * (r + 1) > x);
     }
     bad += fx_isqrt64(~0ull) != 0xffffffffu;

@@ -25,8 +25,8 @@ struct scene {
 static void
 scene_make(struct scene *sc, double n, const double ldir[3])
 {
-    struct shade_material_params p = {{200, 180, 255}, Q16_C(0.1), Q16_C(0.5), Q16_C(0.5),
-                                      (q16_16_t)llround(n * 65536)};
+    struct shade_material_params p = {
+        {200, 180, 255}, Q16_C(0.1), Q16_C(0.5), Q16_C(0.5), (q16_16_t)llround(n * 65536)};
     int32_t li[3];
     int c;
 
@@ -128,7 +128,8 @@ err_vs_slerp(const struct scene *sc, const struct shade_span_in *s, const uint8_
         double t = (double)j / (s->w - 1), nn[3], ref[3];
 
         for (c = 0; c < 3; c++) {
-            nn[c] = psi < 1e-9 ? a[c] : (sin((1 - t) * psi) * a[c] + sin(t * psi) * b[c]) / sin(psi);
+            nn[c] =
+                psi < 1e-9 ? a[c] : (sin((1 - t) * psi) * a[c] + sin(t * psi) * b[c]) / sin(psi);
         }
         refmodel_eval(&sc->ref, nn, ref);
         for (c = 0; c < 3; c++) {
@@ -159,11 +160,11 @@ test_random(void)
     static const double ns[] = {1, 10, 100, 1000};
     /* max abs error bounds (levels) vs the nlerp reference, table BRDF, per kernel and n */
     static const double bound[NKERN][4] = {
-        {1.0, 1.0, 1.0, 1.5},       /* phong: Q1.15 components, 1 Newton step */
-        {1.0, 1.5, 3.0, 5.0},       /* slerp: slerp differs from renormalized lerp (METHODS 12) */
-        {1.0, 1.0, 1.0, 1.0},       /* segments: delta = 0.5 bound + rounding */
-        {1.5, 1.5, 3.0, 4.0},       /* bisection = slerp at dyadic points */
-        {1.5, 1.5, 3.0, 5.0},       /* bisection, vector variant */
+        {1.0, 1.0, 1.0, 1.5}, /* phong: Q1.15 components, 1 Newton step */
+        {1.0, 1.5, 3.0, 5.0}, /* slerp: slerp differs from renormalized lerp (METHODS 12) */
+        {1.0, 1.0, 1.0, 1.0}, /* segments: delta = 0.5 bound + rounding */
+        {1.5, 1.5, 3.0, 4.0}, /* bisection = slerp at dyadic points */
+        {1.5, 1.5, 3.0, 5.0}, /* bisection, vector variant */
     };
     int k, i, t;
 
@@ -194,9 +195,10 @@ test_random(void)
                 evals += env.exact_evals;
                 px += (unsigned long)w;
             }
-            TCHECK(worst <= bound[k][i], "test_span_%s_random_n%g max err %.3f <= %.2f levels "
-                   "(exact evals %.1f %%)", kernels[k].name, ns[i], worst, bound[k][i],
-                   100.0 * evals / px);
+            TCHECK(worst <= bound[k][i],
+                   "test_span_%s_random_n%g max err %.3f <= %.2f levels "
+                   "(exact evals %.1f %%)",
+                   kernels[k].name, ns[i], worst, bound[k][i], 100.0 * evals / px);
         }
     }
 }
@@ -235,7 +237,8 @@ test_long(void)
                 worst = fmax(worst, err_vs_slerp(&sc, &s, out_rgb));
                 /* seam: the last pixel against the exact model at the end normal */
                 for (int c = 0; c < 3; c++) {
-                    nb[c] = (double)(int32_t)((uint32_t)s.n0[c] + (uint32_t)s.dn[c] * (uint32_t)(ws[a] - 1));
+                    nb[c] = (double)(int32_t)((uint32_t)s.n0[c] +
+                                              (uint32_t)s.dn[c] * (uint32_t)(ws[a] - 1));
                 }
                 refmodel_eval(&sc.ref, nb, ref);
                 for (int c = 0; c < 3; c++) {
@@ -244,8 +247,10 @@ test_long(void)
             }
         }
         /* bytes against exact values: 0.5 is the output rounding, the rest the recurrence */
-        TCHECK(worst <= 0.5 + 0.05, "test_span_slerp_recurrence_w%d max err vs exact slerp %.3f "
-               "<= 0.55 levels (0.5 output rounding + 0.05)", ws[a], worst);
+        TCHECK(worst <= 0.5 + 0.05,
+               "test_span_slerp_recurrence_w%d max err vs exact slerp %.3f "
+               "<= 0.55 levels (0.5 output rounding + 0.05)",
+               ws[a], worst);
         TCHECK(worst_seam <= 0.51, "test_span_slerp_w%d_last_pixel_exact (seam %.3f <= 0.51)",
                ws[a], worst_seam);
     }

@@ -14,8 +14,8 @@
 #include "tests/target/check.h"
 
 #define W_SHORT 32
-#define W_LONG 256
-#define REPS 8
+#define W_LONG  256
+#define REPS    8
 
 static uint8_t buf[3 * 512];
 
@@ -47,7 +47,7 @@ instr_for(int kernel, int brdf, int sc, int w)
 int
 main(void)
 {
-    static const int scenes[2] = {2, 3};      /* n = 40 and n = 1000 */
+    static const int scenes[2] = {2, 3}; /* n = 40 and n = 1000 */
     unsigned per_px[VEC_KERNELS][2];
     int k;
     int b;

@@ -18,8 +18,8 @@
 #include "tests/shade/refmodel.h"
 #include "tests/shade/tcheck.h"
 
-#define FW 160
-#define FH 120
+#define FW       160
+#define FH       120
 #define SENTINEL 0x00123456u
 
 static struct rtest R;
@@ -37,8 +37,8 @@ case_init(struct case_ *c, double n, const double l[3], enum shade_method meth)
     int32_t li[3];
     int k;
 
-    c->p = (struct shade_material_params){{230, 200, 160}, Q16_C(0.1), Q16_C(0.5), Q16_C(0.5),
-                                          (q16_16_t)llround(n * 65536)};
+    c->p = (struct shade_material_params){
+        {230, 200, 160}, Q16_C(0.1), Q16_C(0.5), Q16_C(0.5), (q16_16_t)llround(n * 65536)};
     shade_material_prepare(&c->m, &c->p);
     shade_ctx_init(&c->ctx);
     c->ctx.method = meth;
@@ -68,9 +68,10 @@ unit(double v[3])
 static void
 random_tri(struct shade_vertex v[3], const struct case_ *c, double size, double spread)
 {
-    double cx = tcheck_uniform(size / 2, FW - size / 2), cy = tcheck_uniform(size / 2, FH - size / 2);
-    double base[3] = {c->ref.h[0] + tcheck_uniform(-0.1, 0.1), c->ref.h[1] + tcheck_uniform(-0.1, 0.1),
-                      c->ref.h[2]};
+    double cx = tcheck_uniform(size / 2, FW - size / 2),
+           cy = tcheck_uniform(size / 2, FH - size / 2);
+    double base[3] = {c->ref.h[0] + tcheck_uniform(-0.1, 0.1),
+                      c->ref.h[1] + tcheck_uniform(-0.1, 0.1), c->ref.h[2]};
     int k, q;
 
     unit(base);
@@ -122,7 +123,8 @@ tri_error(const struct case_ *c, const struct shade_vertex v[3], double *peak_lo
     for (k = 0; k < 3; k++) {
         sv[k] = (struct setup_vertex){v[k].x, v[k].y, 0, 0, 0, 0};
     }
-    det = (double)(v[1].x - v[0].x) * (v[2].y - v[0].y) - (double)(v[2].x - v[0].x) * (v[1].y - v[0].y);
+    det = (double)(v[1].x - v[0].x) * (v[2].y - v[0].y) -
+          (double)(v[2].x - v[0].x) * (v[1].y - v[0].y);
     for (j = 0; j < FH; j++) {
         for (i = 0; i < FW; i++) {
             uint32_t px = R.fb[j * FW + i];
@@ -207,8 +209,9 @@ test_methods(void)
             }
             TCHECK(bad_cov == 0 && worst <= cases[ci].bound[ni],
                    "test_tri_%s_n%g max err %.2f <= %.1f levels, peak loss %.2f, exact evals %lu, "
-                   "cpu px %lu (coverage errors %d)", shade_method_name(cases[ci].m), ns[ni],
-                   worst, cases[ci].bound[ni], worst_peak, evals, cpu, bad_cov);
+                   "cpu px %lu (coverage errors %d)",
+                   shade_method_name(cases[ci].m), ns[ni], worst, cases[ci].bound[ni], worst_peak,
+                   evals, cpu, bad_cov);
         }
     }
 }
@@ -233,7 +236,8 @@ test_peak_loss(void)
             unit(l);
             case_init(&c, 1000, l, ms[mi]);
             random_tri(v, &c, 60, 0.25);
-            if (draw(&c, v, 1) != 0 || tri_error(&c, v, &peak, ms[mi] == SHADE_HIGHLIGHT ? 3 : 0) < 0) {
+            if (draw(&c, v, 1) != 0 ||
+                tri_error(&c, v, &peak, ms[mi] == SHADE_HIGHLIGHT ? 3 : 0) < 0) {
                 peak = 999;
             }
             if (getenv("SHADE_DEBUG")) {
@@ -289,7 +293,8 @@ test_gouraud_sw_identical(void)
             for (k = 0; k < 3; k++) {
                 const struct shade_vertex *q = &v[3 * i + k];
 
-                sv[k] = (struct setup_vertex){q->x, q->y, q->z >> 8, q->rgb[0], q->rgb[1], q->rgb[2]};
+                sv[k] =
+                    (struct setup_vertex){q->x, q->y, q->z >> 8, q->rgb[0], q->rgb[1], q->rgb[2]};
             }
             err = setup_draw(&R.dev, sv, &R.cfg);
         }
@@ -343,10 +348,10 @@ test_highlight_shared_edge(void)
     nb[1] = 0;
     nb[2] = -cos(0.08);
     {
-        const int32_t xy[4][2] = {{20 * 16, 10 * 16}, {140 * 16, 100 * 16}, {130 * 16, 15 * 16},
-                                  {25 * 16, 110 * 16}};
+        const int32_t xy[4][2] = {
+            {20 * 16, 10 * 16}, {140 * 16, 100 * 16}, {130 * 16, 15 * 16}, {25 * 16, 110 * 16}};
         const double *nn[4] = {na, nb, na, nb};
-        const int tri_idx[6] = {0, 1, 2, 1, 0, 3};  /* edge 0-1 shared, opposite order */
+        const int tri_idx[6] = {0, 1, 2, 1, 0, 3}; /* edge 0-1 shared, opposite order */
 
         for (i = 0; i < 6; i++) {
             const int q = tri_idx[i];
@@ -406,7 +411,8 @@ static void
 test_edges_and_names(void)
 {
     struct case_ c;
-    struct shade_vertex v[3] = {{160, 160, 0, {0, 0, -16384}, {0}}, {320, 320, 0, {0, 0, -16384}, {0}},
+    struct shade_vertex v[3] = {{160, 160, 0, {0, 0, -16384}, {0}},
+                                {320, 320, 0, {0, 0, -16384}, {0}},
                                 {480, 480, 0, {0, 0, -16384}, {0}}};
     double l[3] = {0, 0, -1};
     int m, ok = 1;
@@ -415,17 +421,126 @@ test_edges_and_names(void)
     TCHECK(shade_triangle(&c.ctx, &c.m, v, &R.dev, &R.cfg) == 0 && c.ctx.last.culled,
            "test_tri_h1_collinear_is_culled");
     c.ctx.method = (enum shade_method)99;
-    TCHECK(shade_triangle(&c.ctx, &c.m, v, &R.dev, &R.cfg) == -EINVAL, "test_tri_bad_method_einval");
+    TCHECK(shade_triangle(&c.ctx, &c.m, v, &R.dev, &R.cfg) == -EINVAL,
+           "test_tri_bad_method_einval");
     for (m = 0; m < SHADE_METHOD_COUNT; m++) {
         ok &= shade_method_from_name(shade_method_name(m)) == m;
     }
     for (m = 0; m < SHADE_BRDF_COUNT; m++) {
         ok &= shade_brdf_from_name(shade_brdf_name(m)) == m;
     }
-    ok &= shade_method_from_name("Phong") == -EINVAL && shade_method_name(SHADE_METHOD_COUNT) == NULL;
+    ok &=
+        shade_method_from_name("Phong") == -EINVAL && shade_method_name(SHADE_METHOD_COUNT) == NULL;
     ok &= strcmp(shade_method_name(SHADE_GOURAUD_SW), "gouraud-sw") == 0 &&
           strcmp(shade_brdf_name(SHADE_BRDF_SCHLICK_MOD), "schlick-mod") == 0;
     TCHECK(ok, "test_tri_names_round_trip");
+}
+
+/* H2 / H19: the sliver (0, 0), (2000, 1), (1000, 0.5 + 1/16) with vertex intensities 0, 255, 0:
+ * huge gradients, wrapping Q8.16 accumulators; gouraud-sw equals the rasterizer's gouraud bit
+ * for bit and each covered pixel is hit once (the coverage reference). H11: normal spread
+ * > 90 degrees makes the adaptive plan use phong. H17: normals facing away from the light give
+ * the ambient term, never a negative or wrapped value. */
+static void
+test_hard_cases(void)
+{
+    static struct rtest wide;
+    struct case_ c;
+    double l[3] = {0, 0, -1};
+    const int16_t away[3] = {0, 0, 16384}, lit[3] = {0, 0, -16384};
+    struct shade_vertex v[3] = {
+        {0, 0, 0, {0}, {0}}, {2000 * 16, 16, 0, {0}, {0}}, {1000 * 16, 8 + 1, 0, {0}, {0}}};
+    uint32_t crc[2];
+    int k, m, bad = 0, px = 0;
+
+    case_init(&c, 10, l, SHADE_GOURAUD);
+    c.p = (struct shade_material_params){{255, 255, 255}, 0, Q16_ONE, 0, Q16_C(10.0)};
+    shade_material_prepare(&c.m, &c.p);
+    for (k = 0; k < 3; k++) {
+        memcpy(v[0].n, away, sizeof(away));
+        memcpy(v[1].n, lit, sizeof(lit));
+        memcpy(v[2].n, away, sizeof(away));
+    }
+    if (rtest_open(&wide, 2048, 4, 1u << 14) != 0) {
+        TCHECK(0, "rtest_open 2048x4");
+        return;
+    }
+    for (m = 0; m < 2; m++) {
+        int err = rtest_clear(&wide, SENTINEL);
+
+        c.ctx.method = m == 0 ? SHADE_GOURAUD : SHADE_GOURAUD_SW;
+        if (err >= 0) {
+            err = shade_triangle(&c.ctx, &c.m, v, &wide.dev, &wide.cfg);
+        }
+        if (err >= 0) {
+            err = rast_kick(&wide.dev);
+        }
+        if (err >= 0) {
+            err = rast_finish(&wide.dev);
+        }
+        crc[m] = err < 0 ? (uint32_t)m : rtest_crc(wide.fb, 2048 * 4 * 4);
+    }
+    {
+        struct setup_vertex sv[3];
+        int i, j;
+
+        for (k = 0; k < 3; k++) {
+            sv[k] = (struct setup_vertex){v[k].x, v[k].y, 0, 0, 0, 0};
+        }
+        for (j = 0; j < 4; j++) {
+            for (i = 0; i < 2048; i++) {
+                int cov = rtest_ref_covered(sv, i, j);
+
+                px += cov;
+                bad += cov != (wide.fb[j * 2048 + i] != SENTINEL);
+            }
+        }
+    }
+    TCHECK(crc[0] == crc[1] && bad == 0 && px > 100,
+           "test_tri_h2_h19_sliver_gouraud_sw_equals_gouraud (%d px, %d coverage mismatches)", px,
+           bad);
+    (void)rtest_open(&R, FW, FH, 1u << 16);
+    /* H11 */
+    {
+        struct shade_vertex t[3];
+
+        case_init(&c, 10, l, SHADE_ADAPTIVE);
+        random_tri(t, &c, 40, 0.0);
+        t[0].n[0] = 16384;
+        t[0].n[1] = 0;
+        t[0].n[2] = 0;
+        t[1].n[0] = -16384;
+        t[1].n[1] = 0;
+        t[1].n[2] = 0;
+        (void)draw(&c, t, 1);
+        TCHECK(c.ctx.last.method == SHADE_PHONG, "test_tri_h11_spread_over_90_deg_uses_phong (%s)",
+               shade_method_name(c.ctx.last.method));
+    }
+    /* H17 */
+    {
+        struct shade_vertex t[3];
+        int meth, ok = 1;
+
+        for (meth = 0; meth < SHADE_METHOD_COUNT; meth++) {
+            if (meth == SHADE_VERTEX) {
+                continue;
+            }
+            case_init(&c, 10, l, (enum shade_method)meth);
+            random_tri(t, &c, 40, 0.0);
+            for (k = 0; k < 3; k++) {
+                memcpy(t[k].n, away, sizeof(away));
+            }
+            t[1].n[0] = 3000; /* keep some variation, still facing away */
+            (void)draw(&c, t, 1);
+            for (k = 0; k < FW * FH; k++) {
+                uint32_t q = R.fb[k];
+
+                /* ambient only: C * ka = (23, 20, 16) */
+                ok &= q == SENTINEL || q == ((23u << 16) | (20u << 8) | 16u);
+            }
+        }
+        TCHECK(ok, "test_tri_h17_facing_away_gives_ambient_only_every_method");
+    }
 }
 
 int
@@ -440,5 +555,6 @@ main(void)
     test_highlight_shared_edge();
     test_methods();
     test_peak_loss();
+    test_hard_cases();
     return tcheck_done();
 }

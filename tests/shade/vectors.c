@@ -28,15 +28,15 @@ rnd_pm(int32_t r)
 }
 
 const char *const vec_kernel_names[VEC_KERNELS] = {"gouraud", "phong", "slerp", "segments",
-                                                     "bisection"};
+                                                   "bisection"};
 
 static const q16_16_t vec_ns[4] = {Q16_C(1.0), Q16_C(1.5), Q16_C(40.0), Q16_C(1000.0)};
 
 void
 vec_scene(int idx, struct shade_material *m, struct shade_light *lt)
 {
-    struct shade_material_params p = {{(uint8_t)(100 + 40 * idx), 200, 250}, Q16_C(0.1),
-                                      Q16_C(0.6), Q16_C(0.4), vec_ns[idx & 3]};
+    struct shade_material_params p = {
+        {(uint8_t)(100 + 40 * idx), 200, 250}, Q16_C(0.1), Q16_C(0.6), Q16_C(0.4), vec_ns[idx & 3]};
     int32_t l[3] = {-3000 + 1000 * idx, -5000, -16000};
 
     (void)shade_material_prepare(m, &p);

@@ -22,8 +22,7 @@ void vec_scene(int idx, struct shade_material *m, struct shade_light *lt);
 void vec_span(int i, int w, const struct shade_light *lt, struct shade_span_in *s);
 
 /* Run one kernel (VEC_*) on s into rgb (3 * w bytes). */
-void vec_run_kernel(int kernel, struct shade_env *env, const struct shade_span_in *s,
-                    uint8_t *rgb);
+void vec_run_kernel(int kernel, struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);
 
 /* CRC-32C of every output byte (and exact-evaluation count) of kernel x brdf over all scenes and
  * VEC_SPANS spans; buf holds 3 * 160 bytes. */

@@ -10,8 +10,8 @@
 #include "hal/rast.h"
 #include "tests/raster/rtest.h"
 
-#define VT_W 96
-#define VT_H 72
+#define VT_W    96
+#define VT_H    72
 #define VT_TRIS 10
 
 static struct rtest vt;
@@ -31,7 +31,7 @@ vec_tri_crc(int method, int brdf)
     shade_ctx_init(&ctx);
     ctx.method = (enum shade_method)method;
     ctx.brdf = (enum shade_brdf)brdf;
-    vec_scene(3, &m, &ctx.light);                   /* n = 1000 */
+    vec_scene(3, &m, &ctx.light); /* n = 1000 */
     for (t = 0; t < VT_TRIS; t++) {
         struct shade_vertex v[3];
         int32_t cx = (int32_t)(rtest_rand(&seed) % (VT_W * 16));
@@ -47,8 +47,8 @@ vec_tri_crc(int method, int brdf)
             v[k].y = cy + (int32_t)(rtest_rand(&seed) % 640) - 320;
             v[k].z = rtest_rand(&seed);
             for (c = 0; c < 3; c++) {
-                n[c] = (ctx.light.h[c] >> 8) + (int32_t)(rtest_rand(&seed) % (1u << 21)) -
-                       (1 << 20);
+                n[c] =
+                    (ctx.light.h[c] >> 8) + (int32_t)(rtest_rand(&seed) % (1u << 21)) - (1 << 20);
             }
             (void)fx_normalize3(n, u);
             for (c = 0; c < 3; c++) {
