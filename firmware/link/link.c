@@ -1084,11 +1084,14 @@ tx_ack(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
     struct msg_ack a;
     int n;
 
-    if (!l->ack_pending && !l->err_hint) {
+    /* A pending ERR_HINT alone is owed only once it is due: emit() clears it only then, so
+     * answering it earlier would repeat this ACK on every call (an ACK storm). */
+    int hint_due = l->err_hint && time_ge(now_us, l->hint_at + l->frame_us);
+
+    if (!l->ack_pending && !hint_due) {
         return 0;
     }
-    if (!l->ack_now && !(l->err_hint && time_ge(now_us, l->hint_at + l->frame_us)) &&
-        !time_ge(now_us, l->ack_due)) {
+    if (!l->ack_now && !hint_due && !time_ge(now_us, l->ack_due)) {
         return 0;
     }
     a.sack = sack_bits(l);
