@@ -7,24 +7,11 @@
 #include <errno.h>
 #include <string.h>
 
-#ifndef TRISTREAM_NO_DEVMODEL
 #include "firmware/app/frame.h"
 #include "firmware/app/scene.h"
 #include "firmware/link/crc32c.h"
-#endif
 #include "host-tools/tristream/tool.h"
 
-#ifdef TRISTREAM_NO_DEVMODEL
-/* Built before firmware/app/frame.c existed: say so instead of pretending. */
-int
-devmodel_render(const struct stream *f, struct session_result *r)
-{
-    (void)f;
-    memset(r, 0, sizeof(*r));
-    return tool_error(EXIT_USAGE, "--model: this build has no firmware frame renderer "
-                      "(firmware/app/frame.c was missing at build time)");
-}
-#else
 int
 devmodel_render(const struct stream *f, struct session_result *r)
 {
@@ -85,4 +72,3 @@ devmodel_render(const struct stream *f, struct session_result *r)
     }
     return 0;
 }
-#endif

@@ -34,7 +34,7 @@ struct opts {
     int model, json, verbose, size_given;
     int method, brdf;
     double max_err;
-    unsigned timeout_s;
+    unsigned timeout_s, window;
     struct view_opts view;
     struct screen_light light;
 };
@@ -73,6 +73,8 @@ static const char usage_render[] =
     "  --firmware ELF       image for --port qemu (default build/qemu-virt/firmware.elf)\n"
     "  --runner SCRIPT      QEMU runner for --port qemu (default boards/qemu-virt/run)\n"
     "  --timeout S          give up after S s without an answer (default 20)\n"
+    "  --window N           reliable messages in flight at most (default 3, <= the device's\n"
+    "                       credit)\n"
     "  -v, --verbose        log link events on stderr\n"
     "shading (DESIGN.md section 7):\n"
     "  --shading METHOD     vertex flat gouraud gouraud-sw highlight phong bishop-weimer\n"
@@ -103,7 +105,8 @@ static const char usage_ports[] =
 enum {
     OPT_PORT = 256, OPT_MODEL, OPT_OUT, OPT_REF, OPT_DIFF, OPT_JSON, OPT_SHADING, OPT_BRDF,
     OPT_WIDTH, OPT_HEIGHT, OPT_LIGHT, OPT_MATERIAL, OPT_COLOR, OPT_FOV, OPT_ROTATE, OPT_EYE,
-    OPT_TARGET, OPT_UP, OPT_NOCULL, OPT_FIRMWARE, OPT_RUNNER, OPT_TIMEOUT, OPT_MAXERR, OPT_HELP
+    OPT_TARGET, OPT_UP, OPT_NOCULL, OPT_FIRMWARE, OPT_RUNNER, OPT_TIMEOUT, OPT_MAXERR, OPT_WINDOW,
+    OPT_HELP
 };
 
 static const struct option longopts[] = {
@@ -119,6 +122,7 @@ static const struct option longopts[] = {
     {"no-cull", no_argument, 0, OPT_NOCULL},      {"firmware", required_argument, 0, OPT_FIRMWARE},
     {"runner", required_argument, 0, OPT_RUNNER}, {"timeout", required_argument, 0, OPT_TIMEOUT},
     {"max-err", required_argument, 0, OPT_MAXERR}, {"verbose", no_argument, 0, 'v'},
+    {"window", required_argument, 0, OPT_WINDOW},
     {"help", no_argument, 0, OPT_HELP},           {0, 0, 0, 0},
 };
 
@@ -192,7 +196,7 @@ parse_opt(struct opts *o, int c, const char *arg)
         o->runner = arg;
         break;
     case 'v':
-        o->verbose = 1;
+        o->verbose++;
         break;
     case OPT_NOCULL:
         o->view.cull = 0;
@@ -222,6 +226,14 @@ parse_opt(struct opts *o, int c, const char *arg)
             rc = tool_error(EXIT_USAGE, "--timeout %s: expected 1..3600 seconds", arg);
         }
         o->timeout_s = (unsigned)v[0];
+        return rc;
+    case OPT_WINDOW:
+        rc = parse_list("window", arg, v, 1);
+        if (rc == 0 && (v[0] < 1 || v[0] > LINK_MAX_SLOTS || v[0] != floor(v[0]))) {
+            rc = tool_error(EXIT_USAGE, "--window %s: expected 1..%u messages", arg,
+                            LINK_MAX_SLOTS);
+        }
+        o->window = (unsigned)v[0];
         return rc;
     case OPT_MAXERR:
         rc = parse_list("max-err", arg, &o->max_err, 1);
@@ -464,7 +476,8 @@ cmd_render(const struct opts *o)
         rc = devmodel_render(&f, &r);
     } else {
         struct port_opts po = {o->firmware, o->runner, o->verbose};
-        struct session_opts so = {o->verbose, !o->json && progress_wanted(), o->timeout_s};
+        struct session_opts so = {o->verbose, !o->json && progress_wanted(), o->timeout_s,
+                                  o->window};
         struct session ss;
         struct port p;
 
@@ -554,7 +567,7 @@ static int
 cmd_info(const struct opts *o)
 {
     struct port_opts po = {o->firmware, o->runner, o->verbose};
-    struct session_opts so = {o->verbose, 0, o->timeout_s};
+    struct session_opts so = {o->verbose, 0, o->timeout_s, o->window};
     struct session ss;
     struct port p;
     int rc;

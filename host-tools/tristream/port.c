@@ -26,6 +26,12 @@
 #include "host-tools/tristream/tool.h"
 
 #define RUNNER_DEFAULT "boards/qemu-virt/run"
+
+/* The link's timers (RTO floor, delayed ack) scale with the byte time. A TCP chardev has no
+ * line rate: the time a frame takes is the emulated firmware's, which under QEMU with
+ * trap-and-emulate is milliseconds per batch. A nominal 1 ms per byte (an RTO floor of about
+ * half a second) stops retransmissions of frames the firmware simply has not read yet. */
+#define TCP_BYTE_TIME_NS 86806u
 #define FIRMWARE_DEFAULT "build/qemu-virt/firmware.elf"
 
 static long
@@ -102,7 +108,7 @@ open_tcp(const char *arg, struct port *p)
         return tool_error(EXIT_LINK, "tcp:%s: cannot connect: %s%s", arg, strerror(err),
                           err == ECONNREFUSED ? " (nothing listening on that port?)" : "");
     }
-    p->byte_time_ns = 0;
+    p->byte_time_ns = TCP_BYTE_TIME_NS;
     return 0;
 }
 
@@ -284,7 +290,7 @@ open_qemu(const struct port_opts *o, struct port *p)
         }
         err = tcp_try("127.0.0.1", service, 500, &p->fd);
         if (err == 0) {
-            p->byte_time_ns = 0;
+            p->byte_time_ns = TCP_BYTE_TIME_NS;
             return 0;
         }
         usleep(20000);

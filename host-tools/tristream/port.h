@@ -28,7 +28,7 @@ struct port_opts {
 
 struct port {
     int fd;
-    uint32_t byte_time_ns; /* one byte on the line, for the link's timers (0: not a UART) */
+    uint32_t byte_time_ns; /* one byte on the line (nominal for TCP), for the link's timers */
     char name[160];        /* for messages */
     pid_t qemu_pid;        /* > 0 when we started QEMU */
     char qemu_log[64];     /* QEMU's stderr, kept for error messages */

@@ -21,6 +21,7 @@
 
 #define HOST_RX_SLOTS 16u
 #define WRITE_TIMEOUT_MS 2000
+#define PUMP_MAX_FRAMES (2u * LINK_MAX_SLOTS + 8u) /* data, retransmissions, control, acks */
 
 enum phase {
     PH_STATE,  /* SET_STATE next */
@@ -83,6 +84,27 @@ vlog(const struct session *ss, const char *fmt, ...)
     }
 }
 
+/* -v -v: one line per frame sent (decoded header). */
+static void
+trace(const struct session *ss, const char *dir, const uint8_t *wire, size_t n)
+{
+    uint8_t frame[LINK_MAX_FRAME];
+    struct link_hdr h;
+    size_t lead = 0;
+    int len;
+
+    while (lead < n && wire[lead] == 0) {
+        lead++;
+    }
+    len = cobs_decode(wire + lead, n - lead - 1, frame, sizeof(frame));
+    if (len < (int)LINK_HDR_SIZE) {
+        return;
+    }
+    wire_hdr_get(frame, &h);
+    vlog(ss, "%s type 0x%02x seq %u ack %u credit %u flags 0x%02x len %u", dir, h.type, h.seq,
+         h.ack, h.credit, h.flags, h.len);
+}
+
 /* Sends what the link has, waits up to wait_ms for bytes, feeds them. Returns the link events
  * (LINK_EV_*), or -1 when the port failed. */
 static int
@@ -90,10 +112,15 @@ pump(struct session *ss, int wait_ms)
 {
     uint8_t wire[LINK_MAX_WIRE + 1], buf[4096];
     uint32_t t = now_us(), due;
+    unsigned frames = 0;
     ssize_t n;
     int len;
 
-    while ((len = link_tx(ss->link, t, wire, sizeof(wire))) > 0) {
+    /* Bounded: even a misbehaving link state cannot flood the line from one call. */
+    while (frames++ < PUMP_MAX_FRAMES && (len = link_tx(ss->link, t, wire, sizeof(wire))) > 0) {
+        if (ss->o.verbose > 1) {
+            trace(ss, "tx", wire, (size_t)len);
+        }
         if (port_write(ss->port, wire, (size_t)len, WRITE_TIMEOUT_MS) != 0) {
             return -1;
         }
@@ -163,6 +190,9 @@ session_open(struct session *ss, struct port *p, const struct session_opts *o)
     if (!ss->o.timeout_s) {
         ss->o.timeout_s = SESSION_DEFAULT_TIMEOUT_S;
     }
+    if (!ss->o.window) {
+        ss->o.window = SESSION_DEFAULT_WINDOW;
+    }
     ss->link = tool_calloc(1, sizeof(*ss->link));
     memset(&cfg, 0, sizeof(cfg));
     cfg.role = LINK_ROLE_HOST;
@@ -220,7 +250,7 @@ feed(struct session *ss, struct run *run)
     uint8_t type = 0;
     int n;
 
-    while (link_send_space(ss->link) > 0) {
+    while (link_send_space(ss->link) > 0 && outstanding(ss->link) < ss->o.window) {
         switch (run->ph) {
         case PH_STATE:
             len = stream_state_payload(run->f, p, sizeof(p));
@@ -475,13 +505,29 @@ session_render(struct session *ss, const struct stream *f, struct session_result
                             ss->port->name, ss->o.timeout_s);
             break;
         }
-        if (now_s() - last_draw > 0.1) {
+        if (now_s() - last_draw > (ss->o.progress ? 0.1 : 1.0)) {
+            const struct link_stats *st = link_get_stats(ss->link);
+
             draw_progress(ss, &run, 0);
+            vlog(ss, "phase %d: %zu sent, %zu acked, readback %zu/%zu; link %lu frames out, "
+                 "%lu in, %lu retransmitted, %lu RTOs",
+                 run.ph, run.next, acked_tris(ss, &run), run.rb_got, run.rb_len,
+                 (unsigned long)st->c[LINK_C_FRAMES_TX], (unsigned long)st->c[LINK_C_FRAMES_RX_OK],
+                 (unsigned long)st->c[LINK_C_RETX], (unsigned long)st->c[LINK_C_RTO]);
             last_draw = now_s();
         }
     }
     if (ss->o.progress) {
         draw_progress(ss, &run, 1);
+    }
+    {
+        const struct link_stats *st = link_get_stats(ss->link);
+
+        vlog(ss, "link: %lu frames sent (%lu bytes), %lu received ok, %lu retransmitted, %lu RTOs, "
+             "%lu CRC errors, %lu duplicates", (unsigned long)st->c[LINK_C_FRAMES_TX],
+             (unsigned long)st->c[LINK_C_BYTES_TX], (unsigned long)st->c[LINK_C_FRAMES_RX_OK],
+             (unsigned long)st->c[LINK_C_RETX], (unsigned long)st->c[LINK_C_RTO],
+             (unsigned long)st->c[LINK_C_CRC_ERR], (unsigned long)st->c[LINK_C_DUP]);
     }
     r->retx = link_get_stats(ss->link)->c[LINK_C_RETX];
     if (rc == 0) {

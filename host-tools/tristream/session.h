@@ -21,11 +21,16 @@
 
 #define SESSION_DEFAULT_TIMEOUT_S 20u
 #define SESSION_MAX_REPLAYS 5u
+/* Reliable messages in flight at most, below the device's credit: a device that reads its
+ * UART only between batches acks late, and a deep queue of frames waiting in the line turns
+ * that into retransmissions (PROTOCOL.md sizes W = 2-3 for 115200-921600). */
+#define SESSION_DEFAULT_WINDOW 3u
 
 struct session_opts {
     int verbose;        /* log link events on stderr */
     int progress;       /* progress bar on stderr (only when it is a terminal) */
     unsigned timeout_s; /* bound on any wait for the device (0: default) */
+    unsigned window;    /* messages in flight at most (0: SESSION_DEFAULT_WINDOW) */
 };
 
 struct session_result {

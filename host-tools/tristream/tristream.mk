@@ -12,19 +12,13 @@ TRISTREAM_SCENE_SRC := $(addprefix $(TRISTREAM_DIR)/,tool.c mesh.c shapes.c scre
 TRISTREAM_SRC  := $(TRISTREAM_SCENE_SRC) $(addprefix $(TRISTREAM_DIR)/,main.c port.c ports.c \
                   session.c stream.c progress.c fb.c devmodel.c)
 TRISTREAM_LINK_SRC   = $(wildcard firmware/link/*.c)
-TRISTREAM_MODEL_SRC  = firmware/app/frame.c firmware/app/scene.c \
-                       $(wildcard firmware/shade/*.c firmware/fixed/*.c) \
-                       $(RAST_HOST_SRC) hal/mmio.c hal/host/timer_host.c
+TRISTREAM_MODEL_SRC  = $(FRAME_SRC) firmware/app/scene.c $(SHADE_SRC) $(RAST_HOST_SRC) \
+                       hal/mmio.c hal/host/timer_host.c
 TRISTREAM_LDLIBS     = -lassimp -lserialport $(REF_LDLIBS) -lm
 
 HOST_PROGS += tristream
-ifeq ($(wildcard firmware/app/frame.c),)
-  tristream_SRC    = $(TRISTREAM_SRC) $(REF_SRC) $(TRISTREAM_LINK_SRC) firmware/shade/names.c
-  tristream_CFLAGS = -DTRISTREAM_NO_DEVMODEL
-else
-  tristream_SRC    = $(TRISTREAM_SRC) $(REF_SRC) $(TRISTREAM_LINK_SRC) $(TRISTREAM_MODEL_SRC)
-  tristream_CFLAGS = $(RAST_HOST_CFLAGS)
-endif
+tristream_SRC    = $(TRISTREAM_SRC) $(REF_SRC) $(TRISTREAM_LINK_SRC) $(TRISTREAM_MODEL_SRC)
+tristream_CFLAGS = $(RAST_HOST_CFLAGS)
 tristream_LDLIBS = $(TRISTREAM_LDLIBS)
 
 DEPS_PKGS += libassimp-dev libserialport-dev libpng-dev assimp-testmodels
