@@ -143,7 +143,8 @@ write_csv(const struct bench_rows *rows, const char *path, int hard)
 /* ---- aggregation over the benchmark scenes ---- */
 
 struct agg {
-    double frame_cycles, cpu_instr, raster_cycles, pixels, setup_share_num;
+    double frame_cycles, cpu_instr, raster_cycles, pixels, setup_share_num, setup_share_den;
+    double exact_evals;
     double max_err, min_psnr, peak_loss, seam_err;
     int rows, bad;
 };
@@ -169,7 +170,11 @@ aggregate(const struct bench_rows *rows, const char *label, double n, struct agg
         a->cpu_instr += (double)r->cpu_instr;
         a->raster_cycles += (double)r->raster_cycles;
         a->pixels += (double)r->pixels;
-        a->setup_share_num += r->setup_instr_per_tri * (double)r->triangles;
+        if (!isnan(r->setup_instr_per_tri)) {
+            a->setup_share_num += r->setup_instr_per_tri * (double)r->triangles;
+            a->setup_share_den += (double)r->cpu_instr;
+        }
+        a->exact_evals += r->exact_evals;
         a->max_err = fmax(a->max_err, r->m.max_err[3]);
         a->min_psnr = fmin(a->min_psnr, r->m.psnr[3]);
         a->peak_loss = fmax(a->peak_loss, r->m.peak_loss);
@@ -330,9 +335,12 @@ cost_breakdown(FILE *f, const struct bench_rows *rows, const char **labels, size
 
     fprintf(f, "\n## What dominates each method's cost (n = %g, benchmark scenes as above)\n\n"
                "CPU cycles = instructions x CPI (%u). The frame is rasterizer-bound when the "
-               "rasterizer's busy cycles exceed the CPU's.\n\n| method | CPU instr/px | "
-               "setup share of CPU | raster cycles/px | frame cycles/px | bound by |\n"
-               "|---|---|---|---|---|---|\n",
+               "rasterizer's busy cycles exceed the CPU's. Exact evaluations: full lighting-model "
+               "evaluations (vertices, split points, segment ends, per-pixel) per covered pixel "
+               "(METHODS.md 15). The setup share leaves out scenes whose fit is undetermined."
+               "\n\n| method | CPU instr/px | setup share of CPU | exact evals/px | "
+               "raster cycles/px | frame cycles/px | bound by |\n"
+               "|---|---|---|---|---|---|---|\n",
             n, cpi);
     for (k = 0; k < nl; k++) {
         struct agg a;
@@ -342,9 +350,10 @@ cost_breakdown(FILE *f, const struct bench_rows *rows, const char **labels, size
         if (a.rows == 0 || a.pixels == 0) {
             continue;
         }
-        setup = a.cpu_instr > 0 ? a.setup_share_num / a.cpu_instr : 0.0;
-        fprintf(f, "| %s | %.1f | %.0f %% | %.2f | %.1f | %s |\n", labels[k],
-                a.cpu_instr / a.pixels, 100.0 * setup, a.raster_cycles / a.pixels,
+        setup = a.setup_share_den > 0 ? a.setup_share_num / a.setup_share_den : 0.0;
+        fprintf(f, "| %s | %.1f | %.0f %% | %.3f | %.2f | %.1f | %s |\n", labels[k],
+                a.cpu_instr / a.pixels, 100.0 * setup, a.exact_evals / a.pixels,
+                a.raster_cycles / a.pixels,
                 a.frame_cycles / a.pixels,
                 a.raster_cycles > a.cpu_instr * cpi
                     ? "rasterizer"
