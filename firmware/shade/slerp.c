@@ -66,19 +66,21 @@ lerp_span(struct shade_env *env, const int32_t na[3], const int32_t nb[3], int w
     }
 }
 
+/* sin and cos of the restart angle t and of t + phi/2 (shared by both scalars). */
+struct seed_angles {
+    q2_30_t st, ct;     /* t */
+    q2_30_t sh, ch;     /* t + phi / 2 */
+};
+
 /* x and D at pixel j0 (angle t = j0 phi) from the exact circle. */
 static void
-seed(const struct circle *c, angle_t t, angle_t t_half, int32_t s_half, int e, struct rec *r)
+seed(const struct circle *c, const struct seed_angles *g, int32_t s_half, int e, struct rec *r)
 {
-    q2_30_t st;
-    q2_30_t ct;
     int64_t inner;
 
-    fx_sincos(t, &st, &ct);
-    r->x = (int32_t)(((int64_t)c->a * ct + (int64_t)c->u * st + (1 << 29)) >> 30);
-    fx_sincos(t_half, &st, &ct);
-    inner = (int64_t)c->a * st - (int64_t)c->u * ct; /* Q4.60 */
-    inner = (inner + (1 << 29)) >> 30;               /* Q2.30 */
+    r->x = (int32_t)(((int64_t)c->a * g->ct + (int64_t)c->u * g->st + (1 << 29)) >> 30);
+    inner = (int64_t)c->a * g->sh - (int64_t)c->u * g->ch; /* Q4.60 */
+    inner = (inner + (1 << 29)) >> 30;                     /* Q2.30 */
     /* D = -2 s_half inner, Q4.60 -> D * 2^(30+e) */
     r->dq = (int32_t)((-2 * (int64_t)s_half * inner) >> (30 - e));
 }
@@ -143,8 +145,10 @@ span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
         uint32_t rs = fx_rsqrt64(q, 2, &sh);                         /* 1/sin psi = rs 2^(31-sh) */
         q2_30_t spsi = (q2_30_t)((fx_isqrt64(q) + 1) >> 1);          /* sin psi, Q2.30 */
         q2_30_t cpsi = (q2_30_t)(((int64_t)s2 - (int64_t)d2) >> 32); /* cos psi = (s2 - d2)/4 */
-        uint64_t psi_ext = (uint64_t)fx_atan2(spsi, cpsi) << 16;     /* turns * 2^48 */
-        uint64_t phi_ext = (psi_ext + (uint64_t)(w - 1) / 2) / (uint64_t)(w - 1);
+        /* phi = psi / (w - 1) in turns with 16 extra fraction bits, by two 32-bit divisions */
+        uint32_t psi_t = fx_atan2(spsi, cpsi);
+        uint32_t wm1 = (uint32_t)(w - 1);
+        uint64_t phi_ext = ((uint64_t)(psi_t / wm1) << 16) | (((psi_t % wm1) << 16) / wm1);
         q2_30_t s_half;
         q2_30_t c_half;
         uint64_t k60;
@@ -194,11 +198,14 @@ span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
             angle_t th = (angle_t)((phi_ext * (uint64_t)(2 * j0 + 1) + (1u << 16)) >> 17);
             struct rec rl;
             struct rec rh;
+            struct seed_angles g;
             uint8_t *p = rgb + 3 * j0;
             int j;
 
-            seed(&cl[0], t, th, s_half, e, &rl);
-            seed(&cl[1], t, th, s_half, e, &rh);
+            fx_sincos(t, &g.st, &g.ct);
+            fx_sincos(th, &g.sh, &g.ch);
+            seed(&cl[0], &g, s_half, e, &rl);
+            seed(&cl[1], &g, s_half, e, &rh);
             {
                 /* locals, so the byte stores cannot force reloads (they may alias anything) */
                 int32_t xl = rl.x;

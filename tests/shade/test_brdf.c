@@ -8,6 +8,7 @@
 #include <stdio.h>
 
 #include "firmware/shade/brdf.h"
+#include "firmware/shade/span.h"
 #include "tests/shade/tcheck.h"
 
 #define NN 6
@@ -45,9 +46,47 @@ max_err(const struct shade_material *m, enum shade_brdf b, double n)
     return worst * 100;
 }
 
+/* H12: n = 1000, N at gamma = 0.01 .. 0.05 rad from H with Q1.14 components (the wire format):
+ * the lambda = |N - H|^2 / 2 form must stay within 0.05 level of 255 cos^1000(gamma) computed
+ * from the same quantized components (the x = N.H-in-Q1.15 form is up to 2.9 levels off). */
+static void
+test_h12(void)
+{
+    static const double gs[] = {0.01, 0.02, 0.03, 0.05};
+    struct shade_material m;
+    struct shade_material_params p = {{255, 255, 255}, 0, 0, Q16_ONE, Q16_C(1000.0)};
+    struct shade_light lt;
+    struct shade_env env;
+    int32_t l[3] = {0, 0, -(1 << 20)};
+    double worst = 0, worst_phong = 0;
+    int i;
+
+    shade_material_prepare(&m, &p);
+    shade_light_set(&lt, l);                         /* L = V, so H = (0, 0, -1) exactly */
+    env = (struct shade_env){&m, SHADE_BRDF_EXACT, &lt, 1 << 15, 0};
+    for (i = 0; i < 4; i++) {
+        int32_t n[3] = {(int32_t)llround(sin(gs[i]) * 16384), 0,
+                        (int32_t)llround(-cos(gs[i]) * 16384)};
+        double len = sqrt((double)n[0] * n[0] + (double)n[2] * n[2]);
+        double ref = 255 * pow(-n[2] / len, 1000);
+        q8_16_t out[3];
+        struct shade_span_in s = {1, {n[0] * 65536, 0, n[2] * 65536}, {0, 0, 0}};
+        uint8_t rgb[3];
+
+        shade_eval(&env, n, out);
+        worst = fmax(worst, fabs(out[0] / 65536.0 - ref));
+        span_phong(&env, &s, rgb);                   /* the Q1.15 datapath of the baseline */
+        worst_phong = fmax(worst_phong, fabs(rgb[0] - ref) - 0.5);
+    }
+    TCHECK(worst <= 0.05, "test_brdf_h12_lambda_form_n1000 max err %.4f <= 0.05 level", worst);
+    TCHECK(worst_phong <= 0.1, "test_brdf_h12_phong_q1_15_lambda_n1000 err %.3f <= 0.1 level "
+           "(beyond the 0.5 output rounding)", worst_phong);
+}
+
 int
 main(void)
 {
+    test_h12();
     int b;
     int k;
 

@@ -29,7 +29,8 @@ void vec_run_kernel(int kernel, struct shade_env *env, const struct shade_span_i
 uint32_t vec_crc(int kernel, int brdf, uint8_t *buf);
 
 /* CRC-32C of the framebuffer after a fixed set of lit triangles through shade_triangle() with
- * method x brdf (tests/shade/vectors_tri.c); 0 on a bring-up or driver error. */
-uint32_t vec_tri_crc(int method, int brdf);
+ * method x brdf (tests/shade/vectors_tri.c); 0 on a bring-up or driver error. *instr grows by
+ * the retired instructions spent inside shade_triangle(). */
+uint32_t vec_tri_crc(int method, int brdf, uint64_t *instr);
 
 #endif /* TESTS_SHADE_VECTORS_H */

@@ -6,6 +6,9 @@
 
 #include "tests/shade/vectors.h"
 
+/* retired instructions are meaningful only on the target (QEMU -icount) */
+#define PRINT_TRI_INSTR 0
+
 static uint8_t buf[3 * 160];
 
 int
@@ -24,8 +27,15 @@ main(void)
         /* every method with the table BRDF; the per-pixel baseline with every BRDF */
         for (b = 0; b < SHADE_BRDF_COUNT; b++) {
             if (b == SHADE_BRDF_TABLE || k == SHADE_PHONG) {
+                uint64_t instr = 0;
+                uint32_t crc = vec_tri_crc(k, b, &instr);
+
                 printf("tri %s %s %08lx\n", shade_method_name(k), shade_brdf_name(b),
-                       (unsigned long)vec_tri_crc(k, b));
+                       (unsigned long)crc);
+                if (PRINT_TRI_INSTR) {
+                    printf("instr per frame (10 triangles, n = 1000) %s+%s: %lu\n",
+                           shade_method_name(k), shade_brdf_name(b), (unsigned long)instr);
+                }
             }
         }
     }

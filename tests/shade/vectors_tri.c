@@ -8,6 +8,7 @@
 
 #include "firmware/fixed/fxmath.h"
 #include "hal/rast.h"
+#include "hal/timer.h"
 #include "tests/raster/rtest.h"
 
 #define VT_W    96
@@ -17,11 +18,12 @@
 static struct rtest vt;
 
 uint32_t
-vec_tri_crc(int method, int brdf)
+vec_tri_crc(int method, int brdf, uint64_t *instr)
 {
     struct shade_ctx ctx;
     struct shade_material m;
     uint32_t seed = 0x7a11u;
+    uint64_t t0;
     int err;
     int t;
 
@@ -56,7 +58,9 @@ vec_tri_crc(int method, int brdf)
                 v[k].rgb[c] = (uint8_t)rtest_rand(&seed);
             }
         }
+        t0 = timer_instret64();
         err = shade_triangle(&ctx, &m, v, &vt.dev, &vt.cfg);
+        *instr += timer_instret64() - t0;
         if (err < 0) {
             return 0;
         }
