@@ -63,8 +63,6 @@ static void
 segment(struct shade_env *env, const struct shade_span_in *s, int j0, int lg, uint32_t tol, int vec,
         uint8_t *rgb)
 {
-    int ncomp = vec ? 3 : 2;
-    int q;
     int len = 1 << lg;
     int32_t nl[3];
     int32_t nr[3];
@@ -91,9 +89,11 @@ segment(struct shade_env *env, const struct shade_span_in *s, int j0, int lg, ui
         int32_t inv = (def < tol || z == 0) ? (Q30_ONE >> 1) : inv_q30(z);
 
         for (k = step; k < len; k += 2 * step) {
-            for (q = 0; q < ncomp; q++) {
-                node[k][q] =
-                    (int32_t)((((int64_t)node[k - step][q] + node[k + step][q]) * inv) >> 30);
+            node[k][0] = (int32_t)((((int64_t)node[k - step][0] + node[k + step][0]) * inv) >> 30);
+            node[k][1] = (int32_t)((((int64_t)node[k - step][1] + node[k + step][1]) * inv) >> 30);
+            if (vec) {
+                node[k][2] =
+                    (int32_t)((((int64_t)node[k - step][2] + node[k + step][2]) * inv) >> 30);
             }
         }
         z = fx_isqrt64(((uint64_t)z + (2u << 30)) << 30); /* z_{i+1} = sqrt(2 + z_i) */
@@ -103,15 +103,16 @@ segment(struct shade_env *env, const struct shade_span_in *s, int j0, int lg, ui
         uint8_t *p = rgb + 3 * j0;
 
         shade_tail_load(&tail, env);
-        for (k = 0; k < len; k++) {
-            if (vec) {
-                /* the vector variant: a (nearly) unit normal per pixel, full model */
+        if (vec) {
+            /* the vector variant: a (nearly) unit normal per pixel, full model */
+            for (k = 0; k < len; k++, p += 3) {
                 shade_tail_pixel(&tail, q30_dot3(node[k], env->lt->l),
                                  shade_lambda(node[k], env->lt->h), p);
-            } else {
+            }
+        } else {
+            for (k = 0; k < len; k++, p += 3) {
                 shade_tail_pixel(&tail, node[k][0], q30_one_minus_sat(node[k][1]), p);
             }
-            p += 3;
         }
     }
 }

@@ -54,8 +54,8 @@ void span_phong(struct shade_env *env, const struct shade_span_in *s, uint8_t *r
  * psi > 2 pi / 3: the span is split at its middle pixel (H10); w <= 4: every pixel exact.
  * Against exact slerp (the recurrence alone) on 2048- and 4096-px spans: <= 0.51 level including
  * the 0.5 output rounding. Against the renormalized-lerp reference (slerp is not lerp): 0.71 /
- * 0.97 / 1.85 / 4.18 levels at n = 1 / 10 / 100 / 1000. 71 / 65 instructions per pixel, about
- * 3200 per span of setup.
+ * 0.97 / 1.85 / 4.18 levels at n = 1 / 10 / 100 / 1000. 78 / 72 instructions per pixel, about
+ * 2700 per span of setup.
  */
 #define SHADE_SLERP_RESTART 256
 void span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);
@@ -77,7 +77,7 @@ void span_segments(struct shade_env *env, const struct shade_span_in *s, uint8_t
  * the length deficit d_i drops under delta; spans are cut into power-of-two segments of at most
  * 2^SHADE_BIS_LEVELS pixels whose ends are exact. Nodes are slerp points, so like slerp it
  * differs from the lerp reference: 1.36 / 1.24 / 2.27 / 3.32 levels at n = 1 / 10 / 100 / 1000.
- * 140 / 138 instructions per pixel.
+ * 174 / 172 instructions per pixel (scalar variant).
  */
 #define SHADE_BIS_LEVELS 8
 void span_bisection(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);
