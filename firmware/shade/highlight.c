@@ -15,6 +15,10 @@
  * edge, evaluated from a canonical order of its two vertices (smaller (y, x) first, then the
  * normal as a tie-break), with identical arithmetic; the neighbour therefore splits the shared
  * edge at the same Q12.4 point with the same colour.
+ *
+ * MEASURED (tests/shade/test_tri.c, triangles <= 40-60 px, spread 0.15-0.25 rad): peak loss at
+ * n = 1000 <= 1.8 levels where plain Gouraud loses 109 (highlights inside the triangle); a peak
+ * on an edge loses up to 13 levels; max abs error 11 / 40 / 67 levels at n = 10 / 100 / 1000.
  */
 #include "firmware/shade/tri.h"
 

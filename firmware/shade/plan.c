@@ -15,6 +15,8 @@
  *     (the rasterizer interpolates; no CPU per pixel);
  *   - otherwise segments (METHODS 8, bound-driven to delta), which shades the highlight exactly
  *     enough and falls back to long linear segments where the bound allows.
+ * MEASURED (tests/shade/test_tri.c): max abs error 0.85 / 0.95 / 0.84 levels at
+ * n = 10 / 100 / 1000, peak loss at n = 1000 <= 0.46 level.
  */
 #include "firmware/shade/tri.h"
 
