@@ -7,9 +7,10 @@
  *     f(x, y) ~ e5 x^2 + e4 xy + e3 y^2 + e2 x + e1 y + e0
  * evaluated per span start directly and per pixel by forward differences (2 adds per quantity).
  * Fixed point: coefficients Q4.60 in int64, summed per pixel in Q.50 (products via a 128-bit
- * multiply from 32-bit halves, rv32 has no __int128); per pixel int64 adds. A triangle with |C|^2 <
- * 1/2 (normal spread so large that the expansion is meaningless) is drawn with phong instead (stats
- * say so).
+ * multiply from 32-bit halves, rv32 has no __int128); per pixel int64 adds. A triangle with
+ * |C|^2 < 1/2 (normal spread so large that the expansion is meaningless) is drawn with phong
+ * instead (stats say so). MEASURED (tests/shade/test_tri.c, spread 0.15 rad, 40 px): 1.04 / 1.24
+ * / 2.79 levels max abs error at n = 10 / 100 / 1000 (grows with spread and n, METHODS 12).
  */
 #include "firmware/shade/tri.h"
 
