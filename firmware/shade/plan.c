@@ -14,8 +14,9 @@
  *   - no highlight and the Gouraud diffuse error bound C kd psi_max^2 / 8 <= 2 delta: gouraud
  *     (the rasterizer interpolates; no CPU per pixel);
  *   - otherwise segments (METHODS 8, bound-driven to delta), which shades the highlight exactly
- *     enough and falls back to long linear segments where the bound allows.
- * MEASURED (tests/shade/test_tri.c): max abs error 0.85 / 0.95 / 0.84 levels at
+ *     enough and falls back to long linear segments where the bound allows; when the bound
+ *     leaves segments of 1-2 px (m < 2) the triangle driver uses phong instead (cheaper).
+ * MEASURED (tests/shade/test_tri.c): max abs error 0.81 / 0.59 / 0.64 levels at
  * n = 10 / 100 / 1000, peak loss at n = 1000 <= 0.46 level.
  */
 #include "firmware/shade/tri.h"

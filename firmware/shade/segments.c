@@ -24,59 +24,47 @@ log2_floor64(uint64_t v)
     return 63 - q_clz64(v);
 }
 
-/* B of the bound, Q16.16 levels per rad^2 (int64: up to ~5e5 levels). */
+/* B of the bound from R^2 (Q2.30), Q16.16 levels per rad^2 (int64: up to ~5e5 levels):
+ * max_c(C_c kd) + 255 ks n R^n. */
 static int64_t
-bound_b(const struct shade_env *env, const int32_t na[3], const int32_t nb[3], int64_t one_m_c2)
+bound_b_r2(const struct shade_env *env, int64_t r2)
 {
     const struct shade_material *m = env->m;
     uint32_t dmax = m->dif[0] > m->dif[1] ? m->dif[0] : m->dif[1];
     int64_t b = (int64_t)((dmax > m->dif[2] ? dmax : m->dif[2]) >> 7); /* UQ9.23 -> Q.16 */
-    int64_t a30 = q30_dot3(na, env->lt->h);
-    int64_t b30 = q30_dot3(nb, env->lt->h);
-    int64_t c30 = q30_dot3(na, nb);
-    int64_t r2;
 
-    if (m->p.ks == 0) {
-        return b;
-    }
-    /* R^2 = (a^2 + b^2 - 2abc) / (1 - c^2): the whole great circle's maximum of N.H */
-    {
-        int64_t num = a30 * a30 + b30 * b30 - 2 * ((a30 * b30) >> 30) * c30; /* Q.60 */
-
-        if (one_m_c2 <= (1 << 10)) {
-            r2 = a30 > b30 ? (a30 * a30) >> 30 : (b30 * b30) >> 30; /* psi ~ 0 */
-        } else {
-            r2 = (num / one_m_c2); /* Q2.30 */
-        }
-        if (r2 > Q30_ONE) {
-            r2 = Q30_ONE;
-        }
-        if (r2 < 0) {
-            r2 = 0;
-        }
-    }
-    {
+    if (m->p.ks != 0) {
         /* 255 ks n R^n, R^n = (R^2)^(n/2) */
-        int64_t rn = fx_pow_q30((q2_30_t)r2, m->p.n >> 1);
-        int64_t s = ((int64_t)m->spec >> 7) * ((int64_t)m->p.n >> 8); /* Q.16 * Q.8 = Q.24 */
+        int64_t rn = r2 >= Q30_ONE ? Q30_ONE : fx_pow_q30((q2_30_t)r2, m->p.n >> 1);
+        int64_t sc = ((int64_t)m->spec >> 7) * ((int64_t)m->p.n >> 8); /* Q.16 * Q.8 = Q.24 */
 
-        b += ((s >> 8) * rn) >> 30;
+        b += ((sc >> 8) * rn) >> 30;
     }
     return b;
 }
 
-/* The largest m in [0, SHADE_SEG_M_MAX] with 4^m omega^2 B <= 8 delta. */
-static int
-choose_m(const struct shade_env *env, const int32_t na[3], const int32_t nb[3], int w)
+/* R^2 = (a^2 + b^2 - 2abc) / (1 - c^2): the maximum of N.H over the span's whole great circle. */
+static int64_t
+circle_r2(const struct shade_env *env, const int32_t na[3], const int32_t nb[3], int64_t one_m_c2)
 {
-    int32_t dif[3] = {nb[0] - na[0], nb[1] - na[1], nb[2] - na[2]};
-    uint64_t d2 = (uint64_t)dot64(dif, dif);               /* chord^2, Q4.60 */
-    uint64_t psi2 = d2 + (((d2 >> 30) * (d2 >> 30)) / 12); /* psi^2 ~ c^2 (1 + c^2/12), Q.60 */
-    uint64_t w1 = (uint64_t)(w - 1);
-    uint64_t om2 = psi2 / (w1 * w1); /* omega^2, Q.60 */
+    int64_t a30 = q30_dot3(na, env->lt->h);
+    int64_t b30 = q30_dot3(nb, env->lt->h);
     int64_t c30 = q30_dot3(na, nb);
-    int64_t one_m_c2 = Q30_ONE - ((c30 * c30) >> 30);
-    uint64_t b = (uint64_t)bound_b(env, na, nb, one_m_c2); /* Q.16 */
+    int64_t num = a30 * a30 + b30 * b30 - 2 * ((a30 * b30) >> 30) * c30; /* Q.60 */
+    int64_t r2;
+
+    if (one_m_c2 <= (1 << 10)) {
+        r2 = a30 > b30 ? (a30 * a30) >> 30 : (b30 * b30) >> 30; /* psi ~ 0 */
+    } else {
+        r2 = num / one_m_c2; /* Q2.30 */
+    }
+    return r2 > Q30_ONE ? Q30_ONE : (r2 < 0 ? 0 : r2);
+}
+
+/* The largest m in [0, SHADE_SEG_M_MAX] with 4^m omega^2 B <= 8 delta (omega^2 Q.60, B Q.16). */
+static int
+m_from_bound(const struct shade_env *env, uint64_t om2, uint64_t b)
+{
     int m;
 
     if (om2 == 0 || b == 0) {
@@ -108,6 +96,30 @@ choose_m(const struct shade_env *env, const int32_t na[3], const int32_t nb[3], 
     return m;
 }
 
+/* m for one span from its end normals: omega = psi / (w - 1), R of its great circle. */
+static int
+choose_m(const struct shade_env *env, const int32_t na[3], const int32_t nb[3], int w)
+{
+    int32_t dif[3] = {nb[0] - na[0], nb[1] - na[1], nb[2] - na[2]};
+    uint64_t d2 = (uint64_t)dot64(dif, dif);               /* chord^2, Q4.60 */
+    uint64_t psi2 = d2 + (((d2 >> 30) * (d2 >> 30)) / 12); /* psi^2 ~ c^2 (1 + c^2/12), Q.60 */
+    uint64_t w1 = (uint64_t)(w - 1);
+    int64_t c30 = q30_dot3(na, nb);
+    int64_t one_m_c2 = Q30_ONE - ((c30 * c30) >> 30);
+
+    return m_from_bound(env, psi2 / (w1 * w1),
+                        (uint64_t)bound_b_r2(env, circle_r2(env, na, nb, one_m_c2)));
+}
+
+int
+span_segments_m(const struct shade_env *env, const q2_30_t dn[3], q2_30_t r2)
+{
+    /* omega^2 ~ |dN/dx|^2 (unit-length normals), Q.60 */
+    uint64_t om2 = (uint64_t)dot64(dn, dn);
+
+    return m_from_bound(env, om2 + om2 / 4, (uint64_t)bound_b_r2(env, r2));
+}
+
 static void
 lerp_fill(const q8_16_t a[3], const q8_16_t b[3], int l2, uint8_t *rgb)
 {
@@ -135,6 +147,13 @@ lerp_fill(const q8_16_t a[3], const q8_16_t b[3], int l2, uint8_t *rgb)
 void
 span_segments(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
 {
+    span_segments_fixed(env, s, -1, rgb);
+}
+
+void
+span_segments_fixed(struct shade_env *env, const struct shade_span_in *s, int m_fixed,
+                    uint8_t *rgb)
+{
     int32_t na[3];
     int32_t nb[3];
     q8_16_t cur[3];
@@ -149,8 +168,12 @@ span_segments(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb
         span_put(rgb, cur);
         return;
     }
-    span_unit_normal(s, w - 1, nb);
-    m = choose_m(env, na, nb, w);
+    if (m_fixed >= 0) {
+        m = m_fixed;
+    } else {
+        span_unit_normal(s, w - 1, nb);
+        m = choose_m(env, na, nb, w);
+    }
     while (j < w - 1) {
         int l2 = m;
         int32_t nn[3];

@@ -71,6 +71,14 @@ void span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *r
 #define SHADE_SEG_M_MAX 6
 void span_segments(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);
 
+/* The same with the segment length 2^m chosen once per triangle (m_fixed >= 0; -1 = per span):
+ * span_segments_m() gives m from the per-pixel normal increment dn (omega ~ |dN/dx|, with a
+ * 25 % margin for |N| < 1 inside the triangle) and a bound R^2 (Q2.30) of N.H over the
+ * triangle (1 when the highlight touches it). Saves the per-span bound (~6000 instructions). */
+int span_segments_m(const struct shade_env *env, const q2_30_t dn[3], q2_30_t r2);
+void span_segments_fixed(struct shade_env *env, const struct shade_span_in *s, int m_fixed,
+                         uint8_t *rgb);
+
 /*
  * Adaptive normalization by bisection (METHODS 9), scalar variant: N.L and N.H at dyadic nodes
  * x_mid = (x_l + x_r) / z_i with z_i = 2 cos(psi / 2^i), plain averaging below the level i* where

@@ -144,6 +144,7 @@ draw_spans(struct tri_job *j, enum shade_method m)
     struct setup_span sp;
     int32_t a[3];
     uint8_t lit_rgb[3][3];
+    int seg_m = -1;
     int err;
     int k;
     int c;
@@ -172,6 +173,28 @@ draw_spans(struct tri_job *j, enum shade_method m)
             a[k] = m == SHADE_GOURAUD_SW ? lit_rgb[k][c] : j->v[k].n[c];
         }
         setup_plane_orig(&t, a, &pl[c]);
+    }
+    if (m == SHADE_SEGMENTS) {
+        /* one segment length for the whole triangle: omega from the x-gradient of the normal
+         * plane, R = 1 if the highlight cap touches the triangle, else the vertices' max N.H */
+        q2_30_t r2 = 0;
+
+        if (plan_highlight_tests(j->nu, j->env.lt->h, j->env.m->cap_lambda) != 0) {
+            r2 = Q30_ONE;
+        } else {
+            for (k = 0; k < 3; k++) {
+                q2_30_t nh = q30_dot3(j->nu[k], j->env.lt->h);
+
+                r2 = nh > 0 && q30_mul(nh, nh) > r2 ? q30_mul(nh, nh) : r2;
+            }
+        }
+        seg_m = span_segments_m(&j->env, (q2_30_t[3]){pl[0].dx, pl[1].dx, pl[2].dx}, r2);
+        if (j->adaptive && seg_m < 2) {
+            /* segments of 1-2 px are all exact evaluations (~350 instructions each on rv32):
+             * the per-pixel phong baseline is then cheaper at the same accuracy */
+            m = SHADE_PHONG;
+            j->st->method = SHADE_PHONG;
+        }
     }
     j->st->pieces = 1;
     setup_span_begin(&it, &t);
@@ -208,7 +231,7 @@ draw_spans(struct tri_job *j, enum shade_method m)
                     span_slerp(&j->env, &s, line_rgb);
                     break;
                 case SHADE_SEGMENTS:
-                    span_segments(&j->env, &s, line_rgb);
+                    span_segments_fixed(&j->env, &s, seg_m, line_rgb);
                     break;
                 default:
                     span_bisection(&j->env, &s, line_rgb);
@@ -283,7 +306,8 @@ shade_triangle(struct shade_ctx *ctx, const struct shade_material *mat,
             j.nu[k][2] = -Q30_ONE; /* a zero normal faces the viewer */
         }
     }
-    if (m == SHADE_ADAPTIVE) {
+    j.adaptive = m == SHADE_ADAPTIVE;
+    if (j.adaptive) {
         m = plan_choose(&j);
     }
     err = run_method(&j, m);

@@ -20,6 +20,7 @@ struct tri_job {
     struct rast_dev *dev;
     const struct setup_cfg *cfg;
     struct shade_tri_stats *st;
+    int adaptive; /* the plan chose the method: segments may still fall back to phong */
 };
 
 /* Queue one TRI with the given (already lit) vertex colours at positions xy (Q12.4) and depth z
