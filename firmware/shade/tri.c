@@ -133,6 +133,20 @@ draw_tri_colours(struct tri_job *j, enum shade_method m)
     return tri_emit_rgb(j, xy, z, rgb);
 }
 
+/*
+ * Adaptive only: is this span cheaper with the phong baseline than with segments of 2^m px?
+ * Both keep the adaptive error bound; the costs are rv32 instruction counts measured by
+ * tests/shade/test_target.c: an exact evaluation ~350, the segments fill ~47 per pixel, phong
+ * ~145 per pixel plus ~150 per span. Short spans need the two end evaluations anyway.
+ */
+static int
+seg_cheaper_as_phong(int w, int m)
+{
+    int evals = ((w - 1) + (1 << m) - 1) / (1 << m) + 1;
+
+    return 145 * w + 150 < 350 * evals + 47 * w;
+}
+
 /* The CPU span loop shared by gouraud-sw and the per-pixel kernels. */
 static int
 draw_spans(struct tri_job *j, enum shade_method m)
@@ -231,7 +245,11 @@ draw_spans(struct tri_job *j, enum shade_method m)
                     span_slerp(&j->env, &s, line_rgb);
                     break;
                 case SHADE_SEGMENTS:
-                    span_segments_fixed(&j->env, &s, seg_m, line_rgb);
+                    if (j->adaptive && seg_cheaper_as_phong(w, seg_m)) {
+                        span_phong(&j->env, &s, line_rgb);
+                    } else {
+                        span_segments_fixed(&j->env, &s, seg_m, line_rgb);
+                    }
                     break;
                 default:
                     span_bisection(&j->env, &s, line_rgb);
