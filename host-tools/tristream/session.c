@@ -105,6 +105,20 @@ trace(const struct session *ss, const char *dir, const uint8_t *wire, size_t n)
          h.ack, h.credit, h.flags, h.len);
 }
 
+/* -v -v: one line per valid frame received (the link's test hook). */
+static void
+rx_trace(void *ctx, const uint8_t *frame, size_t n)
+{
+    const struct session *ss = ctx;
+    struct link_hdr h;
+
+    if (n >= LINK_HDR_SIZE) {
+        wire_hdr_get(frame, &h);
+        vlog(ss, "rx type 0x%02x seq %u ack %u credit %u flags 0x%02x len %u", h.type, h.seq,
+             h.ack, h.credit, h.flags, h.len);
+    }
+}
+
 /* Sends what the link has, waits up to wait_ms for bytes, feeds them. Returns the link events
  * (LINK_EV_*), or -1 when the port failed. */
 static int
@@ -162,6 +176,14 @@ handshake(struct session *ss)
                               "speaks %u)",
                               ss->port->name, LINK_PROTO_MAJOR);
         }
+        if ((ev & LINK_EV_UP) && link_get_state(ss->link) != LINK_S_UP) {
+            /* Up and dropped again in the same batch of bytes (a stale ERROR(BAD_SESSION)
+             * about the previous session arrived after HELLO_ACK): shake hands again. */
+            vlog(ss, "%s: the new session was dropped at once; shaking hands again",
+                 ss->port->name);
+            link_connect(ss->link, now_us());
+            continue;
+        }
         if (ev & LINK_EV_UP) {
             ss->caps = *link_peer_caps(ss->link);
             vlog(ss, "link up with %s (boot id %lu)", ss->port->name,
@@ -199,6 +221,10 @@ session_open(struct session *ss, struct port *p, const struct session_opts *o)
     cfg.rx_slots = HOST_RX_SLOTS;
     cfg.byte_time_ns = p->byte_time_ns;
     cfg.nonce_seed = (uint16_t)(now_us() ^ (uint32_t)getpid());
+    if (o->verbose > 1) {
+        cfg.on_frame = rx_trace;
+        cfg.hook_ctx = ss;
+    }
     link_init(ss->link, &cfg, now_us());
     return handshake(ss);
 }
@@ -479,6 +505,9 @@ session_render(struct session *ss, const struct stream *f, struct session_result
             r->errors++;
             vlog(ss, "%s: the device sent ERROR code %lu", ss->port->name,
                  (unsigned long)e->code);
+        }
+        if (link_get_state(ss->link) != LINK_S_UP) {
+            ev |= LINK_EV_LOST; /* the session went away without saying why */
         }
         if (ev & (LINK_EV_PEER_RESET | LINK_EV_LOST)) {
             r->device_resets += (ev & LINK_EV_PEER_RESET) != 0;

@@ -11,7 +11,7 @@ WORK=$(mktemp -d /tmp/tristream-test.XXXXXX)
 PASS=0
 FAIL=0
 N=0
-trap 'rm -rf "$WORK"; for p in $(jobs -p); do kill "$p" 2>/dev/null; done' EXIT
+trap '[ -n "${KEEP_WORK:-}" ] || rm -rf "$WORK"; for p in $(jobs -p); do kill "$p" 2>/dev/null; done' EXIT
 
 report() { # ok? desc
     N=$((N + 1))

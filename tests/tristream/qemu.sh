@@ -23,14 +23,16 @@ tri  2 2 0.5 255 0 0   90 4 0.5 0 255 0   10 60 0.5 0 0 255
 trin 20 10 0.25 -0.3 -0.2 -1   80 20 0.25 0.4 0 -1   40 62 0.25 0 0.5 -1
 TRI
 SCENES=("$WORK/s.tri" "sphere:24")
+# A small framebuffer keeps the readback (about 55 KB/s through QEMU's UART) short.
+SIZE="--width 160 --height 120"
 declare -A MODEL_CRC
 for s in "${SCENES[@]}"; do
-    expect_rc 0 "render $s --model" $TS render "$s" --model --json --out "$WORK/m.png"
+    expect_rc 0 "render $s --model" $TS render "$s" $SIZE --model --json --out "$WORK/m.png"
     MODEL_CRC[$s]=$(json_field fb_crc "$WORK/out")
 done
 
 for s in "${SCENES[@]}"; do
-    expect_rc 0 "render $s --port qemu" $TS render "$s" --port qemu --firmware "$FW" --json \
+    expect_rc 0 "render $s --port qemu" $TS render "$s" $SIZE --port qemu --firmware "$FW" --json \
         --out "$WORK/q.png" --timeout 30
     crc=$(json_field fb_crc "$WORK/out")
     check "  framebuffer CRC $crc equals the host model's ${MODEL_CRC[$s]}" test "$crc" = "${MODEL_CRC[$s]}"
@@ -38,8 +40,8 @@ done
 check "  frame.png written" test -s "$WORK/q.png"
 
 free_port() { # a free local TCP port (bound by fakedev's listener for a moment)
-    local p; coproc FP { FAKEDEV_SECONDS=1 exec "$FAKEDEV" tcp close; }; read -r -t 5 p <&"${FP[0]}"
-    kill "$FP_PID" 2>/dev/null; wait "$FP_PID" 2>/dev/null; echo "$p"
+    local p pid; coproc FP { FAKEDEV_SECONDS=1 exec "$FAKEDEV" tcp close; }; pid=$FP_PID
+    read -r -t 5 p <&"${FP[0]}"; kill "$pid" 2>/dev/null; wait "$pid" 2>/dev/null; echo "$p"
 }
 start_qemu() { # serial [extra QEMU args]: boots the firmware like `make run`; sets QPID
     QEMU_SERIAL=$1 "$RUN" "$FW" "${@:2}" >"$WORK/qemu.log" 2>&1 &
@@ -55,7 +57,7 @@ P=$(free_port)
 start_qemu "tcp:127.0.0.1:$P,server=on,wait=off"
 wait_listen "$P"
 expect_rc 0 "render over tcp:127.0.0.1:$P (make run QEMU_SERIAL=tcp:...)" \
-    $TS render sphere:24 --port tcp:127.0.0.1:$P --json --out "$WORK/t.png" --timeout 30
+    $TS render sphere:24 $SIZE --port tcp:127.0.0.1:$P --json --out "$WORK/t.png" --timeout 30
 crc=$(json_field fb_crc "$WORK/out")
 check "  framebuffer CRC equals the model's" test "$crc" = "${MODEL_CRC[sphere:24]}"
 expect_rc 0 "info over the same firmware (second session)" $TS info --port tcp:127.0.0.1:$P --json
@@ -69,7 +71,7 @@ for i in $(seq 50); do
     [ -n "$PTY" ] && break; sleep 0.1
 done
 check "QEMU -serial pty printed its pty ($PTY)" test -n "$PTY"
-expect_rc 0 "render over serial:$PTY" $TS render "$WORK/s.tri" --port serial:$PTY --json \
+expect_rc 0 "render over serial:$PTY" $TS render "$WORK/s.tri" $SIZE --port serial:$PTY --json \
     --out "$WORK/p.png" --timeout 30
 crc=$(json_field fb_crc "$WORK/out")
 check "  framebuffer CRC equals the model's" test "$crc" = "${MODEL_CRC[$WORK/s.tri]}"
@@ -80,14 +82,15 @@ P=$(free_port)
 start_qemu "tcp:127.0.0.1:$P,server=on,wait=off"
 wait_listen "$P"
 coproc PROXY { FAKEDEV_SECONDS=60 exec "$FAKEDEV" proxy "$P" 700; }
+PROXY_PID_SAVED=$PROXY_PID
 read -r -t 5 PP <&"${PROXY[0]}"
 expect_rc 0 "render through a line with a garbage burst every 700 bytes" \
-    $TS render sphere:24 --port tcp:127.0.0.1:$PP --json --out "$WORK/g.png" --timeout 30
+    $TS render sphere:24 $SIZE --port tcp:127.0.0.1:$PP --json --out "$WORK/g.png" --timeout 30
 crc=$(json_field fb_crc "$WORK/out")
 check "  framebuffer CRC still equals the model's" test "$crc" = "${MODEL_CRC[sphere:24]}"
 retx=$(json_field retransmissions "$WORK/out")
 check "  the damage was repaired by retransmission ($retx)" test "${retx:-0}" -gt 0
-kill "$PROXY_PID" 2>/dev/null; wait "$PROXY_PID" 2>/dev/null
+kill "$PROXY_PID_SAVED" 2>/dev/null; wait "$PROXY_PID_SAVED" 2>/dev/null
 stop_qemu
 
 # --- the device resets in the middle of a frame ----------------------------------------------------
@@ -95,9 +98,9 @@ P=$(free_port)
 QP=$(free_port)
 start_qemu "tcp:127.0.0.1:$P,server=on,wait=off" -qmp "tcp:127.0.0.1:$QP,server=on,wait=off"
 wait_listen "$P"
-expect_rc 0 "reference render of sphere:96 --model" $TS render sphere:96 --model --json
+expect_rc 0 "reference render of sphere:64 --model" $TS render sphere:64 $SIZE --model --json
 want=$(json_field fb_crc "$WORK/out")
-$TS render sphere:96 --port tcp:127.0.0.1:$P --json -v --timeout 30 >"$WORK/r.json" 2>"$WORK/r.err" &
+$TS render sphere:64 $SIZE --port tcp:127.0.0.1:$P --json -v --timeout 30 >"$WORK/r.json" 2>"$WORK/r.err" &
 TPID=$!
 for i in $(seq 100); do grep -q "link up" "$WORK/r.err" && break; sleep 0.1; done
 sleep 0.5
