@@ -14,6 +14,8 @@
  */
 #include "firmware/shade/tri.h"
 
+#include <stddef.h>
+
 #include "firmware/fixed/fxmath.h"
 #include "firmware/shade/span.h"
 
@@ -79,7 +81,6 @@ bishop_weimer_draw(struct tri_job *j)
     struct setup_plane pl[3];
     struct setup_span_iter it;
     struct setup_span sp;
-    static const uint8_t black[3] = {0, 0, 0};
     int32_t A[3];
     int32_t B[3];
     int32_t C[3];
@@ -94,25 +95,9 @@ bishop_weimer_draw(struct tri_job *j)
     int k;
     int c;
 
-    for (k = 0; k < 3; k++) {
-        sv[k].x = j->v[k].x;
-        sv[k].y = j->v[k].y;
-        sv[k].z = j->v[k].z >> 8;
-        sv[k].r = black[0];
-        sv[k].g = black[1];
-        sv[k].b = black[2];
-    }
-    err = setup_triangle(&t, sv, j->cfg);
+    err = tri_setup_planes(j, sv, &t, pl, NULL);
     if (err != 0) {
-        return err == SETUP_CULLED ? 0 : err;
-    }
-    if (t.bx0 >= t.bx1 || t.by0 >= t.by1) {
-        return 0;
-    }
-    for (c = 0; c < 3; c++) {
-        int32_t a[3] = {j->v[0].n[c], j->v[1].n[c], j->v[2].n[c]};
-
-        setup_plane_orig(&t, a, &pl[c]);
+        return err > 0 ? 0 : err;
     }
     /* expansion pixel: the one whose centre is nearest the centroid (Q12.4 -> pixel index) */
     x0 = ((j->v[0].x + j->v[1].x + j->v[2].x) / 3) >> 4;

@@ -133,6 +133,36 @@ draw_tri_colours(struct tri_job *j, enum shade_method m)
     return tri_emit_rgb(j, xy, z, rgb);
 }
 
+int
+tri_setup_planes(struct tri_job *j, struct setup_vertex sv[3], struct setup_tri *t,
+                 struct setup_plane pl[3], const uint8_t (*rgb)[3])
+{
+    static const uint8_t black[3] = {0, 0, 0};
+    int err;
+    int k;
+    int c;
+
+    for (k = 0; k < 3; k++) {
+        to_setup_vertex(&sv[k], j->v[k].x, j->v[k].y, j->v[k].z >> 8, rgb ? rgb[k] : black);
+    }
+    err = setup_triangle(t, sv, j->cfg);
+    if (err != 0) {
+        return err == SETUP_CULLED ? 1 : err;
+    }
+    if (t->bx0 >= t->bx1 || t->by0 >= t->by1) {
+        return 1;
+    }
+    for (c = 0; c < 3; c++) {
+        int32_t a[3];
+
+        for (k = 0; k < 3; k++) {
+            a[k] = rgb ? rgb[k][c] : j->v[k].n[c];
+        }
+        setup_plane_orig(t, a, &pl[c]);
+    }
+    return 0;
+}
+
 /*
  * Adaptive only: is this span cheaper with the phong baseline than with segments of 2^m px?
  * Both keep the adaptive error bound; the costs are rv32 instruction counts measured by
@@ -156,37 +186,24 @@ draw_spans(struct tri_job *j, enum shade_method m)
     struct setup_plane pl[3];
     struct setup_span_iter it;
     struct setup_span sp;
-    int32_t a[3];
     uint8_t lit_rgb[3][3];
     int seg_m = -1;
     int err;
     int k;
     int c;
 
-    for (k = 0; k < 3; k++) {
-        if (m == SHADE_GOURAUD_SW) {
+    if (m == SHADE_GOURAUD_SW) {
+        for (k = 0; k < 3; k++) {
             q8_16_t lit[3];
 
             (void)shade_eval_unit(&j->env, j->nu[k], lit);
             to_u8(lit, lit_rgb[k]);
-        } else {
-            lit_rgb[k][0] = lit_rgb[k][1] = lit_rgb[k][2] = 0;
         }
-        to_setup_vertex(&sv[k], j->v[k].x, j->v[k].y, j->v[k].z >> 8, lit_rgb[k]);
     }
-    err = setup_triangle(&t, sv, j->cfg);
+    /* gouraud-sw: the TRI's colour planes; others: the Q1.14 normal planes (Q2.30) */
+    err = tri_setup_planes(j, sv, &t, pl, m == SHADE_GOURAUD_SW ? lit_rgb : NULL);
     if (err != 0) {
-        return err == SETUP_CULLED ? 0 : err;
-    }
-    if (t.bx0 >= t.bx1 || t.by0 >= t.by1) {
-        return 0;
-    }
-    for (c = 0; c < 3; c++) {
-        for (k = 0; k < 3; k++) {
-            /* gouraud-sw: the TRI's colour planes; others: the Q1.14 normal planes (Q2.30) */
-            a[k] = m == SHADE_GOURAUD_SW ? lit_rgb[k][c] : j->v[k].n[c];
-        }
-        setup_plane_orig(&t, a, &pl[c]);
+        return err > 0 ? 0 : err;
     }
     if (m == SHADE_SEGMENTS) {
         /* one segment length for the whole triangle: omega from the x-gradient of the normal

@@ -28,6 +28,12 @@ struct tri_job {
 int tri_emit_rgb(struct tri_job *j, const int32_t xy[3][2], const uint32_t z[3],
                  const uint8_t rgb[3][3]);
 
+/* Set up the job's triangle (sv must outlive t) and the planes pl[c] of colour channel c of
+ * rgb (NULL: of normal component c, Q1.14 -> Q2.30). Returns 0, 1 when nothing is visible
+ * (culled or clipped away), or a negative errno from setup. */
+int tri_setup_planes(struct tri_job *j, struct setup_vertex sv[3], struct setup_tri *t,
+                     struct setup_plane pl[3], const uint8_t (*rgb)[3]);
+
 /* Queue one PIXELS run of w pixels at (x0, y) and count it in the statistics. 0 or -errno. */
 int tri_emit_span(struct tri_job *j, int y, int x0, int w, const uint8_t *rgb);
 
