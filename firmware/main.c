@@ -43,7 +43,7 @@ main(void)
 {
     static uint8_t rx[256], tx[LINK_MAX_WIRE + 4];
     struct app_config cfg = {0};
-    uint32_t id, version;
+    uint32_t id, version, line_bad = 0;
     int n;
 
     if (uart_init(FW_BAUD) < 0) {
@@ -59,9 +59,18 @@ main(void)
     cfg.rast_version = version;
     cfg.uart_overflows = uart_rx_overflows;
     app_init(&app, &cfg, now_us());
+    line_bad = uart_rx_errors() + uart_rx_overflows();
     for (;;) {
+        uint32_t bad = uart_rx_errors() + uart_rx_overflows();
         size_t got = uart_read(rx, sizeof(rx));
 
+        /* A line error or a ring overflow since the last read: the frame being received is
+         * damaged, drop it at its delimiter (the CRC would catch it too; this is faster and
+         * counts it). The UART keeps no per-byte flags, so the mark is per read. */
+        if (bad != line_bad) {
+            line_bad = bad;
+            link_rx_mark_bad(&app.link);
+        }
         if (got > 0) {
             app_rx(&app, rx, got, now_us());
         }
