@@ -582,30 +582,44 @@ session_info(struct session *ss, FILE *out, int json)
     struct link_msg m;
     int sent = 0, ev, first = 1;
 
+    char v[8][192];
+    const struct {
+        const char *key, *label;
+    } rows[8] = {
+        {"port", "port"},           {"proto", "protocol"},     {"boot_id", "boot id"},
+        {"board", "board"},         {"firmware", "firmware"},  {"link", "link"},
+        {"limits", "limits"},       {"rasterizer", "rasterizer"},
+    };
+    int i;
+
+    snprintf(v[0], sizeof(v[0]), "%s", ss->port->name);
+    snprintf(v[1], sizeof(v[1]), "TRILINK %u.%u", c->major, c->minor);
+    snprintf(v[2], sizeof(v[2]), "%lu", (unsigned long)c->boot_id);
+    snprintf(v[3], sizeof(v[3]), "%04x:%04x rev %u", c->board_vendor, c->board_id, c->board_rev);
+    snprintf(v[4], sizeof(v[4]), "%s", c->fw_id);
+    snprintf(v[5], sizeof(v[5]), "max frame %u bytes, %u receive slots, features 0x%08lx",
+             c->max_frame, c->rx_slots, (unsigned long)c->features);
+    snprintf(v[6], sizeof(v[6]), "%lu triangles per frame, %u materials, %u lights, "
+             "framebuffer %ux%u format %u (%u bytes per pixel)", (unsigned long)c->max_tris,
+             c->n_materials, c->n_lights, c->fb_w, c->fb_h, c->fb_format, c->fb_bpp);
+    snprintf(v[7], sizeof(v[7]), "id 0x%08lx version 0x%08lx", (unsigned long)c->rast_id,
+             (unsigned long)c->rast_version);
+    for (i = 0; i < 8; i++) {
+        /* Values hold no quotes or backslashes except the firmware id, which is printable
+         * text from the device: replace anything JSON would need escaped. */
+        for (char *q = v[i]; *q; q++) {
+            if (*q == '"' || *q == '\\' || (unsigned char)*q < 0x20) {
+                *q = '?';
+            }
+        }
+        if (json) {
+            fprintf(out, "%s\"%s\": \"%s\"", i ? ", " : "{", rows[i].key, v[i]);
+        } else {
+            fprintf(out, "%-13s %s\n", rows[i].label, v[i]);
+        }
+    }
     if (json) {
-        fprintf(out,
-                "{\"port\": \"%s\", \"proto\": \"%u.%u\", \"boot_id\": %lu, \"board\": "
-                "\"%04x:%04x rev %u\", \"firmware\": \"%s\", \"max_frame\": %u, \"rx_slots\": %u, "
-                "\"features\": %lu, \"max_tris\": %lu, \"materials\": %u, \"lights\": %u, "
-                "\"fb\": [%u, %u], \"fb_format\": %u, \"fb_bpp\": %u, \"rast_id\": %lu, "
-                "\"rast_version\": %lu, \"status\": {",
-                ss->port->name, c->major, c->minor, (unsigned long)c->boot_id, c->board_vendor,
-                c->board_id, c->board_rev, c->fw_id, c->max_frame, c->rx_slots,
-                (unsigned long)c->features, (unsigned long)c->max_tris, c->n_materials,
-                c->n_lights, c->fb_w, c->fb_h, c->fb_format, c->fb_bpp,
-                (unsigned long)c->rast_id, (unsigned long)c->rast_version);
-    } else {
-        fprintf(out,
-                "port          %s\nprotocol      TRILINK %u.%u\nboot id       %lu\n"
-                "board         %04x:%04x rev %u\nfirmware      %s\nmax frame     %u bytes, "
-                "%u receive slots\nfeatures      0x%08lx\nlimits        %lu triangles per "
-                "frame, %u materials, %u lights\nframebuffer   %ux%u, format %u, %u bytes per "
-                "pixel\nrasterizer    id 0x%08lx version 0x%08lx\n",
-                ss->port->name, c->major, c->minor, (unsigned long)c->boot_id, c->board_vendor,
-                c->board_id, c->board_rev, c->fw_id, c->max_frame, c->rx_slots,
-                (unsigned long)c->features, (unsigned long)c->max_tris, c->n_materials,
-                c->n_lights, c->fb_w, c->fb_h, c->fb_format, c->fb_bpp,
-                (unsigned long)c->rast_id, (unsigned long)c->rast_version);
+        fprintf(out, ", \"status\": {");
     }
     while (now_s() < deadline) {
         if (!sent && link_send(ss->link, LINK_T_STATUS_REQ, p, 0) == 0) {
@@ -619,14 +633,15 @@ session_info(struct session *ss, FILE *out, int json)
             if (m.type == LINK_T_STATUS) {
                 size_t off = 0;
                 uint8_t id;
-                uint32_t v;
+                uint32_t val;
 
-                while (msg_status_next(m.payload, m.len, &off, &id, &v) > 0) {
+                while (msg_status_next(m.payload, m.len, &off, &id, &val) > 0) {
                     if (json) {
-                        fprintf(out, "%s\"%u\": %lu", first ? "" : ", ", id, (unsigned long)v);
+                        fprintf(out, "%s\"%u\": %lu", first ? "" : ", ", id,
+                                (unsigned long)val);
                     } else {
-                        fprintf(out, "%scounter %u=%lu", first ? "status       " : ", ", id,
-                                (unsigned long)v);
+                        fprintf(out, "%scounter %u=%lu", first ? "status        " : ", ", id,
+                                (unsigned long)val);
                     }
                     first = 0;
                 }

@@ -61,7 +61,7 @@ expect_rc 0 "render over tcp:127.0.0.1:$P (make run QEMU_SERIAL=tcp:...)" \
 crc=$(json_field fb_crc "$WORK/out")
 check "  framebuffer CRC equals the model's" test "$crc" = "${MODEL_CRC[sphere:24]}"
 expect_rc 0 "info over the same firmware (second session)" $TS info --port tcp:127.0.0.1:$P --json
-check "  info reports the protocol" grep -q '"proto": "1\.' "$WORK/out"
+check "  info reports the protocol" grep -q '"proto": "TRILINK 1\.' "$WORK/out"
 stop_qemu
 
 # --- serial over a pty -----------------------------------------------------------------------------

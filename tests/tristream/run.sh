@@ -42,6 +42,21 @@ check "  writes a PNG" test "$(head -c 8 "$WORK/t.png" | od -An -tx1 | tr -d ' '
 expect_rc 4 "unwritable output" $TS ref sphere --out /nonexistent-dir/x.png
 err_has "  says cannot write" "cannot write"
 
+# --- render --model: the firmware's code on the host ---------------------------------------------
+printf 'size 96 64\ntri 2 2 0.5 255 0 0 90 4 0.5 0 255 0 10 60 0.5 0 0 255\ntrin 20 10 0.25 -0.3 -0.2 -1 80 20 0.25 0.4 0 -1 40 62 0.25 0 0.5 -1\n' >"$WORK/s.tri"
+expect_rc 0 "render .tri --model" $TS render "$WORK/s.tri" --model --json --out "$WORK/m.png"
+check "  JSON has the framebuffer CRC" grep -qE '"fb_crc": "[0-9a-f]{8}"' "$WORK/out"
+check "  frame PNG written" test -s "$WORK/m.png"
+expect_rc 0 "the model's error is within 1 level here (--max-err 1)" \
+    $TS render "$WORK/s.tri" --model --max-err 1
+expect_rc 7 "an error above --max-err is a mismatch" $TS render "$WORK/s.tri" --model --max-err 0.01
+err_has "  says by how much" "max error .* exceeds --max-err"
+if command -v valgrind >/dev/null; then
+    expect_rc 0 "render --model under valgrind (no invalid access, no leak)" \
+        valgrind -q --error-exitcode=9 --leak-check=full $TS render sphere:12 --model \
+        --width 64 --height 48 --out "$WORK/v.png" --ref "$WORK/vr.png" --diff "$WORK/vd.png"
+fi
+
 # --- the command line ------------------------------------------------------------------------
 expect_rc 0 "--help" $TS --help
 expect_rc 0 "render --help" $TS render --help

@@ -10,4 +10,5 @@ HOST_PROGS += fakedev
 fakedev_SRC := tests/tristream/fakedev.c
 
 SCRIPT_TESTS     += tests/tristream/run.sh tests/tristream/qemu.sh
+DEPS_PKGS        += valgrind
 SCRIPT_TEST_DEPS += $(HOSTBUILD)/tristream $(HOSTBUILD)/fakedev $(FIRMWARE_ELF)
