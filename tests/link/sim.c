@@ -67,6 +67,7 @@ struct sim_res {
     uint64_t tris_ok, frames_ok;
     uint64_t undetected, accepted, mismatches, bad_result, rejected_results, stuck;
     uint64_t resets_dev, resets_host, connects, max_hello_tries, stalls;
+    uint64_t max_recovery_ns;    /* from a reset to the next session up */
     uint64_t retx, ring_overflow, credit_violation, damaged;
     uint64_t bad_emit;           /* an endpoint emitted a frame that does not decode */
 };
@@ -482,6 +483,8 @@ host_result(const struct link_msg *m)
     host.phase = H_BEGIN;
 }
 
+static uint64_t reset_at; /* time of the last reset not yet recovered (0: none) */
+
 static void
 host_step(uint64_t now)
 {
@@ -493,6 +496,10 @@ host_step(uint64_t now)
         if (host.link.hello_tries > res->max_hello_tries) {
             res->max_hello_tries = host.link.hello_tries;
         }
+        if (reset_at != 0 && now - reset_at > res->max_recovery_ns) {
+            res->max_recovery_ns = now - reset_at;
+        }
+        reset_at = 0;
         host.phase = H_STATE;
     }
     if (host.phase == H_WAIT && now - host.wait_since > 3000000000ull) {
@@ -645,6 +652,7 @@ run(const struct sim_cfg *c, struct sim_res *r)
         d->burst_gap = geom(c->p_burst);
     }
     stall_until = 0;
+    reset_at = 0;
     dev_boot(0);
     host_boot(0);
     memset(&host.frame_id, 0, sizeof(host.frame_id));
@@ -692,6 +700,7 @@ run(const struct sim_cfg *c, struct sim_res *r)
             }
             if (emitted >= next_rdev) {
                 r->resets_dev++;
+                reset_at = reset_at ? reset_at : now;
                 dev_boot(now);
                 stall_until = 0;
                 /* a tenth of the resets hit the next handshake or the first frames */
@@ -700,6 +709,7 @@ run(const struct sim_cfg *c, struct sim_res *r)
             }
             if (emitted >= next_rhost) {
                 r->resets_host++;
+                reset_at = reset_at ? reset_at : now;
                 host_boot(now);
                 next_rhost = emitted + (rnd_unit() < 0.1 ? rnd_range(1, 3)
                                                          : rnd_range(c->rhost_a, c->rhost_b));
@@ -754,14 +764,15 @@ report(const char *name, const struct sim_cfg *c, const struct sim_res *r)
     printf("# %-14s baud %7u: %8llu frames, %.3f s simulated, %7.1f tri/s (%.1f%% of line as "
            "44 B records), ok frames %llu, retx %llu, undetected %llu/%llu accepted, mismatch "
            "%llu, bad result %llu, resets dev %llu host %llu, connects %llu, max HELLO tries "
-           "%llu, stalls %llu, ring overflow %llu, stuck %llu\n",
+           "%llu (max recovery %.1f ms), stalls %llu, ring overflow %llu, stuck %llu\n",
            name, c->baud, (unsigned long long)r->host_frames, (double)r->sim_ns / 1e9, tps,
            100.0 * tps * MSG_TRI_LIT_SIZE / line, (unsigned long long)r->frames_ok,
            (unsigned long long)r->retx, (unsigned long long)r->undetected,
            (unsigned long long)r->accepted, (unsigned long long)r->mismatches,
            (unsigned long long)r->bad_result, (unsigned long long)r->resets_dev,
            (unsigned long long)r->resets_host, (unsigned long long)r->connects,
-           (unsigned long long)r->max_hello_tries, (unsigned long long)r->stalls,
+           (unsigned long long)r->max_hello_tries, (double)r->max_recovery_ns / 1e6,
+           (unsigned long long)r->stalls,
            (unsigned long long)r->ring_overflow, (unsigned long long)r->stuck);
 }
 
@@ -883,9 +894,23 @@ matrix(uint64_t frames)
     run(&c, &r);
     report("S4 resets", &c, &r);
     check_zeros("S4 resets", &r);
-    CHECK(r.max_hello_tries <= 3 && r.resets_dev + r.resets_host > 0,
-          "S4: %llu resets, each recovered within %llu <= 3 HELLO attempts",
+    CHECK(r.max_hello_tries <= 3 && r.resets_dev + r.resets_host > 0 &&
+              r.max_recovery_ns <= 100000000ull,
+          "S4: %llu resets, each recovered within %llu <= 3 HELLO attempts and %.1f <= 100 ms",
           (unsigned long long)(r.resets_dev + r.resets_host),
+          (unsigned long long)r.max_hello_tries, (double)r.max_recovery_ns / 1e6);
+    /* Frequent resets of both sides (>= 10^3 of them at the make-test size), small frames. */
+    c = base(frames, 921600);
+    c.tris = 100;
+    c.rdev_a = c.rhost_a = 20;
+    c.rdev_b = c.rhost_b = 500;
+    c.seed = 45;
+    run(&c, &r);
+    report("S4b resets", &c, &r);
+    check_zeros("S4b frequent resets", &r);
+    CHECK(r.max_hello_tries <= 3 && r.resets_dev + r.resets_host >= frames / 200,
+          "S4b: %llu resets (>= %llu), each recovered within %llu <= 3 HELLO attempts",
+          (unsigned long long)(r.resets_dev + r.resets_host), (unsigned long long)(frames / 200),
           (unsigned long long)r.max_hello_tries);
     c = base(frames, 921600);
     c.stall_a = 10;
@@ -915,6 +940,11 @@ matrix(uint64_t frames)
     run(&c, &r);
     report("S9 everything", &c, &r);
     check_zeros("S9 all faults", &r);
+    CHECK(r.max_hello_tries <= 3 && r.max_recovery_ns <= 1000000000ull,
+          "S9 115200, all faults: %llu resets recovered within %llu <= 3 HELLO attempts and "
+          "%.1f <= 1000 ms",
+          (unsigned long long)(r.resets_dev + r.resets_host),
+          (unsigned long long)r.max_hello_tries, (double)r.max_recovery_ns / 1e6);
     return check_done();
 }
 
