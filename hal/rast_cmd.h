@@ -116,16 +116,29 @@ enum rast_attr { RAST_ATTR_R = 0, RAST_ATTR_G, RAST_ATTR_B, RAST_ATTR_Z, RAST_AT
 #define RAST_SPAN_FLAGS(f) ((uint32_t)(f) << 16)
 
 /*
- * PIXELS, RAST_PIXELS_HDR_WORDS + count words: raw colours for per-pixel shading kernels.
+ * PIXELS, header + count words: raw colours for per-pixel shading kernels.
  *   0      header
  *   1      x0 (15:0), y (31:16)
- *   2      count (15:0), bits 31:16 reserved (0)
- *   3..    one word per pixel, 0x00RRGGBB (packed 8-bit RGB; bits 31:24 ignored)
- * No z test. Leaving the framebuffer is error SPAN_OUTSIDE; pixels outside the scissor are skipped.
+ *   2      count (15:0), flags (31:16: ZTEST, ZWRITE as for SPAN, RAST_SPAN_FLAGS(f))
+ *   with ZTEST or ZWRITE (RAST_PIXELS_Z_WORDS more header words, since interface 1.1):
+ *   3      Z start: the Q24.7 depth plane value at pixel x0 (half an LSB included, as in TRI)
+ *   4      Z DX: its increment per pixel
+ *   then   one word per pixel, 0x00RRGGBB (packed 8-bit RGB; bits 31:24 ignored)
+ * Pixel x0 + i gets the depth clamp((Zstart + i * ZDX mod 2^32) >> 7, 0, 0xffffff), z-tested
+ * and written exactly like a TRI pixel (LESS, PERF_ZREJECT). Setup fills Zstart and ZDX from the
+ * triangle's own z plane, so a PIXELS pixel has bit for bit the depth the TRI of the same
+ * triangle would give it. Leaving the framebuffer is error SPAN_OUTSIDE; pixels outside the
+ * scissor are skipped; other flag bits are BAD_CONFIG.
  */
 #define RAST_PIXELS_XY        1
 #define RAST_PIXELS_COUNT     2
-#define RAST_PIXELS_HDR_WORDS 3
+#define RAST_PIXELS_HDR_WORDS 3 /* without z */
+#define RAST_PIXELS_ZS        3
+#define RAST_PIXELS_ZDX       4
+#define RAST_PIXELS_Z_WORDS   2
+/* Header words of a PIXELS command with draw flags f (RAST_DRAW_ZTEST/ZWRITE). */
+#define RAST_PIXELS_HDR_LEN(f) \
+    (RAST_PIXELS_HDR_WORDS + (((f) & (RAST_DRAW_ZTEST | RAST_DRAW_ZWRITE)) ? RAST_PIXELS_Z_WORDS : 0))
 #define RAST_PIXELS_MAX       (RAST_CMD_MAX_WORDS - RAST_PIXELS_HDR_WORDS)
 
 /*

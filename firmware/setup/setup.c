@@ -355,6 +355,27 @@ setup_span_next(struct setup_span_iter *it, struct setup_span *s)
     return false;
 }
 
+/*
+ * The depth plane as the device gets it (Q24.7, half an LSB added so its truncation rounds),
+ * kept in t so that TRI and z-tested PIXELS of one triangle carry bit-identical depths.
+ * Zero when the triangle has no z test or write (the device ignores depth then).
+ */
+static inline __attribute__((always_inline)) void
+zplane(struct setup_tri *t)
+{
+    const struct setup_vertex *const *v = t->v;
+    struct geom g;
+
+    if (t->zflags == 0 || t->bx0 >= t->bx1 || t->by0 >= t->by1) {
+        t->z = (struct setup_plane){0, 0, 0};
+        return;
+    }
+    geom_of(t, &g);
+    plane(&g, (int32_t)(v[0]->z & RAST_Z_MAX), (int32_t)(v[1]->z & RAST_Z_MAX),
+          (int32_t)(v[2]->z & RAST_Z_MAX), RAST_Z_FRAC, 0, &t->z);
+    t->z.at0 = (int32_t)((uint32_t)t->z.at0 + (1u << (RAST_Z_FRAC - 1)));
+}
+
 static inline __attribute__((always_inline)) int
 emit_tri(struct rast_dev *dev, const struct setup_tri *t)
 {
@@ -369,13 +390,7 @@ emit_tri(struct rast_dev *dev, const struct setup_tri *t)
     plane(&g, v0->r, v1->r, v2->r, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_R]);
     plane(&g, v0->g, v1->g, v2->g, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_G]);
     plane(&g, v0->b, v1->b, v2->b, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_B]);
-    if (t->zflags != 0) {
-        plane(&g, (int32_t)(v0->z & RAST_Z_MAX), (int32_t)(v1->z & RAST_Z_MAX),
-              (int32_t)(v2->z & RAST_Z_MAX), RAST_Z_FRAC, 0, &pl[RAST_ATTR_Z]);
-    } else {
-        /* No z test or write: the device ignores depth, so the plane is not computed. */
-        pl[RAST_ATTR_Z] = (struct setup_plane){0, 0, 0};
-    }
+    pl[RAST_ATTR_Z] = t->z; /* half an LSB already in (zplane) */
     err = rast_reserve(dev, RAST_TRI_WORDS, &w);
     if (err < 0) {
         return err;
@@ -397,7 +412,7 @@ emit_tri(struct rast_dev *dev, const struct setup_tri *t)
     w[RAST_TRI_VERT + 2] = RAST_PACK16(v2->x, v2->y);
     /* Colours Q8.16 and depth Q24.7, with half an LSB added so the device's truncation rounds. */
     for (int a = 0; a < RAST_ATTRS; a++) {
-        uint32_t half = a == RAST_ATTR_Z ? 1u << (RAST_Z_FRAC - 1) : 1u << (RAST_COLOR_FRAC - 1);
+        uint32_t half = a == RAST_ATTR_Z ? 0 : 1u << (RAST_COLOR_FRAC - 1);
 
         w[RAST_TRI_ATTR + 3 * a] = (uint32_t)pl[a].at0 + half;
         w[RAST_TRI_ATTR + 3 * a + 1] = (uint32_t)pl[a].dx;
@@ -410,7 +425,12 @@ emit_tri(struct rast_dev *dev, const struct setup_tri *t)
 int
 setup_triangle(struct setup_tri *t, const struct setup_vertex v[3], const struct setup_cfg *cfg)
 {
-    return triangle(t, v, cfg);
+    int err = triangle(t, v, cfg);
+
+    if (err == 0) {
+        zplane(t);
+    }
+    return err;
 }
 
 int
@@ -432,35 +452,56 @@ setup_draw(struct rast_dev *dev, const struct setup_vertex v[3], const struct se
     if (t.bx0 >= t.bx1 || t.by0 >= t.by1) {
         return SETUP_CULLED;
     }
+    zplane(&t);
     return emit_tri(dev, &t);
 }
 
 int
-setup_emit_pixels(struct rast_dev *dev, int y, int x0, int n, const uint8_t *rgb)
+setup_emit_pixels_tri(struct rast_dev *dev, const struct setup_tri *t, int y, int x0, int n,
+                      const uint8_t *rgb)
 {
-    uint32_t chunk_max = dev->ring_words / 2 - 1 - RAST_PIXELS_HDR_WORDS;
+    uint32_t zf = t != NULL ? t->zflags : 0;
+    uint32_t hdr = RAST_PIXELS_HDR_LEN(zf);
+    uint32_t chunk_max = dev->ring_words / 2 - 1 - hdr;
+    uint32_t zs = 0;
 
     if (n < 0 || y < 0 || (uint32_t)y >= dev->fb.height || x0 < 0 ||
         (uint32_t)x0 + (uint32_t)n > dev->fb.width) {
         return -EINVAL;
     }
+    if (zf != 0) {
+        /* the TRI's depth at (x0, y): the same wrapping plane arithmetic, so bit-identical */
+        zs = (uint32_t)setup_plane_at(&t->z, x0 - t->bx0, y - t->by0);
+    }
     while (n > 0) {
         uint32_t c = (uint32_t)n < chunk_max ? (uint32_t)n : chunk_max;
-        uint32_t *w;
-        int err = rast_reserve(dev, RAST_PIXELS_HDR_WORDS + c, &w);
+        uint32_t *w, *px;
+        int err = rast_reserve(dev, hdr + c, &w);
 
         if (err < 0) {
             return err;
         }
-        w[0] = RAST_CMD_HDR(RAST_OP_PIXELS, RAST_PIXELS_HDR_WORDS + c);
+        w[0] = RAST_CMD_HDR(RAST_OP_PIXELS, hdr + c);
         w[RAST_PIXELS_XY] = RAST_PACK16(x0, y);
-        w[RAST_PIXELS_COUNT] = c;
-        for (uint32_t i = 0; i < c; i++, rgb += 3) {
-            w[RAST_PIXELS_HDR_WORDS + i] = (uint32_t)rgb[0] << 16 | (uint32_t)rgb[1] << 8 | rgb[2];
+        w[RAST_PIXELS_COUNT] = c | RAST_SPAN_FLAGS(zf);
+        if (zf != 0) {
+            w[RAST_PIXELS_ZS] = zs;
+            w[RAST_PIXELS_ZDX] = (uint32_t)t->z.dx;
+            zs += c * (uint32_t)t->z.dx;
         }
-        rast_commit(dev, RAST_PIXELS_HDR_WORDS + c);
+        px = w + hdr;
+        for (uint32_t i = 0; i < c; i++, rgb += 3) {
+            px[i] = (uint32_t)rgb[0] << 16 | (uint32_t)rgb[1] << 8 | rgb[2];
+        }
+        rast_commit(dev, hdr + c);
         x0 += (int)c;
         n -= (int)c;
     }
     return 0;
+}
+
+int
+setup_emit_pixels(struct rast_dev *dev, int y, int x0, int n, const uint8_t *rgb)
+{
+    return setup_emit_pixels_tri(dev, NULL, y, x0, n, rgb);
 }

@@ -28,7 +28,7 @@
  *     while (setup_span_next(&it, &s)) {
  *         int32_t a = setup_plane_at(&nx, s.x0 - t.bx0, s.y - t.by0); // at the first centre
  *         for (int x = s.x0; x < s.x1; x++, a += nx.dx) ...  // shade, fill rgb[]
- *         setup_emit_pixels(dev, s.y, s.x0, s.x1 - s.x0, rgb); // or pack into your own buffer
+ *         setup_emit_pixels_tri(dev, &t, s.y, s.x0, s.x1 - s.x0, rgb); // z-tested like TRI
  *     }
  */
 #ifndef FIRMWARE_SETUP_SETUP_H
@@ -66,6 +66,17 @@ struct setup_cfg {
 };
 
 /*
+ * An affine attribute plane: value(i, j) = at0 + dx * (i - bx0) + dy * (j - by0), at pixel
+ * centres, in int32 with wrapping adds. The value is the vertex attribute scaled by 2^16
+ * (so 8-bit colours become Q8.16 and Q1.14 normals become Q1.30). Vertex values must satisfy
+ * |a| < 2^15. Rounding: dx, dy are within 1 LSB of the exact gradient; at0 is the rounded
+ * exact plane value at the centre of (bx0, by0), without any bias.
+ */
+struct setup_plane {
+    int32_t at0, dx, dy;
+};
+
+/*
  * A set-up triangle. Edge k runs from v[k] to v[k+1] after the orientation swap; its function,
  * in (1/16 px)^2, at the centre of pixel (i, j) is  c[k] + a[k] * (i - bx0) + b[k] * (j - by0),
  * and the pixel is covered iff that + bias[k] >= 0 for all k (bias = 0 on top/left edges, else
@@ -87,6 +98,9 @@ struct setup_tri {
     uint32_t rshift;
     uint32_t mode, zflags;
     uint32_t tl;                     /* RAST_DRAW_TL bits */
+    /* The depth plane as sent to the device (Q24.7 with half an LSB added; zero when zflags is
+     * 0): TRI and setup_emit_pixels_tri() both take it from here, so their depths are equal. */
+    struct setup_plane z;
 };
 
 /*
@@ -98,16 +112,6 @@ struct setup_tri {
 int setup_triangle(struct setup_tri *t, const struct setup_vertex v[3],
                    const struct setup_cfg *cfg) HAL_MUST_CHECK;
 
-/*
- * An affine attribute plane: value(i, j) = at0 + dx * (i - bx0) + dy * (j - by0), at pixel
- * centres, in int32 with wrapping adds. The value is the vertex attribute scaled by 2^16
- * (so 8-bit colours become Q8.16 and Q1.14 normals become Q1.30). Vertex values must satisfy
- * |a| < 2^15. Rounding: dx, dy are within 1 LSB of the exact gradient; at0 is the rounded
- * exact plane value at the centre of (bx0, by0), without any bias.
- */
-struct setup_plane {
-    int32_t at0, dx, dy;
-};
 
 /* The plane through the attribute values a0, a1, a2 at t->v[0..2] (in rasterizer order!). */
 void setup_plane(const struct setup_tri *t, int32_t a0, int32_t a1, int32_t a2,
@@ -170,5 +174,14 @@ int setup_draw(struct rast_dev *dev, const struct setup_vertex v[3],
  */
 int setup_emit_pixels(struct rast_dev *dev, int y, int x0, int n,
                       const uint8_t *rgb) HAL_MUST_CHECK;
+
+/*
+ * Same, z-tested like the TRI of t would be: when t->zflags has ZTEST/ZWRITE, each command
+ * carries t's depth plane at its first pixel and its x increment, so every pixel gets
+ * bit for bit the depth (and the LESS test and z write) the TRI gives it. Use it for runs of
+ * t's own coverage (setup_span_next). t == NULL: no z, as setup_emit_pixels().
+ */
+int setup_emit_pixels_tri(struct rast_dev *dev, const struct setup_tri *t, int y, int x0, int n,
+                          const uint8_t *rgb) HAL_MUST_CHECK;
 
 #endif /* FIRMWARE_SETUP_SETUP_H */

@@ -57,7 +57,7 @@ tri_emit_rgb(struct tri_job *j, const int32_t xy[3][2], const uint32_t z[3],
 int
 tri_emit_span(struct tri_job *j, int y, int x0, int w, const uint8_t *rgb)
 {
-    int err = setup_emit_pixels(j->dev, y, x0, w, rgb);
+    int err = setup_emit_pixels_tri(j->dev, j->t, y, x0, w, rgb);
 
     if (err == 0) {
         j->st->spans++;
@@ -152,6 +152,7 @@ tri_setup_planes(struct tri_job *j, struct setup_vertex sv[3], struct setup_tri 
     if (t->bx0 >= t->bx1 || t->by0 >= t->by1) {
         return 1;
     }
+    j->t = t;
     for (c = 0; c < 3; c++) {
         int32_t a[3];
 
@@ -332,6 +333,7 @@ shade_triangle(struct shade_ctx *ctx, const struct shade_material *mat,
     j.dev = dev;
     j.cfg = cfg;
     j.st = &ctx->last;
+    j.t = NULL;
     for (k = 0; k < 3; k++) {
         int32_t n[3] = {v[k].n[0], v[k].n[1], v[k].n[2]};
 

@@ -21,6 +21,7 @@ struct tri_job {
     const struct setup_cfg *cfg;
     struct shade_tri_stats *st;
     int adaptive; /* the plan chose the method: segments may still fall back to phong */
+    const struct setup_tri *t; /* set by tri_setup_planes: tri_emit_span z-tests with its plane */
 };
 
 /* Queue one TRI with the given (already lit) vertex colours at positions xy (Q12.4) and depth z

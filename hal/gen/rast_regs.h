@@ -16,7 +16,7 @@
 
 /* Interface version; the driver refuses another MAJOR (-EPROTO) */
 #define RAST_VERSION                      0x04u
-#define RAST_VERSION_RESET                0x00010000u
+#define RAST_VERSION_RESET                0x00010001u
 #define RAST_VERSION_MINOR                0x0000ffffu /* ro 15:0 */
 #define RAST_VERSION_MINOR_SHIFT          0
 #define RAST_VERSION_MAJOR                0xffff0000u /* ro 31:16 */

@@ -83,22 +83,31 @@ rast_draw_rgb(struct rast_draw *d, int x, int y, uint32_t rgb)
     d->pixels++;
 }
 
+int
+rast_draw_ztest(struct rast_draw *d, int x, int y, uint32_t zv)
+{
+    if (d->zb != NULL) {
+        uint32_t *zp = &d->zb[(uint32_t)y * d->width + (uint32_t)x];
+        uint32_t z = clamp_out(zv, RAST_Z_FRAC, RAST_Z_MAX);
+
+        if ((d->flags & RAST_DRAW_ZTEST) && !(z < (*zp & RAST_Z_MAX))) {
+            d->zrejected++;
+            return 0;
+        }
+        if (d->flags & RAST_DRAW_ZWRITE) {
+            *zp = z;
+        }
+    }
+    return 1;
+}
+
 void
 rast_draw_pixel(struct rast_draw *d, int x, int y, const uint32_t v[4])
 {
     uint32_t rgb;
 
-    if (d->zb != NULL) {
-        uint32_t *zp = &d->zb[(uint32_t)y * d->width + (uint32_t)x];
-        uint32_t z = clamp_out(v[RAST_ATTR_Z], RAST_Z_FRAC, RAST_Z_MAX);
-
-        if ((d->flags & RAST_DRAW_ZTEST) && !(z < (*zp & RAST_Z_MAX))) {
-            d->zrejected++;
-            return;
-        }
-        if (d->flags & RAST_DRAW_ZWRITE) {
-            *zp = z;
-        }
+    if (!rast_draw_ztest(d, x, y, v[RAST_ATTR_Z])) {
+        return;
     }
     rgb = clamp_out(v[RAST_ATTR_R], RAST_COLOR_FRAC, 255) << 16 |
           clamp_out(v[RAST_ATTR_G], RAST_COLOR_FRAC, 255) << 8 |

@@ -39,7 +39,11 @@ int rast_draw_begin(struct rast_model *m, struct rast_draw *d, uint32_t flags);
 /* Pixel (x, y), already known to be inside the clip, with attribute values v[R, G, B, Z]. */
 void rast_draw_pixel(struct rast_draw *d, int x, int y, const uint32_t v[4]);
 
-/* Colour pixel without z (PIXELS, CLEAR). */
+/* The z test and write of pixel (x, y) (inside the clip) for the plane value zv (Q24.7): 1 when
+ * the pixel is to be drawn (always without a z buffer), 0 when rejected (counted). */
+int rast_draw_ztest(struct rast_draw *d, int x, int y, uint32_t zv);
+
+/* Colour pixel after its z test (PIXELS) or without one (CLEAR). */
 void rast_draw_rgb(struct rast_draw *d, int x, int y, uint32_t rgb);
 
 /* Executes a TRI (words[RAST_TRI_WORDS]); returns its cycles or -error code. */

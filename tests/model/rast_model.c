@@ -219,29 +219,38 @@ exec_pixels(struct rast_model *m, const uint32_t *w, uint32_t len)
 {
     struct rast_draw d;
     int x0 = RAST_LO16(w[RAST_PIXELS_XY]), y = RAST_HI16(w[RAST_PIXELS_XY]);
-    uint32_t n = w[RAST_PIXELS_COUNT];
+    uint32_t n = w[RAST_PIXELS_COUNT] & 0xffffu;
+    uint32_t flags = w[RAST_PIXELS_COUNT] >> 16;
+    uint32_t hdr = RAST_PIXELS_HDR_LEN(flags);
     int err;
 
-    if (n > RAST_PIXELS_MAX || len != RAST_PIXELS_HDR_WORDS + n) {
+    if (len < hdr || len != hdr + n) {
         return -(int)RAST_STATUS_ERROR_BAD_LENGTH;
     }
-    err = rast_draw_begin(m, &d, 0);
+    err = rast_draw_begin(m, &d, flags);
     if (err < 0) {
         return err;
+    }
+    if ((flags & ~(RAST_DRAW_ZTEST | RAST_DRAW_ZWRITE)) != 0) {
+        return -(int)RAST_STATUS_ERROR_BAD_CONFIG;
     }
     if (!run_inside(&d, x0, y, (int)n)) {
         return -(int)RAST_STATUS_ERROR_SPAN_OUTSIDE;
     }
     for (uint32_t i = 0; i < n; i++) {
         int x = x0 + (int)i;
+        /* the TRI's plane arithmetic: wrapping int32 steps from the value at x0 */
+        uint32_t z = hdr > RAST_PIXELS_HDR_WORDS ? w[RAST_PIXELS_ZS] + i * w[RAST_PIXELS_ZDX] : 0;
 
-        if (x >= d.cx0 && x < d.cx1 && y >= d.cy0 && y < d.cy1) {
-            rast_draw_rgb(&d, x, y, w[RAST_PIXELS_HDR_WORDS + i]);
+        if (x >= d.cx0 && x < d.cx1 && y >= d.cy0 && y < d.cy1 && rast_draw_ztest(&d, x, y, z)) {
+            rast_draw_rgb(&d, x, y, w[hdr + i]);
         }
     }
     REG(m, PERF_PIXELS) += d.pixels;
-    /* Fetching the colours overlaps writing them: 1 px per cycle after the header. */
-    return cmd_cost(RAST_PIXELS_HDR_WORDS) + (uint64_t)(n > 0 ? n : 1);
+    REG(m, PERF_ZREJECT) += d.zrejected;
+    /* Fetching the colours overlaps writing them (and the z test, pipelined like SPAN's):
+     * 1 px per cycle after the header. */
+    return cmd_cost(hdr) + (uint64_t)(n > 0 ? n : 1);
 }
 
 static int64_t

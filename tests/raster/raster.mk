@@ -31,3 +31,7 @@ test_rast_target_SRC := tests/raster/test_target.c $(RAST_TEST_TGT_SRC)
 
 SCRIPT_TESTS += tests/raster/regs-check.sh tests/raster/crc-match.sh
 SCRIPT_TEST_DEPS += $(HOSTBUILD)/regmap $(HOSTBUILD)/rast_scene_host $(BUILD)/tests/test_rast_target.elf
+
+HOST_TESTS += test_rast_zpixels
+test_rast_zpixels_SRC    := tests/raster/test_zpixels.c $(RAST_TEST_HOST_SRC)
+test_rast_zpixels_CFLAGS := $(RAST_TEST_HOST_CFLAGS)
