@@ -187,9 +187,9 @@ void link_reset(struct link *l, uint8_t reason);
 /* Feed received wire bytes. Bounded work per byte. */
 void link_rx(struct link *l, const uint8_t *buf, size_t n, uint32_t now_us);
 
-/* The transport saw a line error (UART OE/FE/PE/BI or RX ring overflow) in the byte stream
- * just fed: the frame being received is dropped at its delimiter. ctr is the counter to bump
- * (or -1 for none); PROTOCOL.md's uart_* counters live in the UART driver. */
+/* The transport saw a line error (UART OE/FE/PE/BI or RX ring overflow) in the byte stream:
+ * the frame being received is dropped at its delimiter and counted as crc_err. The uart_*
+ * counters of PROTOCOL.md live in the UART driver. */
 void link_rx_mark_bad(struct link *l);
 
 /* Produce the next wire frame to send (COBS, delimiter included, and a leading 0x00 after

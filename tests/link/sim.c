@@ -25,7 +25,8 @@
  *
  * Usage: sim [--frames N] [--baud B] [--ber P] [--drop P] [--insert P] [--burst P] [--dup P]
  *            [--reorder P] [--trunc P] [--stall A:B] [--reset-dev A:B] [--reset-host A:B]
- *            [--tris N] [--rgb-every N] [--window W] [--seed S] [--matrix] [--quick]
+ *            [--tris N] [--rgb-every N] [--batch K] [--window W] [--seed S] [--matrix]
+ *            [--quick]
  * --matrix runs the acceptance matrix (make test; --quick for a smaller count) and prints one
  * check line per figure; otherwise one run is reported.
  */
@@ -59,6 +60,7 @@ struct sim_cfg {
     uint64_t frames;             /* host link frames to emit */
     uint32_t tris;               /* triangles per rendered frame */
     uint32_t rgb_every;          /* every n-th rendered frame uses RGB records (0: never) */
+    uint32_t batch;              /* fixed records per TRI_BATCH (0: link_batch_hint) */
     uint8_t window;
 };
 
@@ -575,6 +577,9 @@ host_step(uint64_t now)
                                          LINK_OVERHEAD + MSG_TRI_BATCH_HDR + 2);
             struct msg_tri_batch b;
 
+            if (cfg->batch != 0) {
+                k = cfg->batch < kmax ? cfg->batch : kmax;
+            }
             if (k > cfg->tris - host.next_index) {
                 k = cfg->tris - host.next_index;
             }
@@ -634,7 +639,7 @@ deliver(uint64_t now)
 static void
 run(const struct sim_cfg *c, struct sim_res *r)
 {
-    uint64_t now = 0, next_stall, next_rdev, next_rhost, emitted = 0;
+    uint64_t now = 0, next_stall, next_rdev, next_rhost, emitted = 0, time_limit;
     uint8_t w[LINK_MAX_WIRE + 8];
     int n;
 
@@ -669,6 +674,8 @@ run(const struct sim_cfg *c, struct sim_res *r)
             trace_to = (uint64_t)(b * 1e9);
         }
     }
+    /* Generous bound on simulated time: 100 maximal frame times per host frame, plus 60 s. */
+    time_limit = c->frames * 100u * LINK_MAX_WIRE * byte_ns + 60000000000ull;
     while (r->host_frames < c->frames) {
         uint32_t us = (uint32_t)(now / 1000);
 
@@ -733,7 +740,13 @@ run(const struct sim_cfg *c, struct sim_res *r)
                                         : now + 1000ull * app_next_timeout(&dev, us);
         }
         t_next = t < t_next ? t : t_next;
-        now = t_next > now ? t_next : now + 1000;
+        /* Nothing due before t_next; if something claims to be due now and did not act, step
+         * one byte time so the loop always advances. */
+        now = t_next > now ? t_next : now + byte_ns;
+        if (now > time_limit) {
+            r->stuck++; /* bounded: a run that stops making progress ends here */
+            break;
+        }
     }
     r->sim_ns = now;
     if (getenv("SIM_DEBUG") != NULL) {
@@ -828,8 +841,12 @@ matrix(uint64_t frames)
 #if LINK_WEAK_CHECK
     /* Positive control: a weak check must let corrupted frames through, and the oracle must
      * see them. */
+    /* Full 5-record frames (as PROTOCOL.md's CRC-16 measurement): the adaptive batch would
+     * shrink frames to one record at this BER and leave a weak check little to miss. */
     c = base(frames, 921600);
     c.ber = 1e-3;
+    c.batch = 5;
+    c.rgb_every = 0;
     run(&c, &r);
     report("S7 weak check", &c, &r);
     CHECK(r.undetected > 0, "S7 positive control (LINK_WEAK_CHECK=%d): undetected corrupted "
@@ -1012,6 +1029,8 @@ main(int argc, char **argv)
             parse_pair(v, &c.rhost_a, &c.rhost_b);
         } else if (strcmp(a, "--tris") == 0) {
             c.tris = (uint32_t)strtoul(v, NULL, 0);
+        } else if (strcmp(a, "--batch") == 0) {
+            c.batch = (uint32_t)strtoul(v, NULL, 0);
         } else if (strcmp(a, "--rgb-every") == 0) {
             c.rgb_every = (uint32_t)strtoul(v, NULL, 0);
         } else if (strcmp(a, "--window") == 0) {
