@@ -15,6 +15,7 @@
  * goes to stderr. Every wait is bounded by poll(); nothing blocks.
  */
 #include <errno.h>
+#include <fcntl.h>
 #include <netdb.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
@@ -182,6 +183,15 @@ report(const struct dir *d)
             (unsigned long long)s->burst_bytes, (unsigned long long)s->stalls);
 }
 
+/* 1 when the peer closed its side (end of stream waiting), without consuming any data. */
+static int
+peer_gone(int fd)
+{
+    uint8_t b;
+
+    return recv(fd, &b, 1, MSG_PEEK | MSG_DONTWAIT) == 0;
+}
+
 /* Relays one client until either side closes (queued bytes toward a live side are flushed). */
 static void
 relay(struct dir *up, struct dir *down)
@@ -201,6 +211,14 @@ relay(struct dir *up, struct dir *down)
         p[1].events = (short)(in_down | (up->qlen ? POLLOUT : 0));
         if (poll(p, 2, timeout) < 0 && errno != EINTR) {
             break;
+        }
+        /* A full queue stops reading, which must not hide the end of the stream: a peer that
+         * left while its receiver was stalled would keep the relay alive for ever. */
+        if (!in_up && peer_gone(up->from)) {
+            open_up = 0;
+        }
+        if (!in_down && peer_gone(down->from)) {
+            open_down = 0;
         }
         if ((p[0].revents & (POLLIN | POLLHUP | POLLERR)) && pull(up) < 0) {
             open_up = 0;
@@ -313,6 +331,9 @@ main(int argc, char **argv)
             }
             continue;
         }
+        /* Non-blocking: a receiver that stops reading must never block the relay. */
+        fcntl(c, F_SETFL, fcntl(c, F_GETFL) | O_NONBLOCK);
+        fcntl(t, F_SETFL, fcntl(t, F_GETFL) | O_NONBLOCK);
         memset(&up, 0, sizeof(up));
         memset(&down, 0, sizeof(down));
         up.name = "up (client to target)";

@@ -15,3 +15,8 @@ HOST_TESTS += test_proxy
 test_proxy_SRC    := tests/faultproxy/test_proxy.c
 test_proxy_CFLAGS := $(HOST_SAN)
 SCRIPT_TEST_DEPS  += $(HOSTBUILD)/faultproxy
+
+# End to end: QEMU + firmware, tristream on a clean link and through the proxy (skipped, and
+# not counted as passed, while `tristream render --port tcp:` cannot render at all).
+SCRIPT_TESTS     += tests/faultproxy/e2e.sh
+SCRIPT_TEST_DEPS += $(HOSTBUILD)/tristream $(BUILD)/firmware.elf

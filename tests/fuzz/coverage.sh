@@ -26,20 +26,27 @@ for h in $FUZZ_HARNESSES; do
     "$PROFDATA" merge -sparse "$out/$h.profraw" -o "$out/$h.profdata"
     objs+=("$HOSTBUILD/fuzz/cov_$h")
 done
+# The code each harness is there to test (the rest it links is reported by its own harness).
+target_of() {
+    case $1 in
+        link_rx|host_replies) echo firmware/link/ ;;
+        dev_cmds) echo firmware/app/ firmware/link/ ;;
+        model_ring) echo tests/model/ ;;
+        trifile) echo host-tools/tristream/trifile.c ;;
+        mesh) echo host-tools/tristream/mesh.c ;;
+        *) echo . ;;
+    esac
+}
 {
+    link=()
     for h in $FUZZ_HARNESSES; do
         echo "== $h ($(grep -c '^ok ' "$out/$h.log") inputs)"
         "$COV" report "$HOSTBUILD/fuzz/cov_$h" -instr-profile="$out/$h.profdata" \
-            -ignore-filename-regex='tests/fuzz/|/usr/' | sed -n '1,2p;/^TOTAL/p;/\.c /p' | \
-            grep -v '^-' || true
+            $(target_of "$h") | grep -vE '^-|^Files which|^$|\.h ' || true
+        case " $(target_of "$h") " in *" firmware/link/ "*) link+=("$h") ;; esac
     done
-    # The framing and link code over every link harness: one merged profile, one binary per
-    # harness as an object of the same report.
-    link=()
-    for h in $FUZZ_HARNESSES; do
-        grep -q 'firmware/link/link.c' < <("$COV" report "$HOSTBUILD/fuzz/cov_$h" \
-            -instr-profile="$out/$h.profdata" 2>/dev/null) && link+=("$h")
-    done
+    # The framing and link code over every harness that targets it: one merged profile, one
+    # binary per harness as an object of the same report.
     if [ ${#link[@]} -gt 0 ]; then
         "$PROFDATA" merge -sparse $(printf "$out/%s.profdata " "${link[@]}") -o "$out/link.profdata"
         args=("$HOSTBUILD/fuzz/cov_${link[0]}")
@@ -47,6 +54,7 @@ done
             args+=(-object "$HOSTBUILD/fuzz/cov_$h")
         done
         echo "== firmware/link over ${link[*]}"
-        "$COV" report "${args[@]}" -instr-profile="$out/link.profdata" firmware/link/ | grep -v '^-'
+        "$COV" report "${args[@]}" -instr-profile="$out/link.profdata" firmware/link/ | \
+            grep -vE '^-|^Files which|^$|\.h '
     fi
 } | tee "$O/fuzz/coverage.txt"
