@@ -21,6 +21,23 @@
 
 #include "hal/rast.h"
 
+#define RAST_Z_HALF (1u << (RAST_Z_FRAC - 1)) /* half an LSB of Q24.7: truncation rounds */
+
+/* floor(m * u / 2^32) for signed m, unsigned u: one mulhsu on rv32 */
+static inline int32_t
+mulhsu32(int32_t m, uint32_t u)
+{
+#if defined(__riscv) && __riscv_xlen == 32
+    int32_t h;
+
+    /* GCC does not find mulhsu in the C below (it builds the whole 64-bit product) */
+    __asm__("mulhsu %0, %1, %2" : "=r"(h) : "r"(m), "r"(u));
+    return h;
+#else
+    return (int32_t)(((int64_t)m * (int64_t)(uint64_t)u) >> 32);
+#endif
+}
+
 /* (n * recip + round) >> sh, modulo 2^32, for any int64 n (96-bit intermediate). */
 static int32_t
 mul_recip_wide(int64_t n, uint32_t recip, unsigned sh)
@@ -65,6 +82,28 @@ recip32(uint32_t d32)
 static inline int32_t
 grad(int64_t n, uint32_t recip, unsigned sh, int *wrapped)
 {
+#ifndef SETUP_WIDE_ONLY
+    /*
+     * 32-bit fast paths, bit-identical to the 64-bit floor below (tests/raster/setup32.sh
+     * compares the commands of both builds on 20000 triangles, H3 range limits included).
+     * mulhsu(m, recip) = floor(m * recip / 2^32) exactly (signed m, unsigned recip), so:
+     *   sh >= 32: floor(floor(n recip / 2^32) / 2^(sh-32)) = floor(n recip / 2^sh), and
+     *             |result| < 2^31 * 2^32 / 2^32: it fits int32, as the 64-bit path finds too;
+     *   sh < 32:  with s = 32 - sh and n * 2^s still an int32 (n >> (31 - s) is 0 or -1),
+     *             mulhsu(n 2^s, recip) = floor(n recip 2^s / 2^32) = floor(n recip / 2^sh),
+     *             again within int32. Otherwise (a numerator too wide) the 64-bit path runs.
+     */
+    if (n == (int32_t)n) {
+        int32_t n32 = (int32_t)n;
+
+        if (sh >= 32) {
+            return mulhsu32(n32, recip) >> (sh - 32);
+        }
+        if ((uint32_t)((n32 >> (sh - 1)) + 1) <= 1u) {
+            return mulhsu32((int32_t)((uint32_t)n32 << (32 - sh)), recip);
+        }
+    }
+#endif
     if (n == (int32_t)n) {
         int64_t g = ((int64_t)(int32_t)n * (int64_t)recip) >> sh; /* floor: <= 1 LSB low */
 
@@ -356,24 +395,18 @@ setup_span_next(struct setup_span_iter *it, struct setup_span *s)
 }
 
 /*
- * The depth plane as the device gets it (Q24.7, half an LSB added so its truncation rounds),
- * kept in t so that TRI and z-tested PIXELS of one triangle carry bit-identical depths.
- * Zero when the triangle has no z test or write (the device ignores depth then).
+ * The depth plane as the device gets it (Q24.7, half an LSB added so its truncation rounds).
+ * setup_triangle() keeps it in t->z for setup_emit_pixels_tri(), the TRI writer computes it
+ * again: one function, so TRI and z-tested PIXELS of a triangle carry bit-identical depths.
  */
 static inline __attribute__((always_inline)) void
-zplane(struct setup_tri *t)
+zplane(const struct setup_tri *t, const struct geom *g, struct setup_plane *z)
 {
     const struct setup_vertex *const *v = t->v;
-    struct geom g;
 
-    if (t->zflags == 0 || t->bx0 >= t->bx1 || t->by0 >= t->by1) {
-        t->z = (struct setup_plane){0, 0, 0};
-        return;
-    }
-    geom_of(t, &g);
-    plane(&g, (int32_t)(v[0]->z & RAST_Z_MAX), (int32_t)(v[1]->z & RAST_Z_MAX),
-          (int32_t)(v[2]->z & RAST_Z_MAX), RAST_Z_FRAC, 0, &t->z);
-    t->z.at0 = (int32_t)((uint32_t)t->z.at0 + (1u << (RAST_Z_FRAC - 1)));
+    plane(g, (int32_t)(v[0]->z & RAST_Z_MAX), (int32_t)(v[1]->z & RAST_Z_MAX),
+          (int32_t)(v[2]->z & RAST_Z_MAX), RAST_Z_FRAC, 0, z);
+    z->at0 = (int32_t)((uint32_t)z->at0 + RAST_Z_HALF);
 }
 
 static inline __attribute__((always_inline)) int
@@ -390,7 +423,15 @@ emit_tri(struct rast_dev *dev, const struct setup_tri *t)
     plane(&g, v0->r, v1->r, v2->r, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_R]);
     plane(&g, v0->g, v1->g, v2->g, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_G]);
     plane(&g, v0->b, v1->b, v2->b, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_B]);
-    pl[RAST_ATTR_Z] = t->z; /* half an LSB already in (zplane) */
+    if (t->zflags != 0) {
+        /* recomputed rather than read from t->z (cheaper here, measured): zplane() without
+         * its half LSB, which the loop below adds, so the same bits */
+        plane(&g, (int32_t)(v0->z & RAST_Z_MAX), (int32_t)(v1->z & RAST_Z_MAX),
+              (int32_t)(v2->z & RAST_Z_MAX), RAST_Z_FRAC, 0, &pl[RAST_ATTR_Z]);
+    } else {
+        /* No z test or write: the device ignores depth, so the plane is not computed. */
+        pl[RAST_ATTR_Z] = (struct setup_plane){0, 0, 0};
+    }
     err = rast_reserve(dev, RAST_TRI_WORDS, &w);
     if (err < 0) {
         return err;
@@ -412,7 +453,7 @@ emit_tri(struct rast_dev *dev, const struct setup_tri *t)
     w[RAST_TRI_VERT + 2] = RAST_PACK16(v2->x, v2->y);
     /* Colours Q8.16 and depth Q24.7, with half an LSB added so the device's truncation rounds. */
     for (int a = 0; a < RAST_ATTRS; a++) {
-        uint32_t half = a == RAST_ATTR_Z ? 0 : 1u << (RAST_COLOR_FRAC - 1);
+        uint32_t half = a == RAST_ATTR_Z ? RAST_Z_HALF : 1u << (RAST_COLOR_FRAC - 1);
 
         w[RAST_TRI_ATTR + 3 * a] = (uint32_t)pl[a].at0 + half;
         w[RAST_TRI_ATTR + 3 * a + 1] = (uint32_t)pl[a].dx;
@@ -427,8 +468,12 @@ setup_triangle(struct setup_tri *t, const struct setup_vertex v[3], const struct
 {
     int err = triangle(t, v, cfg);
 
-    if (err == 0) {
-        zplane(t);
+    t->z = (struct setup_plane){0, 0, 0};
+    if (err == 0 && t->zflags != 0 && t->bx0 < t->bx1 && t->by0 < t->by1) {
+        struct geom g;
+
+        geom_of(t, &g);
+        zplane(t, &g, &t->z);
     }
     return err;
 }
@@ -452,7 +497,6 @@ setup_draw(struct rast_dev *dev, const struct setup_vertex v[3], const struct se
     if (t.bx0 >= t.bx1 || t.by0 >= t.by1) {
         return SETUP_CULLED;
     }
-    zplane(&t);
     return emit_tri(dev, &t);
 }
 

@@ -35,3 +35,12 @@ SCRIPT_TEST_DEPS += $(HOSTBUILD)/regmap $(HOSTBUILD)/rast_scene_host $(BUILD)/te
 HOST_TESTS += test_rast_zpixels
 test_rast_zpixels_SRC    := tests/raster/test_zpixels.c $(RAST_TEST_HOST_SRC)
 test_rast_zpixels_CFLAGS := $(RAST_TEST_HOST_CFLAGS)
+
+# setup's 32-bit fast paths against its 64-bit reference paths (same program, two builds).
+HOST_PROGS += rast_setup_dump rast_setup_dump_wide
+rast_setup_dump_SRC         := tests/raster/setup_dump.c $(RAST_TEST_HOST_SRC)
+rast_setup_dump_CFLAGS      := $(RAST_HOST_CFLAGS)
+rast_setup_dump_wide_SRC    := tests/raster/setup_dump.c $(RAST_TEST_HOST_SRC)
+rast_setup_dump_wide_CFLAGS := $(RAST_HOST_CFLAGS) -DSETUP_WIDE_ONLY
+SCRIPT_TESTS += tests/raster/setup32.sh
+SCRIPT_TEST_DEPS += $(HOSTBUILD)/rast_setup_dump $(HOSTBUILD)/rast_setup_dump_wide

@@ -68,12 +68,36 @@ measure_setup(struct rtest *r)
     mesh = setup_cost(r, v, &drawn);
     printf("setup_draw(), z buffer on, smooth (mesh-like) depth: %u instructions per triangle\n",
            (unsigned)mesh);
+    {
+        /* Attribution: the same work split at the setup_tri (setup_triangle() now includes
+         * the depth plane; setup_emit_tri() the colour planes and the TRI words). */
+        static struct setup_tri ts[SETUP_TRIS];
+        uint64_t b0, b1, b2;
+        int ok = 0;
+
+        b0 = timer_instret64();
+        for (int i = 0; i < SETUP_TRIS; i++) {
+            ok += setup_triangle(&ts[i], v[i], &r->cfg) == 0;
+        }
+        b1 = timer_instret64();
+        for (int i = 0; i < SETUP_TRIS; i++) {
+            if (ts[i].bx0 < ts[i].bx1 && ts[i].by0 < ts[i].by1) {
+                ok += setup_emit_tri(&r->dev, &ts[i]) == 0;
+            }
+        }
+        b2 = timer_instret64();
+        printf("split, mesh-like depth, z on: setup_triangle() %u + setup_emit_tri() %u "
+               "instructions per triangle (%d ok)\n", (unsigned)((b1 - b0) / SETUP_TRIS),
+               (unsigned)((b2 - b1) / SETUP_TRIS), ok);
+        CHECK(rast_finish(&r->dev) == 0, "split: rendered");
+    }
     r->cfg.zflags = 0;
     printf("setup_draw(), no z buffer (colour planes only): %u instructions per triangle\n",
            (unsigned)setup_cost(r, v, &drawn));
-    CHECK(drawn > SETUP_TRIS / 2 && mesh > 50 && mesh <= 800 && worst <= 900,
+    /* 716 / 740 before the 32-bit gradient paths (mulhsu), 670 / 695 with them */
+    CHECK(drawn > SETUP_TRIS / 2 && mesh > 50 && mesh <= 700 && worst <= 730,
           "setup: %u (mesh-like depth) / %u (random depth) instructions per Gouraud triangle "
-          "(regression bounds 800 / 900; the goal of 300 is not met)", (unsigned)mesh,
+          "(regression bounds 700 / 730; the goal of 300 is not met)", (unsigned)mesh,
           (unsigned)worst);
 }
 
