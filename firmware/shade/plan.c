@@ -11,15 +11,21 @@
  * The choice (the goal is <= 1 level against the reference at the lowest cost):
  *   - normal spread > 90 degrees (some N_i.N_j < 0): the cone tests' assumptions fail (H11) and
  *     Gouraud's error is unbounded: phong;
- *   - no highlight and the Gouraud diffuse error bound C kd psi_max^2 / 8 <= 2 delta: gouraud
- *     (the rasterizer interpolates; no CPU per pixel);
- *   - otherwise segments (METHODS 8, bound-driven to delta), which shades the highlight exactly
- *     enough and falls back to long linear segments where the bound allows; when the bound
- *     leaves segments of 1-2 px (m < 2) the triangle driver uses phong instead (cheaper).
- * MEASURED (tests/shade/test_tri.c): max abs error 0.81 / 0.59 / 0.64 levels at
- * n = 10 / 100 / 1000, peak loss at n = 1000 <= 0.46 level.
+ *   - no highlight, no terminator (vertex N.L of one sign) and the Gouraud diffuse error bound
+ *     C kd psi_max^2 / 8 <= delta: gouraud (the rasterizer interpolates; no CPU per pixel);
+ *   - otherwise segments as a bound-driven tree (segments.c span_segments_tree: each node's
+ *     own arc bounds its error, so only the highlight's and the terminator's pixels go short;
+ *     4-px nodes that still fail go per pixel through the phong kernel); spans under 5 px: phong.
+ * MEASURED (make bench, see README.md): before these rules (2 delta Gouraud bound, no
+ * terminator test, one m per triangle) 5.98 levels max error (torus: Gouraud across the
+ * terminator); now 1.06 on the worst scene; tests/shade/test_tri.c bounds it at 1.0 on its set.
  */
 #include "firmware/shade/tri.h"
+
+/* Share of delta (/256) left to Gouraud's curvature error (see plan_choose). */
+#ifndef PLAN_GOURAUD_SHARE
+#define PLAN_GOURAUD_SHARE 256
+#endif
 
 static int64_t
 dot60(const int32_t p[3], const int32_t q[3])
@@ -152,11 +158,30 @@ plan_choose(const struct tri_job *j)
     if (plan_highlight_tests(j->nu, j->env.lt->h, m->cap_lambda) != 0) {
         return SHADE_SEGMENTS;
     }
-    /* Gouraud diffuse error <= C kd psi^2 / 8, psi^2 ~ 2 (1 - cos psi); levels Q.16 */
+    /* The terminator inside (vertex N.L of both signs): max(0, N.L) has a kink there that
+     * Gouraud cuts linearly (up to C kd min(d+, -d-) ~ 6 levels on the torus): segments, whose
+     * tree shades terminator nodes per pixel. */
+    {
+        int pos = 0;
+        int neg = 0;
+
+        for (k = 0; k < 3; k++) {
+            q2_30_t d = q30_dot3(j->nu[k], j->env.lt->l);
+
+            pos |= d > 0;
+            neg |= d <= 0;
+        }
+        if (pos && neg) {
+            return SHADE_SEGMENTS;
+        }
+    }
+    /* Gouraud diffuse error <= C kd psi^2 / 8, psi^2 ~ 2 (1 - cos psi); levels Q.16. The
+     * rasterizer interpolates 8-bit vertex colours (0.5 level) and rounds its output (0.5
+     * level), so the curvature gets only PLAN_GOURAUD_SHARE of delta. */
     dmax = m->dif[0] > m->dif[1] ? m->dif[0] : m->dif[1];
     dmax = dmax > m->dif[2] ? dmax : m->dif[2];
     err = (((int64_t)(dmax >> 7) * (2 * (Q30_ONE - cmin))) >> 30) / 8;
-    if (err <= 2 * (int64_t)j->env.delta) {
+    if (err <= ((int64_t)j->env.delta * PLAN_GOURAUD_SHARE) >> 8) {
         return SHADE_GOURAUD;
     }
     return SHADE_SEGMENTS;

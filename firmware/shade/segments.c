@@ -209,3 +209,188 @@ span_segments_fixed(struct shade_env *env, const struct shade_span_in *s, int m_
     }
     span_put(rgb + 3 * (w - 1), cur);
 }
+
+/*
+ * Bound-driven segment tree (the adaptive plan's kernel): a node of 2^l pixels whose two ends
+ * are evaluated exactly is filled linearly when the METHODS 8 bound holds on that node's own
+ * arc, else split at its middle (whose evaluation both halves reuse: no evaluation is wasted).
+ * The bound is split into two sufficient halves, 4^l omega^2 C kd <= 4 delta (a maximum level
+ * per triangle) and 4^l omega^2 255 ks n R^n <= 4 delta with R the maximum of N.H over the
+ * node's arc, tested in the log domain: (n/2) (-log2 R^2) >= K + 2l, K per triangle. Nodes that
+ * still fail at 4 px, and nodes holding the terminator (H18), are shaded per pixel by the phong
+ * kernel (cheaper than 1-px segments of exact evaluations).
+ */
+
+/* log2(v), v > 0, in Q.27 (via the -log2 table on the mantissa in [1/2, 1)). */
+static int64_t
+log2_q27(uint64_t v)
+{
+    int k = log2_floor64(v) + 1; /* v / 2^k in [1/2, 1) */
+    q2_30_t x = (q2_30_t)(k >= 30 ? v >> (k - 30) : v << (30 - k));
+
+    return ((int64_t)k << 27) - (int64_t)fx_neglog2_q30(x);
+}
+
+/* Margin for the table logs (the bound is not tight to 2^-8 in log2 anyway). */
+#define SEG_LOG_MARGIN ((int64_t)1 << 19)
+#define SEG_PHONG_L 2 /* nodes failing at 2^SEG_PHONG_L px go per pixel */
+
+void
+span_segments_bound(const struct shade_env *env, const q2_30_t dn[3], struct seg_bound *b)
+{
+    const struct shade_material *m = env->m;
+    uint64_t om2 = (uint64_t)dot64(dn, dn);
+    uint32_t dmax = m->dif[0] > m->dif[1] ? m->dif[0] : m->dif[1];
+    uint64_t ckd = (dmax > m->dif[2] ? dmax : m->dif[2]) >> 7; /* Q.16 levels */
+    uint64_t sn = ((((uint64_t)m->spec >> 7) * ((uint64_t)m->p.n >> 8)) >> 8); /* Q.16 */
+    int64_t l4d = log2_q27(4 * (uint64_t)(env->delta > 0 ? env->delta : 1));
+    int64_t lom;
+
+    om2 += om2 / 4; /* |N| < 1 inside the triangle: omega = |dN/dx| / |N| (H16 margin) */
+    b->lmax = SHADE_SEG_M_MAX;
+    b->spec = m->p.ks != 0 && sn != 0;
+    b->k = INT64_MIN / 2;
+    if (om2 == 0) {
+        return;
+    }
+    lom = log2_q27(om2) - ((int64_t)60 << 27);
+    if (ckd != 0) {
+        /* 2l <= log2(4 delta) - log2(omega^2) - log2(C kd) */
+        int64_t r = l4d - lom - log2_q27(ckd) - SEG_LOG_MARGIN;
+        int64_t l = r < 0 ? -1 : (r >> 27) / 2;
+
+        b->lmax = l < 0 ? 0 : (l > SHADE_SEG_M_MAX ? SHADE_SEG_M_MAX : (int)l);
+    }
+    if (b->spec) {
+        b->k = lom + log2_q27(sn) - l4d + SEG_LOG_MARGIN;
+    }
+}
+
+/* One exactly evaluated node end. */
+struct seg_end {
+    int j;
+    int32_t n[3];  /* unit normal, Q2.30 */
+    q8_16_t v[3];  /* shaded value */
+    q2_30_t d;     /* N.L */
+    q2_30_t h;     /* N.H */
+};
+
+static void
+seg_eval(struct shade_env *env, const struct shade_span_in *s, int j, struct seg_end *e)
+{
+    e->j = j;
+    span_unit_normal(s, j, e->n);
+    e->d = shade_eval_unit(env, e->n, e->v);
+    e->h = q30_dot3(e->n, env->lt->h);
+}
+
+/* Does the specular half of the bound hold for a node of 2^l px between p and q? */
+static int
+seg_spec_ok(const struct shade_env *env, const struct seg_bound *b, const struct seg_end *p,
+            const struct seg_end *q, int l)
+{
+    int64_t a = p->h;
+    int64_t bb = q->h;
+    int64_t need = b->k + ((int64_t)(2 * l) << 27);
+    int64_t c;
+    int64_t lr2; /* -log2 R^2, Q.27 */
+
+    if (!b->spec || need <= 0) {
+        return 1;
+    }
+    c = q30_dot3(p->n, q->n);
+    if (bb - ((a * c) >> 30) > 0 && a - ((bb * c) >> 30) > 0 && Q30_ONE - c > (1 << 12)) {
+        /* interior maximum: R^2 = (a^2 + b^2 - 2abc) / (1 - c^2) */
+        int64_t num = (a * a + bb * bb - 2 * ((a * bb) >> 30) * c) >> 30;
+        int64_t den = Q30_ONE - ((c * c) >> 30);
+
+        if (num <= 0) {
+            return 1;
+        }
+        lr2 = (int64_t)fx_neglog2_q30((q2_30_t)(num > Q30_ONE ? Q30_ONE : num)) -
+              (int64_t)fx_neglog2_q30((q2_30_t)den);
+    } else {
+        int64_t r = a > bb ? a : bb;
+
+        if (r <= 0) {
+            return 1; /* N.H <= 0 on the whole arc: no specular term */
+        }
+        lr2 = 2 * (int64_t)fx_neglog2_q30((q2_30_t)(r > Q30_ONE ? Q30_ONE : r));
+    }
+    if (lr2 <= 0) {
+        return 0;
+    }
+    {
+        /* |d^2/dalpha^2 cos^n alpha| = n cos^(n-2) |n sin^2 - 1| <= n R^(n-2) max(1, n (1 - R^2))
+         * for R = cos alpha at the node's closest point (its decreasing envelope beyond the
+         * inflection; near the peak the max, n, is taken where R^n ~ 1) */
+        int64_t n16 = env->m->p.n;
+        int64_t lhs = ((n16 - (2 << 16)) * lr2) >> 17;
+        uint64_t x = (uint64_t)(Q30_ONE - fx_exp2neg_q30((uint32_t)(lr2 > ((int64_t)31 << 27) ? (int64_t)31 << 27 : lr2)));
+        uint64_t nx = (x * (uint64_t)n16) >> 16; /* n (1 - R^2), Q.30 */
+
+        if (nx > (uint64_t)Q30_ONE) {
+            lhs -= log2_q27(nx) - ((int64_t)30 << 27);
+        }
+        return lhs >= need;
+    }
+}
+
+/* Pixels [p->j, p->j + 2^l) per pixel (phong kernel) or linearly from p to q. */
+static void
+seg_fill(struct shade_env *env, const struct shade_span_in *s, const struct seg_end *p,
+         const struct seg_end *q, int l, int exact, uint8_t *rgb)
+{
+    if (exact) {
+        struct shade_span_in sub;
+        int c;
+
+        sub.w = 1 << l;
+        for (c = 0; c < 3; c++) {
+            sub.n0[c] = q_add_wrap(s->n0[c], (int32_t)((uint32_t)s->dn[c] * (uint32_t)p->j));
+            sub.dn[c] = s->dn[c];
+        }
+        span_phong(env, &sub, rgb + 3 * p->j);
+    } else {
+        lerp_fill(p->v, q->v, l, rgb + 3 * p->j);
+    }
+}
+
+void
+span_segments_tree(struct shade_env *env, const struct shade_span_in *s,
+                   const struct seg_bound *b, uint8_t *rgb)
+{
+    struct seg_end cur;
+    struct seg_end stk[SHADE_SEG_M_MAX + 2]; /* pending right ends, nearest on top */
+    int sp = 0;
+    int w = s->w;
+
+    seg_eval(env, s, 0, &cur);
+    while (cur.j < w - 1) {
+        struct seg_end *q;
+        int l;
+        int len;
+
+        if (sp == 0) {
+            l = b->lmax;
+            while ((1 << l) > w - 1 - cur.j) {
+                l--;
+            }
+            seg_eval(env, s, cur.j + (1 << l), &stk[sp++]);
+        }
+        q = &stk[sp - 1];
+        len = q->j - cur.j;
+        l = log2_floor64((uint64_t)len);
+        if (l > 0 && ((cur.d > 0) == (q->d > 0)) && seg_spec_ok(env, b, &cur, q, l)) {
+            seg_fill(env, s, &cur, q, l, 0, rgb);
+        } else if (l > SEG_PHONG_L) {
+            seg_eval(env, s, cur.j + len / 2, &stk[sp++]);
+            continue;
+        } else {
+            seg_fill(env, s, &cur, q, l, l > 0, rgb);
+        }
+        cur = *q;
+        sp--;
+    }
+    span_put(rgb + 3 * (w - 1), cur.v);
+}

@@ -164,19 +164,9 @@ tri_setup_planes(struct tri_job *j, struct setup_vertex sv[3], struct setup_tri 
     return 0;
 }
 
-/*
- * Adaptive only: is this span cheaper with the phong baseline than with segments of 2^m px?
- * Both keep the adaptive error bound; the costs are rv32 instruction counts measured by
- * tests/shade/test_target.c: an exact evaluation ~350, the segments fill ~47 per pixel, phong
- * ~145 per pixel plus ~150 per span. Short spans need the two end evaluations anyway.
- */
-static int
-seg_cheaper_as_phong(int w, int m)
-{
-    int evals = ((w - 1) + (1 << m) - 1) / (1 << m) + 1;
-
-    return 145 * w + 150 < 350 * evals + 47 * w;
-}
+/* Adaptive only: spans this short cost less per pixel (phong: ~145 instructions per pixel plus
+ * ~150 per span on rv32, test_shade_target) than the tree's two end evaluations (~350 each). */
+#define SHADE_TREE_MIN_W 5
 
 /* The CPU span loop shared by gouraud-sw and the per-pixel kernels. */
 static int
@@ -189,6 +179,7 @@ draw_spans(struct tri_job *j, enum shade_method m)
     struct setup_span sp;
     uint8_t lit_rgb[3][3];
     int seg_m = -1;
+    struct seg_bound tree;
     int err;
     int k;
     int c;
@@ -206,7 +197,9 @@ draw_spans(struct tri_job *j, enum shade_method m)
     if (err != 0) {
         return err > 0 ? 0 : err;
     }
-    if (m == SHADE_SEGMENTS) {
+    if (m == SHADE_SEGMENTS && j->adaptive) {
+        span_segments_bound(&j->env, (q2_30_t[3]){pl[0].dx, pl[1].dx, pl[2].dx}, &tree);
+    } else if (m == SHADE_SEGMENTS) {
         /* one segment length for the whole triangle: omega from the x-gradient of the normal
          * plane, R = 1 if the highlight cap touches the triangle, else the vertices' max N.H */
         q2_30_t r2 = 0;
@@ -221,12 +214,6 @@ draw_spans(struct tri_job *j, enum shade_method m)
             }
         }
         seg_m = span_segments_m(&j->env, (q2_30_t[3]){pl[0].dx, pl[1].dx, pl[2].dx}, r2);
-        if (j->adaptive && seg_m < 2) {
-            /* segments of 1-2 px are all exact evaluations (~350 instructions each on rv32):
-             * the per-pixel phong baseline is then cheaper at the same accuracy */
-            m = SHADE_PHONG;
-            j->st->method = SHADE_PHONG;
-        }
     }
     j->st->pieces = 1;
     setup_span_begin(&it, &t);
@@ -263,8 +250,10 @@ draw_spans(struct tri_job *j, enum shade_method m)
                     span_slerp(&j->env, &s, line_rgb);
                     break;
                 case SHADE_SEGMENTS:
-                    if (j->adaptive && seg_cheaper_as_phong(w, seg_m)) {
+                    if (j->adaptive && w < SHADE_TREE_MIN_W) {
                         span_phong(&j->env, &s, line_rgb);
+                    } else if (j->adaptive) {
+                        span_segments_tree(&j->env, &s, &tree, line_rgb);
                     } else {
                         span_segments_fixed(&j->env, &s, seg_m, line_rgb);
                     }
