@@ -32,6 +32,7 @@
 #define LSR_DR      BIT(0)
 #define LSR_ERRORS  (BIT(1) | BIT(2) | BIT(3) | BIT(4))
 #define LSR_THRE    BIT(5)
+#define UART_TX_FIFO 16u /* bytes the 16550's transmit FIFO holds */
 
 /* At 115200 baud a byte takes ~87 us; this bound is far above any legal THRE wait. */
 #define UART_TX_TIMEOUT_INSTR 2000000u
@@ -133,12 +134,24 @@ uart_putc(char c)
 size_t
 uart_write(const void *buf, size_t n)
 {
-    const char *p = buf;
+    const uint8_t *p = buf;
+    size_t done = 0;
 
-    for (size_t i = 0; i < n; i++) {
-        uart_putc(p[i]);
+    /* THRE means the whole TX FIFO is empty, so one status read admits a burst of
+     * UART_TX_FIFO bytes: a sixteenth of the register reads of a byte-by-byte loop. */
+    while (done < n) {
+        size_t burst = n - done < UART_TX_FIFO ? n - done : UART_TX_FIFO;
+
+        if (!tx_ready()) {
+            tx_drops += (uint32_t)(n - done);
+            break;
+        }
+        for (size_t i = 0; i < burst; i++) {
+            reg_write(UART_THR, p[done + i]);
+        }
+        done += burst;
     }
-    return n;
+    return done;
 }
 
 void

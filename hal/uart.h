@@ -14,7 +14,8 @@
 
 #include "hal/bits.h"
 
-#define UART_RX_RING 1024u
+/* Holds the link's whole receive window (16 frames of at most 256 wire bytes) during a stall. */
+#define UART_RX_RING 4096u
 
 /* Programs 8N1 at baud from BOARD_UART_CLK, enables the RX interrupt. 0 or -EINVAL. */
 HAL_MUST_CHECK int uart_init(uint32_t baud);
@@ -22,7 +23,7 @@ HAL_MUST_CHECK int uart_init(uint32_t baud);
 /* Writes one byte; drops it (and counts it) if THRE stays clear past the bounded wait. */
 void uart_putc(char c);
 
-/* Writes n bytes (uart_putc each); returns the number written. */
+/* Writes n bytes, a FIFO's worth per THRE; returns the number written (short on a TX timeout). */
 size_t uart_write(const void *buf, size_t n);
 
 /* The same without touching interrupts or the ring: safe from the trap handler. */

@@ -3,7 +3,8 @@
 # unmapped hole that faults precisely; the PCIe windows read 0xffffffff and must not be used).
 BOARD_MARCH         := rv32imac
 BOARD_MABI          := ilp32
-BOARD_CLOCK_HZ      := 10000000
+# Under -icount shift=0 one retired instruction is 1 ns of virtual time: a 1 GHz, CPI 1 core.
+BOARD_CLOCK_HZ      := 1000000000
 BOARD_OSLIB         := semihost
 BOARD_RAST_BASE     := 0x0a000000
 BOARD_UART_BASE     := 0x10000000

@@ -5,8 +5,3 @@
 APP_SRC   := firmware/app/app.c firmware/app/scene.c
 FRAME_SRC := firmware/app/frame.c
 FW_SRC    += $(APP_SRC) $(FRAME_SRC) firmware/main.c
-# Under QEMU -icount shift=0 an instruction is 1 ns of virtual time: the link's clock must
-# count 1000 cycles per microsecond, not the board's nominal BOARD_CLOCK_HZ.
-ifeq ($(BOARD),qemu-virt)
-firmware_CFLAGS += -DFW_CYCLES_PER_US=1000u
-endif

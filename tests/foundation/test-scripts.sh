@@ -35,7 +35,7 @@ tmp=$(mktemp -d)
 printf 'echo "3 passed, 1 failed"; exit 1\n' >"$tmp/bad.sh"
 printf 'echo "2 passed, 0 failed"\n' >"$tmp/good.sh"
 printf 'exit 3\n' >"$tmp/silent.sh"
-out=$(O=$tmp tests/run-tests.sh "script:$tmp/good.sh" "script:$tmp/bad.sh" "script:$tmp/silent.sh"); rc=$?
+out=$(O=$tmp TEST_FILTER= tests/run-tests.sh "script:$tmp/good.sh" "script:$tmp/bad.sh" "script:$tmp/silent.sh"); rc=$?
 [ $rc -ne 0 ] && echo "$out" | tail -n 1 | grep -qx '5 passed, 2 failed'
 check $? "the runner sums counts and fails on a failing program"
 rm -rf "$tmp"
