@@ -35,10 +35,6 @@ struct bench_scene {
                                            2: `make bench-quick` only */
     int hard;                           /* 0: a benchmark scene; k: hard case Hk */
     double rotate[3];                   /* model rotation for mesh scenes, degrees */
-    int occludes;                       /* 1: the mesh overlaps itself on screen; the CPU
-                                           methods' PIXELS are not z-tested, so their max
-                                           error there measures drawing order, not shading:
-                                           left out of the cross-scene summaries */
 };
 
 /* The table, in report order; *count receives its length. */
@@ -54,9 +50,9 @@ const struct bench_scene *bench_scene_find(const char *name);
 void bench_light(struct screen_light *l);
 
 /* Builds the screen-space scene s (width and height set) for sc. Mesh scenes are sorted far to
- * near (centroid depth): the rasterizer does not z-test PIXELS commands, so the CPU methods
- * rely on drawing order where a mesh overlaps itself (torus, Wuson); TRI methods z-test and
- * the reference uses a z buffer, so for them the order changes nothing. Returns 0 or an
+ * near (centroid depth). Since rasterizer interface 1.1 every method's pixels are z-tested
+ * (TRI and z-tested PIXELS alike) and the reference uses a z buffer, so the order changes no
+ * pixel; it is kept so that blobs, and so results, stay comparable with earlier runs. Returns 0 or an
  * EXIT_* code (tool.h) after printing why (mesh missing, nothing visible). */
 int bench_scene_screen(const struct bench_scene *sc, struct screen *s);
 
