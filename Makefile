@@ -60,6 +60,9 @@ SCRIPT_TEST_DEPS :=
 DEPS_PKGS    := make gcc libc6-dev gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf \
                 qemu-system-misc openocd libcmocka-dev
 
+# The firmware image; defined before the fragments because their rules name it.
+FIRMWARE_ELF := $(BUILD)/firmware.elf
+
 FRAGMENTS := $(sort $(wildcard hal/*.mk firmware/*.mk firmware/*/*.mk tests/*/*.mk host-tools/*/*.mk))
 include $(FRAGMENTS)
 
@@ -139,8 +142,6 @@ size: $(BUILD)/firmware.elf
 # --- tests -------------------------------------------------------------------------------------
 TARGET_TEST_ELFS := $(TARGET_TESTS:%=$(BUILD)/tests/%.elf)
 HOST_TEST_BINS   := $(HOST_TESTS:%=$(HOSTBUILD)/tests/%)
-# Until the firmware app has sources, there is no firmware image to build or check.
-FIRMWARE_ELF     := $(if $(strip $(FW_SRC)),$(BUILD)/firmware.elf)
 ALL_TARGET_ELFS   = $(FIRMWARE_ELF) $(TARGET_TEST_ELFS)
 TEST_ENV = O=$(O) BUILD=$(BUILD) HOSTBUILD=$(HOSTBUILD) BOARD=$(BOARD) CROSS=$(CROSS) QEMU=$(QEMU) \
            NM=$(NM)
