@@ -11,12 +11,16 @@
 # 0 passed: a skip is never counted as a pass. FAULTPROXY_E2E_REQUIRED=1 turns that into a
 # failure.
 #
-# Known issue (2026-12-14): through faults the host's link floods the device (about 4 MB of
-# frames in 12 s for this 64x48 frame, then "write timed out (the device does not read)"),
-# always at BER 1e-3 and in some runs at BER 1e-4; at lower rates the frames come back identical
-# to the clean one. Until that is fixed the fault levels are SKIPPED: their results are printed
-# but not counted (neither a pass nor a failure). FAULTPROXY_E2E_STRICT=1 counts them. The
-# clean render and the proxy's fault injection are always counted.
+# Fault levels: BER 1e-5 and 1e-4 (with drops, inserts, bursts, stalls) are counted: the frame
+# must equal the clean one. BER 1e-3 is run and printed but not counted (neither a pass nor a
+# failure) unless FAULTPROXY_E2E_STRICT=1, and gets E2E_TIMEOUT_HARD s (default 4) so the test
+# stays short. Why 1e-3 fails (measured 2026-12-14 with tristream -v -v): a 238-byte
+# READBACK_DATA frame survives BER 1e-3 with p = 0.999^(250*8) = 0.14, and the device's chunks
+# are fixed at 234 bytes (the host's batch adaptation shrinks only its own TRI_BATCH frames);
+# the device's retransmissions back off to the 1 s RTO ceiling and the 12 KiB readback does not
+# finish within the timeout (about 1 KiB in 20 s). The host flood once reported here (MBs of
+# frames, "write timed out") no longer reproduces with the non-blocking proxy relay: host
+# bytes sent stayed at 2-3 KB (1e-4) and 9-14 KB (1e-3) in 12 runs (6 each, 6 seeds).
 set -u
 cd "$(dirname "$0")/../.."
 HOSTBUILD=${HOSTBUILD:-build/host}
@@ -31,6 +35,7 @@ levels=(
     "ber=1e-5,drop=1e-4,insert=1e-4,burst=1e-4,burst_max=16"
     "ber=1e-3"
 )
+hard="ber=1e-3" # run and shown, counted only with FAULTPROXY_E2E_STRICT=1
 SECONDS=0
 pass=0
 fail=0
@@ -67,13 +72,13 @@ QEMU_SERIAL=tcp:127.0.0.1:$qport,server=on,wait=off timeout 600 boards/qemu-virt
 qpid=$!
 sleep 0.5
 
-render() { # $1 = port, $2 = output
+render() { # $1 = port, $2 = output, $3 = timeout (s)
     rm -f "$2"
-    timeout $((rtimeout + 10)) "$tool" render "$scene" --width 64 --height 48 \
-        --port "tcp:127.0.0.1:$1" --timeout "$rtimeout" --out "$2" >"$2.log" 2>&1
+    timeout $(($3 + 10)) "$tool" render "$scene" --width 64 --height 48 \
+        --port "tcp:127.0.0.1:$1" --timeout "$3" --out "$2" >"$2.log" 2>&1
 }
 
-render "$qport" "$work/clean.png"
+render "$qport" "$work/clean.png" "$rtimeout"
 rc=$?
 if [ $rc -ne 0 ] || [ ! -s "$work/clean.png" ]; then
     skip "the clean render over tcp fails (tristream exit $rc: $(grep -m1 tristream: \
@@ -91,7 +96,13 @@ for spec in "${levels[@]}"; do
         sleep 0.05
     done
     pport=$(cat "$work/pport" 2>/dev/null)
-    render "$pport" "$work/faulty.png"
+    t=$rtimeout
+    counted=1
+    if [ "$spec" = "$hard" ] && [ "${FAULTPROXY_E2E_STRICT:-0}" != 1 ]; then
+        t=${E2E_TIMEOUT_HARD:-4}
+        counted=0
+    fi
+    render "$pport" "$work/faulty.png" "$t"
     rc=$?
     for i in $(seq 1 100); do # the proxy exits once the client left (bounded: 5 s)
         kill -0 $ppid 2>/dev/null || break
@@ -103,8 +114,8 @@ for spec in "${levels[@]}"; do
     injected=$(awk '/bytes in/ { for (i = 1; i <= NF; i++) if ($i ~ /^(flips|drops|inserts|stalls)/ ||
         $(i+1) ~ /^(bit|drops|inserts|bursts|stalls)/) s += $i } END { print s + 0 }' "$work/proxy.log")
     dirs=$(grep -c 'bytes in' "$work/proxy.log")
-    if [ "${FAULTPROXY_E2E_STRICT:-0}" != 1 ]; then
-        echo "SKIP faults $spec: not counted (known issue, README): tristream exit $rc, frame \
+    if [ $counted = 0 ]; then
+        echo "SKIP faults $spec: not counted (known limit, see the comment atop e2e.sh): tristream exit $rc, frame \
 $(cmp -s "$work/clean.png" "$work/faulty.png" && echo equal || echo "differs: $(grep -m1 \
 tristream: "$work/faulty.png.log" | cut -c1-140)") [${SECONDS} s]"
     elif [ $rc -eq 0 ] && cmp -s "$work/clean.png" "$work/faulty.png"; then
