@@ -240,6 +240,15 @@ on_status(struct app *a)
 }
 
 /* Send READBACK chunks while the window allows. */
+/*
+ * Readback chunks are sized like the host's triangle batches (link_batch_hint, from the
+ * frame error rate the ARQ observes): at BER 1e-3 a full 238-byte frame survives with
+ * p ~ 0.15, so full chunks stall the readback on retransmissions; smaller ones get through.
+ * MSG_READBACK_CHUNK is 9 units of 26 bytes; the fixed part is header, CRC, COBS and offset.
+ */
+#define RB_UNIT  26u
+#define RB_FIXED (LINK_OVERHEAD + 2u + MSG_READBACK_HDR)
+
 static void
 readback_pump(struct app *a)
 {
@@ -255,8 +264,11 @@ readback_pump(struct app *a)
             a->rb_active = 0; /* the viewport shrank under us */
             break;
         }
-        if (n > MSG_READBACK_CHUNK) {
-            n = MSG_READBACK_CHUNK;
+        uint32_t chunk = RB_UNIT * link_batch_hint(&a->link, MSG_READBACK_CHUNK / RB_UNIT,
+                                                   RB_UNIT, RB_FIXED);
+
+        if (n > chunk) {
+            n = chunk;
         }
         m = msg_readback_data_put(p, sizeof(p), a->rb_off, fb + a->rb_off, n);
         if (m < 0 || link_send(&a->link, LINK_T_READBACK_DATA, p, (size_t)m) < 0) {

@@ -46,7 +46,7 @@ static struct {
     struct shade_material mat[MSG_MAX_MATERIALS];
     struct msg_material mat_src[MSG_MAX_MATERIALS]; /* what mat[i] was prepared from */
     uint8_t mat_ok[MSG_MAX_MATERIALS];              /* 1 prepared, 2 refused, 0 not yet */
-    uint64_t start_instr, link_instr, link_at;
+    uint64_t render_instr, link_instr, link_at;
     struct rast_perf perf0;
     uint32_t drawn;
     int failed;              /* the rasterizer stopped during this frame */
@@ -107,16 +107,14 @@ program_fb(uint16_t w, uint16_t h)
     return 0;
 }
 
-int
-frame_begin(const struct scene *s, uint8_t flags)
+static int
+begin(const struct scene *s, uint8_t flags)
 {
     struct rast_error e;
     uint32_t *w;
     int32_t dir[3];
     int err;
 
-    fr.start_instr = timer_instret64();
-    fr.link_instr = 0;
     fr.drawn = 0;
     fr.failed = 0;
     if (!fr.ready) {
@@ -182,8 +180,8 @@ material(const struct scene *s, unsigned i)
     return fr.mat_ok[i] == 1 ? &fr.mat[i] : NULL;
 }
 
-int
-frame_draw(const struct scene *s, const struct msg_tri *t)
+static int
+draw(const struct scene *s, const struct msg_tri *t)
 {
     struct shade_vertex v[3];
     const struct shade_material *mat;
@@ -232,9 +230,39 @@ frame_draw(const struct scene *s, const struct msg_tri *t)
     return 0;
 }
 
+/*
+ * The frame's CPU cost is what its rendering retires: begin, every triangle's setup and
+ * shading, and the end's fence and wait. Link work and the main loop's idle polling between
+ * messages happen outside these calls, so they are not counted (counting wall-clock
+ * instructions from BEGIN_FRAME would measure how fast the host sends).
+ */
+int
+frame_begin(const struct scene *s, uint8_t flags)
+{
+    uint64_t t0 = timer_instret64();
+    int err;
+
+    fr.render_instr = 0;
+    fr.link_instr = 0;
+    err = begin(s, flags);
+    fr.render_instr += timer_instret64() - t0;
+    return err;
+}
+
+int
+frame_draw(const struct scene *s, const struct msg_tri *t)
+{
+    uint64_t t0 = timer_instret64();
+    int err = draw(s, t);
+
+    fr.render_instr += timer_instret64() - t0;
+    return err;
+}
+
 int
 frame_end(struct msg_frame_result *res)
 {
+    uint64_t t0 = timer_instret64();
     struct rast_perf p;
     struct rast_error e;
     uint32_t seq;
@@ -257,13 +285,14 @@ frame_end(struct msg_frame_result *res)
     if (err == 0 && fr.failed) {
         err = -EIO;
     }
+    fr.render_instr += timer_instret64() - t0;
     fb = frame_fb(&len);
     res->fb_crc = crc32c(fb, len);
     res->fb_w = fr.w;
     res->fb_h = fr.h;
     res->tris_drawn = fr.drawn;
     res->link_instr = fr.link_instr;
-    res->cpu_instr = timer_instret64() - fr.start_instr - fr.link_instr;
+    res->cpu_instr = fr.render_instr;
     return err;
 }
 

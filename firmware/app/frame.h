@@ -38,12 +38,13 @@ int frame_begin(const struct scene *s, uint8_t flags);
 int frame_draw(const struct scene *s, const struct msg_tri *t);
 
 /* Finish the frame: wait (bounded) for the rasterizer's fence, read its PERF counters and
- * status, compute the framebuffer CRC-32C. Fills fb_crc, cpu_instr (instructions since
- * frame_begin minus link work), link_instr, rast_cycles, rast_pixels, rast_status, fb_w,
+ * status, compute the framebuffer CRC-32C. Fills fb_crc, cpu_instr (instructions retired
+ * inside frame_begin, frame_draw and frame_end: the rendering), link_instr (inside the
+ * frame_link brackets), rast_cycles, rast_pixels, rast_status, fb_w,
  * fb_h, tris_drawn; leaves the other fields alone. Returns 0, -ETIMEDOUT or -EIO. */
 int frame_end(struct msg_frame_result *res);
 
-/* Bracket link work so that FRAME_RESULT.cpu_instr excludes it (nesting not supported). */
+/* Bracket link work, counted in FRAME_RESULT.link_instr (nesting not supported). */
 void frame_link_enter(void);
 void frame_link_exit(void);
 

@@ -225,7 +225,8 @@ void link_recv_done(struct link *l);
 /* Events since the last call (LINK_EV_* bits), cleared on read. */
 uint32_t link_events(struct link *l);
 
-/* Host: how many records of rec_size bytes to put in the next TRI_BATCH (1..kmax), from an
+/* How many records of rec_size bytes to put in the next frame (1..kmax; the host's TRI_BATCH,
+ * the device's READBACK_DATA), from an
  * EWMA of the frame error rate (retransmissions vs. acked frames): maximises
  * k * (1 - e)^wire(k) / wire(k) with e the per-byte error rate and wire(k) = k * rec_size +
  * fixed bytes (header, batch header, CRC, COBS), with 2 % hysteresis (PROTOCOL.md "Adaptive

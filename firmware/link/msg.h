@@ -257,9 +257,10 @@ enum msg_frame_status {
 
 /* FRAME_RESULT (60 B): frame_id u32, status u16, rast_status u16, tri_count u32 (consumed),
  * tris_drawn u32, stream_crc u32, fb_crc u32 (CRC-32C of the framebuffer bytes, rows top to
- * bottom, width * bpp bytes per row), cpu_instr u64 (frame's retired instructions, link work
- * and idle polling of the link excluded), link_instr u64 (those excluded instructions: framing,
- * ARQ, and the main loop waiting for bytes), rast_cycles u64 (PERF busy cycles),
+ * bottom, width * bpp bytes per row), cpu_instr u64 (instructions the frame's rendering
+ * retired: begin, every triangle's setup and shading, the end's fence; link work and idle
+ * polling excluded), link_instr u64 (the link's framing and ARQ during the frame),
+ * rast_cycles u64 (PERF busy cycles),
  * rast_pixels u32, fb_w u16, fb_h u16, rejected u32. */
 struct msg_frame_result {
     uint32_t frame_id;

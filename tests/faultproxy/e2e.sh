@@ -11,16 +11,12 @@
 # 0 passed: a skip is never counted as a pass. FAULTPROXY_E2E_REQUIRED=1 turns that into a
 # failure.
 #
-# Fault levels: BER 1e-5 and 1e-4 (with drops, inserts, bursts, stalls) are counted: the frame
-# must equal the clean one. BER 1e-3 is run and printed but not counted (neither a pass nor a
-# failure) unless FAULTPROXY_E2E_STRICT=1, and gets E2E_TIMEOUT_HARD s (default 4) so the test
-# stays short. Why 1e-3 fails (measured 2026-12-14 with tristream -v -v): a 238-byte
-# READBACK_DATA frame survives BER 1e-3 with p = 0.999^(250*8) = 0.14, and the device's chunks
-# are fixed at 234 bytes (the host's batch adaptation shrinks only its own TRI_BATCH frames);
-# the device's retransmissions back off to the 1 s RTO ceiling and the 12 KiB readback does not
-# finish within the timeout (about 1 KiB in 20 s). The host flood once reported here (MBs of
-# frames, "write timed out") no longer reproduces with the non-blocking proxy relay: host
-# bytes sent stayed at 2-3 KB (1e-4) and 9-14 KB (1e-3) in 12 runs (6 each, 6 seeds).
+# Fault levels: BER 1e-5 and 1e-4 (with drops, inserts, bursts, stalls) and BER 1e-3 are all
+# counted: the frame must equal the clean one. BER 1e-3 gets E2E_TIMEOUT_HARD s (default 120):
+# a 238-byte frame survives it with p = 0.999^(250*8) = 0.14, so the device sizes its
+# READBACK_DATA chunks from the error rate its ARQ sees (firmware/app/app.c, link_batch_hint);
+# with fixed 234-byte chunks the 12 KiB readback did not finish (about 1 KiB in 20 s), with
+# adaptive chunks it takes 15-50 s. E2E_SKIP_HARD=1 runs 1e-3 without counting it.
 set -u
 cd "$(dirname "$0")/../.."
 HOSTBUILD=${HOSTBUILD:-build/host}
@@ -35,7 +31,7 @@ levels=(
     "ber=1e-5,drop=1e-4,insert=1e-4,burst=1e-4,burst_max=16"
     "ber=1e-3"
 )
-hard="ber=1e-3" # run and shown, counted only with FAULTPROXY_E2E_STRICT=1
+hard="ber=1e-3" # the slow level: its own timeout
 SECONDS=0
 pass=0
 fail=0
@@ -98,9 +94,9 @@ for spec in "${levels[@]}"; do
     pport=$(cat "$work/pport" 2>/dev/null)
     t=$rtimeout
     counted=1
-    if [ "$spec" = "$hard" ] && [ "${FAULTPROXY_E2E_STRICT:-0}" != 1 ]; then
-        t=${E2E_TIMEOUT_HARD:-4}
-        counted=0
+    if [ "$spec" = "$hard" ]; then
+        t=${E2E_TIMEOUT_HARD:-120}
+        [ "${E2E_SKIP_HARD:-0}" = 1 ] && counted=0
     fi
     render "$pport" "$work/faulty.png" "$t"
     rc=$?
