@@ -56,28 +56,7 @@ main(void)
     int b;
     int si;
 
-    for (k = 0; k < VEC_KERNELS; k++) {
-        for (b = 0; b < SHADE_BRDF_COUNT; b++) {
-            printf("crc %s %s %08lx\n", vec_kernel_names[k], shade_brdf_name(b),
-                   (unsigned long)vec_crc(k, b, buf));
-        }
-    }
-    for (k = 0; k < SHADE_METHOD_COUNT; k++) {
-        /* every method with the table BRDF; the per-pixel baseline with every BRDF */
-        for (b = 0; b < SHADE_BRDF_COUNT; b++) {
-            if (b == SHADE_BRDF_TABLE || k == SHADE_PHONG) {
-                uint64_t instr = 0;
-                uint32_t crc = vec_tri_crc(k, b, &instr);
-
-                printf("tri %s %s %08lx\n", shade_method_name(k), shade_brdf_name(b),
-                       (unsigned long)crc);
-                if (PRINT_TRI_INSTR) {
-                    printf("instr per frame (10 triangles, n = 1000) %s+%s: %lu\n",
-                           shade_method_name(k), shade_brdf_name(b), (unsigned long)instr);
-                }
-            }
-        }
-    }
+    vec_print_crcs(buf, PRINT_TRI_INSTR);
     for (si = 0; si < 2; si++) {
         for (k = 0; k < VEC_KERNELS; k++) {
             uint64_t a = instr_for(k, SHADE_BRDF_TABLE, scenes[si], W_SHORT);

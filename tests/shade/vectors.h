@@ -33,4 +33,9 @@ uint32_t vec_crc(int kernel, int brdf, uint8_t *buf);
  * the retired instructions spent inside shade_triangle(). */
 uint32_t vec_tri_crc(int method, int brdf, uint64_t *instr);
 
+/* Prints "crc KERNEL BRDF HEX" for every kernel x BRDF and "tri METHOD BRDF HEX" for every
+ * method (table BRDF; phong with every BRDF), the lines crc-match.sh compares host to QEMU;
+ * with print_instr, also the instructions per frame (meaningful on the target only). */
+void vec_print_crcs(uint8_t *buf, int print_instr);
+
 #endif /* TESTS_SHADE_VECTORS_H */

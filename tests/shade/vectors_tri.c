@@ -6,6 +6,8 @@
  */
 #include "tests/shade/vectors.h"
 
+#include <stdio.h>
+
 #include "firmware/fixed/fxmath.h"
 #include "hal/rast.h"
 #include "hal/timer.h"
@@ -69,4 +71,34 @@ vec_tri_crc(int method, int brdf, uint64_t *instr)
         return 0;
     }
     return rtest_crc(vt.fb, (size_t)VT_W * VT_H * 4u);
+}
+
+void
+vec_print_crcs(uint8_t *buf, int print_instr)
+{
+    int k;
+    int b;
+
+    for (k = 0; k < VEC_KERNELS; k++) {
+        for (b = 0; b < SHADE_BRDF_COUNT; b++) {
+            printf("crc %s %s %08lx\n", vec_kernel_names[k], shade_brdf_name(b),
+                   (unsigned long)vec_crc(k, b, buf));
+        }
+    }
+    for (k = 0; k < SHADE_METHOD_COUNT; k++) {
+        /* every method with the table BRDF; the per-pixel baseline with every BRDF */
+        for (b = 0; b < SHADE_BRDF_COUNT; b++) {
+            if (b == SHADE_BRDF_TABLE || k == SHADE_PHONG) {
+                uint64_t instr = 0;
+                uint32_t crc = vec_tri_crc(k, b, &instr);
+
+                printf("tri %s %s %08lx\n", shade_method_name(k), shade_brdf_name(b),
+                       (unsigned long)crc);
+                if (print_instr) {
+                    printf("instr per frame (10 triangles, n = 1000) %s+%s: %lu\n",
+                           shade_method_name(k), shade_brdf_name(b), (unsigned long)instr);
+                }
+            }
+        }
+    }
 }
