@@ -5,14 +5,14 @@ faultproxy_SRC    := tests/faultproxy/faultproxy.c tests/faultproxy/faults.c
 faultproxy_LDLIBS := -lm
 
 HOST_TESTS += test_faults
-test_faults_SRC    := tests/faultproxy/test_faults.c tests/faultproxy/faults.c
+test_faults_SRC    := tests/faultproxy/test_faults.c tests/faultproxy/faults.c tests/target/check.c
 test_faults_CFLAGS := $(HOST_SAN)
 test_faults_LDLIBS := -lm
 
 # The program itself between a loopback client and server (needs the binary: SCRIPT_TEST_DEPS
 # makes `make test` build it first).
 HOST_TESTS += test_proxy
-test_proxy_SRC    := tests/faultproxy/test_proxy.c
+test_proxy_SRC    := tests/faultproxy/test_proxy.c tests/target/check.c
 test_proxy_CFLAGS := $(HOST_SAN)
 SCRIPT_TEST_DEPS  += $(HOSTBUILD)/faultproxy
 

@@ -9,21 +9,8 @@
 #include <string.h>
 
 #include "tests/faultproxy/faults.h"
+#include "tests/target/check.h"
 
-static unsigned passed, failed;
-
-#define CHECK(cond, ...)                                                                        \
-    do {                                                                                        \
-        if (cond) {                                                                             \
-            passed++;                                                                           \
-            printf("ok   ");                                                                    \
-        } else {                                                                                \
-            failed++;                                                                           \
-            printf("FAIL ");                                                                    \
-        }                                                                                       \
-        printf(__VA_ARGS__);                                                                    \
-        putchar('\n');                                                                          \
-    } while (0)
 
 #define N (1u << 20)
 static uint8_t in[N], out[FAULT_OUT_MAX(N)], out2[FAULT_OUT_MAX(N)];
@@ -190,6 +177,5 @@ main(void)
     test_burst();             /* 105 expected, sd 10: +-40% is 4.1 sd */
     test_stall();             /* 1000 expected, sd 30: +-15% is 5 sd */
     test_parse();
-    printf("%u passed, %u failed\n", passed, failed);
-    return failed != 0;
+    return check_done();
 }

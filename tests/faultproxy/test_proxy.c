@@ -19,20 +19,8 @@
 #include <time.h>
 #include <unistd.h>
 
-static unsigned passed, failed;
+#include "tests/target/check.h"
 
-#define CHECK(cond, ...)                                                                        \
-    do {                                                                                        \
-        if (cond) {                                                                             \
-            passed++;                                                                           \
-            printf("ok   ");                                                                    \
-        } else {                                                                                \
-            failed++;                                                                           \
-            printf("FAIL ");                                                                    \
-        }                                                                                       \
-        printf(__VA_ARGS__);                                                                    \
-        putchar('\n');                                                                          \
-    } while (0)
 
 #define UP_N   (256u * 1024u)
 #define DOWN_N (64u * 1024u)
@@ -276,6 +264,5 @@ main(void)
           "a stall on every chunk: everything arrives unchanged (%zu up, %zu down)", r.up,
           r.down);
 
-    printf("%u passed, %u failed\n", passed, failed);
-    return failed != 0;
+    return check_done();
 }
