@@ -388,7 +388,12 @@ on_hello(struct link *l, const struct link_hdr *h, const uint8_t *p, uint32_t no
         return;
     }
     if (l->state == LINK_S_UP && m.nonce == l->nonce) {
-        l->ctl |= CTL_HELLO_ACK; /* our HELLO_ACK was lost: repeat it, keep the session */
+        /* our HELLO_ACK was lost (or this is the attempt's second HELLO): repeat it, keep
+         * the session */
+        if (!(l->ctl & CTL_HELLO_ACK)) {
+            l->copies_left = 1;
+        }
+        l->ctl |= CTL_HELLO_ACK;
         return;
     }
     if (l->state == LINK_S_UP) {
@@ -401,6 +406,10 @@ on_hello(struct link *l, const struct link_hdr *h, const uint8_t *p, uint32_t no
     l->last_session = l->session;
     l->state = LINK_S_UP;
     l->peer_edge = h->credit;
+    l->heard_at = now_us;
+    /* Sent twice: one lost HELLO_ACK (90 bytes, 8 % of them at BER 1e-4) would otherwise
+     * cost a whole 200 ms attempt. */
+    l->copies_left = LINK_HELLO_ACK_COPIES;
     l->ctl |= CTL_HELLO_ACK;
     l->events |= LINK_EV_UP;
     bump(l, LINK_C_HANDSHAKES);
@@ -437,6 +446,7 @@ on_hello_ack(struct link *l, const struct link_hdr *h, const uint8_t *p, uint32_
     l->peer_ack = 0;
     l->peer_edge = h->credit;
     l->rto_count = 0;
+    l->heard_at = now_us;
     l->timer_at = now_us;
     l->events |= LINK_EV_UP;
     bump(l, LINK_C_HANDSHAKES);
@@ -583,6 +593,7 @@ rx_frame(struct link *l, size_t n, uint32_t now_us)
     }
     bump(l, LINK_C_FRAMES_RX_OK);
     l->rto_count = 0;
+    l->heard_at = now_us;
     if (h.type != LINK_T_ERROR) {
         process_ack(l, h.ack, h.credit, now_us);
     }
@@ -877,6 +888,18 @@ emit(struct link *l, uint8_t *out, size_t cap, uint8_t type, uint8_t flags, uint
     return n + (int)lead;
 }
 
+/* One copy of a repeated control frame goes out; the last one clears its request. */
+static void
+take_copy(struct link *l, uint8_t bit)
+{
+    if (l->copies_left > 1u) {
+        l->copies_left--;
+    } else {
+        l->copies_left = 0;
+        l->ctl &= (uint8_t)~bit;
+    }
+}
+
 static int
 tx_control(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
 {
@@ -889,7 +912,7 @@ tx_control(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
         return emit(l, out, cap, LINK_T_RESET, 0, l->reset_session, 0, p, 1, now_us);
     }
     if (l->ctl & CTL_HELLO_ACK) {
-        l->ctl &= (uint8_t)~CTL_HELLO_ACK;
+        take_copy(l, CTL_HELLO_ACK);
         if (l->state != LINK_S_UP) {
             return 0;
         }
@@ -909,7 +932,7 @@ tx_control(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
     if (l->ctl & CTL_HELLO) {
         struct msg_hello m = {l->nonce, LINK_PROTO_MAJOR, LINK_PROTO_MAJOR, window(l)};
 
-        l->ctl &= (uint8_t)~CTL_HELLO;
+        take_copy(l, CTL_HELLO);
         n = msg_hello_put(p, sizeof(p), &m);
         if (n < 0) {
             return n;
@@ -970,6 +993,10 @@ timers(struct link *l, uint32_t now_us)
             return;
         }
         l->hello_tries++;
+        /* Each attempt sends its HELLO twice, back to back (26 bytes each): with one copy, a
+         * HELLO damaged on the line cost the whole 200 ms attempt, and 3 attempts were not
+         * enough for 1 reset in 10^3 at 115200 with BER 1e-4 (sim S9, seed 60). */
+        l->copies_left = LINK_HELLO_COPIES;
         l->ctl |= CTL_HELLO;
         l->timer_at = now_us + LINK_HELLO_US;
     }
@@ -1038,8 +1065,15 @@ tx_data(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
             if (!s->fast) {
                 bump(l, LINK_C_RTO);
                 if (q == l->peer_ack) {
-                    /* The oldest frame timed out: back off (RFC 6298 5.5). */
-                    l->rto = l->rto * 2u > LINK_RTO_MAX_US ? LINK_RTO_MAX_US : l->rto * 2u;
+                    /* The oldest frame timed out: back off (RFC 6298 5.5) while the peer is
+                     * silent (stalled, rebooting, unplugged). A peer heard from since this
+                     * frame went out (typically its ERR_HINT ack for our damaged copy) is
+                     * alive and the line is what loses the frame: waiting longer does not
+                     * help there, and doubling to 1 s per try left frames undelivered for
+                     * > 3 s at BER 1e-3 (sim S1, seed 13). No congestion on a UART. */
+                    if (l->rto_count > 0 || !time_ge(l->heard_at, s->sent_at + 1u)) {
+                        l->rto = l->rto * 2u > LINK_RTO_MAX_US ? LINK_RTO_MAX_US : l->rto * 2u;
+                    }
                     if (++l->rto_count >= LINK_LOST_RTOS) {
                         l->events |= LINK_EV_LOST;
                         bump(l, LINK_C_LINK_LOST);

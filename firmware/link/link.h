@@ -69,6 +69,8 @@ enum link_state {
 #define LINK_ANNOUNCE_US    500000u /* device: ANNOUNCE period while no session           */
 #define LINK_HELLO_US       200000u /* host: HELLO retry period                           */
 #define LINK_HELLO_TRIES    10u
+#define LINK_HELLO_COPIES   2u      /* host: HELLO frames per attempt, back to back       */
+#define LINK_HELLO_ACK_COPIES 2u    /* device: HELLO_ACK frames for a new session        */
 #define LINK_RTO_MAX_US     1000000u
 #define LINK_LOST_RTOS      8u      /* consecutive RTOs without a valid frame = link lost */
 #define LINK_RX_STALL_US    50000u  /* partial frame with no byte for this long: dropped  */
@@ -150,6 +152,7 @@ struct link {
     uint8_t tlp_armed;              /* a tail-loss probe may fire (reset by progress) */
     uint32_t srtt, rttvar, rto;     /* us; srtt == 0 means "no sample yet"            */
     uint8_t rto_count;              /* consecutive RTOs without a valid frame         */
+    uint32_t heard_at;              /* last valid frame of the session from the peer  */
     uint32_t last_retx_at;
     uint32_t last_tx_at;
     uint8_t tx_started;
@@ -164,6 +167,7 @@ struct link {
     uint32_t err_tokens_at;         /* token bucket for ERROR replies                 */
     uint32_t timer_at;              /* ANNOUNCE / HELLO timer                         */
     uint8_t hello_tries;
+    uint8_t copies_left;            /* HELLO (host) / HELLO_ACK (device) copies to send */
 
     struct msg_error last_error;    /* last ERROR received                            */
     struct link_stats stats;

@@ -24,6 +24,13 @@ test_link_sim_weak_SRC    := $(SIM_SRC)
 test_link_sim_weak_CFLAGS := -DSIM_DEFAULT_MATRIX=100000 -DLINK_WEAK_CHECK=8
 test_link_sim_weak_LDLIBS := -lm
 
+# The seeded failures found at 10^6 frames per cell, replayed from their seeds (tests/link/sim.c
+# regress(): S1 BER 1e-3 seed 13, a frame > 3 s; S9 seed 60, a reset needing 4 HELLO attempts).
+HOST_TESTS += test_link_sim_regress
+test_link_sim_regress_SRC    := $(SIM_SRC)
+test_link_sim_regress_CFLAGS := -DSIM_DEFAULT_REGRESS=1
+test_link_sim_regress_LDLIBS := -lm
+
 # The simulator as a tool: `build/host/sim --help`-style options at the top of tests/link/sim.c.
 HOST_PROGS += sim sim_crc16
 sim_SRC          := $(SIM_SRC)

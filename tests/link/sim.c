@@ -26,9 +26,10 @@
  * Usage: sim [--frames N] [--baud B] [--ber P] [--drop P] [--insert P] [--burst P] [--dup P]
  *            [--reorder P] [--trunc P] [--stall A:B] [--reset-dev A:B] [--reset-host A:B]
  *            [--tris N] [--rgb-every N] [--batch K] [--window W] [--seed S] [--matrix]
- *            [--quick]
+ *            [--quick] [--regress]
  * --matrix runs the acceptance matrix (make test; --quick for a smaller count) and prints one
- * check line per figure; otherwise one run is reported.
+ * check line per figure; --regress replays the seeded failures fixed so far; otherwise one run
+ * is reported.
  */
 #include <errno.h>
 #include <math.h>
@@ -69,7 +70,10 @@ struct sim_res {
     uint64_t tris_ok, frames_ok;
     uint64_t undetected, accepted, mismatches, bad_result, rejected_results, stuck;
     uint64_t resets_dev, resets_host, connects, max_hello_tries, stalls;
+    uint64_t hello_hist[5];      /* sessions up after 1, 2, 3, 4, >= 5 HELLO attempts */
     uint64_t max_recovery_ns;    /* from a reset to the next session up */
+    uint64_t max_frame_ns;       /* from a frame's first BEGIN_FRAME to its FRAME_RESULT(ok) */
+    uint64_t stuck_at_frames;    /* host frames emitted when the watchdog first fired */
     uint64_t retx, ring_overflow, credit_violation, damaged;
     uint64_t bad_emit;           /* an endpoint emitted a frame that does not decode */
 };
@@ -398,6 +402,8 @@ static struct host {
     enum hphase phase;
     uint32_t frame_id, next_index, crc, expect_fb;
     uint64_t wait_since;
+    uint64_t frame_t0;           /* first BEGIN_FRAME of frame_id (replays keep it) */
+    int frame_started;
 } host;
 
 static int
@@ -462,7 +468,7 @@ host_boot(uint64_t now)
 }
 
 static void
-host_result(const struct link_msg *m)
+host_result(const struct link_msg *m, uint64_t now)
 {
     struct msg_frame_result r;
 
@@ -476,7 +482,11 @@ host_result(const struct link_msg *m)
         }
         res->frames_ok++;
         res->tris_ok += cfg->tris;
+        if (now - host.frame_t0 > res->max_frame_ns) {
+            res->max_frame_ns = now - host.frame_t0;
+        }
         host.frame_id++;
+        host.frame_started = 0;
     } else if (r.status == MSG_FR_MISMATCH) {
         res->mismatches++;
     } else {
@@ -495,6 +505,7 @@ host_step(uint64_t now)
     uint8_t p[LINK_MAX_PAYLOAD];
 
     if (ev & LINK_EV_UP) {
+        res->hello_hist[host.link.hello_tries >= 5 ? 4 : host.link.hello_tries - 1u]++;
         if (host.link.hello_tries > res->max_hello_tries) {
             res->max_hello_tries = host.link.hello_tries;
         }
@@ -506,6 +517,9 @@ host_step(uint64_t now)
     }
     if (host.phase == H_WAIT && now - host.wait_since > 3000000000ull) {
         res->stuck++; /* the watchdog the link should never need */
+        if (res->stuck_at_frames == 0) {
+            res->stuck_at_frames = res->host_frames;
+        }
         if (getenv("SIM_DEBUG") != NULL) {
             fprintf(stderr, "STUCK t=%.3f host: state %d tx_next %u peer_ack %u edge %u rx_ack %u "
                     "dl %u rto %u | dev: state %d tx_next %u peer_ack %u edge %u rx_ack %u dl %u "
@@ -532,7 +546,7 @@ host_step(uint64_t now)
     }
     while (link_recv(&host.link, &m) > 0) {
         if (m.type == LINK_T_FRAME_RESULT) {
-            host_result(&m);
+            host_result(&m, now);
         }
         link_recv_done(&host.link);
     }
@@ -565,6 +579,10 @@ host_step(uint64_t now)
             host.next_index = 0;
             host.crc = CRC32C_INIT;
             host.expect_fb = expect_fb(host.frame_id);
+            if (!host.frame_started) {
+                host.frame_started = 1;
+                host.frame_t0 = now;
+            }
             host.phase = H_TRIS;
             break;
         }
@@ -660,8 +678,8 @@ run(const struct sim_cfg *c, struct sim_res *r)
     reset_at = 0;
     dev_boot(0);
     host_boot(0);
-    memset(&host.frame_id, 0, sizeof(host.frame_id));
     host.frame_id = 1;
+    host.frame_started = 0;
     next_stall = c->stall_a ? rnd_range(c->stall_a, c->stall_b) : UINT64_MAX;
     next_rdev = c->rdev_a ? rnd_range(c->rdev_a, c->rdev_b) : UINT64_MAX;
     next_rhost = c->rhost_a ? rnd_range(c->rhost_a, c->rhost_b) : UINT64_MAX;
@@ -777,7 +795,9 @@ report(const char *name, const struct sim_cfg *c, const struct sim_res *r)
     printf("# %-14s baud %7u: %8llu frames, %.3f s simulated, %7.1f tri/s (%.1f%% of line as "
            "44 B records), ok frames %llu, retx %llu, undetected %llu/%llu accepted, mismatch "
            "%llu, bad result %llu, resets dev %llu host %llu, connects %llu, max HELLO tries "
-           "%llu (max recovery %.1f ms), stalls %llu, ring overflow %llu, stuck %llu\n",
+           "%llu (max recovery %.1f ms; up after 1/2/3/4/5+ tries %llu/%llu/%llu/%llu/%llu), "
+           "stalls %llu, ring overflow %llu, longest frame %.1f ms, stuck %llu (first after %llu "
+           "frames)\n",
            name, c->baud, (unsigned long long)r->host_frames, (double)r->sim_ns / 1e9, tps,
            100.0 * tps * MSG_TRI_LIT_SIZE / line, (unsigned long long)r->frames_ok,
            (unsigned long long)r->retx, (unsigned long long)r->undetected,
@@ -785,8 +805,11 @@ report(const char *name, const struct sim_cfg *c, const struct sim_res *r)
            (unsigned long long)r->bad_result, (unsigned long long)r->resets_dev,
            (unsigned long long)r->resets_host, (unsigned long long)r->connects,
            (unsigned long long)r->max_hello_tries, (double)r->max_recovery_ns / 1e6,
-           (unsigned long long)r->stalls,
-           (unsigned long long)r->ring_overflow, (unsigned long long)r->stuck);
+           (unsigned long long)r->hello_hist[0], (unsigned long long)r->hello_hist[1],
+           (unsigned long long)r->hello_hist[2], (unsigned long long)r->hello_hist[3],
+           (unsigned long long)r->hello_hist[4], (unsigned long long)r->stalls,
+           (unsigned long long)r->ring_overflow, (double)r->max_frame_ns / 1e6,
+           (unsigned long long)r->stuck, (unsigned long long)r->stuck_at_frames);
 }
 
 static void
@@ -825,6 +848,58 @@ static double
 protocol_figure(uint32_t baud)
 {
     return baud == 115200 ? 242 : baud == 921600 ? 1936 : 6303;
+}
+
+/* S9: everything at once at 115200, with resets mid-frame and mid-handshake. */
+static struct sim_cfg
+all_faults(uint64_t frames)
+{
+    struct sim_cfg c = base(frames, 115200);
+
+    c.ber = 1e-4;
+    c.p_drop = c.p_insert = c.p_burst = 1e-5;
+    c.p_dup = c.p_reorder = 0.01;
+    c.p_trunc = 0.005;
+    c.rdev_a = c.rhost_a = 50;
+    c.rdev_b = c.rhost_b = 2000;
+    c.stall_a = 50;
+    c.stall_b = 2000;
+    c.seed = 60;
+    return c;
+}
+
+/* The two failures the 10^6-frame matrix found, replayed from their seeds (each failed before
+ * its fix in firmware/link/link.c; the frame counts stop just after the failure). */
+static int
+regress(void)
+{
+    struct sim_cfg c = base(660000, 921600);
+    struct sim_res r;
+
+    /* S1 BER 1e-3, seed 13: after 649308 frames a frame waited > 3 s (the watchdog). Every
+     * retransmission was damaged and answered with an ERR_HINT ack, yet the RTO doubled to
+     * 1 s per try as if the peer were silent. */
+    c.rgb_every = 0;
+    c.ber = 1e-3;
+    c.seed = 13;
+    run(&c, &r);
+    report("R1 S1 1e-3 #13", &c, &r);
+    check_zeros("R1 BER 1e-3 seed 13", &r);
+    CHECK(r.max_frame_ns <= 3000000000ull,
+          "R1: every frame done within 3 s of its BEGIN_FRAME (longest %.1f ms)",
+          (double)r.max_frame_ns / 1e6);
+    /* S9 seed 60: after ~74000 frames a reset needed 4 HELLO attempts (two HELLOs damaged,
+     * then the HELLO_ACK): one copy of each per 200 ms attempt. */
+    c = all_faults(76000);
+    run(&c, &r);
+    report("R2 S9 #60", &c, &r);
+    check_zeros("R2 all faults seed 60", &r);
+    CHECK(r.max_hello_tries <= 3 && r.max_recovery_ns <= 1000000000ull &&
+              r.resets_dev + r.resets_host >= 100,
+          "R2: %llu resets, each recovered within %llu <= 3 HELLO attempts and %.1f <= 1000 ms",
+          (unsigned long long)(r.resets_dev + r.resets_host),
+          (unsigned long long)r.max_hello_tries, (double)r.max_recovery_ns / 1e6);
+    return check_done();
 }
 
 static int
@@ -943,17 +1018,7 @@ matrix(uint64_t frames)
           "S5: %llu stalls, credit violations %llu, UART ring overflow bytes %llu (repaired)",
           (unsigned long long)r.stalls, (unsigned long long)r.credit_violation,
           (unsigned long long)r.ring_overflow);
-    /* Everything at once at 115200, with resets mid-frame and mid-handshake. */
-    c = base(frames / 4, 115200);
-    c.ber = 1e-4;
-    c.p_drop = c.p_insert = c.p_burst = 1e-5;
-    c.p_dup = c.p_reorder = 0.01;
-    c.p_trunc = 0.005;
-    c.rdev_a = c.rhost_a = 50;
-    c.rdev_b = c.rhost_b = 2000;
-    c.stall_a = 50;
-    c.stall_b = 2000;
-    c.seed = 60;
+    c = all_faults(frames / 4);
     run(&c, &r);
     report("S9 everything", &c, &r);
     check_zeros("S9 all faults", &r);
@@ -993,6 +1058,9 @@ main(int argc, char **argv)
         if (strcmp(a, "--matrix") == 0) {
             do_matrix = 1;
             continue;
+        }
+        if (strcmp(a, "--regress") == 0) {
+            return regress();
         }
         if (strcmp(a, "--quick") == 0) {
             mframes = 100000;
@@ -1042,6 +1110,11 @@ main(int argc, char **argv)
             return 2;
         }
     }
+#ifdef SIM_DEFAULT_REGRESS
+    if (argc == 1) {
+        return regress(); /* the make-test build of the regression replays */
+    }
+#endif
     if (c.baud < 1200 || c.tris == 0 || c.window == 0 || c.window > LINK_MAX_SLOTS) {
         fprintf(stderr, "sim: bad --baud, --tris or --window\n");
         return 2;

@@ -53,19 +53,32 @@ peek(const struct wq *q, unsigned i, struct link_hdr *h, uint8_t *payload, size_
 }
 
 static void
-collect(void)
+enqueue(struct wq *q, const uint8_t *w, int n)
 {
+    memcpy(q->b[q->count], w, (size_t)n);
+    q->n[q->count++] = (size_t)n;
+}
+
+/* Queue what one side (the device, or the host) has to send. */
+static void
+collect_side(int device)
+{
+    struct wq *q = device ? &to_host : &to_dev;
     uint8_t w[LINK_MAX_WIRE + 4];
     int n;
 
-    while (to_dev.count < QN && (n = link_tx(&host, now, w, sizeof(w))) > 0) {
-        memcpy(to_dev.b[to_dev.count], w, (size_t)n);
-        to_dev.n[to_dev.count++] = (size_t)n;
+    while (q->count < QN && (n = device ? app_tx(&dev, now, w, sizeof(w))
+                                        : link_tx(&host, now, w, sizeof(w))) > 0) {
+        enqueue(q, w, n);
     }
-    while (to_host.count < QN && (n = app_tx(&dev, now, w, sizeof(w))) > 0) {
-        memcpy(to_host.b[to_host.count], w, (size_t)n);
-        to_host.n[to_host.count++] = (size_t)n;
-    }
+}
+
+/* Queue what both sides have to send. */
+static void
+collect(void)
+{
+    collect_side(0);
+    collect_side(1);
 }
 
 static void
@@ -190,11 +203,50 @@ dev_replied(uint8_t t, uint16_t code, struct link_hdr *out)
     return found;
 }
 
+/* Frames of type t in q. */
+static unsigned
+count_type(const struct wq *q, uint8_t t)
+{
+    unsigned k = 0;
+
+    for (unsigned i = 0; i < q->count; i++) {
+        struct link_hdr h;
+
+        k += peek(q, i, &h, NULL, NULL) == 0 && h.type == t;
+    }
+    return k;
+}
+
+/* Damage queued frame i on the line (one payload-area bit: the CRC must catch it). */
+static void
+damage(struct wq *q, unsigned i)
+{
+    q->b[i][q->n[i] / 2] ^= 0x10;
+}
+
+/* Frames an endpoint dropped as damaged on the line, whatever check caught them. */
+static uint32_t
+damaged(const struct link *l)
+{
+    return l->stats.c[LINK_C_CRC_ERR] + l->stats.c[LINK_C_COBS_ERR] +
+           l->stats.c[LINK_C_LEN_ERR] + l->stats.c[LINK_C_RUNT];
+}
+
+/* Drop queued frame i. */
+static void
+drop(struct wq *q, unsigned i)
+{
+    memmove(&q->b[i], &q->b[i + 1], (size_t)(q->count - i - 1) * sizeof(q->b[0]));
+    memmove(&q->n[i], &q->n[i + 1], (size_t)(q->count - i - 1) * sizeof(q->n[0]));
+    q->count--;
+}
+
 static void
 test_handshake(void)
 {
     struct link_config hc;
-    uint32_t ev;
+    uint32_t ev, c0;
+    unsigned hellos = 0;
 
     pair_up();
     ev = link_events(&host);
@@ -219,20 +271,70 @@ test_handshake(void)
     run_ms(3);
     CHECK(link_get_state(&host) == LINK_S_UP && host.session == s1 && dev.link.session == s1,
           "lost HELLO_ACK: the retried HELLO gets the same session (%u) back", s1);
+    /* Each attempt is two HELLO copies and a new session two HELLO_ACK copies, so one frame
+     * damaged on the line does not cost a 200 ms attempt (sim S9 seed 60 needed 4 attempts
+     * with single copies). A new nonce seed for each story: the same nonce would be a
+     * repeat for the device. */
+    hc.nonce_seed = 6;
+    link_init(&host, &hc, now);
+    link_connect(&host, now);
+    collect();
+    CHECK(count_type(&to_dev, LINK_T_HELLO) == LINK_HELLO_COPIES && LINK_HELLO_COPIES == 2,
+          "one attempt sends %u HELLO copies", count_type(&to_dev, LINK_T_HELLO));
+    damage(&to_dev, 0);
+    c0 = damaged(&dev.link);
+    deliver_all();
+    collect();
+    CHECK(damaged(&dev.link) == c0 + 1 && count_type(&to_host, LINK_T_HELLO_ACK) == 2,
+          "first HELLO damaged (dropped): the second copy opens a session, 2 HELLO_ACK copies");
+    damage(&to_host, 0);
+    deliver_all();
+    CHECK(link_get_state(&host) == LINK_S_UP && host.hello_tries == 1 &&
+              host.session == dev.link.session && damaged(&host) == 1,
+          "first HELLO_ACK damaged too: up on the second copy, in attempt %u", host.hello_tries);
+    /* Both HELLOs intact, the second after the device answered the first: the repeat gets
+     * one more HELLO_ACK (3 in all), the session stays. */
+    hc.nonce_seed = 7;
+    link_init(&host, &hc, now);
+    link_connect(&host, now);
+    collect();
+    app_rx(&dev, to_dev.b[0], to_dev.n[0], now);
+    s1 = dev.link.session;
+    collect();
+    app_rx(&dev, to_dev.b[1], to_dev.n[1], now);
+    to_dev.count = 0;
+    collect();
+    CHECK(count_type(&to_host, LINK_T_HELLO_ACK) == 3 && dev.link.session == s1,
+          "two intact HELLOs: %u HELLO_ACKs for one session",
+          count_type(&to_host, LINK_T_HELLO_ACK));
+    while (to_host.count > 1) {
+        drop(&to_host, 0); /* only the repeat's HELLO_ACK arrives */
+    }
+    deliver_all();
+    CHECK(link_get_state(&host) == LINK_S_UP && host.session == s1,
+          "the repeat's HELLO_ACK alone brings the host up in session %u", s1);
     /* No device at all: 10 HELLOs, then HELLO_FAIL. */
     link_init(&host, &hc, now);
     link_connect(&host, now);
     for (int i = 0; i < 3000; i++) {
         uint8_t w[LINK_MAX_WIRE + 4];
 
-        while (link_tx(&host, now, w, sizeof(w)) > 0) {
+        int n;
+
+        while ((n = link_tx(&host, now, w, sizeof(w))) > 0) {
+            struct link_hdr h;
+
+            to_dev.count = 0;
+            enqueue(&to_dev, w, n);
+            hellos += peek(&to_dev, 0, &h, NULL, NULL) == 0 && h.type == LINK_T_HELLO;
         }
         now += 1000;
     }
+    to_dev.count = 0;
     ev = link_events(&host);
     CHECK((ev & LINK_EV_HELLO_FAIL) && link_get_state(&host) == LINK_S_FAILED &&
-              host.hello_tries == LINK_HELLO_TRIES,
-          "no answer: HELLO_FAIL after %u attempts", host.hello_tries);
+              host.hello_tries == LINK_HELLO_TRIES && hellos == LINK_HELLO_TRIES * 2u,
+          "no answer: HELLO_FAIL after %u attempts (%u HELLO frames)", host.hello_tries, hellos);
 }
 
 static void
@@ -528,9 +630,47 @@ test_arq(void)
               "seq wrap: 70000 messages, ack follows across 65535 -> 0 (tx_next %u)",
               host.tx_next);
     }
-    /* RTO backoff, then link lost after 8 consecutive RTOs */
+    /* A lossy line to a live peer: every copy of a frame lost while the device keeps
+     * answering (PONGs to the host's pings). The peer is heard after each copy, so the RTO
+     * must not back off: sim S1 seed 13 at BER 1e-3 had a frame wait > 3 s while the RTO
+     * doubled to 1 s per try although the device answered every damaged copy (ERR_HINT). */
     {
-        uint32_t rto0, ev;
+        uint32_t rto0 = host.rto, last = 0, gap_max = 0, rto_n0 = host.stats.c[LINK_C_RTO];
+        uint16_t target = (uint16_t)(dev.link.rx_ack + 1u);
+
+        host_send_states(1);
+        for (int i = 0; i < 2000 && dev.link.rx_ack != target; i++) {
+            uint32_t r = host.stats.c[LINK_C_RTO];
+
+            link_ping(&host, (uint32_t)i);
+            collect();
+            if (host.stats.c[LINK_C_RTO] != r) {
+                if (last != 0 && now - last > gap_max) {
+                    gap_max = now - last;
+                }
+                last = now;
+            }
+            for (unsigned k = 0; host.stats.c[LINK_C_RTO] - rto_n0 < 6u && k < to_dev.count;) {
+                struct link_hdr h;
+
+                if (peek(&to_dev, k, &h, NULL, NULL) == 0 && h.type == LINK_T_SET_STATE) {
+                    drop(&to_dev, k);
+                } else {
+                    k++;
+                }
+            }
+            deliver_all();
+            now += 1000;
+        }
+        CHECK(dev.link.rx_ack == target && host.stats.c[LINK_C_RTO] - rto_n0 >= 6u &&
+                  gap_max <= rto0 + 1000u && host.stats.c[LINK_C_LINK_LOST] == 0,
+              "lossy line, live peer: %u RTOs at most %u us apart (RTO %u us, not backed off), "
+              "then delivered", host.stats.c[LINK_C_RTO] - rto_n0, gap_max, rto0);
+        run_ms(20);
+    }
+    /* RTO backoff while the peer is silent, then link lost after 8 consecutive RTOs */
+    {
+        uint32_t rto0, ev, rto_max = 0;
 
         host_send_states(1);
         rto0 = host.rto;
@@ -538,13 +678,14 @@ test_arq(void)
             collect();
             to_dev.count = 0;
             to_host.count = 0;
+            rto_max = host.rto > rto_max ? host.rto : rto_max;
             now += 1000;
         }
         ev = link_events(&host);
         CHECK((ev & LINK_EV_LOST) && link_get_state(&host) == LINK_S_IDLE &&
-                  host.stats.c[LINK_C_LINK_LOST] == 1,
-              "silent device: RTO backed off from %u us, LINK_LOST after %u RTOs", rto0,
-              LINK_LOST_RTOS);
+                  host.stats.c[LINK_C_LINK_LOST] == 1 && rto_max >= 64u * rto0,
+              "silent device: RTO backed off from %u to %u us, LINK_LOST after %u RTOs", rto0,
+              rto_max, LINK_LOST_RTOS);
     }
 }
 
