@@ -3,8 +3,16 @@
  *
  * The table is a const literal (1 KiB in flash, generated from the polynomial by the bitwise
  * loop below; tests/link checks that they agree) so the firmware needs no init step and no RAM.
+ * A host build compiled with -msse4.2 (the channel simulator: CRC-32C is x86's CRC32
+ * instruction, and the table was a third of the simulator's time) uses the instruction instead;
+ * the simulator cross-checks it against the bitwise form at start-up.
  */
 #include "firmware/link/crc32c.h"
+
+#if defined(__SSE4_2__) && defined(__x86_64__)
+#include <nmmintrin.h>
+#include <string.h>
+#endif
 
 #define CRC32C_POLY_REFLECTED 0x82F63B78u
 
@@ -65,9 +73,24 @@ crc32c_update(uint32_t state, const void *buf, size_t n)
 {
     const uint8_t *p = buf;
 
+#if defined(__SSE4_2__) && defined(__x86_64__)
+    uint64_t s = state;
+
+    for (; n >= 8; n -= 8, p += 8) {
+        uint64_t w;
+
+        memcpy(&w, p, 8);
+        s = _mm_crc32_u64(s, w);
+    }
+    state = (uint32_t)s;
+    while (n--) {
+        state = _mm_crc32_u8(state, *p++);
+    }
+#else
     while (n--) {
         state = crc_table[(state ^ *p++) & 0xFFu] ^ (state >> 8);
     }
+#endif
     return state;
 }
 

@@ -1242,6 +1242,18 @@ link_batch_hint(struct link *l, unsigned kmax, unsigned rec_size, unsigned fixed
     if (l->batch_k == 0 || l->batch_k > kmax) {
         l->batch_k = (uint8_t)kmax;
     }
+    /* Memo of the last call: on a clean line the estimate never moves, and the bisection
+     * below costs thousands of instructions on rv32 for every batch. */
+    if (l->hint_k_in == l->batch_k && l->hint_fer == l->fer && l->hint_kmax == kmax &&
+        l->hint_rec == rec_size && l->hint_fixed == fixed) {
+        l->batch_k = l->hint_k_out;
+        return l->batch_k;
+    }
+    l->hint_k_in = l->batch_k;
+    l->hint_fer = l->fer;
+    l->hint_kmax = kmax;
+    l->hint_rec = rec_size;
+    l->hint_fixed = fixed;
     w0 = l->batch_k * rec_size + fixed;
     ok = (uint64_t)(65536u - l->fer) << 16; /* P(frame ok), UQ0.32 */
     /* Per-byte survival s with s^w0 = ok, by bisection. */
@@ -1269,5 +1281,6 @@ link_batch_hint(struct link *l, unsigned kmax, unsigned rec_size, unsigned fixed
     if (best_v > cur_v + cur_v / 50u) {
         l->batch_k = (uint8_t)best;
     }
+    l->hint_k_out = l->batch_k;
     return l->batch_k;
 }

@@ -175,6 +175,10 @@ struct link {
     /* host: frame error rate estimate for link_batch_hint (EWMA, UQ0.16) */
     uint32_t fer;
     uint8_t batch_k;
+    /* the last link_batch_hint computation (fer, kmax, rec_size, fixed, batch_k before ->
+     * after): the same inputs give the same answer without the bisection */
+    uint32_t hint_fer, hint_kmax, hint_rec, hint_fixed;
+    uint8_t hint_k_in, hint_k_out;
 };
 
 /* Set up an endpoint (no session). The device starts announcing at once. */

@@ -1,6 +1,9 @@
 # tests/link/link.mk: unit tests of the link, the seeded channel simulator (matrix in make test,
 # a larger soak in `make soak-link`), and the firmware boot test under QEMU.
 SIM_SRC := tests/link/sim.c tests/link/frame_sim.c $(APP_SRC) $(LINK_SRC) tests/target/check.c
+# CRC-32C by the SSE4.2 instruction on x86-64 hosts (firmware/link/crc32c.c; the simulator
+# checks it against the bitwise form at start-up): the table was a third of its time.
+SIM_CFLAGS := $(if $(filter x86_64,$(shell uname -m)),-msse4.2)
 
 HOST_TESTS += test_link_framing
 test_link_framing_SRC    := tests/link/test_framing.c tests/target/check.c $(LINK_SRC)
@@ -11,37 +14,40 @@ test_link_endpoint_SRC    := tests/link/test_endpoint.c tests/link/frame_sim.c $
                              $(LINK_SRC) tests/target/check.c
 test_link_endpoint_CFLAGS := $(HOST_SAN)
 
-# The acceptance matrix (S0-S5, S9 of firmware/link/PROTOCOL.md) at 2x10^5 frames per cell;
-# the same code under ASan+UBSan at 2x10^4; the positive control with an 8-bit sum as check.
+# The acceptance matrix (S0-S5, S9 of firmware/link/PROTOCOL.md) at 10^6 frames per cell
+# (~46 s of CPU, > 10^4 resets); the same code under ASan+UBSan at 10^5 (~15 s); the positive
+# control with an 8-bit sum as check.
 HOST_TESTS += test_link_sim test_link_sim_asan test_link_sim_weak
 test_link_sim_SRC         := $(SIM_SRC)
-test_link_sim_CFLAGS      := -DSIM_DEFAULT_MATRIX=200000
+test_link_sim_CFLAGS      := -DSIM_DEFAULT_MATRIX=1000000 $(SIM_CFLAGS)
 test_link_sim_LDLIBS      := -lm
 test_link_sim_asan_SRC    := $(SIM_SRC)
-test_link_sim_asan_CFLAGS := -DSIM_DEFAULT_MATRIX=20000 $(HOST_SAN)
+test_link_sim_asan_CFLAGS := -DSIM_DEFAULT_MATRIX=100000 $(HOST_SAN) $(SIM_CFLAGS)
 test_link_sim_asan_LDLIBS := -lm
 test_link_sim_weak_SRC    := $(SIM_SRC)
-test_link_sim_weak_CFLAGS := -DSIM_DEFAULT_MATRIX=100000 -DLINK_WEAK_CHECK=8
+test_link_sim_weak_CFLAGS := -DSIM_DEFAULT_MATRIX=100000 -DLINK_WEAK_CHECK=8 $(SIM_CFLAGS)
 test_link_sim_weak_LDLIBS := -lm
 
 # The seeded failures found at 10^6 frames per cell, replayed from their seeds (tests/link/sim.c
 # regress(): S1 BER 1e-3 seed 13, a frame > 3 s; S9 seed 60, a reset needing 4 HELLO attempts).
 HOST_TESTS += test_link_sim_regress
 test_link_sim_regress_SRC    := $(SIM_SRC)
-test_link_sim_regress_CFLAGS := -DSIM_DEFAULT_REGRESS=1
+test_link_sim_regress_CFLAGS := -DSIM_DEFAULT_REGRESS=1 $(SIM_CFLAGS)
 test_link_sim_regress_LDLIBS := -lm
 
 # The simulator as a tool: `build/host/sim --help`-style options at the top of tests/link/sim.c.
 HOST_PROGS += sim sim_crc16
 sim_SRC          := $(SIM_SRC)
+sim_CFLAGS       := $(SIM_CFLAGS)
 sim_LDLIBS       := -lm
 sim_crc16_SRC    := $(SIM_SRC)
-sim_crc16_CFLAGS := -DLINK_WEAK_CHECK=16
+sim_crc16_CFLAGS := -DLINK_WEAK_CHECK=16 $(SIM_CFLAGS)
 sim_crc16_LDLIBS := -lm
 
-# 10^6 frames per cell, and the CRC-16/CCITT positive control over 10^7 frames at BER 1e-3
-# (PROTOCOL.md measured 16 undetected per 10^7 with CRC-16; CRC-32C must stay at 0).
-SOAK_FRAMES ?= 1000000
+# The nightly soak: the matrix at 10^7 frames per cell, and the CRC-16/CCITT positive control
+# over 10^7 frames at BER 1e-3 (PROTOCOL.md measured 16 undetected per 10^7 with CRC-16;
+# CRC-32C must stay at 0). SOAK_FRAMES=1000000 for the make-test size.
+SOAK_FRAMES ?= 10000000
 .PHONY: soak-link
 soak-link: $(HOSTBUILD)/sim $(HOSTBUILD)/sim_crc16
 	$(HOSTBUILD)/sim --matrix --frames $(SOAK_FRAMES)

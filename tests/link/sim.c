@@ -218,8 +218,9 @@ was_sent(const struct dir *d, const uint8_t *f, size_t n)
 {
     uint64_t h = fnv64(f, n);
 
-    for (unsigned i = 0; i < SENT_RING; i++) {
-        if (d->sent[i] == h) {
+    /* Newest first: an accepted frame is almost always one of the last few emitted. */
+    for (unsigned i = 1; i <= SENT_RING; i++) {
+        if (d->sent[(d->sent_at - i) % SENT_RING] == h) {
             return 1;
         }
     }
@@ -251,6 +252,24 @@ hook_host(void *ctx, const uint8_t *f, size_t n)
     }
 }
 
+/* How many of the next bytes (at most n, and room) pass without any fault: each byte takes
+ * one from every per-byte gap and 10 from the bit gap, and a fault fires when one goes below 0
+ * (the gaps hold whole numbers). */
+static size_t
+fault_free(const struct dir *d, size_t n, size_t room)
+{
+    double k = d->drop_gap;
+
+    if (d->burst_left > 0) {
+        return 0;
+    }
+    k = d->ins_gap < k ? d->ins_gap : k;
+    k = d->burst_gap < k ? d->burst_gap : k;
+    k = floor(d->bit_gap / 10.0) < k ? floor(d->bit_gap / 10.0) : k;
+    n = room < n ? room : n;
+    return k <= 0 ? 0 : k >= (double)n ? n : (size_t)k;
+}
+
 /* Put one (already frame-faulted) wire frame on the line with byte and bit faults. */
 static void
 line_put(struct dir *d, uint64_t now, const uint8_t *w, size_t n)
@@ -266,6 +285,21 @@ line_put(struct dir *d, uint64_t now, const uint8_t *w, size_t n)
     c->n = 0;
     for (size_t i = 0; i < n && c->n + 2 < CHUNK_MAX; i++) {
         uint8_t b = w[i], bad = 0;
+        size_t k = fault_free(d, n - i, CHUNK_MAX - 2u - c->n);
+
+        if (k > 0) {
+            /* The next k bytes cross no fault: the same result as k turns of the loop below,
+             * at memcpy speed (the per-byte loop was an eighth of the simulator's time). */
+            memcpy(c->b + c->n, w + i, k);
+            memset(c->bad + c->n, 0, k);
+            c->n = (uint16_t)(c->n + k);
+            d->drop_gap -= (double)k;
+            d->ins_gap -= (double)k;
+            d->burst_gap -= (double)k;
+            d->bit_gap -= 10.0 * (double)k;
+            i += k - 1u;
+            continue;
+        }
 
         if (--d->drop_gap < 0) {
             d->drop_gap = geom(cfg->p_drop);
@@ -912,6 +946,7 @@ matrix(uint64_t frames)
     struct sim_res r;
     double clean[3];
     char name[64];
+    uint64_t resets;
 
 #if LINK_WEAK_CHECK
     /* Positive control: a weak check must let corrupted frames through, and the oracle must
@@ -985,6 +1020,7 @@ matrix(uint64_t frames)
     c.seed = 40;
     run(&c, &r);
     report("S4 resets", &c, &r);
+    resets = r.resets_dev + r.resets_host;
     check_zeros("S4 resets", &r);
     CHECK(r.max_hello_tries <= 3 && r.resets_dev + r.resets_host > 0 &&
               r.max_recovery_ns <= 100000000ull,
@@ -999,6 +1035,7 @@ matrix(uint64_t frames)
     c.seed = 45;
     run(&c, &r);
     report("S4b resets", &c, &r);
+    resets += r.resets_dev + r.resets_host;
     check_zeros("S4b frequent resets", &r);
     CHECK(r.max_hello_tries <= 3 && r.resets_dev + r.resets_host >= frames / 200,
           "S4b: %llu resets (>= %llu), each recovered within %llu <= 3 HELLO attempts",
@@ -1018,8 +1055,9 @@ matrix(uint64_t frames)
           "S5: %llu stalls, credit violations %llu, UART ring overflow bytes %llu (repaired)",
           (unsigned long long)r.stalls, (unsigned long long)r.credit_violation,
           (unsigned long long)r.ring_overflow);
-    c = all_faults(frames / 4);
+    c = all_faults(frames);
     run(&c, &r);
+    resets += r.resets_dev + r.resets_host;
     report("S9 everything", &c, &r);
     check_zeros("S9 all faults", &r);
     CHECK(r.max_hello_tries <= 3 && r.max_recovery_ns <= 1000000000ull,
@@ -1027,7 +1065,32 @@ matrix(uint64_t frames)
           "%.1f <= 1000 ms",
           (unsigned long long)(r.resets_dev + r.resets_host),
           (unsigned long long)r.max_hello_tries, (double)r.max_recovery_ns / 1e6);
+    CHECK(resets >= frames / 1000, "matrix: %llu resets in all (>= %llu, 10^3 per 10^6 frames)",
+          (unsigned long long)resets, (unsigned long long)(frames / 1000));
     return check_done();
+}
+
+/* The CRC-32C this build uses (the SSE4.2 instruction with -msse4.2, else the table) must
+ * equal the bitwise reference: random buffers of every length up to a wire frame, random
+ * start states. */
+static void
+crc_selfcheck(void)
+{
+    uint8_t b[LINK_MAX_WIRE];
+    unsigned bad = 0;
+
+    rnd_seed(0xC5C);
+    for (unsigned i = 0; i < 4000; i++) {
+        size_t n = i % sizeof(b);
+        uint32_t s0 = (uint32_t)rnd64();
+
+        for (size_t k = 0; k < n; k++) {
+            b[k] = (uint8_t)rnd64();
+        }
+        bad += crc32c_update(s0, b, n) != crc32c_update_bitwise(s0, b, n);
+    }
+    CHECK(bad == 0 && crc32c("123456789", 9) == CRC32C_CHECK,
+          "CRC-32C of this build = the bitwise form on 4000 buffers (%u differ)", bad);
 }
 
 static void
@@ -1052,6 +1115,7 @@ main(int argc, char **argv)
     uint64_t mframes = 1000000;
 #endif
 
+    crc_selfcheck();
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
 
