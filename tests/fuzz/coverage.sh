@@ -5,12 +5,7 @@
 # tests/fuzz/regress/<h> and, when present, the inputs `make fuzz` kept in $O/fuzz/corpus/<h>;
 # merges the profiles and prints llvm-cov's report per harness and for the framing and link
 # code (firmware/link) over all harnesses together. Output also in $O/fuzz/coverage.txt.
-set -eu
-cd "$(dirname "$0")/../.."
-HOSTBUILD=${HOSTBUILD:-build/host}
-O=${O:-build}
-PROFDATA=$(command -v llvm-profdata || command -v llvm-profdata-14)
-COV=$(command -v llvm-cov || command -v llvm-cov-14)
+. "$(dirname "$0")/../fuzz/cov_env.sh"
 if [ -z "${FUZZ_HARNESSES:-}" ]; then
     FUZZ_HARNESSES=$(ls tests/fuzz/fz_*.c | sed -e 's|.*/fz_||' -e 's|\.c$||')
 fi

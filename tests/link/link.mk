@@ -62,3 +62,20 @@ fw_talk_SRC    := tests/link/fw_talk.c $(LINK_SRC) firmware/app/scene.c $(FRAME_
 fw_talk_CFLAGS := $(RAST_HOST_CFLAGS)
 SCRIPT_TESTS     += tests/link/qemu.sh
 SCRIPT_TEST_DEPS += $(HOSTBUILD)/fw_talk $(BUILD)/firmware.elf
+
+# Coverage of the framing and link code (firmware/link/*.c): the unit tests, a short matrix of
+# the simulator and the link fuzz harnesses' corpora (tests/fuzz), built with clang's source
+# coverage, merged into one llvm-cov report (tests/link/coverage.sh; also $(O)/link-cov/).
+LINK_COV_PROGS := test_link_framing test_link_endpoint sim
+define link_cov_prog
+$(HOSTBUILD)/cov/$(1): $$($(1)_SRC) | $(DEPS_STAMP)
+	$$(call say,COVCC,$$@)
+	$(Q)mkdir -p $$(@D)
+	$(Q)$(FUZZ_CC) $(FUZZ_COV_CFLAGS) $$($(1)_SRC) $$($(1)_LDLIBS) -o $$@
+endef
+$(foreach p,$(LINK_COV_PROGS),$(eval $(call link_cov_prog,$(p))))
+LINK_COV_FUZZ := link_rx dev_cmds host_replies
+.PHONY: link-cov
+link-cov: $(LINK_COV_PROGS:%=$(HOSTBUILD)/cov/%) $(LINK_COV_FUZZ:%=$(HOSTBUILD)/fuzz/cov_%)
+	$(Q)HOSTBUILD=$(HOSTBUILD) O=$(O) LINK_COV_PROGS="$(LINK_COV_PROGS)" \
+	    LINK_COV_FUZZ="$(LINK_COV_FUZZ)" tests/link/coverage.sh

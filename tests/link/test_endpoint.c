@@ -827,9 +827,65 @@ test_app(void)
     }
 }
 
+/* The endpoint API's own error paths: configuration limits, bad calls, short buffers. */
+static void
+test_api(void)
+{
+    struct link l;
+    struct link_config c;
+    uint8_t w[LINK_MAX_WIRE + 8];
+    uint16_t next;
+    int n, bad = 0;
+
+    memset(&c, 0, sizeof(c));
+    c.role = LINK_ROLE_HOST;
+    link_init(&l, &c, now);
+    CHECK(l.cfg.rx_slots == 8 && l.cfg.byte_time_ns == 86806u &&
+              link_send(&l, LINK_T_SET_STATE, "", 0) == -ENOTCONN && link_send_space(&l) == 0,
+          "defaults: window 8, 115200 byte time; link_send before a session: -ENOTCONN");
+    c.rx_slots = LINK_MAX_SLOTS + 20u;
+    c.nonce_seed = 3915; /* its next nonce would be 0: HELLO nonces are never 0 */
+    link_init(&l, &c, now);
+    link_connect(&l, now);
+    CHECK(l.cfg.rx_slots == LINK_MAX_SLOTS && l.nonce == 1 && link_batch_hint(&l, 0, 44, 22) == 0,
+          "window %u clamped to %u, nonce 0 skipped (%u), batch hint of 0 records is 0",
+          LINK_MAX_SLOTS + 20u, l.cfg.rx_slots, l.nonce);
+    pair_up();
+    next = host.tx_next;
+    CHECK(link_send(&host, LINK_T_ACK, "", 0) == -EINVAL &&
+              link_send(&host, LINK_T_SET_STATE, w, LINK_MAX_PAYLOAD + 1u) == -EMSGSIZE &&
+              host.tx_next == next,
+          "link_send of an unreliable type: -EINVAL; of %u bytes: -EMSGSIZE; nothing queued",
+          LINK_MAX_PAYLOAD + 1u);
+    {
+        uint8_t cr = (uint8_t)(host.cfg.rx_slots - host.dl_count), pend = host.ack_pending;
+
+        link_recv_done(&host);
+        CHECK(host.dl_count == 0 && host.cfg.rx_slots - host.dl_count == cr &&
+                  host.ack_pending == pend,
+              "link_recv_done with nothing delivered changes nothing");
+    }
+    /* A buffer too small for the next frame: refused, nothing written past it, and the frame
+     * is not lost (it counts as sent, so the ARQ sends it again). */
+    for (size_t cap = 0; cap < 8; cap++) {
+        host_send_states(1);
+        memset(w, 0xA5, sizeof(w));
+        n = link_tx(&host, now + 2000u, w, cap); /* idle: a leading 0x00 is due too */
+        for (size_t k = cap; k < sizeof(w); k++) {
+            bad += w[k] != 0xA5;
+        }
+        bad += n != -ENOSPC;
+    }
+    run_ms(60);
+    CHECK(bad == 0 && link_tx_idle(&host) && dev.link.rx_ack == host.tx_next,
+          "link_tx into 0..7 bytes: -ENOSPC, nothing written past the buffer; the 8 frames "
+          "still delivered by retransmission (%d bad)", bad);
+}
+
 int
 main(void)
 {
+    test_api();
     test_handshake();
     test_bad_input();
     test_arq();

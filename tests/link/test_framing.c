@@ -5,6 +5,7 @@
  * Host program (also builds for the target: nothing here needs more than libc).
  */
 #include <errno.h>
+#include <limits.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <string.h>
@@ -480,6 +481,117 @@ test_msgs(void)
     }
 }
 
+/* Encoder i of the table below into (p, cap) with a fixed sample input; *err is the error it
+ * must give for a buffer too small. Returns the encoder's result, or INT_MIN past the end. */
+static int
+encode_nth(int i, uint8_t *p, size_t cap, int *err)
+{
+    static const uint8_t data[10] = {1, 0, 2, 0, 0, 3, 4, 5, 0, 6};
+    struct msg_hello_ack ha = {0};
+    struct msg_state_item st = {0};
+    struct msg_tri t = {0};
+    struct link_hdr h = {LINK_MAGIC_VER, LINK_T_SET_STATE, 0, 1, 2, 3, 4, 0, 0};
+    size_t len = 0;
+
+    *err = -EMSGSIZE;
+    ha.major = LINK_PROTO_MAJOR;
+    strcpy(ha.fw_id, "fw-id");
+    st.type = MSG_ST_MATERIAL;
+    switch (i) {
+    case 0:
+        return msg_announce_put(p, cap, &(struct msg_announce){1, 1, 0x51, 7});
+    case 1:
+        return msg_hello_put(p, cap, &(struct msg_hello){9, 1, 1, 16});
+    case 2:
+        return msg_hello_ack_put(p, cap, &ha);
+    case 3:
+        return msg_ping_put(p, cap, &(struct msg_ping){1, 2, 3, 4});
+    case 4:
+        return msg_ack_put(p, cap, &(struct msg_ack){1, 0x5, 2});
+    case 5:
+        return msg_error_put(p, cap, &(struct msg_error){LINK_E_BAD_SESSION, 0x21, 5, 6});
+    case 6:
+        return msg_begin_frame_put(p, cap, &(struct msg_begin_frame){7, 1});
+    case 7:
+        return msg_end_frame_put(p, cap, &(struct msg_end_frame){7, 1, 2});
+    case 8:
+        return msg_frame_result_put(p, cap, &(struct msg_frame_result){7, 0, 0, 0, 0, 0, 0, 0,
+                                                                       0, 0, 0, 0, 0, 0});
+    case 9:
+        return msg_readback_req_put(p, cap, &(struct msg_readback_req){7, 0, 16});
+    case 10:
+        return msg_readback_data_put(p, cap, 16, data, sizeof(data));
+    case 11:
+        return msg_state_append(p, cap, &len, &st);
+    case 12:
+        return msg_status_append(p, cap, &len, 3, 0x12345678u);
+    case 13:
+        return msg_tri_batch_hdr_put(p, cap, &(struct msg_tri_batch){7, 0, 1, MSG_TRI_FMT_LIT,
+                                                                     NULL});
+    case 14:
+    case 15:
+        *err = -EINVAL;
+        t.format = i == 14 ? MSG_TRI_FMT_LIT : MSG_TRI_FMT_RGB;
+        return msg_tri_put(p, cap, &t);
+    case 16:
+        return wire_frame_build(p, cap, &h, data, sizeof(data));
+    case 17:
+        *err = -ENOSPC;
+        return wire_frame_encode(p, cap, &h, data, sizeof(data));
+    case 18:
+        *err = -ENOSPC;
+        return cobs_encode(data, sizeof(data), p, cap);
+    default:
+        return INT_MIN;
+    }
+}
+
+/* Every encoder, given any buffer shorter than its output, fails with its error and writes
+ * nothing at or past the end of the buffer (a canary fills the rest). */
+static void
+test_short_buffers(void)
+{
+    uint8_t p[LINK_MAX_WIRE + 8];
+    int i, n, err, r, bad = 0, encoders = 0;
+
+    for (i = 0; (n = encode_nth(i, p, sizeof(p), &err)) != INT_MIN; i++) {
+        encoders++;
+        if (n <= 0) {
+            printf("     encoder %d fails with a full buffer (%d)\n", i, n);
+            bad++;
+            continue;
+        }
+        for (size_t cap = 0; cap < (size_t)n; cap++) {
+            memset(p, 0xA5, sizeof(p));
+            r = encode_nth(i, p, cap, &err);
+            for (size_t k = cap; k < sizeof(p) && r == err; k++) {
+                r = p[k] == 0xA5 ? r : INT_MIN;
+            }
+            if (r != err) {
+                printf("     encoder %d, cap %zu of %d: %d (want %d, canary kept)\n", i, cap,
+                       n, r, err);
+                bad++;
+                break;
+            }
+        }
+    }
+    CHECK(bad == 0 && encoders == 19,
+          "%d encoders: every buffer shorter than the output refused with the encoder's error, "
+          "nothing written past it (%d failures)", encoders, bad);
+    /* Inputs no encoder may emit. */
+    {
+        struct msg_state_item st = {0};
+        struct msg_tri t = {0};
+        size_t len = 0;
+
+        st.type = 0x77;
+        t.format = 9;
+        CHECK(msg_state_append(p, sizeof(p), &len, &st) == -EINVAL && len == 0 &&
+                  msg_tri_put(p, sizeof(p), &t) == -EINVAL,
+              "unknown SET_STATE item type and unknown record format refused");
+    }
+}
+
 int
 main(void)
 {
@@ -489,5 +601,6 @@ main(void)
     test_cobs_rules();
     test_header();
     test_msgs();
+    test_short_buffers();
     return check_done();
 }
