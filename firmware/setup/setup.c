@@ -410,7 +410,7 @@ zplane(const struct setup_tri *t, const struct geom *g, struct setup_plane *z)
 }
 
 static inline __attribute__((always_inline)) int
-emit_tri(struct rast_dev *dev, const struct setup_tri *t)
+emit_tri(struct rast_dev *dev, const struct setup_tri *t, const int16_t (*q6)[3])
 {
     const struct setup_vertex *v0 = t->v[0], *v1 = t->v[1], *v2 = t->v[2];
     struct setup_plane pl[RAST_ATTRS];
@@ -420,9 +420,18 @@ emit_tri(struct rast_dev *dev, const struct setup_tri *t)
 
     /* All planes first, into locals: stores into the ring could alias t and the vertices. */
     geom_of(t, &g);
-    plane(&g, v0->r, v1->r, v2->r, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_R]);
-    plane(&g, v0->g, v1->g, v2->g, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_G]);
-    plane(&g, v0->b, v1->b, v2->b, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_B]);
+    if (q6 == NULL) {
+        plane(&g, v0->r, v1->r, v2->r, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_R]);
+        plane(&g, v0->g, v1->g, v2->g, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_G]);
+        plane(&g, v0->b, v1->b, v2->b, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_B]);
+    } else {
+        /* caller's order: undo the facing swap; 6 of the 16 fraction bits are the input's */
+        const int16_t *c1 = q6[t->swapped ? 2 : 1], *c2 = q6[t->swapped ? 1 : 2];
+
+        for (int c = 0; c < 3; c++) {
+            plane(&g, q6[0][c], c1[c], c2[c], RAST_COLOR_FRAC - 6, 0, &pl[RAST_ATTR_R + c]);
+        }
+    }
     if (t->zflags != 0) {
         /* recomputed rather than read from t->z (cheaper here, measured): zplane() without
          * its half LSB, which the loop below adds, so the same bits */
@@ -481,7 +490,13 @@ setup_triangle(struct setup_tri *t, const struct setup_vertex v[3], const struct
 int
 setup_emit_tri(struct rast_dev *dev, const struct setup_tri *t)
 {
-    return emit_tri(dev, t);
+    return emit_tri(dev, t, NULL);
+}
+
+int
+setup_emit_tri_q6(struct rast_dev *dev, const struct setup_tri *t, const int16_t q6[3][3])
+{
+    return emit_tri(dev, t, q6);
 }
 
 /* One function with setup and emission inlined: one prologue, no reloads across calls. */
@@ -497,7 +512,7 @@ setup_draw(struct rast_dev *dev, const struct setup_vertex v[3], const struct se
     if (t.bx0 >= t.bx1 || t.by0 >= t.by1) {
         return SETUP_CULLED;
     }
-    return emit_tri(dev, &t);
+    return emit_tri(dev, &t, NULL);
 }
 
 int

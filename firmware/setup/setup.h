@@ -161,6 +161,15 @@ bool setup_span_next(struct setup_span_iter *it, struct setup_span *s);
 int setup_emit_tri(struct rast_dev *dev, const struct setup_tri *t) HAL_MUST_CHECK;
 
 /*
+ * Like setup_emit_tri(), but the colours are q6[k] (R, G, B of the caller's vertex k in its
+ * original order, before any facing swap), Q9.6 in [0, 2^15): Gouraud without the 8-bit
+ * rounding of the vertex colours (<= 1/128 level instead of 1/2), and values above 255 stay
+ * linear until the device clamps its output (the per-pixel kernels' convention).
+ */
+int setup_emit_tri_q6(struct rast_dev *dev, const struct setup_tri *t,
+                      const int16_t q6[3][3]) HAL_MUST_CHECK;
+
+/*
  * Convenience: setup_triangle() + setup_emit_tri(). Returns 0 when a TRI was queued,
  * SETUP_CULLED when nothing needed drawing (culled or fully clipped), or a negative errno.
  */

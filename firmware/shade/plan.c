@@ -1,31 +1,42 @@
 /*
- * firmware/shade/plan.c - adaptive choice of the shading method per triangle (METHODS.md 11).
+ * firmware/shade/plan.c - the adaptive method (METHODS.md 11 with method 4's refinement): per
+ * triangle, Gouraud wherever a bound proves it within delta, else adaptive subdivision into
+ * sub-triangles that meet the bound (the CPU evaluates the exact model only at the new
+ * vertices), per pixel only where subdivision stops (terminator, highlight cores at high n).
+ * Also the highlight cone tests used by highlight.c and the fixed segments path.
  *
- * The highlight cap C = {N : N.H >= cos gamma0}, cos gamma0 = 1 - cap_lambda (the lambda at
- * which the specular term falls to 1/4 level, from shade_material_prepare). Under normalized
- * linear interpolation the triangle's normals form the spherical triangle (N_A, N_B, N_C), and
- * the highlight touches it iff (a) a vertex is in the cap, (b) an edge arc reaches it (interior
- * maximum with a^2 + b^2 - 2abc >= cos^2 gamma0 (1 - c^2), no sqrt or division), or (c) H is
- * inside the spherical triangle (the three determinants have the sign of det(N_A, N_B, N_C)).
+ * The bound. Along a great-circle arc of angle psi the model f = C kd max(0, N.L) + 255 ks
+ * max(0, N.H)^n has |f''| <= C kd + 255 ks E(R), with R the largest N.H on the (sub-)triangle and
+ * E(R) = sup over R' <= R of n R'^(n-2) max(1, n (1 - R'^2)) (the envelope of the specular
+ * curvature, non-decreasing in R). Linear interpolation over a triangle whose longest edge spans
+ * psi_max is off by at most |f''| r^2 / 2 with r <= psi_max / sqrt 3 the smallest enclosing
+ * circle, i.e. |f''| psi_max^2 / 6. Since E is monotone, "bound <= delta_g" is "R^2 <= T(psi^2)":
+ * a per-material table of thresholds over quarter octaves of psi^2 (plan_table), so a test is
+ * a comparison (num <= T den for an edge's interior maximum R^2 = num / den), no log, no sqrt.
+ * The kink of max(0, N.L) (vertex N.L of both signs) never passes.
  *
- * The choice (the goal is <= 1 level against the reference at the lowest cost):
- *   - normal spread > 90 degrees (some N_i.N_j < 0): the cone tests' assumptions fail (H11) and
- *     Gouraud's error is unbounded: phong;
- *   - no highlight, no terminator (vertex N.L of one sign) and the Gouraud diffuse error bound
- *     C kd psi_max^2 / 8 <= delta: gouraud (the rasterizer interpolates; no CPU per pixel);
- *   - otherwise segments as a bound-driven tree (segments.c span_segments_tree: each node's
- *     own arc bounds its error, so only the highlight's and the terminator's pixels go short;
- *     4-px nodes that still fail go per pixel through the phong kernel); spans under 5 px: phong.
- * MEASURED (make bench, see README.md): before these rules (2 delta Gouraud bound, no
- * terminator test, one m per triangle) 5.98 levels max error (torus: Gouraud across the
- * terminator); now 1.06 on the worst scene; tests/shade/test_tri.c bounds it at 1.0 on its set.
+ * Error budget of a Gouraud piece: Q9.6 vertex colours (setup_emit_tri_q6, 1/128 level, not the
+ * 8-bit colours' 1/2), the device's output rounding (1/2), the curvature (<= delta_g =
+ * PLAN_GOURAUD_SHARE/256 of delta): <= 1 level for delta = 0.5.
+ *
+ * Subdivision (crack-free): an edge is split iff its own test fails (a function of its two
+ * endpoints only, symmetric, so both triangles of a shared edge decide alike) and it is at least
+ * PLAN_SPLIT_MIN long; the new vertex is the midpoint of the Q12.4 positions (floor), its normal
+ * the midpoint of the endpoints' unnormalized lerp normals (the reference's normal at that
+ * point, renormalized: not a slerp), its z the lerp corrected to the rounded position by the
+ * triangle's depth plane. 1, 2 or 3 split edges give 2, 3 or 4 children; a triangle whose edges
+ * all pass but which fails as a whole (a highlight inside) gets its centroid (interior edges
+ * only). Depth <= PLAN_DEPTH_MAX, explicit stack, static vertex pool; what cannot be split
+ * further goes per pixel (phong) over its own coverage, normals from the triangle's planes.
  */
 #include "firmware/shade/tri.h"
 
-/* Share of delta (/256) left to Gouraud's curvature error (see plan_choose). */
-#ifndef PLAN_GOURAUD_SHARE
-#define PLAN_GOURAUD_SHARE 256
-#endif
+#include <stddef.h>
+#include <string.h>
+
+#include "firmware/fixed/fxmath.h"
+#include "firmware/shade/span.h"
+#include "hal/rast_cmd.h"
 
 static int64_t
 dot60(const int32_t p[3], const int32_t q[3])
@@ -136,53 +147,863 @@ plan_peak_barycentric(const int32_t nu[3][3], const int32_t h[3], int32_t lam[3]
     return 1;
 }
 
-enum shade_method
-plan_choose(const struct tri_job *j)
+
+/* ---- the threshold table ------------------------------------------------------------------- */
+
+/* Share of delta (/256) given to the curvature of a Gouraud piece (the rest: colour rounding
+ * 1/128, gradient rounding, the 1/32-px position rounding of split points). */
+#ifndef PLAN_GOURAUD_SHARE
+#define PLAN_GOURAUD_SHARE 224
+#endif
+/* psi^2 buckets: quarter octaves from 2^(PLAN_E0 - 60) (below it everything passes) to 4. */
+#define PLAN_E0      20
+#define PLAN_BUCKETS (4 * (62 - PLAN_E0 + 1))
+/* The envelope's grid: every PLAN_GRID_STEP-th entry of the material's power table. */
+#define PLAN_GRID_STEP 4
+#define PLAN_GRID      (SHADE_POW_LUT_SIZE / PLAN_GRID_STEP)
+#define PLAN_NEVER     (-1)
+
+struct plan_table {
+    const struct shade_material *m; /* cache key: material, its parameters, delta */
+    struct shade_material_params p;
+    q8_16_t delta;
+    int32_t t[PLAN_BUCKETS]; /* R^2 threshold (Q2.30) per psi^2 bucket; PLAN_NEVER: fails */
+};
+
+static struct plan_table plan_tab;
+
+/* lambda (Q2.30) of power-table entry i (the inverse of brdf_table_lookup's position). */
+static int64_t
+grid_lambda(const struct shade_material *m, int i)
 {
-    const struct shade_material *m = j->env.m;
-    int64_t cmin = Q30_ONE;
-    uint32_t dmax;
-    int64_t err;
+    int64_t l = (int64_t)(((uint64_t)i << 46) / m->pow_mult);
+
+    return l > Q30_ONE ? Q30_ONE : l;
+}
+
+/* (1 - lambda)^(n - 2) from table entry i, <= 1 (n >= 2), Q2.30. */
+static int64_t
+pow_n2(const struct shade_material *m, int i)
+{
+    int64_t r = Q30_ONE - grid_lambda(m, i);
+    int64_t r2 = (r * r) >> 30;
+    int64_t v;
+
+    if (r2 <= 0) {
+        return m->p.n == 2 * Q16_ONE ? Q30_ONE : 0;
+    }
+    v = ((int64_t)m->pow_lut[i] << 30) / r2 + 1;
+    return v > Q30_ONE ? Q30_ONE : v;
+}
+
+/* max(1, n lambda (2 - lambda)), Q16.16 */
+static int64_t
+env_u(const struct shade_material *m, int64_t lam)
+{
+    int64_t u = ((int64_t)m->p.n * ((lam * (2 * (int64_t)Q30_ONE - lam)) >> 30)) >> 30;
+
+    return u > Q16_ONE ? u : Q16_ONE;
+}
+
+/*
+ * Build the thresholds: sm[i] bounds E over lambda >= lambda_i (interval [l_i, l_i+1]: the
+ * decreasing factor at its left end, the increasing one at its right end; the tail beyond the
+ * table, lambda in [l_max, 1], with max(1, .) <= n); then for each bucket the smallest i whose
+ * S sm[i] fits the budget 6 delta_g / psi^2_hi - C kd gives T = (1 - lambda_i)^2.
+ */
+static void
+plan_table_build(struct plan_table *tb, const struct shade_material *m, q8_16_t delta)
+{
+    static int64_t sm[PLAN_GRID + 1]; /* Q16.16 */
+    uint32_t dmax = m->dif[0] > m->dif[1] ? m->dif[0] : m->dif[1];
+    int64_t ckd = (dmax > m->dif[2] ? dmax : m->dif[2]) >> 7; /* Q.16 levels */
+    int64_t s = (int64_t)(m->spec >> 7);                       /* 255 ks, Q.16 levels */
+    int64_t dg = ((int64_t)(delta > 0 ? delta : 0) * PLAN_GOURAUD_SHARE) >> 8;
+    int spec = m->p.ks != 0 && s != 0;
+    int b;
+    int i;
+
+    tb->m = m;
+    tb->p = m->p;
+    tb->delta = delta;
+    if (spec && m->p.n >= 2 * Q16_ONE) {
+        int64_t n = m->p.n;
+        int64_t lmax = grid_lambda(m, SHADE_POW_LUT_SIZE);
+
+        sm[PLAN_GRID] = lmax >= Q30_ONE ? 0 : (((n * pow_n2(m, SHADE_POW_LUT_SIZE)) >> 30) * n) >> 16;
+        for (i = PLAN_GRID - 1; i >= 0; i--) {
+            int64_t e = (n * pow_n2(m, i * PLAN_GRID_STEP)) >> 30;
+
+            e = (e * env_u(m, grid_lambda(m, (i + 1) * PLAN_GRID_STEP))) >> 16;
+            e += e >> 6; /* margin for the table's rounding */
+            sm[i] = e > sm[i + 1] ? e : sm[i + 1];
+        }
+    }
+    for (b = 0; b < PLAN_BUCKETS; b++) {
+        int e = PLAN_E0 + b / 4;
+        int q = b % 4;
+        int sh = 60 - e;
+        int64_t a24 = 24 * dg;
+        int64_t a; /* 6 delta_g / psi^2_hi, psi^2_hi = (5 + q) / 4 2^(e - 60): Q.16 levels */
+        int64_t room;
+        int lo;
+        int hi;
+
+        a = sh >= 0 ? (a24 > (INT64_MAX >> sh) ? INT64_MAX / 4 : (a24 << sh) / (5 + q))
+                    : (a24 >> -sh) / (5 + q);
+        room = a - ckd;
+        if (room < 0) {
+            tb->t[b] = PLAN_NEVER;
+            continue;
+        }
+        if (!spec || room >= ((int64_t)1 << 46)) {
+            tb->t[b] = Q30_ONE;
+            continue;
+        }
+        if (m->p.n < 2 * Q16_ONE) {
+            tb->t[b] = 0; /* n < 2: the curvature is unbounded near N.H = 0; only N.H <= 0 */
+            continue;
+        }
+        room <<= 16; /* compare s sm[i] (Q.32) with room (Q.32) */
+        if (s * sm[0] <= room) {
+            tb->t[b] = Q30_ONE;
+            continue;
+        }
+        if (s * sm[PLAN_GRID] > room) {
+            tb->t[b] = 0;
+            continue;
+        }
+        lo = 0; /* s sm[lo] > room >= s sm[hi] */
+        hi = PLAN_GRID;
+        while (hi - lo > 1) {
+            int mid = (lo + hi) / 2;
+
+            if (s * sm[mid] <= room) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        {
+            int64_t r = Q30_ONE - grid_lambda(m, hi * PLAN_GRID_STEP);
+
+            tb->t[b] = (int32_t)((r * r) >> 30);
+        }
+    }
+}
+
+static const int32_t *
+plan_table_get(const struct shade_material *m, q8_16_t delta)
+{
+    struct plan_table *tb = &plan_tab;
+
+    if (tb->m != m || tb->delta != delta || memcmp(&tb->p, &m->p, sizeof(m->p)) != 0) {
+        plan_table_build(tb, m, delta);
+    }
+    return tb->t;
+}
+
+/* The bucket of psi^2 (Q.60): -1 below the table (always passes). */
+static int
+psi2_bucket(uint64_t psi2)
+{
+    int e;
+
+    if (psi2 < ((uint64_t)1 << PLAN_E0)) {
+        return -1;
+    }
+    e = 63 - q_clz64(psi2);
+    if (e > 62) {
+        return PLAN_BUCKETS - 1;
+    }
+    return 4 * (e - PLAN_E0) + (int)((psi2 >> (e - 2)) & 3);
+}
+
+static int32_t
+plan_threshold(const int32_t *tab, uint64_t psi2, int slack)
+{
+    int b = psi2_bucket(psi2);
+
+    if (b < 0) {
+        return Q30_ONE;
+    }
+    b += slack;
+    return tab[b < PLAN_BUCKETS ? b : PLAN_BUCKETS - 1];
+}
+
+/* ---- vertices and edges --------------------------------------------------------------------- */
+
+/* Unnormalized normals carry Q1.14 << PLAN_NS_SHIFT (midpoints of sums stay exact enough). */
+#define PLAN_NS_SHIFT 14
+
+struct pv {
+    int32_t x, y;   /* Q12.16: split points exact (12 halvings of Q12.4 fit) */
+    uint32_t z;     /* Q0.32 */
+    int32_t ns[3];  /* unnormalized lerp normal */
+    int32_t nu[3];  /* unit, Q2.30 */
+    q2_30_t d, h;   /* N.L, N.H */
+    int16_t q6[3];  /* shaded colour, Q9.6 */
+    uint8_t on;     /* bit i: on the input triangle's edge i (vertex i -> i + 1) */
+};
+
+struct pe {
+    uint64_t psi2;   /* psi^2 upper bound, Q.60 */
+    int64_t num;     /* interior maximum: R^2 = num (Q.60) / den (Q2.30) */
+    int32_t den;     /* 0: no interior maximum, R^2 = r2 */
+    int32_t r2;
+    uint8_t term;    /* N.L changes sign along the edge */
+    uint8_t longish; /* long enough to be split */
+};
+
+#ifndef PLAN_SPLIT_MIN
+#define PLAN_SPLIT_MIN (6 << 16) /* Q12.16: edges shorter than 6 px (max |dx|, |dy|) stay whole */
+#endif
+#ifndef PLAN_EDGE_SLACK
+#define PLAN_EDGE_SLACK 2 /* buckets: an edge passes with headroom, so its triangles mostly do */
+#endif
+/* Every split at least halves the area (>= 1/512 px^2 in Q12.4), so depth stays below 32 from
+ * 2048 px; the limit is a backstop. Pool: vertices of one input triangle. */
+#define PLAN_DEPTH_MAX 32
+#define PLAN_POOL      4096
+#define PLAN_HASH      8192 /* midpoint cache, power of two, > PLAN_POOL */
+
+static struct pv pool[PLAN_POOL];
+static struct {
+    uint32_t key;
+    uint16_t mid;
+    uint16_t gen;
+} mids[PLAN_HASH];
+static uint16_t mid_gen;
+
+static void
+edge_info(const struct pv *p, const struct pv *q, struct pe *e)
+{
+    int32_t dv[3] = {p->nu[0] - q->nu[0], p->nu[1] - q->nu[1], p->nu[2] - q->nu[2]};
+    uint64_t ch2 = (uint64_t)dot60(dv, dv); /* chord^2, Q.60 */
+    uint64_t c30 = ch2 >> 30;
+    int64_t c = Q30_ONE - (int64_t)(ch2 >> 31); /* cos psi */
+    int64_t a = p->h;
+    int64_t b = q->h;
+    int32_t dx = p->x - q->x;
+    int32_t dy = p->y - q->y;
+    int interior = b - ((a * c) >> 30) > 0 && a - ((b * c) >> 30) > 0;
+
+    /* psi^2 <= chord^2 (1 + chord^2 / 6) up to 90 degrees, plus the unit vectors' rounding */
+    e->psi2 = ch2 + (((c30 * c30) >> 16) * 10923) + ((uint64_t)1 << 34); /* 10923/2^16 > 1/6 */
+    e->term = (p->d > 0) != (q->d > 0);
+    dx = dx < 0 ? -dx : dx;
+    dy = dy < 0 ? -dy : dy;
+    e->longish = (dx > dy ? dx : dy) >= PLAN_SPLIT_MIN;
+    e->den = 0;
+    e->num = 0;
+    if (interior && ch2 >= ((uint64_t)1 << 43)) {
+        e->num = a * a + b * b - 2 * ((a * b) >> 30) * c;
+        e->den = (int32_t)(Q30_ONE - ((c * c) >> 30));
+        e->r2 = 0;
+    } else {
+        /* endpoints; a tiny interior maximum exceeds them by <= psi^2 / 8 */
+        int64_t r = a > b ? a : b;
+
+        if (interior) {
+            r += (int64_t)(e->psi2 >> 33);
+        }
+        e->r2 = r <= 0 ? 0 : (r >= Q30_ONE ? Q30_ONE : (int32_t)((r * r) >> 30));
+    }
+}
+
+/* R^2 of the edge <= t? */
+static int
+edge_below(const struct pe *e, int32_t t)
+{
+    if (t < 0) {
+        return 0;
+    }
+    if (t >= Q30_ONE) {
+        return 1;
+    }
+    return e->den != 0 ? e->num <= (int64_t)t * e->den : e->r2 <= t;
+}
+
+static int
+edge_pass(const int32_t *tab, const struct pe *e)
+{
+    return !e->term && edge_below(e, plan_threshold(tab, e->psi2, PLAN_EDGE_SLACK));
+}
+
+/* The whole (sub-)triangle meets the Gouraud bound. */
+static int
+tri_pass(const int32_t *tab, const struct pv *v[3], const struct pe e[3])
+{
+    uint64_t psi2 = e[0].psi2;
+    int32_t t;
+    int k;
+
+    if (e[0].term || e[1].term || e[2].term) {
+        return 0;
+    }
+    for (k = 1; k < 3; k++) {
+        psi2 = e[k].psi2 > psi2 ? e[k].psi2 : psi2;
+    }
+    t = plan_threshold(tab, psi2, 0);
+    if (t >= Q30_ONE) {
+        return 1;
+    }
+    /* H can only be inside if it is within the longest edge of every vertex (here: 1 - N.H <=
+     * psi^2, a factor 2 of margin): then R = 1 */
+    if ((int64_t)Q30_ONE - v[0]->h <= (int64_t)(psi2 >> 30) &&
+        (int64_t)Q30_ONE - v[1]->h <= (int64_t)(psi2 >> 30) &&
+        (int64_t)Q30_ONE - v[2]->h <= (int64_t)(psi2 >> 30)) {
+        return 0;
+    }
+    return edge_below(&e[0], t) && edge_below(&e[1], t) && edge_below(&e[2], t);
+}
+
+/*
+ * Light a vertex whose ns is set. nu, d, h (what split decisions read) come from ns alone, so
+ * both sides of an edge see the same; the colour from ns + dns, the reference's normal at the
+ * rounded position (dns NULL: the same point).
+ */
+static void
+pv_light(struct tri_job *j, struct pv *p, int have_unit, const int32_t *dns)
+{
+    q8_16_t val[3];
+    int c;
+
+    if (!have_unit && fx_normalize3(p->ns, p->nu) != 0) {
+        p->nu[0] = 0;
+        p->nu[1] = 0;
+        p->nu[2] = -Q30_ONE;
+    }
+    p->h = q30_dot3(p->nu, j->env.lt->h);
+    if (dns == NULL || (dns[0] | dns[1] | dns[2]) == 0) {
+        p->d = shade_eval_unit(&j->env, p->nu, val);
+    } else {
+        int32_t n[3] = {p->ns[0] + dns[0], p->ns[1] + dns[1], p->ns[2] + dns[2]};
+        int32_t u[3];
+
+        p->d = q30_dot3(p->nu, j->env.lt->l);
+        if (fx_normalize3(n, u) != 0) {
+            u[0] = 0;
+            u[1] = 0;
+            u[2] = -Q30_ONE;
+        }
+        (void)shade_eval_unit(&j->env, u, val);
+    }
+    for (c = 0; c < 3; c++) {
+        int32_t v = (val[c] + (1 << 9)) >> 10;
+
+        p->q6[c] = (int16_t)(v < 0 ? 0 : (v > 0x7fff ? 0x7fff : v));
+    }
+}
+
+/*
+ * A failing input triangle: is per pixel cheaper than subdividing it? Estimated rv32 costs
+ * (make bench): a Gouraud piece ~PLAN_PIECE_COST instructions (setup, TRI, about one new
+ * vertex), per pixel ~150 a pixel plus ~1500 a triangle. The pieces needed: psi^2 shrinks
+ * with their area, so ~psi^2 / psi^2_ok pieces, psi^2_ok the largest bucket whose threshold
+ * admits the triangle's R^2; pieces under ~18 px would go per pixel anyway.
+ */
+#ifndef PLAN_PIECE_COST
+#define PLAN_PIECE_COST 1800
+#endif
+#ifndef PLAN_BIG_AREA
+#define PLAN_BIG_AREA 1000 /* px: from here the estimate (uniform pieces) is too pessimistic */
+#endif
+static int
+cheaper_per_pixel(const int32_t *tab, const struct pv *v[3], const struct pe e[3], int64_t d)
+{
+    int64_t area = d >> 9; /* px: d is twice the area in (1/16 px)^2 */
+    uint64_t psi2 = e[0].psi2;
+    int64_t r2 = 0;
+    int b0;
+    int b;
+    int k;
+
+    for (k = 1; k < 3; k++) {
+        psi2 = e[k].psi2 > psi2 ? e[k].psi2 : psi2;
+    }
+    if (area >= PLAN_BIG_AREA) {
+        return 0; /* the refinement localizes (a highlight core, the kink): always pays here */
+    }
+    if (e[0].term || e[1].term || e[2].term) {
+        return 1; /* the kink stays per pixel: a small triangle saves little of it */
+    }
+    if ((int64_t)Q30_ONE - v[0]->h <= (int64_t)(psi2 >> 30) &&
+        (int64_t)Q30_ONE - v[1]->h <= (int64_t)(psi2 >> 30) &&
+        (int64_t)Q30_ONE - v[2]->h <= (int64_t)(psi2 >> 30)) {
+        r2 = Q30_ONE;
+    } else {
+        for (k = 0; k < 3; k++) {
+            int64_t x = e[k].den != 0 ? e[k].num / e[k].den : e[k].r2;
+
+            r2 = x > r2 ? x : r2;
+        }
+        r2 = r2 > Q30_ONE ? Q30_ONE : r2;
+    }
+    b0 = psi2_bucket(psi2);
+    for (b = b0; b >= 0 && tab[b] < r2; b--) {
+    }
+    if (b < 0) {
+        return b0 >= 0;
+    }
+    {
+        int sh = (b0 - b) / 4 + 1;
+        int64_t pieces = (int64_t)1 << (sh < 30 ? sh : 30);
+
+        if (pieces * 18 > area) {
+            return 1;
+        }
+        return pieces * PLAN_PIECE_COST > area * 150 + 1500;
+    }
+}
+
+/* st->pieces is 8 bits: saturate (a subdivided triangle may have thousands). */
+static void
+count_piece(struct tri_job *j)
+{
+    j->st->pieces += j->st->pieces < UINT8_MAX;
+}
+
+/* ---- the per-triangle driver ---------------------------------------------------------------- */
+
+struct plan_run {
+    struct tri_job *j;
+    const int32_t *tab;
+    struct setup_tri root;       /* the input triangle's setup (coverage, z plane) */
+    struct setup_vertex rsv[3];
+    struct setup_plane npl[3];   /* its normal planes (Q1.14 -> Q2.30), once needed */
+    int have_npl;
+    struct setup_cfg cfg;        /* pieces: no culling (their facing is the root's) */
+    int redge[3];                /* input edge i -> the root setup's edge index */
+    int npool;
+};
+
+/* Q12.16 -> Q12.4, rounded to nearest (ties up): the device's position of a split point */
+static int32_t
+to_q4(int32_t x16)
+{
+    return (x16 + (1 << 11)) >> 12;
+}
+
+/* The root's normal planes (Q1.14 x 2^16 per px), set up once needed. */
+static void
+need_planes(struct plan_run *r)
+{
+    int c;
+
+    if (!r->have_npl) {
+        for (c = 0; c < 3; c++) {
+            int32_t a[3] = {r->j->v[0].n[c], r->j->v[1].n[c], r->j->v[2].n[c]};
+
+            setup_plane_orig(&r->root, a, &r->npl[c]);
+        }
+        r->have_npl = 1;
+    }
+}
+
+/*
+ * A split point p at its exact Q12.16 position with the lerp z and ns there: the rounded
+ * position's offset (Q.16 px) moves z along the depth plane (Q24.7 per px = Q0.32 / 2) and
+ * gives the normal correction dns (planes Q1.30 per px, ns Q1.28); then light it.
+ */
+static void
+place(struct plan_run *r, struct pv *p, uint64_t zlerp)
+{
+    int64_t ox = ((int64_t)to_q4(p->x) << 12) - p->x;
+    int64_t oy = ((int64_t)to_q4(p->y) << 12) - p->y;
+    int64_t z = (int64_t)zlerp + ((r->root.z.dx * ox + r->root.z.dy * oy) >> 15);
+    int32_t dns[3];
+    int c;
+
+    p->z = (uint32_t)(z < 0 ? 0 : (z > (int64_t)UINT32_MAX ? (int64_t)UINT32_MAX : z));
+    need_planes(r);
+    for (c = 0; c < 3; c++) {
+        dns[c] = (int32_t)((r->npl[c].dx * ox + r->npl[c].dy * oy) >> 18);
+    }
+    pv_light(r->j, p, 0, dns);
+}
+
+/* The midpoint of edge (a, b), shared through the cache so both sides evaluate it once. */
+static int
+midpoint(struct plan_run *r, int a, int b)
+{
+    uint32_t key = a < b ? (uint32_t)a << 16 | (uint32_t)b : (uint32_t)b << 16 | (uint32_t)a;
+    uint32_t h = (key * 2654435761u) >> (32 - 13);
+    const struct pv *p = &pool[a];
+    const struct pv *q = &pool[b];
+    struct pv *m;
+    int32_t sx = p->x + q->x;
+    int32_t sy = p->y + q->y;
+    int c;
+
+    while (mids[h].gen == mid_gen) {
+        if (mids[h].key == key) {
+            return mids[h].mid;
+        }
+        h = (h + 1) & (PLAN_HASH - 1);
+    }
+    m = &pool[r->npool];
+    m->x = sx >> 1; /* exact: Q12.16 holds 12 halvings of Q12.4 */
+    m->y = sy >> 1;
+    m->on = p->on & q->on;
+    for (c = 0; c < 3; c++) {
+        m->ns[c] = (int32_t)(((int64_t)p->ns[c] + q->ns[c]) >> 1);
+    }
+    place(r, m, ((uint64_t)p->z + q->z) >> 1);
+    mids[h].key = key;
+    mids[h].mid = (uint16_t)r->npool;
+    mids[h].gen = mid_gen;
+    return r->npool++;
+}
+
+static int
+centroid(struct plan_run *r, const int v[3])
+{
+    const struct pv *a = &pool[v[0]];
+    const struct pv *b = &pool[v[1]];
+    const struct pv *d = &pool[v[2]];
+    struct pv *m = &pool[r->npool];
+    int32_t sx = a->x + b->x + d->x;
+    int32_t sy = a->y + b->y + d->y;
+    int c;
+
+    m->x = sx / 3; /* interior: any deterministic rounding */
+    m->y = sy / 3;
+    m->on = 0;
+    for (c = 0; c < 3; c++) {
+        m->ns[c] = (int32_t)(((int64_t)a->ns[c] + b->ns[c] + d->ns[c]) / 3);
+    }
+    place(r, m, ((uint64_t)a->z + b->z + d->z) / 3);
+    return r->npool++;
+}
+
+static void
+to_sv(const struct pv *p, struct setup_vertex *sv)
+{
+    sv->x = to_q4(p->x);
+    sv->y = to_q4(p->y);
+    sv->z = p->z >> 8;
+    sv->r = sv->g = sv->b = 0;
+}
+
+static uint8_t plan_rgb[3 * SHADE_SPAN_MAX];
+
+/* Per pixel (phong) over the coverage of t, normals from the root's planes, z from the root. */
+static int
+per_pixel(struct plan_run *r, const struct setup_tri *t)
+{
+    struct tri_job *j = r->j;
+    struct setup_span_iter it;
+    struct setup_span sp;
+    int c;
+
+    need_planes(r);
+    j->t = &r->root;
+    setup_span_begin(&it, t);
+    while (setup_span_next(&it, &sp)) {
+        struct shade_span_in s;
+        int err;
+
+        s.w = sp.x1 - sp.x0;
+        for (c = 0; c < 3; c++) {
+            s.n0[c] = setup_plane_at(&r->npl[c], sp.x0 - r->root.bx0, sp.y - r->root.by0);
+            s.dn[c] = r->npl[c].dx;
+        }
+        span_phong(&j->env, &s, plan_rgb);
+        err = tri_emit_span(j, sp.y, sp.x0, s.w, plan_rgb);
+        if (err != 0) {
+            return err;
+        }
+    }
+    return 0;
+}
+
+/*
+ * Split points are rounded to 1/16 px, so a piece's side on an input edge may leave that edge
+ * by <= 1/32 px. Outline pixels must not move (the reference covers exactly the input
+ * triangles), so such a side takes the input edge's own function (top-left bit included), on a
+ * bbox grown by a pixel within the root's: inside the input triangle the pieces still tile
+ * exactly (their interior edges are shared), and its outline is the unsplit one.
+ */
+static void
+on_root_edges(const struct plan_run *r, struct setup_tri *t, const struct setup_vertex sv[3],
+              const int v[3])
+{
+    const struct setup_tri *rt = &r->root;
+    int16_t bx0 = t->bx0 - 1 > rt->bx0 ? t->bx0 - 1 : rt->bx0;
+    int16_t by0 = t->by0 - 1 > rt->by0 ? t->by0 - 1 : rt->by0;
     int k;
 
     for (k = 0; k < 3; k++) {
-        int64_t c = q30_dot3(j->nu[k], j->nu[(k + 1) % 3]);
+        unsigned on = pool[v[t->v[k] - sv]].on & pool[v[t->v[(k + 1) % 3] - sv]].on;
 
-        if (c < cmin) {
-            cmin = c;
+        t->c[k] += (int64_t)t->a[k] * (bx0 - t->bx0) + (int64_t)t->b[k] * (by0 - t->by0);
+        if (on != 0) {
+            int kr = r->redge[on & 1 ? 0 : (on & 2 ? 1 : 2)];
+
+            t->a[k] = rt->a[kr];
+            t->b[k] = rt->b[kr];
+            t->bias[k] = rt->bias[kr];
+            t->c[k] = rt->c[kr] + (int64_t)rt->a[kr] * (bx0 - rt->bx0) +
+                      (int64_t)rt->b[kr] * (by0 - rt->by0);
+            t->tl = (t->tl & ~RAST_DRAW_TL(k)) | (rt->tl & RAST_DRAW_TL(kr) ? RAST_DRAW_TL(k) : 0);
         }
     }
-    if (cmin < 0) {
-        return SHADE_PHONG; /* spread > 90 degrees (H11) */
+    t->bx0 = bx0;
+    t->by0 = by0;
+    t->bx1 = t->bx1 + 1 < rt->bx1 ? t->bx1 + 1 : rt->bx1;
+    t->by1 = t->by1 + 1 < rt->by1 ? t->by1 + 1 : rt->by1;
+}
+
+/* One piece: a TRI with the vertices' Q9.6 colours, or per pixel. */
+static int
+piece(struct plan_run *r, const int v[3], int gouraud)
+{
+    struct setup_vertex sv[3];
+    struct setup_tri t;
+    int16_t q6[3][3];
+    int err;
+    int k;
+
+    for (k = 0; k < 3; k++) {
+        to_sv(&pool[v[k]], &sv[k]);
+        memcpy(q6[k], pool[v[k]].q6, sizeof(q6[k]));
     }
-    if (plan_highlight_tests(j->nu, j->env.lt->h, m->cap_lambda) != 0) {
-        return SHADE_SEGMENTS;
+    err = setup_triangle(&t, sv, &r->cfg);
+    if (err != 0 || t.bx0 >= t.bx1 || t.by0 >= t.by1) {
+        return err < 0 ? err : 0;
     }
-    /* The terminator inside (vertex N.L of both signs): max(0, N.L) has a kink there that
-     * Gouraud cuts linearly (up to C kd min(d+, -d-) ~ 6 levels on the torus): segments, whose
-     * tree shades terminator nodes per pixel. */
-    {
-        int pos = 0;
-        int neg = 0;
+    if (t.swapped == r->root.swapped) {
+        on_root_edges(r, &t, sv, v);
+    }
+    if (!gouraud) {
+        return per_pixel(r, &t);
+    }
+    err = setup_emit_tri_q6(r->j->dev, &t, (const int16_t(*)[3])q6);
+    if (err == 0) {
+        count_piece(r->j);
+    }
+    return err;
+}
+
+/* Does the triangle cover any pixel centre? (setup's own edge functions; small boxes only) */
+static int
+covers_any(const struct setup_tri *t)
+{
+    int w = t->bx1 - t->bx0;
+    int h = t->by1 - t->by0;
+    int i;
+    int k;
+
+    if (w * h > 4) {
+        return 1;
+    }
+    for (i = 0; i < w * h; i++) {
+        int px = i % w;
+        int py = i / w;
 
         for (k = 0; k < 3; k++) {
-            q2_30_t d = q30_dot3(j->nu[k], j->env.lt->l);
+            if (t->c[k] + (int64_t)t->a[k] * px + (int64_t)t->b[k] * py + t->bias[k] < 0) {
+                break;
+            }
+        }
+        if (k == 3) {
+            return 1;
+        }
+    }
+    return 0;
+}
 
-            pos |= d > 0;
-            neg |= d <= 0;
+/* Split the pieces of one stack entry: children pushed on stk (<= 4). */
+struct plan_tri {
+    uint16_t v[3];
+    uint8_t depth;
+};
+
+static int
+len_q4(const struct pv *p, const struct pv *q)
+{
+    int32_t dx = p->x - q->x;
+    int32_t dy = p->y - q->y;
+
+    dx = dx < 0 ? -dx : dx;
+    dy = dy < 0 ? -dy : dy;
+    return dx > dy ? dx : dy;
+}
+
+static int
+push(struct plan_tri *stk, int sp, int a, int b, int c, int depth)
+{
+    stk[sp].v[0] = (uint16_t)a;
+    stk[sp].v[1] = (uint16_t)b;
+    stk[sp].v[2] = (uint16_t)c;
+    stk[sp].depth = (uint8_t)depth;
+    return sp + 1;
+}
+
+/* Children of v by the split mask (bit k: edge v[k] -> v[k+1] split at m[k]). */
+static int
+split(struct plan_tri *stk, int sp, const int v[3], const int m[3], unsigned mask, int d)
+{
+    int k;
+
+    if (mask == 7) {
+        sp = push(stk, sp, v[0], m[0], m[2], d);
+        sp = push(stk, sp, m[0], v[1], m[1], d);
+        sp = push(stk, sp, m[2], m[1], v[2], d);
+        return push(stk, sp, m[0], m[1], m[2], d);
+    }
+    for (k = 0; k < 3; k++) {
+        int a = v[k];
+        int b = v[(k + 1) % 3];
+        int c = v[(k + 2) % 3];
+
+        if (mask == 1u << k) {
+            sp = push(stk, sp, a, m[k], c, d);
+            return push(stk, sp, m[k], b, c, d);
         }
-        if (pos && neg) {
-            return SHADE_SEGMENTS;
+        if (mask == ((1u << k) | (1u << (k + 1) % 3))) {
+            int mk = m[k];
+            int ml = m[(k + 1) % 3];
+
+            sp = push(stk, sp, mk, b, ml, d);
+            /* the quad a, mk, ml, c along its shorter diagonal (an interior edge: free) */
+            if (len_q4(&pool[a], &pool[ml]) <= len_q4(&pool[mk], &pool[c])) {
+                sp = push(stk, sp, a, mk, ml, d);
+                return push(stk, sp, a, ml, c, d);
+            }
+            sp = push(stk, sp, a, mk, c, d);
+            return push(stk, sp, mk, ml, c, d);
         }
     }
-    /* Gouraud diffuse error <= C kd psi^2 / 8, psi^2 ~ 2 (1 - cos psi); levels Q.16. The
-     * rasterizer interpolates 8-bit vertex colours (0.5 level) and rounds its output (0.5
-     * level), so the curvature gets only PLAN_GOURAUD_SHARE of delta. */
-    dmax = m->dif[0] > m->dif[1] ? m->dif[0] : m->dif[1];
-    dmax = dmax > m->dif[2] ? dmax : m->dif[2];
-    err = (((int64_t)(dmax >> 7) * (2 * (Q30_ONE - cmin))) >> 30) / 8;
-    if (err <= ((int64_t)j->env.delta * PLAN_GOURAUD_SHARE) >> 8) {
-        return SHADE_GOURAUD;
+    return sp;
+}
+
+int
+plan_draw(struct tri_job *j)
+{
+    static struct plan_run run;
+    struct plan_run *r = &run;
+    struct plan_tri stk[3 * PLAN_DEPTH_MAX + 2];
+    int sp;
+    int err;
+    int k;
+
+    j->st->method = SHADE_GOURAUD;
+    r->j = j;
+    r->have_npl = 0;
+    for (k = 0; k < 3; k++) {
+        r->rsv[k] = (struct setup_vertex){j->v[k].x, j->v[k].y, j->v[k].z >> 8, 0, 0, 0};
     }
-    return SHADE_SEGMENTS;
+    err = setup_triangle(&r->root, r->rsv, j->cfg);
+    if (err != 0) {
+        return err < 0 ? err : 0;
+    }
+    if (r->root.bx0 >= r->root.bx1 || r->root.by0 >= r->root.by1 || !covers_any(&r->root)) {
+        return 0; /* nothing to draw: no evaluation at all */
+    }
+    r->tab = plan_table_get(j->env.m, j->env.delta);
+    for (k = 0; k < 3; k++) {
+        /* root setup edge k runs from rsv[a] to rsv[b]: input edge min(a, b) unless {0, 2} */
+        int a = (int)(r->root.v[k] - r->rsv);
+        int b = (int)(r->root.v[(k + 1) % 3] - r->rsv);
+
+        r->redge[(a + 1) % 3 == b ? a : b] = k;
+    }
+    r->cfg = *j->cfg;
+    r->cfg.cull = SETUP_CULL_NONE;
+    for (k = 0; k < 3; k++) {
+        struct pv *p = &pool[k];
+        int c;
+
+        p->x = j->v[k].x * (1 << 12);
+        p->y = j->v[k].y * (1 << 12);
+        p->z = j->v[k].z;
+        p->on = (uint8_t)(1u << k | 1u << (k + 2) % 3);
+        for (c = 0; c < 3; c++) {
+            p->ns[c] = (int32_t)j->v[k].n[c] * (1 << PLAN_NS_SHIFT);
+            p->nu[c] = j->nu[k][c];
+        }
+        pv_light(j, p, 1, NULL);
+    }
+    r->npool = 3;
+    if (++mid_gen == 0) {
+        memset(mids, 0, sizeof(mids));
+        mid_gen = 1;
+    }
+    sp = push(stk, 0, 0, 1, 2, 0);
+    while (sp > 0) {
+        struct plan_tri t = stk[--sp];
+        int v[3] = {t.v[0], t.v[1], t.v[2]};
+        const struct pv *pv3[3] = {&pool[v[0]], &pool[v[1]], &pool[v[2]]};
+        struct pe e[3];
+        int m[3] = {0, 0, 0};
+        unsigned mask = 0;
+        int room = t.depth < PLAN_DEPTH_MAX && r->npool + 3 <= PLAN_POOL;
+
+        for (k = 0; k < 3; k++) {
+            edge_info(pv3[k], pv3[(k + 1) % 3], &e[k]);
+        }
+        if (t.depth == 0 && (e[0].psi2 > ((uint64_t)2 << 60) || e[1].psi2 > ((uint64_t)2 << 60) ||
+                             e[2].psi2 > ((uint64_t)2 << 60))) {
+            /* spread > 90 degrees (H11): the bound's assumptions fail; the whole of it per pixel */
+            j->st->method = SHADE_PHONG;
+            j->st->pieces = 1;
+            return per_pixel(r, &r->root);
+        }
+        if (t.depth == 0 && !tri_pass(r->tab, pv3, e) &&
+            cheaper_per_pixel(r->tab, pv3, e, r->root.d)) {
+            j->st->method = SHADE_PHONG;
+            j->st->pieces = 1;
+            return per_pixel(r, &r->root);
+        }
+        /* an edge that fails its own test is split, whatever the triangle: its neighbour across
+         * it decides the same */
+        for (k = 0; room && k < 3; k++) {
+            if (e[k].longish && !edge_pass(r->tab, &e[k])) {
+                mask |= 1u << k;
+                m[k] = midpoint(r, v[k], v[(k + 1) % 3]);
+            }
+        }
+        if (mask != 0) {
+            j->st->method = SHADE_ADAPTIVE;
+            sp = split(stk, sp, v, m, mask, t.depth + 1);
+            continue;
+        }
+        if (tri_pass(r->tab, pv3, e)) {
+            if (t.depth == 0) {
+                int16_t q6[3][3];
+
+                for (k = 0; k < 3; k++) {
+                    memcpy(q6[k], pool[k].q6, sizeof(q6[k]));
+                }
+                err = setup_emit_tri_q6(j->dev, &r->root, (const int16_t(*)[3])q6);
+                if (err == 0) {
+                    count_piece(j);
+                }
+            } else {
+                err = piece(r, v, 1);
+            }
+        } else if (room && e[0].longish && e[1].longish && e[2].longish) {
+            /* every edge passes, the whole does not (a highlight inside): its centroid */
+            int g = centroid(r, v);
+
+            j->st->method = SHADE_ADAPTIVE;
+            sp = push(stk, sp, v[0], v[1], g, t.depth + 1);
+            sp = push(stk, sp, v[1], v[2], g, t.depth + 1);
+            sp = push(stk, sp, v[2], v[0], g, t.depth + 1);
+            continue;
+        } else if (t.depth == 0) {
+            j->st->method = SHADE_PHONG;
+            j->st->pieces = 1;
+            return per_pixel(r, &r->root);
+        } else {
+            err = piece(r, v, 0);
+            count_piece(j);
+        }
+        if (err != 0) {
+            return err;
+        }
+    }
+    return 0;
 }

@@ -333,10 +333,7 @@ shade_triangle(struct shade_ctx *ctx, const struct shade_material *mat,
         }
     }
     j.adaptive = m == SHADE_ADAPTIVE;
-    if (j.adaptive) {
-        m = plan_choose(&j);
-    }
-    err = run_method(&j, m);
+    err = j.adaptive ? plan_draw(&j) : run_method(&j, m);
     ctx->last.exact_evals = j.env.exact_evals;
     ctx->last.culled = ctx->last.pieces == 0;
     ctx->total.triangles++;

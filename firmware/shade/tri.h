@@ -47,8 +47,9 @@ int highlight_draw(struct tri_job *j);
 #define BW_FALLBACK 1
 int bishop_weimer_draw(struct tri_job *j);
 
-/* The adaptive plan (METHODS 11): which method to use for this triangle. */
-enum shade_method plan_choose(const struct tri_job *j);
+/* The adaptive method (METHODS 11, plan.c): Gouraud pieces that meet the bound, subdivision,
+ * per pixel where it stops. Sets j->st (method: gouraud, adaptive = subdivided, phong). */
+int plan_draw(struct tri_job *j);
 
 /*
  * Highlight tests of METHODS 11 with cap cos^2(gamma0) = (1 - cap_lambda)^2 (Q2.30):

@@ -1,0 +1,464 @@
+/*
+ * tests/shade/test_plan.c - the adaptive method (firmware/shade/plan.c) end to end on the host
+ * through setup, the driver and the rasterizer model: the subdivision is watertight (a fan and
+ * a sphere cap drawn triangle by triangle: every pixel of the unsplit mesh drawn by exactly one
+ * triangle, coverage equal to the unsplit mesh's beyond 1/16 px of its outline), pixels written
+ * twice by two pieces of one triangle (a centre within 1/32 px of its edge next to a rounded
+ * split point) <= 0.05 %, every piece within the stated bound against the double reference, and
+ * the plan's choices on the hard cases (terminator, spread > 90 degrees, highlight inside / at a
+ * vertex / on an edge, a flat triangle).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "firmware/shade/shade.h"
+#include "hal/rast.h"
+#include "tests/raster/rtest.h"
+#include "tests/shade/refmodel.h"
+#include "tests/shade/tcheck.h"
+
+#define W     192
+#define H     144
+#define EMPTY 0x00123456u
+
+/*
+ * The bound: output rounding 0.5 + Q9.6 vertex colours 1/128 + curvature <= 224/256 delta
+ * (delta 0.5) for Gouraud pieces, the phong kernel's 0.56 for per-pixel ones; 0.02 of margin
+ * for gradient rounding over the pieces. The goal's bound is 1 level.
+ */
+#define PIECE_BOUND (0.5 + 1.0 / 128 + 0.4375 + 0.02)
+
+static struct rtest R;
+
+struct scene {
+    struct shade_ctx ctx;
+    struct shade_material m;
+    struct shade_material_params p;
+    struct refmodel ref;
+};
+
+static void
+scene_init(struct scene *s, double n, const double ldir[3])
+{
+    int32_t li[3];
+    double lq[3];
+    int k;
+
+    s->p = (struct shade_material_params){
+        {200, 150, 90}, Q16_C(0.1), Q16_C(0.4), Q16_C(0.5), (q16_16_t)llround(n * 65536)};
+    (void)shade_material_prepare(&s->m, &s->p);
+    shade_ctx_init(&s->ctx);
+    for (k = 0; k < 3; k++) {
+        li[k] = (int32_t)llround(ldir[k] * 8192);
+        lq[k] = li[k];
+    }
+    (void)shade_light_set(&s->ctx.light, li);
+    refmodel_init(&s->ref, &s->p, lq);
+}
+
+static void
+set_normal(struct shade_vertex *v, const double n[3])
+{
+    double l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    int k;
+
+    for (k = 0; k < 3; k++) {
+        v->n[k] = (int16_t)llround(n[k] / l * 16384);
+    }
+}
+
+/* Draws one triangle alone on a cleared frame; returns the pixels the device wrote. */
+static long
+draw_alone(struct scene *s, const struct shade_vertex v[3])
+{
+    struct rast_perf a, b;
+    int err = rtest_clear(&R, EMPTY);
+
+    rast_perf_read(&R.dev, &a);
+    if (err == 0) {
+        err = shade_triangle(&s->ctx, &s->m, v, &R.dev, &R.cfg);
+    }
+    if (err == 0) {
+        err = rast_kick(&R.dev);
+    }
+    if (err == 0) {
+        err = rast_finish(&R.dev);
+    }
+    rast_perf_read(&R.dev, &b);
+    return err != 0 ? -1 : (long)(b.pixels - a.pixels);
+}
+
+/* Distance (px) from the centre of pixel (i, j) to the segment line of a, b (Q12.4). */
+static double
+edge_dist(const struct shade_vertex *a, const struct shade_vertex *b, int i, int j)
+{
+    double ex = (b->x - a->x) / 16.0, ey = (b->y - a->y) / 16.0;
+    double px = i + 0.5 - a->x / 16.0, py = j + 0.5 - a->y / 16.0;
+    double len = sqrt(ex * ex + ey * ey);
+
+    return len > 0 ? fabs(ex * py - ey * px) / len : 1e9;
+}
+
+struct tri_result {
+    double err;       /* max abs error over the covered pixels, levels */
+    double peak_loss; /* max(ref) - max(frame) */
+    long written;     /* pixel writes by the device */
+    long drawn;       /* distinct pixels drawn */
+    long cov_far;     /* coverage differences farther than 1/16 px from the outline */
+};
+
+/* The frame of one drawn triangle against the reference (lerp of its Q1.14 normals). */
+static void
+measure(const struct scene *s, const struct shade_vertex v[3], long written,
+        struct tri_result *r)
+{
+    struct setup_vertex sv[3];
+    double det = (double)(v[1].x - v[0].x) * (v[2].y - v[0].y) -
+                 (double)(v[2].x - v[0].x) * (v[1].y - v[0].y);
+    double ref_max = 0, got_max = 0;
+    int i, j, k;
+
+    memset(r, 0, sizeof(*r));
+    r->written = written;
+    for (k = 0; k < 3; k++) {
+        sv[k] = (struct setup_vertex){v[k].x, v[k].y, 0, 0, 0, 0};
+    }
+    for (j = 0; j < H; j++) {
+        for (i = 0; i < W; i++) {
+            uint32_t px = R.fb[j * W + i];
+            int in = rtest_ref_covered(sv, i, j);
+            double x = 16.0 * i + 8, y = 16.0 * j + 8, b1, b2, nn[3], ref[3];
+
+            r->drawn += px != EMPTY;
+            if (in != (px != EMPTY)) {
+                double d = fmin(edge_dist(&v[0], &v[1], i, j),
+                                fmin(edge_dist(&v[1], &v[2], i, j), edge_dist(&v[2], &v[0], i, j)));
+
+                r->cov_far += d > 1.0 / 16;
+            }
+            if (px == EMPTY) {
+                continue;
+            }
+            b1 = ((x - v[0].x) * (v[2].y - v[0].y) - (v[2].x - v[0].x) * (y - v[0].y)) / det;
+            b2 = ((v[1].x - v[0].x) * (y - v[0].y) - (x - v[0].x) * (v[1].y - v[0].y)) / det;
+            for (k = 0; k < 3; k++) {
+                nn[k] = v[0].n[k] + b1 * (v[1].n[k] - v[0].n[k]) + b2 * (v[2].n[k] - v[0].n[k]);
+            }
+            refmodel_eval(&s->ref, nn, ref);
+            for (k = 0; k < 3; k++) {
+                double got = (px >> (16 - 8 * k)) & 0xff;
+
+                r->err = fmax(r->err, fabs(got - ref[k]));
+                ref_max = fmax(ref_max, ref[k]);
+                got_max = fmax(got_max, got);
+            }
+        }
+    }
+    r->peak_loss = ref_max - got_max;
+}
+
+static double
+urand(double lo, double hi)
+{
+    return tcheck_uniform(lo, hi);
+}
+
+/* Random triangles up to 120 px with normals spread up to 0.8 rad around H (highlights on
+ * them), n = 10 / 100 / 1000: every piece within PIECE_BOUND, no overdraw, coverage exact but
+ * for the outline's 1/16 px. */
+static void
+test_random_bound(void)
+{
+    static const double ns[] = {10, 100, 1000};
+    int ni;
+
+    for (ni = 0; ni < 3; ni++) {
+        double worst = 0;
+        long overdraw = 0, cov_far = 0, pieces = 0, cpu = 0, px = 0;
+        int t;
+
+        for (t = 0; t < 30; t++) {
+            struct scene s;
+            struct shade_vertex v[3];
+            struct tri_result r;
+            double l[3] = {-0.3, -0.5, -1};
+            double size = urand(10, 120), spread = urand(0.05, 0.8);
+            double cx = urand(size / 2, W - size / 2), cy = urand(size / 2, H - size / 2);
+            int k;
+
+            scene_init(&s, ns[ni], l);
+            for (k = 0; k < 3; k++) {
+                double nn[3] = {s.ref.h[0] + urand(-spread, spread),
+                                s.ref.h[1] + urand(-spread, spread), s.ref.h[2]};
+
+                v[k].x = (int32_t)llround((cx + urand(-size / 2, size / 2)) * 16);
+                v[k].y = (int32_t)llround((cy + urand(-size / 2, size / 2)) * 16);
+                v[k].z = (uint32_t)(tcheck_rand64() >> 40) << 8;
+                set_normal(&v[k], nn);
+            }
+            measure(&s, v, draw_alone(&s, v), &r);
+            worst = fmax(worst, r.err);
+            overdraw += r.written - r.drawn;
+            cov_far += r.cov_far;
+            pieces += s.ctx.last.pieces;
+            cpu += (long)s.ctx.last.cpu_pixels;
+            px += r.drawn;
+        }
+        TCHECK(worst <= PIECE_BOUND && overdraw * 2000 <= px && cov_far == 0,
+               "plan_random_bound n=%g: max err %.3f <= %.3f levels, pixels written twice by "
+               "pieces of one triangle %ld <= 0.05 %% of %ld, "
+               "coverage differences beyond 1/16 px %ld == 0 (%ld pieces, %.1f %% per pixel)",
+               ns[ni], worst, PIECE_BOUND, overdraw, px, cov_far, pieces,
+               px ? 100.0 * (double)cpu / (double)px : 0.0);
+    }
+}
+
+/*
+ * A mesh drawn triangle by triangle (each alone, so overdraw inside a triangle shows in the
+ * device's pixel count, and the union is accumulated here): every pixel the unsplit mesh covers
+ * is drawn exactly once, except within 1/16 px of the outline; none outside it.
+ */
+static void
+check_mesh(const char *name, struct scene *s, const struct shade_vertex *v, const int (*tri)[3],
+           int ntri, const int (*outline)[2], int nout)
+{
+    static unsigned char cnt[W * H], ref[W * H];
+    long bad = 0, twice = 0, inner = 0, split = 0, cpu = 0, drawn = 0;
+    double worst = 0;
+    int t, i;
+
+    memset(cnt, 0, sizeof(cnt));
+    memset(ref, 0, sizeof(ref));
+    for (t = 0; t < ntri; t++) {
+        struct shade_vertex tv[3] = {v[tri[t][0]], v[tri[t][1]], v[tri[t][2]]};
+        struct setup_vertex sv[3];
+        struct tri_result r;
+        int k;
+
+        measure(s, tv, draw_alone(s, tv), &r);
+        worst = fmax(worst, r.err);
+        inner += r.written - r.drawn;
+        drawn += r.drawn;
+        split += s->ctx.last.pieces > 1;
+        cpu += (long)s->ctx.last.cpu_pixels;
+        for (k = 0; k < 3; k++) {
+            sv[k] = (struct setup_vertex){tv[k].x, tv[k].y, 0, 0, 0, 0};
+        }
+        for (i = 0; i < W * H; i++) {
+            cnt[i] += R.fb[i] != EMPTY;
+            ref[i] += (unsigned char)rtest_ref_covered(sv, i % W, i / W);
+        }
+    }
+    for (i = 0; i < W * H; i++) {
+        double d = 1e9;
+        int e;
+
+        twice += cnt[i] > 1;
+        if (cnt[i] == ref[i]) {
+            continue;
+        }
+        for (e = 0; e < nout; e++) {
+            d = fmin(d, edge_dist(&v[outline[e][0]], &v[outline[e][1]], i % W, i / W));
+        }
+        bad += d > 1.0 / 16;
+    }
+    TCHECK(split > 0 && twice == 0 && inner * 2000 <= drawn && bad == 0 && worst <= PIECE_BOUND,
+           "plan_watertight %s: %d triangles, %ld subdivided (> 0), pixels of two triangles %ld "
+           "== 0, written twice inside one %ld <= 0.05 %% of %ld, "
+           "coverage differences beyond 1/16 px of the outline %ld == 0, max err %.3f <= %.3f, "
+           "%ld px per pixel",
+           name, ntri, split, twice, inner, drawn, bad, worst, PIECE_BOUND, cpu);
+}
+
+/* A fan of 12 triangles around a centre whose normal is H: a curved cap with the highlight at
+ * the shared vertex, rim vertices off the pixel grid. */
+static void
+test_fan(double n)
+{
+    struct scene s;
+    struct shade_vertex v[13];
+    int tri[12][3], out[12][2];
+    double l[3] = {-1, -1, -2};
+    char name[32];
+    int k;
+
+    scene_init(&s, n, l);
+    v[0].x = (int32_t)llround(96.3 * 16);
+    v[0].y = (int32_t)llround(71.7 * 16);
+    v[0].z = 1u << 30;
+    set_normal(&v[0], s.ref.h);
+    for (k = 0; k < 12; k++) {
+        double a = 2 * M_PI * k / 12 + 0.1, rad = 60 + 7 * (k % 3);
+        double nn[3] = {s.ref.h[0] + 0.7 * cos(a), s.ref.h[1] + 0.7 * sin(a), s.ref.h[2]};
+
+        v[k + 1].x = v[0].x + (int32_t)llround(rad * cos(a) * 16);
+        v[k + 1].y = v[0].y + (int32_t)llround(rad * sin(a) * 16);
+        v[k + 1].z = (1u << 30) + ((uint32_t)k << 20);
+        set_normal(&v[k + 1], nn);
+        tri[k][0] = 0;
+        tri[k][1] = k + 1;
+        tri[k][2] = (k + 1) % 12 + 1;
+        out[k][0] = k + 1;
+        out[k][1] = (k + 1) % 12 + 1;
+    }
+    snprintf(name, sizeof(name), "fan n=%g", n);
+    check_mesh(name, &s, v, (const int(*)[3])tri, 12, (const int(*)[2])out, 12);
+}
+
+/* A sphere cap: a 6 x 6 grid of quads (72 triangles) with the sphere's normals, the light's
+ * terminator and the highlight both on it. */
+static void
+test_sphere(double n)
+{
+    enum { G = 6 };
+    struct scene s;
+    struct shade_vertex v[(G + 1) * (G + 1)];
+    int tri[2 * G * G][3], out[4 * G][2];
+    double l[3] = {-1, -1, -2.5};
+    char name[32];
+    int i, j, t = 0, o = 0;
+
+    scene_init(&s, n, l);
+    for (j = 0; j <= G; j++) {
+        for (i = 0; i <= G; i++) {
+            double u = -0.95 + 1.9 * i / G, w = -0.95 + 1.9 * j / G;
+            double z = sqrt(fmax(0.02, 1 - 0.5 * (u * u + w * w)));
+            double nn[3] = {u * 0.7, w * 0.7, -z};
+            struct shade_vertex *p = &v[j * (G + 1) + i];
+
+            p->x = (int32_t)llround((96 + 68 * u + 0.37 * j) * 16);
+            p->y = (int32_t)llround((72 + 68 * w + 0.21 * i) * 16);
+            p->z = (uint32_t)((0.5 - 0.2 * z) * 4294967295.0);
+            set_normal(p, nn);
+        }
+    }
+    for (j = 0; j < G; j++) {
+        for (i = 0; i < G; i++) {
+            int a = j * (G + 1) + i, b = a + 1, c = a + G + 1, d = c + 1;
+
+            tri[t][0] = a, tri[t][1] = c, tri[t][2] = b, t++;
+            tri[t][0] = b, tri[t][1] = c, tri[t][2] = d, t++;
+        }
+    }
+    for (i = 0; i < G; i++) {
+        out[o][0] = i, out[o][1] = i + 1, o++;
+        out[o][0] = G * (G + 1) + i, out[o][1] = G * (G + 1) + i + 1, o++;
+        out[o][0] = i * (G + 1), out[o][1] = (i + 1) * (G + 1), o++;
+        out[o][0] = i * (G + 1) + G, out[o][1] = (i + 1) * (G + 1) + G, o++;
+    }
+    snprintf(name, sizeof(name), "sphere n=%g", n);
+    check_mesh(name, &s, v, (const int(*)[3])tri, t, (const int(*)[2])out, o);
+}
+
+/* One hard case: three normals on a 50-px triangle; what the plan did and how well. */
+static void
+hard_case(const char *name, double n, const double (*nn)[3], int want_method, int want_split,
+          double max_loss)
+{
+    struct scene s;
+    struct shade_vertex v[3];
+    struct tri_result r;
+    double l[3] = {-0.3, -0.5, -1};
+    static const double pos[3][2] = {{40.3, 30.2}, {101.6, 41.1}, {62.2, 104.7}};
+    int k;
+
+    scene_init(&s, n, l);
+    for (k = 0; k < 3; k++) {
+        v[k].x = (int32_t)llround(pos[k][0] * 16);
+        v[k].y = (int32_t)llround(pos[k][1] * 16);
+        v[k].z = 1u << 31;
+        set_normal(&v[k], nn[k]);
+    }
+    measure(&s, v, draw_alone(&s, v), &r);
+    TCHECK((want_method < 0 || s.ctx.last.method == want_method) &&
+               (!want_split || s.ctx.last.pieces > 1) && r.err <= PIECE_BOUND &&
+               r.peak_loss <= max_loss && r.written == r.drawn,
+           "plan_hard %s n=%g: method %s (want %s), %u pieces%s, max err %.3f <= %.3f, peak "
+           "loss %.2f <= %.2f, overdraw %ld",
+           name, n, shade_method_name(s.ctx.last.method),
+           want_method < 0 ? "any" : shade_method_name((enum shade_method)want_method),
+           s.ctx.last.pieces, want_split ? " (> 1)" : "", r.err, PIECE_BOUND, r.peak_loss,
+           max_loss, r.written - r.drawn);
+}
+
+static void
+test_hard_cases(void)
+{
+    struct scene s;
+    double l[3] = {-0.3, -0.5, -1}, h[3];
+    int k;
+
+    scene_init(&s, 10, l);
+    memcpy(h, s.ref.h, sizeof(h));
+    {
+        /* flat: one Gouraud TRI, no CPU pixel */
+        double nn[3][3] = {{h[0], h[1] + 0.6, h[2]}, {h[0] + 0.01, h[1] + 0.6, h[2]},
+                           {h[0], h[1] + 0.61, h[2]}};
+
+        hard_case("flat", 100, (const double(*)[3])nn, SHADE_GOURAUD, 0, 1e9);
+    }
+    {
+        /* the terminator: N.L of 0.3, -0.25, 0.1 at the vertices (spread ~0.6 rad) */
+        double ln[3] = {l[0], l[1], l[2]}, t[3], u[3], nn[3][3];
+        static const double d[3] = {0.3, -0.25, 0.1}, o[3] = {0, 0.2, -0.2};
+        double len = sqrt(ln[0] * ln[0] + ln[1] * ln[1] + ln[2] * ln[2]);
+
+        for (k = 0; k < 3; k++) {
+            ln[k] /= len;
+        }
+        /* t = unit(L x (1, 0, 0)), u = L x t */
+        t[0] = 0, t[1] = ln[2], t[2] = -ln[1];
+        len = sqrt(t[1] * t[1] + t[2] * t[2]);
+        t[1] /= len, t[2] /= len;
+        u[0] = ln[1] * t[2] - ln[2] * t[1];
+        u[1] = ln[2] * t[0] - ln[0] * t[2];
+        u[2] = ln[0] * t[1] - ln[1] * t[0];
+        for (k = 0; k < 3; k++) {
+            int q;
+
+            for (q = 0; q < 3; q++) {
+                nn[k][q] = d[k] * ln[q] + sqrt(1 - d[k] * d[k]) * t[q] + o[k] * u[q];
+            }
+        }
+        hard_case("terminator", 10, (const double(*)[3])nn, SHADE_ADAPTIVE, 1, 1e9);
+    }
+    {
+        /* spread > 90 degrees (H11): per pixel */
+        double nn[3][3] = {{1, 0, -0.2}, {-1, 0.1, -0.2}, {0, 1, -0.3}};
+
+        hard_case("spread>90", 10, (const double(*)[3])nn, SHADE_PHONG, 0, 1e9);
+    }
+    for (k = 0; k < 2; k++) {
+        double n = k ? 1000 : 100;
+        /* H inside, far from every vertex and edge at n = 1000 */
+        double in[3][3] = {{h[0] - 0.3, h[1] - 0.2, h[2]}, {h[0] + 0.3, h[1] - 0.2, h[2]},
+                           {h[0], h[1] + 0.35, h[2]}};
+        /* H at a vertex */
+        double at[3][3] = {{h[0], h[1], h[2]}, {h[0] + 0.4, h[1], h[2]}, {h[0], h[1] + 0.4, h[2]}};
+        /* H on an edge: N_A + N_B parallel to H (H15) */
+        double on[3][3] = {{h[0] - 0.25, h[1], h[2]}, {h[0] + 0.25, h[1], h[2]},
+                           {h[0], h[1] + 0.5, h[2]}};
+
+        hard_case("highlight inside", n, (const double(*)[3])in, SHADE_ADAPTIVE, 1, 2);
+        hard_case("highlight at a vertex", n, (const double(*)[3])at, SHADE_ADAPTIVE, 1, 2);
+        hard_case("highlight on an edge", n, (const double(*)[3])on, SHADE_ADAPTIVE, 1, 2);
+    }
+}
+
+int
+main(void)
+{
+    if (rtest_open(&R, W, H, 1u << 16) != 0) {
+        TCHECK(0, "rtest_open");
+        return tcheck_done();
+    }
+    test_random_bound();
+    test_fan(1000);
+    test_fan(10);
+    test_sphere(100);
+    test_sphere(10);
+    test_hard_cases();
+    return tcheck_done();
+}
