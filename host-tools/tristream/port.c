@@ -380,6 +380,11 @@ port_write(struct port *p, const uint8_t *buf, size_t n, int timeout_ms)
         if (w < 0 && (errno == EAGAIN || errno == EINTR)) {
             continue;
         }
+        if (w < 0 && (errno == EPIPE || errno == ECONNRESET)) {
+            /* a hang-up seen by a write first (the link sends its HELLO twice) */
+            tool_error(EXIT_LINK, "%s: the device closed the connection", p->name);
+            return -1;
+        }
         if (w <= 0) {
             tool_error(EXIT_LINK, "%s: write: %s", p->name, strerror(errno));
             return -1;
