@@ -43,7 +43,9 @@ deficit_tolerance(const struct shade_env *env)
     if (lvl == 0) {
         return Q30_ONE;
     }
-    return (uint32_t)(((uint64_t)(uint32_t)env->delta << 30) / lvl);
+    /* a quarter of delta: the deficits of the averaged levels add up (to 4/3 of the first),
+     * and half of delta goes to the arc bound (bisect_span) */
+    return (uint32_t)(((uint64_t)(uint32_t)env->delta << 28) / lvl);
 }
 
 static void
@@ -121,14 +123,30 @@ static void
 bisect_span(struct shade_env *env, const struct shade_span_in *s, int vec, uint8_t *rgb)
 {
     uint32_t tol = deficit_tolerance(env);
+    struct arc_bound bd;
     int w = s->w;
     int j = 0;
 
+    /* nodes are slerp points, the reference renormalizes the lerp: the segment length is also
+     * bounded by their difference (H8, H17: 150 and 4.5 levels with 256-px segments) */
+    {
+        struct shade_env half = *env;
+
+        half.delta = env->delta / 2;
+        span_arc_bound_init(&half, s, &bd);
+    }
     while (j < w - 1) {
         int lg = SHADE_BIS_LEVELS;
 
         while ((1 << lg) > w - 1 - j) {
             lg--;
+        }
+        {
+            int len = span_arc_piece(&bd, j, 1 << lg, Q30_ONE); /* a power of two again */
+
+            while ((1 << lg) > len) {
+                lg--;
+            }
         }
         segment(env, s, j, lg, tol, vec, rgb);
         j += 1 << lg;

@@ -1,104 +1,411 @@
 /*
  * firmware/shade/slerp.c - spherical-angular interpolation along a span by the Chebyshev
- * recurrence (METHODS.md 10; Barrera-Hast-Bengtsson 2004).
+ * recurrence (METHODS.md 10; Barrera-Hast-Bengtsson 2004), piecewise between exactly
+ * renormalized lerp normals; and the bound that sizes those pieces (shared with bisection.c).
  *
- * Along the great circle from N_a (pixel 0) to N_b (pixel w-1), any linear functional
- * x(theta) = N(theta).V obeys x(j+1) = 2 cos(phi) x(j) - x(j-1), phi = psi/(w-1). We run it in
- * difference form, D(j) = x(j+1) - x(j): x(j+1) = x(j) + D(j), D(j+1) = D(j) - k x(j+1), with
- * k = 2(1 - cos phi) = 4 sin^2(phi/2):
- * k is small, so it is kept as a normalized mantissa (k = km * 2^-ks, km in [2^29, 2^31)) and D
- * carries e extra fraction bits (D * 2^(30+e), |D| <= phi): the per-step rounding is then
- * 2^-(30+e) instead of 2^-30, and the quadratic growth of rounding (METHODS 10: ~2^-(F+2) W^2)
- * is cut by 2^e. Seeds come from the exact great-circle formula x = a cos t + u sin t, D from
- * -2 sin(phi/2) (a sin(t + phi/2) - u cos(t + phi/2)) (full relative precision), recomputed every
- * SHADE_SLERP_RESTART pixels; the last pixel is the exact model at N_b (seam, H8).
+ * Why pieces: the reference renormalizes the lerp normal n0 + j dn per pixel. That normal stays
+ * on one great circle (the plane through the origin and the lerp line), but at the angle
+ * theta(j) = atan(tau(j)), tau = tan(theta) affine in j (theta from the line's closest point),
+ * while slerp moves at a uniform angle. Between two exact normals L pixels apart the two differ
+ * by at most dtau^2 max|atan''| / 8 = dtau^2 f / 4, dtau = L dtau/dj, f = max |tau| / (1+tau^2)^2
+ * over the piece (<= 0.325 at tau = 1/sqrt 3): span_arc_piece() picks the longest piece whose
+ * deviation times the steepest shading slope S (levels per radian, from the material:
+ * C kd + 255 ks max_g n cos^(n-1) g sin g) stays below 0.7 delta.
  *
- * Ranges: x in [-1, 1] Q2.30; per pixel 2 x (mulh, sra, sub, sra, add) plus the shading tail.
+ * The recurrence on a piece of L px from the unit normal N_a (pixel p0) to N_b (pixel p0 + L),
+ * psi between them, phi = psi / L: any linear functional x = N.V obeys x(j+1) = 2 cos(phi) x(j)
+ * - x(j-1); we run it in difference form, D(j) = x(j+1) - x(j): x += D, D -= k x, with
+ * k = 2 (1 - cos phi) kept as a normalized mantissa (km * 2^-ks) and D with e extra fraction
+ * bits (METHODS 10: the quadratic growth of rounding is cut by 2^e). Seeds without any
+ * trigonometry: sin^2(psi/2) = |N_a - N_b|^2 / 4 (full relative precision), then short series
+ * (psi <= 0.35 rad per piece: every dropped term < 3e-6 relative) for psi^2, k and
+ * rho = sin(phi) / sin(psi), and D(0) = -k/2 x_a + (x_b - x_a + 2 sin^2(psi/2) x_a) rho.
+ * Every piece end is exact, so is the last pixel (seam, H8).
+ *
+ * Ranges: x in [-1, 1] Q2.30; per pixel 2 x (sra, add, mulh, sra, sub) plus the shading tail.
  */
 #include "firmware/shade/span.h"
 
 #include "firmware/fixed/fxmath.h"
 
-/* Below this psi (rad) the dot products are interpolated linearly: error psi^2/8 < 1.3e-7. */
-#define PSI_MIN_D2 ((uint64_t)1 << 40) /* |N_a - N_b|^2 in Q4.60: psi ~ 2^-10 = 1e-3 rad */
-/* Above 2 pi / 3 the span is split (H10): |N_a - N_b|^2 > 3 */
-#define PSI_SPLIT_D2 ((uint64_t)3 << 60)
+/* Pieces are at most this long in tan(theta) (the series' range: psi <= dtau <= 0.35 rad). */
+#define DTAU_MAX_Q16 22938 /* 0.35 in Q16.16 */
+#define TAU_PEAK_Q16 37837 /* 1/sqrt(3): where |tau| / (1 + tau^2)^2 peaks */
+#define TAU_CAP_Q16  (16 << 16)
 
-struct rec {
-    int32_t x;  /* Q2.30 */
-    int32_t dq; /* D * 2^(30 + e) */
+/* An unsigned value m * 2^-e with m in [2^31, 2^32) (or m = 0): products keep 31 bits. */
+struct uf {
+    uint32_t m;
+    int e;
 };
 
-struct circle {
-    int32_t a; /* x(0) = N_a . V, Q2.30 */
-    int32_t u; /* U . V, Q2.30, U the unit tangent at N_a toward N_b */
-};
-
-static int64_t
-dot64(const int32_t p[3], const int32_t q[3])
+static struct uf
+uf_from64(uint64_t v, int e)
 {
-    return (int64_t)p[0] * q[0] + (int64_t)p[1] * q[1] + (int64_t)p[2] * q[2];
+    struct uf r = {0, 0};
+    int z;
+
+    if (v == 0) {
+        return r;
+    }
+    z = q_clz64(v);
+    v <<= z;
+    r.m = (uint32_t)(v >> 32);
+    r.e = e + z - 32;
+    return r;
 }
 
-static void
-lerp_span(struct shade_env *env, const int32_t na[3], const int32_t nb[3], int w, uint8_t *rgb)
+/* a * f for a factor f in UQ1.31 within [0.5, 2). */
+static struct uf
+uf_mul31(struct uf a, uint32_t f)
 {
-    /* Linear interpolation of N.L and lambda (both affine in N), Q2.30 with 16 extra bits. */
-    int64_t d0 = (int64_t)q30_dot3(na, env->lt->l) << 16;
-    int64_t d1 = (int64_t)q30_dot3(nb, env->lt->l) << 16;
-    int64_t l0 = (int64_t)shade_lambda(na, env->lt->h) << 16;
-    int64_t l1 = (int64_t)shade_lambda(nb, env->lt->h) << 16;
-    int64_t dd = (d1 - d0) / (w - 1);
-    int64_t dl = (l1 - l0) / (w - 1);
-    int j;
+    uint32_t p = q_mulhu(a.m, f);
+    int e = a.e - 1;
 
-    for (j = 0; j < w; j++) {
-        q8_16_t out[3];
-        q2_30_t d = (q2_30_t)((d0 + dd * j) >> 16);
-        q2_30_t l = (q2_30_t)((l0 + dl * j) >> 16);
+    while (p != 0 && (p & 0x80000000u) == 0) {
+        p <<= 1;
+        e++;
+    }
+    a.m = p;
+    a.e = e;
+    return a;
+}
 
-        if (j == w - 1) {
-            d = (q2_30_t)(d1 >> 16);
-            l = (q2_30_t)(l1 >> 16);
+static struct uf
+uf_mul(struct uf a, struct uf b)
+{
+    struct uf r;
+
+    r.m = q_mulhu(a.m, b.m);
+    r.e = a.e + b.e - 32;
+    if (r.m != 0 && (r.m & 0x80000000u) == 0) {
+        r.m <<= 1;
+        r.e++;
+    }
+    return r;
+}
+
+/* The value as UQ0.32 (values below 1 only; 0 when it underflows). */
+static uint32_t
+uf_q32(struct uf a)
+{
+    return a.e - 32 >= 32 ? 0u : a.m >> (a.e - 32);
+}
+
+void
+span_arc_bound_init(const struct shade_env *env, const struct shade_span_in *s,
+                    struct arc_bound *b)
+{
+    const struct shade_material *m = env->m;
+    const int32_t *n = s->n0;
+    const int32_t *d = s->dn;
+    int64_t t0 = (int64_t)n[0] * d[0] + (int64_t)n[1] * d[1] + (int64_t)n[2] * d[2];
+    uint64_t e2 = (uint64_t)((int64_t)d[0] * d[0]) + (uint64_t)((int64_t)d[1] * d[1]) +
+                  (uint64_t)((int64_t)d[2] * d[2]);
+    int64_t cr[3];
+    uint64_t big = 0;
+    uint64_t mm = 0;
+    uint32_t mq;
+    int sft;
+    int c;
+
+    {
+        /* slope bound parts (levels per radian, Q.8): C kd; 255 ks times g(n) = max_g n cos^(n-1)
+         * g sin g <= 0.61 sqrt(n) + 0.4 (Q16.16); budget 4 eps = 2.8 delta */
+        uint32_t dif = m->dif[0] > m->dif[1] ? m->dif[0] : m->dif[1];
+
+        b->m = m;
+        b->dif = (dif > m->dif[2] ? dif : m->dif[2]) >> 15;
+        b->spec = m->spec >> 15;
+        b->g = fx_isqrt32((uint32_t)m->p.n) * 157u + 26214u;
+        b->n = (uint32_t)m->p.n >> 16;
+        b->eps4 = (uint32_t)(((uint64_t)(uint32_t)(env->delta > 0 ? env->delta : 1) * 717u) >> 16);
+    }
+    cr[0] = (int64_t)n[1] * d[2] - (int64_t)n[2] * d[1];
+    cr[1] = (int64_t)n[2] * d[0] - (int64_t)n[0] * d[2];
+    cr[2] = (int64_t)n[0] * d[1] - (int64_t)n[1] * d[0];
+    for (c = 0; c < 3; c++) {
+        uint64_t a = (uint64_t)(cr[c] < 0 ? -cr[c] : cr[c]);
+
+        big = a > big ? a : big;
+    }
+    sft = big >> 31 ? 64 - q_clz64(big) - 31 : 0;
+    for (c = 0; c < 3; c++) {
+        int64_t v = cr[c] >> sft;
+
+        mm += (uint64_t)(v * v);
+    }
+    mq = fx_isqrt64(mm); /* m = |n0 x dn| = mq 2^sft (Q4.60): distance of the line times |dn| */
+    b->tau0 = 0;
+    if (e2 == 0) {
+        b->c = 0; /* constant normal */
+        return;
+    }
+    if (mq == 0 || (e2 >> sft) >= mq) {
+        b->c = 0xffffffffu; /* dtau/dj >= 1 (or the line through 0): every pixel exact */
+        return;
+    }
+    b->c = (uint32_t)(((e2 >> sft) << 32) / mq); /* tau' = |dn|^2 / m, UQ0.32 */
+    {
+        int64_t num = t0 >> sft; /* tau(0) = (n0 . dn) / m, Q16.16 clamped to +-2^14 */
+        int64_t lim = (int64_t)mq << 14;
+
+        if (num >= lim) {
+            b->tau0 = 1 << 30;
+        } else if (num <= -lim) {
+            b->tau0 = -(1 << 30);
+        } else {
+            b->tau0 = (int32_t)((num * 65536) / (int64_t)mq);
         }
-        shade_combine(env->m, d, brdf_spec(env->m, env->brdf, l), out);
-        span_put(rgb + 3 * j, out);
     }
 }
 
-/* sin and cos of the restart angle t and of t + phi/2 (shared by both scalars). */
-struct seed_angles {
-    q2_30_t st, ct;     /* t */
-    q2_30_t sh, ch;     /* t + phi / 2 */
+/* The steepest slope (levels per radian, Q.8) on a piece starting at N.H = xh = cos(gamma)
+ * (sin gamma = sg, Q16.16) and turning by at most dth (Q16.16) rad: N.H <= xh + sg dth + dth^2/2
+ * there; the specular part n x^(n-1) from the power table (n x^n / x <= 2 n x^n for x >= 1/2,
+ * <= 1 below), never above g(n). */
+static uint32_t
+slope_q8(const struct arc_bound *b, int32_t xh, uint32_t sg, uint64_t dth)
+{
+    int64_t xm = (int64_t)xh + (int64_t)((sg * dth) >> 2) + (int64_t)((dth * dth) >> 3);
+    uint32_t g = b->g;
+
+    if (xm <= 0) {
+        return b->dif;
+    }
+    if (xm < Q30_ONE) {
+        uint32_t gl = 1u << 16;
+
+        if (xm >= Q30_ONE / 2) {
+            int32_t t = brdf_table_lookup(b->m->pow_lut, b->m->pow_mult, Q30_ONE - (int32_t)xm);
+
+            gl = 2u * b->n * (uint32_t)(t >> 14);
+        }
+        g = gl < g ? gl : g;
+    }
+    return b->dif + (uint32_t)(((uint64_t)b->spec * g) >> 16);
+}
+
+/* |tau| range of the piece [p0, p0 + len] -> is its deviation times the slope within budget? */
+static int
+piece_fits(const struct arc_bound *b, int p0, int len, int32_t xh, uint32_t sg)
+{
+    uint64_t dtau = ((uint64_t)b->c * (uint32_t)len) >> 16; /* Q16.16 */
+    int64_t ta = (int64_t)b->tau0 + (int64_t)(((uint64_t)b->c * (uint32_t)p0) >> 16);
+    int64_t tb = ta + (int64_t)dtau;
+    int64_t lo;
+    int64_t hi;
+    uint64_t ts;
+    uint64_t u;
+    uint64_t ul;
+
+    if (dtau > DTAU_MAX_Q16) {
+        return len == 1;
+    }
+    if (ta < 0 && tb > 0) {
+        lo = 0;
+        hi = -ta > tb ? -ta : tb;
+    } else {
+        lo = ta < 0 ? -tb : ta;
+        hi = ta < 0 ? -ta : tb;
+    }
+    /* f = |tau| / (1 + tau^2)^2 is largest at 1/sqrt 3 (clamped: f falls beyond it) */
+    ts = (uint64_t)(TAU_PEAK_Q16 < lo ? lo : (TAU_PEAK_Q16 > hi ? hi : TAU_PEAK_Q16));
+    ts = ts > TAU_CAP_Q16 ? TAU_CAP_Q16 : ts;
+    u = 65536u + ((ts * ts) >> 16); /* 1 + tau^2, Q16.16 (< 2^25) */
+    /* the piece turns by <= dtau cos^2(theta) <= dtau / (1 + lo^2) */
+    ul = lo > TAU_CAP_Q16 ? (uint64_t)TAU_CAP_Q16 : (uint64_t)lo;
+    ul = 65536u + ((ul * ul) >> 16);
+    /* dtau^2 tau S <= 4 eps (1 + tau^2)^2, both sides in 2^-40 units (< 2^60) */
+    return ((dtau * dtau * ts) >> 16) *
+               slope_q8(b, xh, sg, (uint32_t)(dtau << 16) / (uint32_t)ul) <=
+           u * u * b->eps4;
+}
+
+int
+span_arc_piece(const struct arc_bound *b, int p0, int lmax, int32_t xh)
+{
+    int len = lmax;
+    uint32_t sg = 1u << 16;
+
+    if (b->c == 0) {
+        return lmax;
+    }
+    if (xh > -Q30_ONE && xh < Q30_ONE) {
+        /* sin gamma = sqrt((1 - x)(1 + x)) by the LUT rsqrt (2^-15), plus 2^-12 of margin */
+        uint32_t v = (uint32_t)(((uint64_t)(Q30_ONE - xh) * (uint64_t)(Q30_ONE + xh)) >> 30);
+        int hs;
+        uint32_t r = v ? fx_rsqrt32(v, &hs) : 0;
+
+        sg = v ? (uint32_t)(((uint64_t)v * r) >> (45 - hs)) + 16u : 16u;
+        sg = sg > (1u << 16) ? 1u << 16 : sg;
+    }
+    while (len > 1 && !piece_fits(b, p0, len, xh, sg)) {
+        len >>= 1;
+    }
+    return len;
+}
+
+/* The exact unit normal at pixel j and its N.L, N.H. */
+struct end {
+    int32_t n[3];
+    int32_t x[2];
 };
 
-/* x and D at pixel j0 (angle t = j0 phi) from the exact circle. */
 static void
-seed(const struct circle *c, const struct seed_angles *g, int32_t s_half, int e, struct rec *r)
+end_at(const struct shade_env *env, const struct shade_span_in *s, int j, struct end *e)
 {
-    int64_t inner;
+    span_unit_normal(s, j, e->n);
+    e->x[0] = q30_dot3(e->n, env->lt->l);
+    e->x[1] = q30_dot3(e->n, env->lt->h);
+}
 
-    r->x = (int32_t)(((int64_t)c->a * g->ct + (int64_t)c->u * g->st + (1 << 29)) >> 30);
-    inner = (int64_t)c->a * g->sh - (int64_t)c->u * g->ch; /* Q4.60 */
-    inner = (inner + (1 << 29)) >> 30;                     /* Q2.30 */
-    /* D = -2 s_half inner, Q4.60 -> D * 2^(30+e) */
-    r->dq = (int32_t)((-2 * (int64_t)s_half * inner) >> (30 - e));
+/* One pixel from exact N.L, N.H (not through shade_tail_pixel: its only call must stay the
+ * piece loop's, so that the compiler inlines it there). */
+static void
+put_exact(const struct shade_env *env, const struct end *e, uint8_t *p)
+{
+    q8_16_t out[3];
+
+    shade_combine(env->m, e->x[0], brdf_spec(env->m, env->brdf, q30_one_minus_sat(e->x[1])),
+                  out);
+    span_put(p, out);
+}
+
+/* Pixels p0 .. p0 + len - 1 of the arc from a (pixel p0) to b (pixel p0 + len). */
+static void
+piece(const struct shade_env *env, const struct shade_tail *tail, const struct end *a,
+      const struct end *b, int len, uint8_t *p)
+{
+    int64_t c2 = 0;
+    uint32_t s2;
+    uint32_t psi2;
+    uint32_t w2;
+    uint32_t f;
+    struct uf upsi2;
+    struct uf uinv;
+    struct uf uw2;
+    struct uf uk;
+    struct uf urho;
+    int32_t km;
+    int shift;
+    int e;
+    int32_t dq[2];
+    int v;
+    int j;
+
+    if (len == 1) {
+        put_exact(env, a, p);
+        return;
+    }
+    for (v = 0; v < 3; v++) {
+        int64_t dd = (int64_t)a->n[v] - b->n[v];
+
+        c2 += dd * dd; /* |N_a - N_b|^2 = 4 sin^2(psi/2), Q4.60 */
+    }
+    s2 = (uint32_t)((uint64_t)c2 >> 30); /* sin^2(psi/2), UQ0.32 (<= 0.031) */
+    /* psi^2 = 4 s2 (1 + s2/3 + 8 s2^2/45) */
+    f = 0x80000000u + ((q_mulhu(s2, 0x55555555u) + q_mulhu(q_mulhu(s2, s2), 0x2d82d82du)) >> 1);
+    upsi2 = uf_mul31(uf_from64((uint64_t)c2, 60), f);
+    /* phi^2 = psi^2 / len^2 */
+    uinv = uf_from64(0xffffffffu / (uint32_t)len + 1u, 32);
+    uw2 = uf_mul(uf_mul(upsi2, uinv), uinv);
+    psi2 = uf_q32(upsi2);
+    w2 = uf_q32(uw2);
+    /* k = 2 (1 - cos phi) = phi^2 (1 - phi^2 / 12) */
+    uk = uf_mul31(uw2, 0x80000000u - (q_mulhu(w2, 0x15555555u) >> 1));
+    {
+        /* rho = sin(phi) / sin(psi) = (psi / sin psi) (sin phi / phi) / len */
+        uint32_t p2 = q_mulhu(psi2, psi2);
+        uint32_t a1 = 0x80000000u + ((q_mulhu(psi2, 0x2aaaaaabu) + q_mulhu(p2, 0x04fa4fa5u) +
+                                      q_mulhu(q_mulhu(p2, psi2), 0x00865dbbu)) >>
+                                     1);
+        uint32_t b1 =
+            0x80000000u - ((q_mulhu(w2, 0x2aaaaaabu) - q_mulhu(q_mulhu(w2, w2), 0x02222222u)) >> 1);
+
+        urho = uf_mul31(uinv, q_mulhu(a1, b1) << 1);
+    }
+    km = (int32_t)(uk.m >> 2); /* k = km 2^-ks, km in [2^29, 2^30) */
+    /* e: D 2^(30+e) < 2^30 with |D| <= phi < 2^((32 - e_w2) / 2) */
+    e = (uw2.e - 32) / 2 - 1;
+    e = e < 0 ? 0 : e;
+    shift = uk.e - 2 - 32 - e;
+    if (uk.m == 0 || shift < 0) {
+        /* phi too small for k to matter: a straight line (error phi^2 len^2 / 8 < 2^-30) */
+        km = 0;
+        shift = 0;
+    }
+    for (v = 0; v < 2; v++) {
+        int32_t xa = a->x[v];
+        /* x_b - x_a cos(psi), with 1 - cos psi = c2 / 2 (UQ0.32: c2 >> 29) */
+        int64_t bb = (int64_t)b->x[v] - xa +
+                     (((int64_t)xa * (int64_t)(uint32_t)((uint64_t)c2 >> 29)) >> 32);
+        int64_t t1 = km ? ((int64_t)xa * km) >> (uk.e - 2 + 1 - e) : 0;
+        int64_t t2 = (bb * (int64_t)urho.m) >> (urho.e - e);
+
+        /* + half an x ulp: x += D >> e then rounds to nearest instead of down (no bias that
+         * grows with the piece length); the updates of D keep the offset */
+        dq[v] = (int32_t)(t2 - t1) + (e > 0 ? 1 << (e - 1) : 0);
+    }
+    {
+        /* locals, so the byte stores cannot force reloads (they may alias anything) */
+        const struct shade_tail t = *tail;
+        int32_t xl = a->x[0];
+        int32_t dl = dq[0];
+        int32_t xh = a->x[1];
+        int32_t dh = dq[1];
+
+        /* lambda = 1 - N.H below needs N.H > -1 (no int32 overflow): an end below -0.9 puts
+         * the whole piece (<= 0.35 rad, ends <= 0.35 apart) below -0.5, where the specular
+         * term is 0 anyway, so N.H is replaced by -0.5 (the recurrence keeps it in
+         * [-0.5, -0.46]); else the arc stays above -0.97 */
+        if (a->x[1] < -(Q30_ONE / 10) * 9 || b->x[1] < -(Q30_ONE / 10) * 9) {
+            xh = -(Q30_ONE / 2);
+            dh = e > 0 ? 1 << (e - 1) : 0;
+        }
+
+        for (j = 0; j < len; j++) {
+            shade_tail_pixel(&t, xl, Q30_ONE - xh, p);
+            p += 3;
+            xl += dl >> e;
+            dl -= q_mulh(km, xl) >> shift;
+            xh += dh >> e;
+            dh -= q_mulh(km, xh) >> shift;
+        }
+    }
+}
+
+void
+span_slerp_arc(struct shade_env *env, const int32_t na[3], const int32_t nb[3], int len,
+               uint8_t *rgb)
+{
+    struct shade_tail tail;
+    struct end ends[2];
+    int k;
+
+    for (k = 0; k < 3; k++) {
+        ends[0].n[k] = na[k];
+        ends[1].n[k] = nb[k];
+    }
+    for (k = 0; k < 2; k++) {
+        ends[k].x[0] = q30_dot3(ends[k].n, env->lt->l);
+        ends[k].x[1] = q30_dot3(ends[k].n, env->lt->h);
+    }
+    shade_tail_load(&tail, env);
+    piece(env, &tail, &ends[0], &ends[1], len, rgb);
 }
 
 void
 span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
 {
-    int32_t na[3];
-    int32_t nb[3];
-    int32_t dif[3];
-    int32_t sum[3];
-    uint64_t d2;
-    uint64_t s2;
+    struct arc_bound bd;
+    struct shade_tail tail;
+    struct end ends[2];
     int w = s->w;
-    int c;
+    int p0 = 0;
+    int len = SHADE_SLERP_RESTART;
+    int cur = 0;
 
-    span_unit_normal(s, 0, na);
-    span_unit_normal(s, w - 1, nb);
     if (w <= 4) {
         /* Too short for two seeds plus a recurrence: every pixel exact (H7). */
         int j;
@@ -113,122 +420,21 @@ span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
         }
         return;
     }
-    for (c = 0; c < 3; c++) {
-        dif[c] = nb[c] - na[c];
-        sum[c] = nb[c] + na[c];
+    span_arc_bound_init(env, s, &bd);
+    shade_tail_load(&tail, env);
+    end_at(env, s, 0, &ends[0]);
+    env->exact_evals++;
+    while (p0 < w - 1) {
+        int rem = w - 1 - p0;
+
+        /* the next piece: at most twice the last one, halved until the bound holds */
+        len = 2 * len > SHADE_SLERP_RESTART ? SHADE_SLERP_RESTART : 2 * len;
+        len = span_arc_piece(&bd, p0, len < rem ? len : rem, ends[cur].x[1]);
+        end_at(env, s, p0 + len, &ends[cur ^ 1]);
+        env->exact_evals++;
+        piece(env, &tail, &ends[cur], &ends[cur ^ 1], len, rgb + 3 * p0);
+        cur ^= 1;
+        p0 += len;
     }
-    d2 = (uint64_t)dot64(dif, dif);
-    s2 = (uint64_t)dot64(sum, sum);
-    if (d2 > PSI_SPLIT_D2) {
-        /* psi > 2 pi / 3: split at the middle pixel; both halves evaluate it exactly alike. */
-        struct shade_span_in half = *s;
-        int mid = (w - 1) / 2;
-
-        half.w = mid + 1;
-        span_slerp(env, &half, rgb);
-        for (c = 0; c < 3; c++) {
-            half.n0[c] = q_add_wrap(s->n0[c], (int32_t)((uint32_t)s->dn[c] * (uint32_t)mid));
-        }
-        half.w = w - mid;
-        span_slerp(env, &half, rgb + 3 * mid);
-        return;
-    }
-    if (d2 < PSI_MIN_D2) {
-        lerp_span(env, na, nb, w, rgb);
-        env->exact_evals += 2;
-        return;
-    }
-    {
-        /* sin^2 psi * 2^62 = (d2 / 2^28) (s2 / 2^32) since |a-b|^2 |a+b|^2 = 4 sin^2 psi */
-        uint64_t q = (d2 >> 28) * (s2 >> 32);
-        int sh;
-        uint32_t rs = fx_rsqrt64(q, 2, &sh);                         /* 1/sin psi = rs 2^(31-sh) */
-        q2_30_t spsi = (q2_30_t)((fx_isqrt64(q) + 1) >> 1);          /* sin psi, Q2.30 */
-        q2_30_t cpsi = (q2_30_t)(((int64_t)s2 - (int64_t)d2) >> 32); /* cos psi = (s2 - d2)/4 */
-        /* phi = psi / (w - 1) in turns with 16 extra fraction bits, by two 32-bit divisions */
-        uint32_t psi_t = fx_atan2(spsi, cpsi);
-        uint32_t wm1 = (uint32_t)(w - 1);
-        uint64_t phi_ext = ((uint64_t)(psi_t / wm1) << 16) | (((psi_t % wm1) << 16) / wm1);
-        q2_30_t s_half;
-        q2_30_t c_half;
-        uint64_t k60;
-        int ks;
-        int e;
-        int shift;
-        int32_t km;
-        struct circle cl[2];
-        struct shade_tail tail;
-        const int32_t *vec[2] = {env->lt->l, env->lt->h};
-        int v;
-        int j0;
-
-        /* k = 4 sin^2(phi/2), from the sine of the half angle (relative precision kept). */
-        fx_sincos((angle_t)(phi_ext >> 17), &s_half, &c_half);
-        (void)c_half;
-        k60 = (uint64_t)((int64_t)s_half * s_half) << 2; /* k * 2^60 */
-        /* normalize: km = k * 2^ks in [2^29, 2^31) */
-        ks = 60 + (q_clz64(k60) - 33);
-        if (ks < 32) {
-            ks = 32; /* k > 1/8 (short span, large phi): km = k * 2^32 < 2^31 */
-        }
-        km = (int32_t)(ks >= 60 ? k60 << (ks - 60) : k60 >> (60 - ks));
-        /* e: D * 2^(30+e) must stay below 2^31 with |D| <= phi ~ 2 s_half */
-        e = q_clz32((uint32_t)s_half) - 3;
-        if (e < 0) {
-            e = 0;
-        }
-        if (e > ks - 32) {
-            e = ks - 32;
-        }
-        shift = ks - 32 - e; /* mulh(km, x) * 2^-shift = k x 2^(30+e) */
-        for (v = 0; v < 2; v++) {
-            /* a = N_a.V; u = (b - c a) / sin psi with b - c a = (N_b - N_a).V + (1 - c) a */
-            int64_t a = dot64(na, vec[v]);
-            int64_t bma = dot64(dif, vec[v]);
-            int64_t one_c = (int64_t)(d2 >> 31); /* (1 - cos psi) Q2.30 */
-            int64_t num = ((bma + (1 << 29)) >> 30) + ((((a + (1 << 29)) >> 30) * one_c) >> 30);
-
-            cl[v].a = (int32_t)((a + (1 << 29)) >> 30);
-            cl[v].u = (int32_t)((num * (int64_t)rs) >> (sh - 31));
-        }
-        shade_tail_load(&tail, env);
-        for (j0 = 0; j0 < w - 1; j0 += SHADE_SLERP_RESTART) {
-            int jend = j0 + SHADE_SLERP_RESTART < w - 1 ? j0 + SHADE_SLERP_RESTART : w - 1;
-            angle_t t = (angle_t)((phi_ext * (uint64_t)j0 + (1u << 15)) >> 16);
-            angle_t th = (angle_t)((phi_ext * (uint64_t)(2 * j0 + 1) + (1u << 16)) >> 17);
-            struct rec rl;
-            struct rec rh;
-            struct seed_angles g;
-            uint8_t *p = rgb + 3 * j0;
-            int j;
-
-            fx_sincos(t, &g.st, &g.ct);
-            fx_sincos(th, &g.sh, &g.ch);
-            seed(&cl[0], &g, s_half, e, &rl);
-            seed(&cl[1], &g, s_half, e, &rh);
-            {
-                /* locals, so the byte stores cannot force reloads (they may alias anything) */
-                int32_t xl = rl.x;
-                int32_t dl = rl.dq;
-                int32_t xh = rh.x;
-                int32_t dh = rh.dq;
-
-                for (j = j0; j < jend; j++) {
-                    shade_tail_pixel(&tail, xl, q30_one_minus_sat(xh), p);
-                    p += 3;
-                    xl += dl >> e;
-                    dl -= q_mulh(km, xl) >> shift;
-                    xh += dh >> e;
-                    dh -= q_mulh(km, xh) >> shift;
-                }
-            }
-        }
-        {
-            q8_16_t out[3];
-
-            shade_eval_unit(env, nb, out); /* the exact last pixel */
-            span_put(rgb + 3 * (w - 1), out);
-            env->exact_evals += 1; /* N_a's seeds count as one evaluation */
-        }
-    }
+    put_exact(env, &ends[cur], rgb + 3 * (w - 1));
 }

@@ -46,19 +46,21 @@ void span_gouraud(const q8_16_t i0[3], const q8_16_t di[3], int w, uint8_t *rgb)
 void span_phong(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);
 
 /*
- * Spherical-angular interpolation (METHODS 10): the unit end normals N_a (pixel 0) and N_b
- * (pixel w - 1) span psi; N.L and N.H follow x(j+1) = 2 cos(phi) x(j) - x(j-1), phi = psi/(w-1),
- * run as D -= k x, x += D with k = 2 (1 - cos phi) in a normalized fixed-point format (Q2.30
- * data, mulh), restarted from exact seeds every SHADE_SLERP_RESTART pixels, last pixel exact.
- * psi < psi_min (1e-3 rad): linear interpolation of the dot products (no 0/0 in U);
- * psi > 2 pi / 3: the span is split at its middle pixel (H10); w <= 4: every pixel exact.
- * Against exact slerp (the recurrence alone) on 2048- and 4096-px spans: <= 0.51 level including
- * the 0.5 output rounding. Against the renormalized-lerp reference (slerp is not lerp): 0.71 /
- * 0.97 / 1.85 / 4.18 levels at n = 1 / 10 / 100 / 1000. 78 / 72 instructions per pixel, about
- * 2700 per span of setup.
+ * Spherical-angular interpolation (METHODS 10), piecewise: exact unit normals (renormalized
+ * lerp) at the ends of pieces of at most SHADE_SLERP_RESTART pixels; on each piece N.L and N.H
+ * follow x(j+1) = 2 cos(phi) x(j) - x(j-1), run as D -= k x, x += D with k = 2 (1 - cos phi)
+ * in a normalized fixed-point format (Q2.30 data, mulh), seeded without trigonometry from the
+ * two end normals; the piece length comes from span_arc_piece() (the uniform-angle vs
+ * renormalized-lerp deviation times the material's steepest slope <= 0.7 delta), so the
+ * result follows the reference, not only exact slerp. w <= 4: every pixel exact. Measured
+ * numbers: firmware/shade/README.md (tests/shade/test_slerp.c, test_target.c).
  */
 #define SHADE_SLERP_RESTART 256
 void span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);
+/* One piece alone (tests): pixels 0 .. len - 1 of the arc from the unit normal na (pixel 0) to
+ * nb (pixel len), psi <= 0.35 rad, no restart. */
+void span_slerp_arc(struct shade_env *env, const int32_t na[3], const int32_t nb[3], int len,
+                    uint8_t *rgb);
 
 /*
  * Gouraud/Phong segments of 2^m pixels (METHODS 8): exact model at segment ends, Q8.16 linear
@@ -109,6 +111,27 @@ void span_bisection(struct shade_env *env, const struct shade_span_in *s, uint8_
 /* The vector variant of the same bisection (N_mid = (N_l + N_r) / z_i, full model per pixel):
  * the method "bisection" uses the cheaper scalar variant; this one is for tests and the bench. */
 void span_bisection_vec(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);
+
+/* The piece-length bound of slerp and bisection (slerp.c): tau = tan(theta) of the lerp
+ * normal's angle from the line's closest point is affine in the pixel; a piece of len px
+ * between exact normals deviates from the renormalized lerp by <= dtau^2 max|tau|/(1+tau^2)^2/4
+ * rad; that times the steepest shading slope on the piece (C kd + 255 ks n x^(n-1) near the
+ * highlight, x <= N.H at the start + dtau) stays below 0.7 delta. */
+struct arc_bound {
+    const struct shade_material *m;
+    int32_t tau0;  /* tan(theta) at pixel 0, Q16.16, clamped to +-2^14 */
+    uint32_t c;    /* d tau / d pixel, UQ0.32 (saturated: every piece 1 px) */
+    uint32_t dif;  /* max C kd, levels Q.8 */
+    uint32_t spec; /* 255 ks, levels Q.8 */
+    uint32_t g;    /* max n cos^(n-1) sin bound, Q16.16 */
+    uint32_t n;    /* integer part of the shininess */
+    uint32_t eps4; /* 4 x the level budget (2.8 delta), Q.8 */
+};
+void span_arc_bound_init(const struct shade_env *env, const struct shade_span_in *s,
+                         struct arc_bound *b);
+/* The longest piece from pixel p0 (N.H there = xh, Q2.30; Q30_ONE: anywhere), lmax halved
+ * until it fits (>= 1). */
+int span_arc_piece(const struct arc_bound *b, int p0, int lmax, int32_t xh);
 
 /* The unit normal at pixel j of s (lerp, then normalized with 2 Newton steps). */
 void span_unit_normal(const struct shade_span_in *s, int j, int32_t out[3]);

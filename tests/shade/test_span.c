@@ -1,8 +1,8 @@
 /*
  * tests/shade/test_span.c - every span kernel against the double reference (per-pixel
  * renormalized lerp normals, the same integer span inputs), on random spans and on the hard
- * cases H7-H10, H12, H17, H18; and the slerp recurrence against exact double slerp on 2048- and
- * 4096-px spans (METHODS 10 goal: <= 0.5 level). Bounds are stated per check, in levels.
+ * cases H7-H10, H12, H17, H18; and slerp on 2048- and 4096-px spans (the recurrence alone
+ * against exact slerp: test_slerp.c). Bounds are stated per check, in levels.
  */
 #include <math.h>
 #include <stdio.h>
@@ -105,40 +105,6 @@ err_vs_ref(const struct scene *sc, const struct shade_span_in *s, const uint8_t 
     return worst;
 }
 
-/* Max abs error against exact double slerp between the normalized end normals. */
-static double
-err_vs_slerp(const struct scene *sc, const struct shade_span_in *s, const uint8_t *rgb)
-{
-    double a[3], b[3], la = 0, lb = 0, cs = 0, psi, worst = 0;
-    int j, c;
-
-    for (c = 0; c < 3; c++) {
-        a[c] = s->n0[c];
-        b[c] = (double)(int32_t)((uint32_t)s->n0[c] + (uint32_t)s->dn[c] * (uint32_t)(s->w - 1));
-        la += a[c] * a[c];
-        lb += b[c] * b[c];
-    }
-    for (c = 0; c < 3; c++) {
-        a[c] /= sqrt(la);
-        b[c] /= sqrt(lb);
-        cs += a[c] * b[c];
-    }
-    psi = acos(fmin(1, fmax(-1, cs)));
-    for (j = 0; j < s->w; j++) {
-        double t = (double)j / (s->w - 1), nn[3], ref[3];
-
-        for (c = 0; c < 3; c++) {
-            nn[c] =
-                psi < 1e-9 ? a[c] : (sin((1 - t) * psi) * a[c] + sin(t * psi) * b[c]) / sin(psi);
-        }
-        refmodel_eval(&sc->ref, nn, ref);
-        for (c = 0; c < 3; c++) {
-            worst = fmax(worst, fabs(rgb[3 * j + c] - ref[c]));
-        }
-    }
-    return worst;
-}
-
 struct kernel {
     const char *name;
     span_fn fn;
@@ -203,9 +169,9 @@ test_random(void)
     }
 }
 
-/* H8: long spans, psi = 0.1, 1.0, 2.0 rad; slerp against exact slerp (the recurrence alone).
- * (psi = 3.0 is split at the middle pixel, H10, so it is no longer one great-circle arc: it is
- * covered by the seam check and by test_hard.) */
+/* H8: long spans, psi = 0.1, 1.0, 2.0 rad; slerp against the reference (renormalized lerp:
+ * slerp's pieces between exact normals follow it). The recurrence alone against exact slerp,
+ * and psi up to 3.1, n = 1: tests/shade/test_slerp.c. */
 static void
 test_long(void)
 {
@@ -234,7 +200,7 @@ test_long(void)
                 span_make(&s, p, q, ws[a]);
                 env = (struct shade_env){&sc.m, SHADE_BRDF_EXACT, &sc.lt, 1 << 15, 0};
                 span_slerp(&env, &s, out_rgb);
-                worst = fmax(worst, err_vs_slerp(&sc, &s, out_rgb));
+                worst = fmax(worst, err_vs_ref(&sc, &s, out_rgb));
                 /* seam: the last pixel against the exact model at the end normal */
                 for (int c = 0; c < 3; c++) {
                     nb[c] = (double)(int32_t)((uint32_t)s.n0[c] +
@@ -247,9 +213,9 @@ test_long(void)
             }
         }
         /* bytes against exact values: 0.5 is the output rounding, the rest the recurrence */
-        TCHECK(worst <= 0.5 + 0.05,
-               "test_span_slerp_recurrence_w%d max err vs exact slerp %.3f "
-               "<= 0.55 levels (0.5 output rounding + 0.05)",
+        TCHECK(worst <= 1.0,
+               "test_span_slerp_long_w%d max err vs the reference %.3f "
+               "<= 1.0 levels (0.5 output rounding + 0.5)",
                ws[a], worst);
         TCHECK(worst_seam <= 0.51, "test_span_slerp_w%d_last_pixel_exact (seam %.3f <= 0.51)",
                ws[a], worst_seam);
