@@ -33,65 +33,6 @@
 #define TAU_PEAK_Q16 37837 /* 1/sqrt(3): where |tau| / (1 + tau^2)^2 peaks */
 #define TAU_CAP_Q16  (16 << 16)
 
-/* An unsigned value m * 2^-e with m in [2^31, 2^32) (or m = 0): products keep 31 bits. */
-struct uf {
-    uint32_t m;
-    int e;
-};
-
-static struct uf
-uf_from64(uint64_t v, int e)
-{
-    struct uf r = {0, 0};
-    int z;
-
-    if (v == 0) {
-        return r;
-    }
-    z = q_clz64(v);
-    v <<= z;
-    r.m = (uint32_t)(v >> 32);
-    r.e = e + z - 32;
-    return r;
-}
-
-/* a * f for a factor f in UQ1.31 within [0.5, 2). */
-static struct uf
-uf_mul31(struct uf a, uint32_t f)
-{
-    uint32_t p = q_mulhu(a.m, f);
-    int e = a.e - 1;
-
-    while (p != 0 && (p & 0x80000000u) == 0) {
-        p <<= 1;
-        e++;
-    }
-    a.m = p;
-    a.e = e;
-    return a;
-}
-
-static struct uf
-uf_mul(struct uf a, struct uf b)
-{
-    struct uf r;
-
-    r.m = q_mulhu(a.m, b.m);
-    r.e = a.e + b.e - 32;
-    if (r.m != 0 && (r.m & 0x80000000u) == 0) {
-        r.m <<= 1;
-        r.e++;
-    }
-    return r;
-}
-
-/* The value as UQ0.32 (values below 1 only; 0 when it underflows). */
-static uint32_t
-uf_q32(struct uf a)
-{
-    return a.e - 32 >= 32 ? 0u : a.m >> (a.e - 32);
-}
-
 void
 span_arc_bound_init(const struct shade_env *env, const struct shade_span_in *s,
                     struct arc_bound *b)
@@ -255,7 +196,36 @@ struct end {
 static void
 end_at(const struct shade_env *env, const struct shade_span_in *s, int j, struct end *e)
 {
-    span_unit_normal(s, j, e->n);
+    int32_t n[3];
+    uint64_t q = 0;
+    int c;
+
+    for (c = 0; c < 3; c++) {
+        n[c] = q_add_wrap(s->n0[c], (int32_t)((uint32_t)s->dn[c] * (uint32_t)j));
+        q += (uint64_t)((int64_t)n[c] * n[c]);
+    }
+    if (q == 0) {
+        /* a zero lerp normal: -V, as span_unit_normal */
+        e->n[0] = 0;
+        e->n[1] = 0;
+        e->n[2] = -Q30_ONE;
+    } else {
+        /* 1/|n| from the 32-bit mantissa m = q 2^(s-32) in [1, 4) (UQ2.30): the LUT rsqrt with
+         * one Newton step (2^-15), then one more in 32-bit mulhu arithmetic (~2^-29): a third
+         * of fx_normalize3's cost (2 Newton steps in 64 bits), each component within ~3 ulp */
+        int sh = q_clz64(q) & ~1;
+        uint32_t m = (uint32_t)((q << sh) >> 32);
+        int hs;
+        uint32_t r = fx_rsqrt32(m, &hs); /* hs = 0: m >= 2^30 */
+        uint32_t t = q_mulhu(m, q_mulhu(r, r));
+
+        r = q_mulhu(r, (3u << 28) - t) << 3;
+        r = r > 0x7fffffffu ? 0x7fffffffu : r;
+        for (c = 0; c < 3; c++) {
+            /* unit component, Q2.30: n r 2^-(32 - sh/2) */
+            e->n[c] = (int32_t)(((int64_t)n[c] * r) >> (32 - sh / 2));
+        }
+    }
     e->x[0] = q30_dot3(e->n, env->lt->l);
     e->x[1] = q30_dot3(e->n, env->lt->h);
 }
@@ -278,18 +248,16 @@ piece(const struct shade_env *env, const struct shade_tail *tail, const struct e
       const struct end *b, int len, uint8_t *p)
 {
     int64_t c2 = 0;
-    uint32_t s2;
+    uint32_t cq;
+    uint32_t p1;
     uint32_t psi2;
     uint32_t w2;
-    uint32_t f;
-    struct uf upsi2;
-    struct uf uinv;
-    struct uf uw2;
-    struct uf uk;
-    struct uf urho;
-    int32_t km;
-    int shift;
-    int e;
+    uint32_t rl;
+    uint32_t rho;
+    int32_t km = 0;
+    int ks = 0;
+    int shift = 0;
+    int e = 0;
     int32_t dq[2];
     int v;
     int j;
@@ -301,47 +269,53 @@ piece(const struct shade_env *env, const struct shade_tail *tail, const struct e
     for (v = 0; v < 3; v++) {
         int64_t dd = (int64_t)a->n[v] - b->n[v];
 
-        c2 += dd * dd; /* |N_a - N_b|^2 = 4 sin^2(psi/2), Q4.60 */
+        c2 += dd * dd; /* |N_a - N_b|^2 = 4 sin^2(psi/2), Q4.60 (<= 0.125: psi <= 0.35) */
     }
-    s2 = (uint32_t)((uint64_t)c2 >> 30); /* sin^2(psi/2), UQ0.32 (<= 0.031) */
-    /* psi^2 = 4 s2 (1 + s2/3 + 8 s2^2/45) */
-    f = 0x80000000u + ((q_mulhu(s2, 0x55555555u) + q_mulhu(q_mulhu(s2, s2), 0x2d82d82du)) >> 1);
-    upsi2 = uf_mul31(uf_from64((uint64_t)c2, 60), f);
-    /* phi^2 = psi^2 / len^2 */
-    uinv = uf_from64(0xffffffffu / (uint32_t)len + 1u, 32);
-    uw2 = uf_mul(uf_mul(upsi2, uinv), uinv);
-    psi2 = uf_q32(upsi2);
-    w2 = uf_q32(uw2);
-    /* k = 2 (1 - cos phi) = phi^2 (1 - phi^2 / 12) */
-    uk = uf_mul31(uw2, 0x80000000u - (q_mulhu(w2, 0x15555555u) >> 1));
+    /* the series in UQ0.32 (their terms need no more): psi^2 = c2 (1 + c2/12 + c2^2/90),
+     * phi^2 = psi^2 / len^2, k = phi^2 (1 - phi^2/12), psi / sin psi = 1 + psi^2/6 +
+     * 7 psi^4/360 + 31 psi^6/15120, sin phi / phi = 1 - phi^2/6 + phi^4/120 */
+    cq = (uint32_t)((uint64_t)c2 >> 28);
+    p1 = 0x80000000u + ((q_mulhu(cq, 0x15555555u) + q_mulhu(q_mulhu(cq, cq), 0x02d82d83u)) >> 1);
+    psi2 = q_mulhu(cq, p1) << 1;
+    w2 = psi2 / (uint32_t)(len * len);
+    rl = 0xffffffffu / (uint32_t)len + 1u; /* 2^32 / len, UQ0.32 (>= 24 bits) */
     {
-        /* rho = sin(phi) / sin(psi) = (psi / sin psi) (sin phi / phi) / len */
-        uint32_t p2 = q_mulhu(psi2, psi2);
-        uint32_t a1 = 0x80000000u + ((q_mulhu(psi2, 0x2aaaaaabu) + q_mulhu(p2, 0x04fa4fa5u) +
-                                      q_mulhu(q_mulhu(p2, psi2), 0x00865dbbu)) >>
+        uint32_t q2 = q_mulhu(psi2, psi2);
+        uint32_t a1 = 0x80000000u + ((q_mulhu(psi2, 0x2aaaaaabu) + q_mulhu(q2, 0x04fa4fa5u) +
+                                      q_mulhu(q_mulhu(q2, psi2), 0x00865dbbu)) >>
                                      1);
         uint32_t b1 =
             0x80000000u - ((q_mulhu(w2, 0x2aaaaaabu) - q_mulhu(q_mulhu(w2, w2), 0x02222222u)) >> 1);
 
-        urho = uf_mul31(uinv, q_mulhu(a1, b1) << 1);
+        rho = q_mulhu(a1, b1) << 1; /* rho len = (psi / sin psi)(sin phi / phi), UQ1.31 */
     }
-    km = (int32_t)(uk.m >> 2); /* k = km 2^-ks, km in [2^29, 2^30) */
-    /* e: D 2^(30+e) < 2^30 with |D| <= phi < 2^((32 - e_w2) / 2) */
-    e = (uw2.e - 32) / 2 - 1;
-    e = e < 0 ? 0 : e;
-    shift = uk.e - 2 - 32 - e;
-    if (uk.m == 0 || shift < 0) {
-        /* phi too small for k to matter: a straight line (error phi^2 len^2 / 8 < 2^-30) */
-        km = 0;
-        shift = 0;
+    if (c2 != 0) {
+        /* k at full relative precision: the normalized mantissa of c2 times the series
+         * factor times 1/len^2 (normalized): km in [2^28, 2^30.02), k = km 2^-ks */
+        int z = q_clz64((uint64_t)c2);
+        uint32_t cn = (uint32_t)(((uint64_t)c2 << z) >> 32); /* c2 = cn 2^-(28+z) */
+        uint32_t r2 = 0xffffffffu / (uint32_t)(len * len) + 1u;
+        int zr = q_clz32(r2);
+        uint32_t pk = q_mulhu(p1, 0xffffffffu - q_mulhu(w2, 0x15555555u)); /* UQ1.31 */
+
+        km = (int32_t)(q_mulhu(q_mulhu(cn, pk), r2 << zr) >> 1);
+        ks = 26 + z + zr;
+        /* e: D 2^(30+e) < 2^29 with |D| <= phi < 2^((30.02 - ks) / 2) */
+        e = (ks - 32) / 2 - 1;
+        e = e < 0 ? 0 : e;
+        shift = ks - 32 - e;
+        if (shift < 0 || shift > 31) {
+            km = 0; /* phi too small for k to matter (k < 2^-62) */
+            shift = 0;
+        }
     }
     for (v = 0; v < 2; v++) {
         int32_t xa = a->x[v];
         /* x_b - x_a cos(psi), with 1 - cos psi = c2 / 2 (UQ0.32: c2 >> 29) */
         int64_t bb = (int64_t)b->x[v] - xa +
                      (((int64_t)xa * (int64_t)(uint32_t)((uint64_t)c2 >> 29)) >> 32);
-        int64_t t1 = km ? ((int64_t)xa * km) >> (uk.e - 2 + 1 - e) : 0;
-        int64_t t2 = (bb * (int64_t)urho.m) >> (urho.e - e);
+        int64_t t1 = km ? ((int64_t)xa * km) >> (ks + 1 - e) : 0;
+        int64_t t2 = ((((bb * rho) >> 31) * (int64_t)rl) >> (32 - e));
 
         /* + half an x ulp: x += D >> e then rounds to nearest instead of down (no bias that
          * grows with the piece length); the updates of D keep the offset */

@@ -127,10 +127,10 @@ test_random(void)
     /* max abs error bounds (levels) vs the nlerp reference, table BRDF, per kernel and n */
     static const double bound[NKERN][4] = {
         {1.0, 1.0, 1.0, 1.5}, /* phong: Q1.15 components, 1 Newton step */
-        {1.0, 1.5, 3.0, 5.0}, /* slerp: slerp differs from renormalized lerp (METHODS 12) */
+        {1.0, 1.0, 1.0, 1.0}, /* slerp: pieces sized so slerp stays within 0.35 of nlerp */
         {1.0, 1.0, 1.0, 1.0}, /* segments: delta = 0.5 bound + rounding */
-        {1.5, 1.5, 3.0, 4.0}, /* bisection = slerp at dyadic points */
-        {1.5, 1.5, 3.0, 5.0}, /* bisection, vector variant */
+        {1.0, 1.0, 1.0, 1.0}, /* bisection: slerp at dyadic points, segments sized alike */
+        {1.0, 1.0, 1.0, 1.0}, /* bisection, vector variant */
     };
     int k, i, t;
 
