@@ -458,41 +458,51 @@ tri_pass(const int32_t *tab, const struct pv *v[3], const struct pe e[3])
     return edge_below(&e[0], t) && edge_below(&e[1], t) && edge_below(&e[2], t);
 }
 
-/*
- * Light a vertex whose ns is set. nu, d, h (what split decisions read) come from ns alone, so
- * both sides of an edge see the same; the colour from ns + dns, the reference's normal at the
- * rounded position (dns NULL: the same point).
- */
+/* The colour of a vertex at unit normal u: the exact model, Q9.6. */
 static void
-pv_light(struct tri_job *j, struct pv *p, int have_unit, const int32_t *dns)
+pv_colour(struct tri_job *j, struct pv *p, const int32_t u[3])
 {
     q8_16_t val[3];
     int c;
 
+    (void)shade_eval_unit(&j->env, u, val);
+    for (c = 0; c < 3; c++) {
+        int32_t v = (val[c] + (1 << 9)) >> 10;
+
+        p->q6[c] = (int16_t)(v < 0 ? 0 : (v > 0x7fff ? 0x7fff : v));
+    }
+}
+
+/*
+ * The decision data of a vertex whose ns (and, if have_unit, nu) is set: nu, N.L, N.H, from ns
+ * alone, so both sides of an edge see the same. dns: the colour's normal is ns + dns (the
+ * reference's normal at the rounded position), lit here; NULL: an input vertex, lit only when
+ * the triangle is not drawn per pixel as a whole (pv_colour on nu).
+ */
+static void
+pv_light(struct tri_job *j, struct pv *p, int have_unit, const int32_t *dns)
+{
     if (!have_unit && fx_normalize3(p->ns, p->nu) != 0) {
         p->nu[0] = 0;
         p->nu[1] = 0;
         p->nu[2] = -Q30_ONE;
     }
     p->h = q30_dot3(p->nu, j->env.lt->h);
-    if (dns == NULL || (dns[0] | dns[1] | dns[2]) == 0) {
-        p->d = shade_eval_unit(&j->env, p->nu, val);
-    } else {
+    p->d = q30_dot3(p->nu, j->env.lt->l);
+    if (dns != NULL) {
         int32_t n[3] = {p->ns[0] + dns[0], p->ns[1] + dns[1], p->ns[2] + dns[2]};
         int32_t u[3];
 
-        p->d = q30_dot3(p->nu, j->env.lt->l);
+        if ((dns[0] | dns[1] | dns[2]) == 0) {
+            pv_colour(j, p, p->nu);
+            return;
+        }
         if (fx_normalize3(n, u) != 0) {
             u[0] = 0;
             u[1] = 0;
             u[2] = -Q30_ONE;
         }
-        (void)shade_eval_unit(&j->env, u, val);
-    }
-    for (c = 0; c < 3; c++) {
-        int32_t v = (val[c] + (1 << 9)) >> 10;
-
-        p->q6[c] = (int16_t)(v < 0 ? 0 : (v > 0x7fff ? 0x7fff : v));
+        pv_colour(j, p, u);
     }
 }
 
@@ -503,6 +513,10 @@ pv_light(struct tri_job *j, struct pv *p, int have_unit, const int32_t *dns)
  * with their area, so ~psi^2 / psi^2_ok pieces, psi^2_ok the largest bucket whose threshold
  * admits the triangle's R^2; pieces under ~18 px would go per pixel anyway.
  */
+#ifndef PLAN_FEW_PIXELS
+#define PLAN_FEW_PIXELS 4 /* triangles of <= 4 pixel centres: each pixel exactly */
+#endif
+#define PLAN_SMALL_BOX 9 /* bbox pixels counted one by one */
 #ifndef PLAN_PIECE_COST
 #define PLAN_PIECE_COST 1800
 #endif
@@ -786,29 +800,63 @@ piece(struct plan_run *r, const int v[3], int gouraud)
     return err;
 }
 
-/* Does the triangle cover any pixel centre? (setup's own edge functions; small boxes only) */
+/*
+ * The covered pixel centres of a triangle whose bbox has at most PLAN_SMALL_BOX pixels (setup's
+ * own edge functions): their count, offsets in px[] (i + 8 j); -1 for a larger bbox.
+ */
 static int
-covers_any(const struct setup_tri *t)
+small_cover(const struct setup_tri *t, uint8_t px[PLAN_SMALL_BOX])
 {
     int w = t->bx1 - t->bx0;
     int h = t->by1 - t->by0;
+    int n = 0;
     int i;
     int k;
 
-    if (w * h > 4) {
-        return 1;
+    if (w * h > PLAN_SMALL_BOX || w > 8) {
+        return -1;
     }
     for (i = 0; i < w * h; i++) {
-        int px = i % w;
-        int py = i / w;
+        int x = i % w;
+        int y = i / w;
 
         for (k = 0; k < 3; k++) {
-            if (t->c[k] + (int64_t)t->a[k] * px + (int64_t)t->b[k] * py + t->bias[k] < 0) {
+            if (t->c[k] + (int64_t)t->a[k] * x + (int64_t)t->b[k] * y + t->bias[k] < 0) {
                 break;
             }
         }
         if (k == 3) {
-            return 1;
+            px[n++] = (uint8_t)(x + 8 * y);
+        }
+    }
+    return n;
+}
+
+/* A triangle of one or two pixel centres: each pixel exactly (phong on its own normal); cheaper
+ * than lighting three vertices, and within the per-pixel kernel's bound. */
+static int
+few_pixels(struct plan_run *r, const uint8_t px[PLAN_SMALL_BOX], int n)
+{
+    int i;
+
+    need_planes(r);
+    r->j->t = &r->root;
+    for (i = 0; i < n; i++) {
+        struct shade_span_in s;
+        int x = px[i] & 7;
+        int y = px[i] >> 3;
+        int c;
+        int err;
+
+        s.w = 1;
+        for (c = 0; c < 3; c++) {
+            s.n0[c] = setup_plane_at(&r->npl[c], x, y);
+            s.dn[c] = r->npl[c].dx;
+        }
+        span_phong(&r->j->env, &s, plan_rgb);
+        err = tri_emit_span(r->j, r->root.by0 + y, r->root.bx0 + x, 1, plan_rgb);
+        if (err != 0) {
+            return err;
         }
     }
     return 0;
@@ -899,8 +947,21 @@ plan_draw(struct tri_job *j)
     if (err != 0) {
         return err < 0 ? err : 0;
     }
-    if (r->root.bx0 >= r->root.bx1 || r->root.by0 >= r->root.by1 || !covers_any(&r->root)) {
-        return 0; /* nothing to draw: no evaluation at all */
+    if (r->root.bx0 >= r->root.bx1 || r->root.by0 >= r->root.by1) {
+        return 0;
+    }
+    {
+        uint8_t px[PLAN_SMALL_BOX];
+        int n = small_cover(&r->root, px);
+
+        if (n == 0) {
+            return 0; /* no pixel centre: nothing to draw, no evaluation at all */
+        }
+        if (n > 0 && n <= PLAN_FEW_PIXELS) {
+            j->st->method = SHADE_PHONG;
+            j->st->pieces = 1;
+            return few_pixels(r, px, n);
+        }
     }
     r->tab = plan_table_get(j->env.m, j->env.delta);
     for (k = 0; k < 3; k++) {
@@ -956,6 +1017,11 @@ plan_draw(struct tri_job *j)
             j->st->method = SHADE_PHONG;
             j->st->pieces = 1;
             return per_pixel(r, &r->root);
+        }
+        if (t.depth == 0) {
+            for (k = 0; k < 3; k++) {
+                pv_colour(j, &pool[k], pool[k].nu);
+            }
         }
         /* an edge that fails its own test is split, whatever the triangle: its neighbour across
          * it decides the same */
