@@ -7,18 +7,31 @@
  * a - bc = -d.H + b |d|^2/2. Skip rule: n psi^2 / 8 < delta / (255 ks) (no visible gain, and the
  * ill-conditioned small-psi case). A point is accepted when its exact intensity exceeds both
  * ends by more than 2 delta; accepted points split the triangle into 2, 3 or 4 Gouraud TRIs whose
- * new vertices carry their exact intensity. A highlight wholly inside the triangle (H inside the
- * spherical triangle of the vertex normals, METHODS 11 (c)) has no edge maximum: its peak point
- * (barycentric weights from the determinants) becomes a vertex of a fan over the (split) edges.
+ * new vertices carry their exact intensity (the plain split).
+ *
+ * The peak pixel (H15, H14): Gouraud falls off linearly from a vertex while the model is flat at
+ * its peak, so a peak point used as a vertex (on an edge, or a vertex at the lobe's top) leaves
+ * the brightest covered pixel centre, up to ~0.7 px away, up to ~13 levels short at n = 1000.
+ * So the covered centre the model lights brightest near the triangle's peak (interior peak
+ * point, METHODS 11 (c); brightest edge point; or vertex) becomes an interior vertex, lit
+ * exactly, of a fan over the split boundary (the ring). It is strictly inside the ring (every
+ * fan piece keeps the parent's orientation strictly), so coverage equals the plain split's and
+ * no vertex lies on a shared edge (no T-junction). It is used when its value is visibly (2
+ * delta) above the plain split's there, and searched only where Gouraud is steep enough to lose
+ * that much (no evaluation).
  *
  * Consistency (no T-junction cracks, H15): t, the point and the acceptance depend only on the
  * edge, evaluated from a canonical order of its two vertices (smaller (y, x) first, then the
  * normal as a tie-break), with identical arithmetic; the neighbour therefore splits the shared
- * edge at the same Q12.4 point with the same colour.
+ * edge at the same Q12.4 point with the same colour. The point is a lattice point near the exact
+ * one whose sliver (between the edge and the split polyline) holds no pixel centre, so both
+ * triangles keep exactly their unsplit coverage (else the nearest: a pixel within 1/32 px of the
+ * edge may change hands; the mesh stays watertight).
  *
- * MEASURED (tests/shade/test_tri.c, triangles <= 40-60 px, spread 0.15-0.25 rad): peak loss at
- * n = 1000 <= 1.8 levels where plain Gouraud loses 109 (highlights inside the triangle); a peak
- * on an edge loses up to 13 levels; max abs error 11 / 40 / 67 levels at n = 10 / 100 / 1000.
+ * MEASURED (tests/shade/test_highlight.c, 150 random pairs with the peak on or within 0.004 rad
+ * of the shared edge, 15-60 px): per-triangle peak loss <= 1.0 level at n = 100 and 1000 (the
+ * plain split: 9 and 26; Gouraud 102 and 125); bench H14 0.46, H15 0.46 (was 1.54, 2.56);
+ * tests/shade/test_tri.c: max abs error 11 / 21 / 65 levels at n = 10 / 100 / 1000.
  */
 #include "firmware/shade/tri.h"
 
@@ -68,6 +81,157 @@ lit_u8(struct tri_job *j, const int32_t n[3], uint8_t out[3])
     (void)shade_eval_unit(&j->env, n, v);
     for (c = 0; c < 3; c++) {
         out[c] = (uint8_t)q8_16_to_u8_sat(v[c]);
+    }
+}
+
+/* a x b of Q12.4 differences (|a|, |b| < 2^17: 32 x 32 -> 64-bit products, cheap on rv32) */
+static int64_t
+cross2(int32_t ax, int32_t ay, int32_t bx, int32_t by)
+{
+    return (int64_t)ax * by - (int64_t)ay * bx;
+}
+
+/*
+ * Walking edge ab by pixel columns (rows for a steep edge): *au is the axis along which it runs
+ * farther (u), the other is v, and the slope dv/du in Q16 (|slope| <= 1). 0: a and b coincide.
+ */
+static int
+edge_axes(const int32_t a[2], const int32_t b[2], int *au, int64_t *slope)
+{
+    int32_t ex = b[0] - a[0] < 0 ? a[0] - b[0] : b[0] - a[0];
+    int32_t ey = b[1] - a[1] < 0 ? a[1] - b[1] : b[1] - a[1];
+
+    *au = ex >= ey ? 0 : 1;
+    if (b[*au] == a[*au]) {
+        return 0;
+    }
+    *slope = (int64_t)(b[1 - *au] - a[1 - *au]) * 65536 / (b[*au] - a[*au]);
+    return 1;
+}
+
+/* The line ab's v at u = uc (edge_axes), within 1 unit (|uc - a| < 2^16, slope error 2^-16). */
+static int32_t
+edge_v_at(const int32_t a[2], int au, int64_t slope, int32_t uc)
+{
+    return a[1 - au] + (int32_t)(((int64_t)(uc - a[au]) * slope) >> 16);
+}
+
+/* Pixel centres kept near one split edge (near_centres); longer lists: nearest rounding. */
+#define NEAR_MAX 64
+
+/*
+ * The pixel centres within ~2.8 units (Q12.4) of segment ab (every split point candidate is
+ * within 2 units of the line): per pixel column (row for a steep edge) only the centre nearest
+ * the line can be. Returns their number, or -1 when more than NEAR_MAX.
+ */
+static int
+near_centres(const int32_t a[2], const int32_t b[2], int32_t c[NEAR_MAX][2])
+{
+    int au;
+    int64_t slope;
+    int32_t lo;
+    int32_t hi;
+    int32_t uc;
+    int n = 0;
+
+    if (!edge_axes(a, b, &au, &slope)) {
+        return 0;
+    }
+    lo = a[au] < b[au] ? a[au] : b[au];
+    hi = a[au] < b[au] ? b[au] : a[au];
+    for (uc = ((lo + 7) >> 4) * 16 + 8; uc <= hi; uc += 16) {
+        int32_t ve = edge_v_at(a, au, slope, uc);
+        int32_t vc = (ve >> 4) * 16 + 8;
+
+        if (vc - ve > 4 || ve - vc > 4) {
+            continue;
+        }
+        if (n == NEAR_MAX) {
+            return -1;
+        }
+        c[n][au] = uc;
+        c[n][1 - au] = vc;
+        n++;
+    }
+    return n;
+}
+
+/*
+ * 1 iff a pixel centre lies in the closed triangle (a, p, b): the sliver between edge ab and
+ * the split polyline a-p-b, whose pixels would change hands between the two triangles of the
+ * edge. c: the n centres near ab (near_centres).
+ */
+static int
+sliver_has_centre(const int32_t a[2], const int32_t p[2], const int32_t b[2],
+                  int32_t c[NEAR_MAX][2], int n)
+{
+    int k;
+
+    if (cross2(b[0] - a[0], b[1] - a[1], p[0] - a[0], p[1] - a[1]) == 0) {
+        /* on the line: the edge keeps its direction; only p itself may change hands */
+        return (p[0] & 15) == 8 && (p[1] & 15) == 8;
+    }
+    for (k = 0; k < n; k++) {
+        int64_t s1 = cross2(p[0] - a[0], p[1] - a[1], c[k][0] - a[0], c[k][1] - a[1]);
+        int64_t s2 = cross2(b[0] - p[0], b[1] - p[1], c[k][0] - p[0], c[k][1] - p[1]);
+        int64_t s3 = cross2(a[0] - b[0], a[1] - b[1], c[k][0] - b[0], c[k][1] - b[1]);
+
+        if ((s1 >= 0 && s2 >= 0 && s3 >= 0) || (s1 <= 0 && s2 <= 0 && s3 <= 0)) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/*
+ * The Q12.4 split point of edge (va, vb) at t (Q2.30): the nearest lattice point, or else one
+ * of the 16 around the exact point (<= 2 units, 1/8 px), nearest the line first, whose sliver
+ * holds no pixel centre, so that both triangles keep exactly their unsplit coverage; else
+ * the nearest (<= 1/32 px off the edge: a pixel may change hands, the mesh stays watertight).
+ * Depends only on the canonical edge, so both triangles choose the same point.
+ */
+static void
+split_xy(const struct shade_vertex *va, const struct shade_vertex *vb, int64_t t, int32_t xy[2])
+{
+    const int32_t a[2] = {va->x, va->y};
+    const int32_t b[2] = {vb->x, vb->y};
+    int32_t near[NEAR_MAX][2];
+    int32_t c[16][2];
+    int64_t o[16];
+    int32_t f[2];
+    int nn;
+    int k;
+
+    for (k = 0; k < 2; k++) {
+        f[k] = a[k] + (int32_t)(((int64_t)(b[k] - a[k]) * t) >> 30);
+        xy[k] = a[k] + (int32_t)(((int64_t)(b[k] - a[k]) * t + (1 << 29)) >> 30);
+    }
+    nn = near_centres(a, b, near);
+    if (nn < 0 || !sliver_has_centre(a, xy, b, near, nn)) {
+        return;
+    }
+    for (k = 0; k < 16; k++) {
+        int32_t cx = f[0] - 1 + (k & 3);
+        int32_t cy = f[1] - 1 + (k >> 2);
+        int64_t ok = cross2(b[0] - a[0], b[1] - a[1], cx - a[0], cy - a[1]);
+        int q = k;
+
+        ok = ok < 0 ? -ok : ok;
+        for (; q > 0 && o[q - 1] > ok; q--) {
+            o[q] = o[q - 1];
+            c[q][0] = c[q - 1][0];
+            c[q][1] = c[q - 1][1];
+        }
+        o[q] = ok;
+        c[q][0] = cx;
+        c[q][1] = cy;
+    }
+    for (k = 0; k < 16; k++) {
+        if ((c[k][0] != xy[0] || c[k][1] != xy[1]) && !sliver_has_centre(a, c[k], b, near, nn)) {
+            xy[0] = c[k][0];
+            xy[1] = c[k][1];
+            return;
+        }
     }
 }
 
@@ -156,8 +320,7 @@ edge_point(struct tri_job *j, int ia, int ib, const uint8_t rgb_a[3], const uint
         return;
     }
     out->ok = 1;
-    out->xy[0] = va->x + (int32_t)(((int64_t)(vb->x - va->x) * t + (1 << 29)) >> 30);
-    out->xy[1] = va->y + (int32_t)(((int64_t)(vb->y - va->y) * t + (1 << 29)) >> 30);
+    split_xy(va, vb, t, out->xy);
     out->z = (va->z >> 8) +
              (uint32_t)(((int64_t)((int32_t)(vb->z >> 8) - (int32_t)(va->z >> 8)) * t) >> 30);
 }
@@ -189,93 +352,408 @@ emit3(struct tri_job *j, const int32_t(*p[3]), const uint32_t zz[3], const uint8
     return tri_emit_rgb(j, xy, z, rgb);
 }
 
-static int64_t
-cross2(int64_t ax, int64_t ay, int64_t bx, int64_t by)
-{
-    return ax * by - ay * bx;
-}
-
 /*
- * Move the interior point in->xy to the nearest pixel centre if that centre is strictly inside
- * the triangle, and return in nn the unit lerp normal there (from the vertex normals, like the
- * per-pixel reference); otherwise keep the point and return H (the peak normal).
+ * The boundary of the split triangle: its vertices and the accepted edge points, in order
+ * (edge k runs from v_k to v_k+1). A fan from one point q strictly inside it tiles exactly the
+ * region the plain split tiles (same outer polyline, so the same coverage and the same shared
+ * edges: q never lies on an edge, hence no T-junction).
  */
+struct ring {
+    int m;
+    const int32_t *xy[6];
+    uint32_t z[6];
+    const uint8_t *rgb[6];
+};
+
 static void
-snap_inside(struct tri_job *j, int32_t vxy[3][2], struct edge_pt *in, int32_t nn[3])
+ring_build(struct ring *r, int32_t vxy[3][2], const uint32_t vz[3], uint8_t vrgb[3][3],
+           const struct edge_pt e[3])
 {
-    int32_t px = (in->xy[0] & ~15) + 8;
-    int32_t py = (in->xy[1] & ~15) + 8;
-    int64_t d = cross2(vxy[1][0] - vxy[0][0], vxy[1][1] - vxy[0][1], vxy[2][0] - vxy[0][0],
-                       vxy[2][1] - vxy[0][1]);
-    int64_t w1 =
-        cross2(px - vxy[0][0], py - vxy[0][1], vxy[2][0] - vxy[0][0], vxy[2][1] - vxy[0][1]);
-    int64_t w2 =
-        cross2(vxy[1][0] - vxy[0][0], vxy[1][1] - vxy[0][1], px - vxy[0][0], py - vxy[0][1]);
     int k;
 
-    nn[0] = j->env.lt->h[0];
-    nn[1] = j->env.lt->h[1];
-    nn[2] = j->env.lt->h[2];
-    if (d == 0) {
-        return;
-    }
-    /* barycentrics b1 = w1 / d, b2 = w2 / d; strictly inside iff 0 < b1, b2 and b1 + b2 < 1 */
-    if (d < 0) {
-        d = -d;
-        w1 = -w1;
-        w2 = -w2;
-    }
-    if (w1 <= 0 || w2 <= 0 || w1 + w2 >= d) {
-        return;
-    }
-    {
-        int32_t n[3];
-        int64_t b1 = (w1 << 30) / d;
-        int64_t b2 = (w2 << 30) / d;
-
-        for (k = 0; k < 3; k++) {
-            int64_t n0 = j->v[0].n[k];
-
-            n[k] = (int32_t)(n0 * 65536 +
-                             (((j->v[1].n[k] - n0) * b1 + (j->v[2].n[k] - n0) * b2) >> 14));
+    r->m = 0;
+    for (k = 0; k < 3; k++) {
+        r->xy[r->m] = vxy[k];
+        r->z[r->m] = vz[k];
+        r->rgb[r->m++] = vrgb[k];
+        if (e[k].ok) {
+            r->xy[r->m] = e[k].xy;
+            r->z[r->m] = e[k].z;
+            r->rgb[r->m++] = e[k].rgb;
         }
-        if (fx_normalize3(n, nn) != 0) {
-            return;
-        }
-        in->xy[0] = px;
-        in->xy[1] = py;
     }
 }
 
-/* Fan around an interior peak point: per edge (v_k, [p_k], v_k+1, I). */
+/* 1 iff every fan piece (s_i, s_i+1, q) has the parent's orientation sgn strictly: q is then
+ * strictly inside the ring (seen from q the ring is star-shaped), no piece is degenerate or
+ * flipped, and the pieces overlap nowhere. */
 static int
-fan(struct tri_job *j, int32_t vxy[3][2], const uint32_t vz[3], uint8_t vrgb[3][3],
-    const struct edge_pt e[3], const struct edge_pt *in)
+ring_star(const struct ring *r, const int32_t q[2], int sgn)
+{
+    int k;
+
+    for (k = 0; k < r->m; k++) {
+        const int32_t *a = r->xy[k];
+        const int32_t *b = r->xy[(k + 1) % r->m];
+        int64_t o = cross2(a[0] - q[0], a[1] - q[1], b[0] - q[0], b[1] - q[1]);
+
+        if ((sgn > 0 && o <= 0) || (sgn < 0 && o >= 0)) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* Fan around q: pieces (s_i, s_i+1, q). */
+static int
+ring_fan(struct tri_job *j, const struct ring *r, const struct edge_pt *q)
 {
     int err = 0;
     int k;
 
-    for (k = 0; k < 3 && err == 0; k++) {
-        int k1 = (k + 1) % 3;
+    for (k = 0; k < r->m && err == 0; k++) {
+        int k1 = (k + 1) % r->m;
+        const int32_t *pa[3] = {r->xy[k], r->xy[k1], q->xy};
+        const uint32_t za[3] = {r->z[k], r->z[k1], q->z};
+        const uint8_t *ca[3] = {r->rgb[k], r->rgb[k1], q->rgb};
 
-        if (e[k].ok) {
-            const int32_t *pa[2][3] = {{vxy[k], e[k].xy, in->xy}, {e[k].xy, vxy[k1], in->xy}};
-            const uint32_t za[2][3] = {{vz[k], e[k].z, in->z}, {e[k].z, vz[k1], in->z}};
-            const uint8_t *ca[2][3] = {{vrgb[k], e[k].rgb, in->rgb}, {e[k].rgb, vrgb[k1], in->rgb}};
-
-            err = emit3(j, pa[0], za[0], ca[0]);
-            if (err == 0) {
-                err = emit3(j, pa[1], za[1], ca[1]);
-            }
-        } else {
-            const int32_t *pa[3] = {vxy[k], vxy[k1], in->xy};
-            const uint32_t za[3] = {vz[k], vz[k1], in->z};
-            const uint8_t *ca[3] = {vrgb[k], vrgb[k1], in->rgb};
-
-            err = emit3(j, pa, za, ca);
-        }
+        err = emit3(j, pa, za, ca);
     }
     return err;
+}
+
+/* Twice the signed area of the parent triangle (Q12.4^2); its sign is the orientation. */
+static int64_t
+tri_det(int32_t vxy[3][2])
+{
+    return cross2(vxy[1][0] - vxy[0][0], vxy[1][1] - vxy[0][1], vxy[2][0] - vxy[0][0],
+                  vxy[2][1] - vxy[0][1]);
+}
+
+/*
+ * Unnormalized barycentric weights w1, w2 of the Q12.4 point (px, py) in the parent triangle
+ * (b1 = w1 / d, b2 = w2 / d, signs made so that *d > 0; strictly inside iff w1, w2 > 0 and
+ * w1 + w2 < d). 0: zero area.
+ */
+static int
+bary(int32_t vxy[3][2], int64_t *d, int32_t px, int32_t py, int64_t w[2])
+{
+    int64_t dd = tri_det(vxy);
+
+    w[0] = cross2(px - vxy[0][0], py - vxy[0][1], vxy[2][0] - vxy[0][0], vxy[2][1] - vxy[0][1]);
+    w[1] = cross2(vxy[1][0] - vxy[0][0], vxy[1][1] - vxy[0][1], px - vxy[0][0], py - vxy[0][1]);
+    if (dd < 0) {
+        dd = -dd;
+        w[0] = -w[0];
+        w[1] = -w[1];
+    }
+    *d = dd;
+    return dd != 0;
+}
+
+/*
+ * The unit lerp normal of the Q1.14 vertex normals (the per-pixel reference's normal) at the
+ * weights w of bary: d N0 + w1 (N1 - N0) + w2 (N2 - N0), a multiple of the lerp normal
+ * (|N| <= 2^14, |w| <= d < 2^33 near the triangle: < 2^50), scaled below 2^30 and normalized;
+ * no division. 0: it vanishes.
+ */
+static int
+lerp_normal(const struct tri_job *j, int64_t d, const int64_t w[2], int32_t nn[3])
+{
+    int64_t n[3];
+    int32_t n32[3];
+    uint64_t m = 0;
+    int sh = 0;
+    int k;
+
+    for (k = 0; k < 3; k++) {
+        int32_t n0 = j->v[0].n[k];
+
+        n[k] = d * n0 + w[0] * (j->v[1].n[k] - n0) + w[1] * (j->v[2].n[k] - n0);
+        m |= (uint64_t)(n[k] < 0 ? -n[k] : n[k]);
+    }
+    /* shift so that every component is below 2^30 */
+    if (m >> 30 != 0) {
+        sh = 64 - __builtin_clzll(m >> 30);
+    }
+    for (k = 0; k < 3; k++) {
+        n32[k] = (int32_t)(n[k] >> sh);
+    }
+    return fx_normalize3(n32, nn) == 0;
+}
+
+/* Depth (24 bit) at the weights w of bary. */
+static uint32_t
+lerp_z(const uint32_t vz[3], int64_t d, const int64_t w[2])
+{
+    int64_t dz = ((int64_t)vz[1] - vz[0]) * w[0] + ((int64_t)vz[2] - vz[0]) * w[1];
+
+    return vz[0] + (uint32_t)(dz / d);
+}
+
+/* A pixel centre offered as the fan's centre (peak_pixel). */
+struct cand {
+    int32_t xy[2];
+    int32_t nn[3];
+    int64_t nh;
+    int64_t d;
+    int64_t w[2];
+};
+
+/* Candidates kept by N.H and then lit exactly: the diffuse term may make a pixel of slightly
+ * lower N.H the brighter one (a few levels where the red channel clamps at 255). */
+#define PEAK_KEEP 2
+
+/* The PEAK_KEEP best candidates so far, by decreasing N.H. */
+struct cands {
+    int n;
+    struct cand c[PEAK_KEEP];
+};
+
+/*
+ * Offer the pixel centre xy: kept when it is strictly inside both the parent (the pixel is
+ * this triangle's) and the ring (the fan is valid; they differ within 1/32 px of a split edge)
+ * and its exact lerp normal's N.H is among the PEAK_KEEP largest so far (the specular lobe
+ * locates the peak).
+ */
+static void
+cand_offer(const struct tri_job *j, int32_t vxy[3][2], const struct ring *r, int sgn,
+           const int32_t xy[2], struct cands *b)
+{
+    struct cand c;
+    int k;
+
+    if (!bary(vxy, &c.d, xy[0], xy[1], c.w) || c.w[0] <= 0 || c.w[1] <= 0 ||
+        c.w[0] + c.w[1] >= c.d || !lerp_normal(j, c.d, c.w, c.nn)) {
+        return;
+    }
+    c.nh = q30_dot3(c.nn, j->env.lt->h);
+    if ((b->n == PEAK_KEEP && c.nh <= b->c[PEAK_KEEP - 1].nh) || c.nh <= 0 ||
+        !ring_star(r, xy, sgn)) {
+        return;
+    }
+    c.xy[0] = xy[0];
+    c.xy[1] = xy[1];
+    k = b->n < PEAK_KEEP ? b->n++ : PEAK_KEEP - 1;
+    for (; k > 0 && b->c[k - 1].nh < c.nh; k--) {
+        b->c[k] = b->c[k - 1];
+    }
+    b->c[k] = c;
+}
+
+/* Pixel columns (rows for a steep edge) searched on each side of an edge peak. */
+#define PEAK_REACH 3
+
+/*
+ * The pixel the reference sees brightest near the peak point p, lit exactly, as the fan's
+ * centre q (0: no candidate, e.g. a thin triangle). Gouraud falls off linearly from a vertex
+ * while the model is flat at its peak, so the peak point itself as a vertex leaves the
+ * brightest covered centre (up to ~0.7 px away) short by up to ~13 levels at n = 1000 (H15).
+ * edges == 0: p is inside; the candidates are the 4 x 4 centres around it. Else p is on the
+ * edges of mask edges (bit k: edge v_k v_k+1; a vertex is on two), where the highlight may
+ * fall off far faster across the edge than along it, so the candidates are, in each of the
+ * 2 PEAK_REACH pixel columns (rows for a steep edge) around p, the two centres next to the
+ * edge on the inside.
+ */
+static int
+peak_pixel(struct tri_job *j, int32_t vxy[3][2], const uint32_t vz[3], const struct ring *r,
+           unsigned edges, const int32_t p[2], struct edge_pt *q)
+{
+    int sgn = tri_det(vxy) > 0 ? 1 : -1;
+    struct cands best;
+    int eb;
+    int s;
+    int k;
+
+    best.n = 0;
+    if (edges == 0) {
+        /* the 4 x 4 centres around p */
+        int32_t x0 = (((p[0] - 8) >> 4) - 1) * 16 + 8;
+        int32_t y0 = (((p[1] - 8) >> 4) - 1) * 16 + 8;
+
+        for (s = 0; s < 16; s++) {
+            const int32_t xy[2] = {x0 + 16 * (s & 3), y0 + 16 * (s >> 2)};
+
+            cand_offer(j, vxy, r, sgn, xy, &best);
+        }
+    }
+    for (eb = 0; eb < 3; eb++) {
+        const int32_t *a = vxy[eb];
+        const int32_t *c = vxy[(eb + 2) % 3];
+        int au;
+        int av;
+        int64_t slope;
+        int sv;
+        int32_t u0;
+
+        if (!(edges >> eb & 1) || !edge_axes(a, vxy[(eb + 1) % 3], &au, &slope)) {
+            continue;
+        }
+        av = 1 - au;
+        u0 = (((p[au] - 8) >> 4) - PEAK_REACH + 1) * 16 + 8;
+        sv = c[av] > edge_v_at(a, au, slope, c[au]) ? 1 : -1; /* inside: the side of c */
+        for (s = 0; s < 2 * PEAK_REACH; s++) {
+            int32_t uc = u0 + 16 * s;
+            int32_t ve = edge_v_at(a, au, slope, uc);
+            int32_t vc = (((ve - 8) >> 4) + (sv > 0)) * 16 + 8; /* the centre next to the edge */
+
+            /* the line is known to 1 unit: the centre before vc only when that close to it */
+            for (k = vc - 16 * sv - ve < 2 && ve - (vc - 16 * sv) < 2 ? -1 : 0; k <= 1; k++) {
+                int32_t xy[2];
+
+                xy[au] = uc;
+                xy[av] = vc + 16 * sv * k;
+                cand_offer(j, vxy, r, sgn, xy, &best);
+            }
+        }
+    }
+    q->ok = 0;
+    for (k = 0; k < best.n; k++) {
+        uint8_t rgb[3];
+
+        lit_u8(j, best.c[k].nn, rgb);
+        if (!q->ok || max3(rgb) > max3(q->rgb)) {
+            q->ok = 1;
+            q->xy[0] = best.c[k].xy[0];
+            q->xy[1] = best.c[k].xy[1];
+            q->z = lerp_z(vz, best.c[k].d, best.c[k].w);
+            q->rgb[0] = rgb[0];
+            q->rgb[1] = rgb[1];
+            q->rgb[2] = rgb[2];
+        }
+    }
+    return q->ok;
+}
+
+/*
+ * 1 iff Gouraud falls off from the point p of level lp (max channel) toward some vertex by more
+ * than 2 delta over 0.71 px (the farthest a covered centre can be from p): the necessary
+ * condition for a fan centre next to p to gain visibly, without any evaluation.
+ */
+static int
+steep_from(const struct tri_job *j, const int32_t p[2], int lp, int32_t vxy[3][2],
+           uint8_t vrgb[3][3])
+{
+    int k;
+
+    for (k = 0; k < 3; k++) {
+        /* drop in units of delta; (drop 0.71 px 16)^2 > 2^2 |p - v_k|^2 (Q12.4) */
+        int64_t drop = (int64_t)(lp - max3(vrgb[k])) * 65536 / (j->env.delta + 1);
+        int64_t ex = vxy[k][0] - p[0];
+        int64_t ey = vxy[k][1] - p[1];
+
+        if (drop > 0 && drop * drop * 128 > (ex * ex + ey * ey) * 4) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/*
+ * A peak at a vertex (H14: N_A = H, no edge or interior point): Gouraud falls off linearly from
+ * the vertex, the model is flat there, so the nearest covered centre (up to ~0.7 px away) loses.
+ * Returns the brightest vertex when it is at the lobe's top and Gouraud is steep there
+ * (steep_from), else -1 (no search).
+ */
+static int
+vertex_top(const struct tri_job *j, int32_t vxy[3][2], uint8_t vrgb[3][3])
+{
+    int v = 0;
+    int k;
+
+    for (k = 1; k < 3; k++) {
+        v = max3(vrgb[k]) > max3(vrgb[v]) ? k : v;
+    }
+    /* at the lobe's top, n (1 - N.H) <= 1/8 ((N.H)^n >= 0.88): there the model is flat while
+     * Gouraud is not; on the flank both fall off alike (the gain is second order) */
+    if (((Q30_ONE - q30_dot3(j->nu[v], j->env.lt->h)) * (int64_t)j->env.m->p.n) >> 16 >
+        (int64_t)(Q30_ONE >> 3)) {
+        return -1;
+    }
+    return steep_from(j, vxy[v], max3(vrgb[v]), vxy, vrgb) ? v : -1;
+}
+
+/*
+ * The plain split (no fan centre) as ring indices: 1 piece, or for n points 2 (n = 1: point p
+ * on edge r: (v_r, p, v_r+2), (p, v_r+1, v_r+2)), 3 (n = 2, p on edge r, q on edge r+1:
+ * (p, v_r+1, q), (v_r, p, q), (v_r, q, v_r+2)) or 4 (n = 3: the corners and the middle).
+ * Returns the number of pieces.
+ */
+static int
+plain_pieces(const struct edge_pt e[3], int pc[4][3])
+{
+    int vi[3];
+    int ei[3];
+    int n = 0;
+    int m = 0;
+    int r = 0;
+    int k;
+
+    for (k = 0; k < 3; k++) {
+        vi[k] = m++;
+        ei[k] = e[k].ok ? m++ : -1;
+        n += e[k].ok;
+    }
+    if (n == 0 || n == 3) {
+        const int t[4][3] = {{vi[0], ei[0], ei[2]},
+                             {ei[0], vi[1], ei[1]},
+                             {ei[2], ei[1], vi[2]},
+                             {ei[0], ei[1], ei[2]}};
+
+        for (k = 0; k < 3 * 4; k++) {
+            pc[k / 3][k % 3] = n == 0 ? (k < 3 ? vi[k] : 0) : t[k / 3][k % 3];
+        }
+        return n == 0 ? 1 : 4;
+    }
+    /* rotate: n == 1: the point on edge r; n == 2: points on edges r and r+1 */
+    while (n == 1 ? ei[r] < 0 : (ei[r] < 0 || ei[(r + 1) % 3] < 0)) {
+        r++;
+    }
+    {
+        const int i0 = vi[r], i1 = vi[(r + 1) % 3], i2 = vi[(r + 2) % 3];
+        const int p = ei[r], q = ei[(r + 1) % 3];
+        const int t1[2][3] = {{i0, p, i2}, {p, i1, i2}};
+        const int t2[3][3] = {{p, i1, q}, {i0, p, q}, {i0, q, i2}};
+
+        for (k = 0; k < 3 * (n + 1); k++) {
+            pc[k / 3][k % 3] = n == 1 ? t1[k / 3][k % 3] : t2[k / 3][k % 3];
+        }
+        return n + 1;
+    }
+}
+
+/*
+ * The plain split's Gouraud value (max over channels, levels) at the Q12.4 point q: what the
+ * fan centre would replace. 255 when q is in no piece (then no fan).
+ */
+static int
+plain_at(const struct ring *r, int pc[4][3], int np, const int32_t q[2])
+{
+    int k;
+    int c;
+
+    for (k = 0; k < np; k++) {
+        const int32_t *a = r->xy[pc[k][0]];
+        const int32_t *b = r->xy[pc[k][1]];
+        const int32_t *d = r->xy[pc[k][2]];
+        int64_t wa = cross2(b[0] - q[0], b[1] - q[1], d[0] - q[0], d[1] - q[1]);
+        int64_t wb = cross2(d[0] - q[0], d[1] - q[1], a[0] - q[0], a[1] - q[1]);
+        int64_t wd = cross2(a[0] - q[0], a[1] - q[1], b[0] - q[0], b[1] - q[1]);
+        int64_t det = wa + wb + wd;
+        int g = 0;
+
+        if (det == 0 || !((wa >= 0 && wb >= 0 && wd >= 0) || (wa <= 0 && wb <= 0 && wd <= 0))) {
+            continue;
+        }
+        for (c = 0; c < 3; c++) {
+            int64_t v = (wa * r->rgb[pc[k][0]][c] + wb * r->rgb[pc[k][1]][c] +
+                         wd * r->rgb[pc[k][2]][c]) / det;
+
+            g = v > g ? (int)v : g;
+        }
+        return g;
+    }
+    return 255;
 }
 
 int
@@ -285,7 +763,16 @@ highlight_draw(struct tri_job *j)
     uint32_t vz[3];
     uint8_t vrgb[3][3];
     struct edge_pt e[3];
-    int n = 0;
+    struct edge_pt q;
+    struct ring ring;
+    int pc[4][3];
+    int np;
+    int best = -1;
+    int search = -1;
+    int vtop = -1;
+    int inside;
+    int vmax = 0;
+    int32_t lam[3];
     int k;
     int err = 0;
 
@@ -294,110 +781,65 @@ highlight_draw(struct tri_job *j)
         vxy[k][1] = j->v[k].y;
         vz[k] = j->v[k].z >> 8;
         lit_u8(j, j->nu[k], vrgb[k]);
+        vmax = max3(vrgb[k]) > vmax ? max3(vrgb[k]) : vmax;
     }
     for (k = 0; k < 3; k++) {
         edge_point(j, k, (k + 1) % 3, vrgb[k], vrgb[(k + 1) % 3], &e[k]);
-        n += e[k].ok;
+        if (e[k].ok && (best < 0 || max3(e[k].rgb) > max3(e[best].rgb))) {
+            best = k;
+        }
     }
-    {
-        int32_t lam[3];
+    /* The fan's centre: the brightest covered pixel near the triangle's peak, lit exactly
+     * (Gouraud reproduces vertex values at vertices). The peak is inside (METHODS 11 (c)), at
+     * the brightest edge point when that is above every vertex (under a brighter vertex the fan
+     * would only steepen Gouraud's fall-off from it), or at a vertex (vertex_top). The search
+     * only where Gouraud is steep enough to lose visibly (steep_from). */
+    inside = plan_peak_barycentric(j->nu, j->env.lt->h, lam);
+    if (!inside && best >= 0 && max3(e[best].rgb) > vmax) {
+        search = steep_from(j, e[best].xy, max3(e[best].rgb), vxy, vrgb) ? best : -1;
+    } else if (!inside) {
+        vtop = vertex_top(j, vxy, vrgb);
+        if (vtop < 0 && best < 0) {
+            return tri_emit_rgb(j, vxy, vz, vrgb); /* the common case: one TRI */
+        }
+    }
+    ring_build(&ring, vxy, vz, vrgb, e);
+    np = plain_pieces(e, pc);
+    q.ok = 0;
+    if (inside) {
+        int32_t at[2] = {0, 0};
 
-        if (plan_peak_barycentric(j->nu, j->env.lt->h, lam)) {
-            struct edge_pt in;
-            int32_t nn[3];
-
-            in.xy[0] = in.xy[1] = 0;
-            in.z = 0;
+        for (k = 0; k < 3; k++) {
+            at[0] += (int32_t)(((int64_t)vxy[k][0] * lam[k] + (1 << 29)) >> 30);
+            at[1] += (int32_t)(((int64_t)vxy[k][1] * lam[k] + (1 << 29)) >> 30);
+        }
+        if (!peak_pixel(j, vxy, vz, &ring, 0, at, &q)) {
+            /* no centre inside near it: the peak point itself at H (the peak normal) */
+            q.xy[0] = at[0];
+            q.xy[1] = at[1];
+            q.z = 0;
             for (k = 0; k < 3; k++) {
-                in.xy[0] += (int32_t)(((int64_t)vxy[k][0] * lam[k] + (1 << 29)) >> 30);
-                in.xy[1] += (int32_t)(((int64_t)vxy[k][1] * lam[k] + (1 << 29)) >> 30);
-                in.z += (uint32_t)(((int64_t)vz[k] * lam[k]) >> 30);
+                q.z += (uint32_t)(((int64_t)vz[k] * lam[k]) >> 30);
             }
-            /* Snap to the nearest pixel centre when it is inside: that pixel then gets the exact
-             * model at its own normal (Gouraud reproduces vertex values at vertices), so the
-             * highlight's peak pixel is kept to rounding. */
-            snap_inside(j, vxy, &in, nn);
-            lit_u8(j, nn, in.rgb);
-            int vmax = max3(vrgb[0]);
-
-            vmax = max3(vrgb[1]) > vmax ? max3(vrgb[1]) : vmax;
-            vmax = max3(vrgb[2]) > vmax ? max3(vrgb[2]) : vmax;
-            /* accepted like an edge point: visibly above every vertex */
-            if (((int32_t)max3(in.rgb) - vmax) * 65536 > 2 * j->env.delta) {
-                return fan(j, vxy, vz, vrgb, e, &in);
-            }
+            lit_u8(j, j->env.lt->h, q.rgb);
+            q.ok = ring_star(&ring, q.xy, tri_det(vxy) > 0 ? 1 : -1);
         }
+    } else if (search >= 0) {
+        (void)peak_pixel(j, vxy, vz, &ring, 1u << search, e[search].xy, &q);
+    } else if (vtop >= 0) {
+        /* along both edges at the vertex: near an acute corner few centres are inside */
+        (void)peak_pixel(j, vxy, vz, &ring, 1u << vtop | 1u << (vtop + 2) % 3, vxy[vtop], &q);
     }
-    if (n == 0) {
-        return tri_emit_rgb(j, vxy, vz, vrgb);
+    /* accepted when visibly (2 delta) above what the plain split gives there */
+    if (q.ok && ((int32_t)max3(q.rgb) - plain_at(&ring, pc, np, q.xy)) * 65536 > 2 * j->env.delta) {
+        return ring_fan(j, &ring, &q);
     }
-    if (n == 3) {
-        /* corners (v0, p0, p2), (p0, v1, p1), (p2, p1, v2) and the middle (p0, p1, p2) */
-        const int32_t *pa[4][3] = {{vxy[0], e[0].xy, e[2].xy},
-                                   {e[0].xy, vxy[1], e[1].xy},
-                                   {e[2].xy, e[1].xy, vxy[2]},
-                                   {e[0].xy, e[1].xy, e[2].xy}};
-        const uint32_t za[4][3] = {{vz[0], e[0].z, e[2].z},
-                                   {e[0].z, vz[1], e[1].z},
-                                   {e[2].z, e[1].z, vz[2]},
-                                   {e[0].z, e[1].z, e[2].z}};
-        const uint8_t *ca[4][3] = {{vrgb[0], e[0].rgb, e[2].rgb},
-                                   {e[0].rgb, vrgb[1], e[1].rgb},
-                                   {e[2].rgb, e[1].rgb, vrgb[2]},
-                                   {e[0].rgb, e[1].rgb, e[2].rgb}};
+    for (k = 0; k < np && err == 0; k++) {
+        const int32_t *pa[3] = {ring.xy[pc[k][0]], ring.xy[pc[k][1]], ring.xy[pc[k][2]]};
+        const uint32_t za[3] = {ring.z[pc[k][0]], ring.z[pc[k][1]], ring.z[pc[k][2]]};
+        const uint8_t *ca[3] = {ring.rgb[pc[k][0]], ring.rgb[pc[k][1]], ring.rgb[pc[k][2]]};
 
-        for (k = 0; k < 4 && err == 0; k++) {
-            err = emit3(j, pa[k], za[k], ca[k]);
-        }
-        return err;
-    }
-    /* rotate so that the configurations are: n == 1: point on edge r (v_r v_r+1);
-     * n == 2: points on edges r and r+1 (sharing v_r+1) */
-    {
-        int r = 0;
-
-        if (n == 1) {
-            while (!e[r].ok) {
-                r++;
-            }
-        } else {
-            while (!(e[r].ok && e[(r + 1) % 3].ok)) {
-                r++;
-            }
-        }
-        {
-            int i0 = r;
-            int i1 = (r + 1) % 3;
-            int i2 = (r + 2) % 3;
-
-            if (n == 1) {
-                /* (v_r, p, v_r+2) and (p, v_r+1, v_r+2) */
-                const int32_t *pa[2][3] = {{vxy[i0], e[r].xy, vxy[i2]},
-                                           {e[r].xy, vxy[i1], vxy[i2]}};
-                const uint32_t za[2][3] = {{vz[i0], e[r].z, vz[i2]}, {e[r].z, vz[i1], vz[i2]}};
-                const uint8_t *ca[2][3] = {{vrgb[i0], e[r].rgb, vrgb[i2]},
-                                           {e[r].rgb, vrgb[i1], vrgb[i2]}};
-
-                for (k = 0; k < 2 && err == 0; k++) {
-                    err = emit3(j, pa[k], za[k], ca[k]);
-                }
-            } else {
-                /* p on edge r, q on edge r+1: (p, v_r+1, q), (v_r, p, q), (v_r, q, v_r+2) */
-                const struct edge_pt *p = &e[r];
-                const struct edge_pt *q = &e[i1];
-                const int32_t *pa[3][3] = {
-                    {p->xy, vxy[i1], q->xy}, {vxy[i0], p->xy, q->xy}, {vxy[i0], q->xy, vxy[i2]}};
-                const uint32_t za[3][3] = {
-                    {p->z, vz[i1], q->z}, {vz[i0], p->z, q->z}, {vz[i0], q->z, vz[i2]}};
-                const uint8_t *ca[3][3] = {{p->rgb, vrgb[i1], q->rgb},
-                                           {vrgb[i0], p->rgb, q->rgb},
-                                           {vrgb[i0], q->rgb, vrgb[i2]}};
-
-                for (k = 0; k < 3 && err == 0; k++) {
-                    err = emit3(j, pa[k], za[k], ca[k]);
-                }
-            }
-        }
+        err = emit3(j, pa, za, ca);
     }
     return err;
 }

@@ -385,8 +385,9 @@ test_highlight_shared_edge(void)
             extra += !cov && R.fb[j * FW + i] != SENTINEL;
         }
     }
-    /* each triangle has two na-nb edges, each split at its middle: 3 pieces each */
-    TCHECK(pieces == 6 && holes == 0 && extra == 0,
+    /* each triangle has two na-nb edges, each split at its middle: 3 pieces each, or 5 when
+     * its brightest pixel next to the split becomes a fan centre (highlight.c) */
+    TCHECK(pieces >= 6 && pieces <= 10 && holes == 0 && extra == 0,
            "test_tri_highlight_h15_shared_edge_split_identically (%u pieces, %d holes, %d extra)",
            pieces, holes, extra);
     /* H14: a vertex normal equal to H: t = 0 on its edges, and the other two normals lie on one
