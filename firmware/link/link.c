@@ -1243,7 +1243,7 @@ link_batch_hint(struct link *l, unsigned kmax, unsigned rec_size, unsigned fixed
         l->batch_k = (uint8_t)kmax;
     }
     /* Memo of the last call: on a clean line the estimate never moves, and the bisection
-     * below costs thousands of instructions on rv32 for every batch. */
+     * below (32 steps, each a 64-bit power by squaring) would run again for every batch. */
     if (l->hint_k_in == l->batch_k && l->hint_fer == l->fer && l->hint_kmax == kmax &&
         l->hint_rec == rec_size && l->hint_fixed == fixed) {
         l->batch_k = l->hint_k_out;
