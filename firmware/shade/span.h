@@ -101,9 +101,9 @@ void span_segments_tree(struct shade_env *env, const struct shade_span_in *s,
  * Adaptive normalization by bisection (METHODS 9), scalar variant: N.L and N.H at dyadic nodes
  * x_mid = (x_l + x_r) / z_i with z_i = 2 cos(psi / 2^i), plain averaging below the level i* where
  * the length deficit d_i drops under delta; spans are cut into power-of-two segments of at most
- * 2^SHADE_BIS_LEVELS pixels whose ends are exact. Nodes are slerp points, so like slerp it
- * differs from the lerp reference: 1.36 / 1.24 / 2.27 / 3.32 levels at n = 1 / 10 / 100 / 1000.
- * 174 / 172 instructions per pixel (scalar variant).
+ * 2^SHADE_BIS_LEVELS pixels whose ends are exact; nodes are slerp points, so a segment is also
+ * no longer than span_arc_piece() allows for the renormalized-lerp reference (delta / 2; plain
+ * averaging at delta / 4). Measured numbers: firmware/shade/README.md.
  */
 #define SHADE_BIS_LEVELS 8
 void span_bisection(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);
