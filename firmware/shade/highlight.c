@@ -514,9 +514,9 @@ struct cands {
  * Offer the pixel centre xy: kept when it is strictly inside both the parent (the pixel is
  * this triangle's) and the ring (the fan is valid; they differ within 1/32 px of a split edge)
  * and its exact lerp normal's N.H is among the PEAK_KEEP largest so far (the specular lobe
- * locates the peak).
+ * locates the peak). Returns its N.H (INT64_MIN outside the parent).
  */
-static void
+static int64_t
 cand_offer(const struct tri_job *j, int32_t vxy[3][2], const struct ring *r, int sgn,
            const int32_t xy[2], struct cands *b)
 {
@@ -525,12 +525,12 @@ cand_offer(const struct tri_job *j, int32_t vxy[3][2], const struct ring *r, int
 
     if (!bary(vxy, &c.d, xy[0], xy[1], c.w) || c.w[0] <= 0 || c.w[1] <= 0 ||
         c.w[0] + c.w[1] >= c.d || !lerp_normal(j, c.d, c.w, c.nn)) {
-        return;
+        return INT64_MIN;
     }
     c.nh = q30_dot3(c.nn, j->env.lt->h);
     if ((b->n == PEAK_KEEP && c.nh <= b->c[PEAK_KEEP - 1].nh) || c.nh <= 0 ||
         !ring_star(r, xy, sgn)) {
-        return;
+        return c.nh;
     }
     c.xy[0] = xy[0];
     c.xy[1] = xy[1];
@@ -539,10 +539,13 @@ cand_offer(const struct tri_job *j, int32_t vxy[3][2], const struct ring *r, int
         b->c[k] = b->c[k - 1];
     }
     b->c[k] = c;
+    return c.nh;
 }
 
-/* Pixel columns (rows for a steep edge) searched on each side of an edge peak. */
+/* Pixel columns (rows for a steep edge) searched on each side of an edge peak, and centres at
+ * most per column. */
 #define PEAK_REACH 3
+#define PEAK_DEPTH 6
 
 /*
  * The pixel the reference sees brightest near the peak point p, lit exactly, as the fan's
@@ -552,8 +555,8 @@ cand_offer(const struct tri_job *j, int32_t vxy[3][2], const struct ring *r, int
  * edges == 0: p is inside; the candidates are the 4 x 4 centres around it. Else p is on the
  * edges of mask edges (bit k: edge v_k v_k+1; a vertex is on two), where the highlight may
  * fall off far faster across the edge than along it, so the candidates are, in each of the
- * 2 PEAK_REACH pixel columns (rows for a steep edge) around p, the two centres next to the
- * edge on the inside.
+ * 2 PEAK_REACH pixel columns (rows for a steep edge) around p, the centres from the edge
+ * inward while N.H grows.
  */
 static int
 peak_pixel(struct tri_job *j, int32_t vxy[3][2], const uint32_t vz[3], const struct ring *r,
@@ -597,13 +600,23 @@ peak_pixel(struct tri_job *j, int32_t vxy[3][2], const uint32_t vz[3], const str
             int32_t ve = edge_v_at(a, au, slope, uc);
             int32_t vc = (((ve - 8) >> 4) + (sv > 0)) * 16 + 8; /* the centre next to the edge */
 
-            /* the line is known to 1 unit: the centre before vc only when that close to it */
-            for (k = vc - 16 * sv - ve < 2 && ve - (vc - 16 * sv) < 2 ? -1 : 0; k <= 1; k++) {
+            int64_t prev = INT64_MIN;
+
+            /* inward from the edge while N.H grows (the peak may lie just inside: H a little
+             * inside the normals' cone), at most PEAK_DEPTH centres; the line is known to 1
+             * unit: the centre before vc only when that close to it */
+            for (k = vc - 16 * sv - ve < 2 && ve - (vc - 16 * sv) < 2 ? -1 : 0; k < PEAK_DEPTH;
+                 k++) {
                 int32_t xy[2];
+                int64_t nh;
 
                 xy[au] = uc;
                 xy[av] = vc + 16 * sv * k;
-                cand_offer(j, vxy, r, sgn, xy, &best);
+                nh = cand_offer(j, vxy, r, sgn, xy, &best);
+                if (k >= 1 && nh <= prev) {
+                    break;
+                }
+                prev = nh > prev ? nh : prev;
             }
         }
     }
