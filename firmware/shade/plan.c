@@ -353,6 +353,7 @@ struct pe {
     int32_t r2;
     uint8_t term;    /* N.L changes sign along the edge */
     uint8_t longish; /* long enough to be split */
+    uint8_t wide;    /* over 90 degrees: the psi^2 bound and the envelope's premises fail */
 };
 
 #ifndef PLAN_SPLIT_MIN
@@ -391,6 +392,7 @@ edge_info(const struct pv *p, const struct pv *q, struct pe *e)
     /* psi^2 <= chord^2 (1 + chord^2 / 6) up to 90 degrees, plus the unit vectors' rounding */
     e->psi2 = ch2 + (((c30 * c30) >> 16) * 10923) + ((uint64_t)1 << 34); /* 10923/2^16 > 1/6 */
     e->term = (p->d > 0) != (q->d > 0);
+    e->wide = ch2 > ((uint64_t)2 << 60);
     dx = dx < 0 ? -dx : dx;
     dy = dy < 0 ? -dy : dy;
     e->longish = (dx > dy ? dx : dy) >= PLAN_SPLIT_MIN;
@@ -702,34 +704,70 @@ to_sv(const struct pv *p, struct setup_vertex *sv)
 
 static uint8_t plan_rgb[3 * SHADE_SPAN_MAX];
 
-/* Per pixel (phong) over the coverage of t, normals from the root's planes, z from the root. */
+/* One run of w pixels at (x, y) per pixel (phong): normals from the root's planes, z from the
+ * root's plane (so PIXELS depths are the input triangle's, bit for bit). */
+static int
+shade_run(struct plan_run *r, int y, int x, int w)
+{
+    struct shade_span_in s;
+    int c;
+
+    s.w = w;
+    for (c = 0; c < 3; c++) {
+        s.n0[c] = setup_plane_at(&r->npl[c], x - r->root.bx0, y - r->root.by0);
+        s.dn[c] = r->npl[c].dx;
+    }
+    span_phong(&r->j->env, &s, plan_rgb);
+    return tri_emit_span(r->j, y, x, w, plan_rgb);
+}
+
+/* Boxes up to this many pixels are scanned directly: cheaper than the span iterator's six
+ * 64-bit divisions per triangle. */
+#define PLAN_SCAN_BOX 32
+
+/* Per pixel (phong) over the coverage of t (setup's edge functions, the rasterizer's rule). */
 static int
 per_pixel(struct plan_run *r, const struct setup_tri *t)
 {
-    struct tri_job *j = r->j;
-    struct setup_span_iter it;
-    struct setup_span sp;
-    int c;
+    int w = t->bx1 - t->bx0;
+    int h = t->by1 - t->by0;
+    int err = 0;
+    int y;
 
     need_planes(r);
-    j->t = &r->root;
-    setup_span_begin(&it, t);
-    while (setup_span_next(&it, &sp)) {
-        struct shade_span_in s;
-        int err;
+    r->j->t = &r->root;
+    if (w * h > PLAN_SCAN_BOX) {
+        struct setup_span_iter it;
+        struct setup_span sp;
 
-        s.w = sp.x1 - sp.x0;
-        for (c = 0; c < 3; c++) {
-            s.n0[c] = setup_plane_at(&r->npl[c], sp.x0 - r->root.bx0, sp.y - r->root.by0);
-            s.dn[c] = r->npl[c].dx;
+        setup_span_begin(&it, t);
+        while (err == 0 && setup_span_next(&it, &sp)) {
+            err = shade_run(r, sp.y, sp.x0, sp.x1 - sp.x0);
         }
-        span_phong(&j->env, &s, plan_rgb);
-        err = tri_emit_span(j, sp.y, sp.x0, s.w, plan_rgb);
-        if (err != 0) {
-            return err;
+        return err;
+    }
+    for (y = 0; y < h && err == 0; y++) {
+        int64_t e0 = t->c[0] + (int64_t)t->b[0] * y + t->bias[0];
+        int64_t e1 = t->c[1] + (int64_t)t->b[1] * y + t->bias[1];
+        int64_t e2 = t->c[2] + (int64_t)t->b[2] * y + t->bias[2];
+        int x0 = -1;
+        int x;
+
+        for (x = 0; x < w; x++) {
+            if ((e0 | e1 | e2) >= 0) {
+                x0 = x0 < 0 ? x : x0;
+            } else if (x0 >= 0) {
+                break;
+            }
+            e0 += t->a[0];
+            e1 += t->a[1];
+            e2 += t->a[2];
+        }
+        if (x0 >= 0) {
+            err = shade_run(r, t->by0 + y, t->bx0 + x0, x - x0);
         }
     }
-    return 0;
+    return err;
 }
 
 /*
@@ -832,34 +870,20 @@ small_cover(const struct setup_tri *t, uint8_t px[PLAN_SMALL_BOX])
     return n;
 }
 
-/* A triangle of one or two pixel centres: each pixel exactly (phong on its own normal); cheaper
- * than lighting three vertices, and within the per-pixel kernel's bound. */
+/* A triangle of a few pixel centres: each pixel exactly (phong on its own normal); cheaper than
+ * lighting three vertices, and within the per-pixel kernel's bound. */
 static int
 few_pixels(struct plan_run *r, const uint8_t px[PLAN_SMALL_BOX], int n)
 {
+    int err = 0;
     int i;
 
     need_planes(r);
     r->j->t = &r->root;
-    for (i = 0; i < n; i++) {
-        struct shade_span_in s;
-        int x = px[i] & 7;
-        int y = px[i] >> 3;
-        int c;
-        int err;
-
-        s.w = 1;
-        for (c = 0; c < 3; c++) {
-            s.n0[c] = setup_plane_at(&r->npl[c], x, y);
-            s.dn[c] = r->npl[c].dx;
-        }
-        span_phong(&r->j->env, &s, plan_rgb);
-        err = tri_emit_span(r->j, r->root.by0 + y, r->root.bx0 + x, 1, plan_rgb);
-        if (err != 0) {
-            return err;
-        }
+    for (i = 0; i < n && err == 0; i++) {
+        err = shade_run(r, r->root.by0 + (px[i] >> 3), r->root.bx0 + (px[i] & 7), 1);
     }
-    return 0;
+    return err;
 }
 
 /* Split the pieces of one stack entry: children pushed on stk (<= 4). */
@@ -1005,9 +1029,9 @@ plan_draw(struct tri_job *j)
         for (k = 0; k < 3; k++) {
             edge_info(pv3[k], pv3[(k + 1) % 3], &e[k]);
         }
-        if (t.depth == 0 && (e[0].psi2 > ((uint64_t)2 << 60) || e[1].psi2 > ((uint64_t)2 << 60) ||
-                             e[2].psi2 > ((uint64_t)2 << 60))) {
-            /* spread > 90 degrees (H11): the bound's assumptions fail; the whole of it per pixel */
+        if (t.depth == 0 && (e[0].wide || e[1].wide || e[2].wide)) {
+            /* spread > 90 degrees (H11): the whole of it per pixel. (Pieces of such a triangle
+             * would need the angle's skew between unequal-length lerp normals in the bound.) */
             j->st->method = SHADE_PHONG;
             j->st->pieces = 1;
             return per_pixel(r, &r->root);

@@ -425,10 +425,12 @@ test_hard_cases(void)
         hard_case("terminator", 10, (const double(*)[3])nn, SHADE_ADAPTIVE, 1, 1e9);
     }
     {
-        /* spread > 90 degrees (H11): per pixel */
+        /* spread > 90 degrees (H11): per pixel as a whole, 160 and 120 degrees */
         double nn[3][3] = {{1, 0, -0.2}, {-1, 0.1, -0.2}, {0, 1, -0.3}};
+        double nw[3][3] = {{0.87, 0, -0.5}, {-0.87, 0, -0.5}, {0, 0.3, -1}};
 
-        hard_case("spread>90", 10, (const double(*)[3])nn, SHADE_PHONG, 0, 1e9);
+        hard_case("spread 160", 10, (const double(*)[3])nn, SHADE_PHONG, 0, 1e9);
+        hard_case("spread 120", 100, (const double(*)[3])nw, SHADE_PHONG, 0, 2);
     }
     for (k = 0; k < 2; k++) {
         double n = k ? 1000 : 100;
