@@ -360,7 +360,7 @@ struct pe {
 #define PLAN_SPLIT_MIN (6 << 16) /* Q12.16: edges shorter than 6 px (max |dx|, |dy|) stay whole */
 #endif
 #ifndef PLAN_EDGE_SLACK
-#define PLAN_EDGE_SLACK 2 /* buckets: an edge passes with headroom, so its triangles mostly do */
+#define PLAN_EDGE_SLACK 0 /* buckets: an edge passes with headroom, so its triangles mostly do */
 #endif
 /* Every split at least halves the area (>= 1/512 px^2 in Q12.4), so depth stays below 32 from
  * 2048 px; the limit is a backstop. Pool: vertices of one input triangle. */
