@@ -39,6 +39,17 @@ refmodel_init(struct refmodel *r, const struct shade_material_params *p, const d
     r->n = p->n / 65536.0;
 }
 
+/* v scaled to unit length (the tests' normals and light directions). */
+static inline void
+refmodel_unit(double v[3])
+{
+    double s = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+
+    v[0] /= s;
+    v[1] /= s;
+    v[2] /= s;
+}
+
 /* Unclamped-then-clamped levels (double) at a normal of any length. */
 static inline void
 refmodel_eval(const struct refmodel *r, const double nn[3], double out[3])

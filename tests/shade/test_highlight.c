@@ -46,16 +46,6 @@ struct result {
 };
 
 static void
-unit(double v[3])
-{
-    double s = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-
-    v[0] /= s;
-    v[1] /= s;
-    v[2] /= s;
-}
-
-static void
 cross(const double a[3], const double b[3], double out[3])
 {
     out[0] = a[1] * b[2] - a[2] * b[1];
@@ -320,6 +310,21 @@ single_coverage(struct scene *s, int *far)
     return diff;
 }
 
+/* Triangles (a, b, c) and (b, a, d): edge ab shared in opposite orders, as a mesh does. */
+static void
+push_pair(struct scene *s, const double a[2], const double b[2], const double c[2],
+          const double d[2], const double na[3], const double nb[3], const double nc[3],
+          const double nd[3])
+{
+    const double p0[3][2] = {{a[0], a[1]}, {b[0], b[1]}, {c[0], c[1]}};
+    const double n0[3][3] = {{na[0], na[1], na[2]}, {nb[0], nb[1], nb[2]}, {nc[0], nc[1], nc[2]}};
+    const double p1[3][2] = {{b[0], b[1]}, {a[0], a[1]}, {d[0], d[1]}};
+    const double n1[3][3] = {{nb[0], nb[1], nb[2]}, {na[0], na[1], na[2]}, {nd[0], nd[1], nd[2]}};
+
+    scene_push(s, p0, n0);
+    scene_push(s, p1, n1);
+}
+
 /* n(theta) = cos(theta) h + sin(theta) u + eps w: a great circle through h, eps off it. */
 static void
 arc_normal(const double h[3], const double u[3], const double w[3], double theta, double eps,
@@ -330,7 +335,7 @@ arc_normal(const double h[3], const double u[3], const double w[3], double theta
     for (k = 0; k < 3; k++) {
         n[k] = cos(theta) * h[k] + sin(theta) * u[k] + eps * w[k];
     }
-    unit(n);
+    refmodel_unit(n);
 }
 
 /*
@@ -353,7 +358,7 @@ random_pair(struct scene *s, double eps)
     for (k = 0; k < 3; k++) {
         u[k] -= hu * h[k];
     }
-    unit(u);
+    refmodel_unit(u);
     cross(h, u, w);
     arc_normal(h, u, w, -tcheck_uniform(0.03, 0.2), eps, na);
     arc_normal(h, u, w, tcheck_uniform(0.03, 0.2), eps, nb);
@@ -375,15 +380,8 @@ random_pair(struct scene *s, double eps)
                              a[1] + tc * (b[1] - a[1]) + side_c * py};
         const double d[2] = {a[0] + td * (b[0] - a[0]) - side_d * px,
                              a[1] + td * (b[1] - a[1]) - side_d * py};
-        const double p0[3][2] = {{a[0], a[1]}, {b[0], b[1]}, {c[0], c[1]}};
-        const double n0[3][3] = {{na[0], na[1], na[2]}, {nb[0], nb[1], nb[2]},
-                                 {nc[0], nc[1], nc[2]}};
-        const double p1[3][2] = {{b[0], b[1]}, {a[0], a[1]}, {d[0], d[1]}};
-        const double n1[3][3] = {{nb[0], nb[1], nb[2]}, {na[0], na[1], na[2]},
-                                 {nd[0], nd[1], nd[2]}};
 
-        scene_push(s, p0, n0);
-        scene_push(s, p1, n1);
+        push_pair(s, a, b, c, d, na, nb, nc, nd);
     }
 }
 
@@ -412,7 +410,7 @@ test_pairs(void)
             double l[3] = {tcheck_uniform(-0.6, 0.6), tcheck_uniform(-0.6, 0.6), -1};
             int f;
 
-            unit(l);
+            refmodel_unit(l);
             scene_init(&s, test_rgb, 0.1, 0.5, 0.5, ns[ni], l);
             random_pair(&s, t % 3 == 0 ? 0 : tcheck_uniform(-0.004, 0.004));
             if (measure(&s, SHADE_HIGHLIGHT, &r) != 0 || measure(&s, SHADE_GOURAUD, &g) != 0) {
@@ -468,7 +466,7 @@ test_mesh(void)
     double l[3] = {-0.3, -0.5, -1}, grid_n[5][7][3], grid_p[5][7][2];
     int i, j, k;
 
-    unit(l);
+    refmodel_unit(l);
     scene_init(&s, test_rgb, 0.1, 0.5, 0.5, 1000, l);
     for (j = 0; j < 5; j++) {
         for (i = 0; i < 7; i++) {
@@ -479,7 +477,7 @@ test_mesh(void)
             for (k = 0; k < 3; k++) {
                 n[k] = s.ref.h[k] + tcheck_uniform(-0.12, 0.12);
             }
-            unit(n);
+            refmodel_unit(n);
             memcpy(grid_n[j][i], n, sizeof(n));
         }
     }
@@ -523,7 +521,7 @@ bench_init(struct scene *s, double n, double h[3])
     static const int rgb[3] = {200, 150, 90};
     double l[3] = {-1, -1, -2};
 
-    unit(l);
+    refmodel_unit(l);
     scene_init(s, rgb, 0.1, 0.4, 0.5, n, l);
     memcpy(h, s->ref.h, 3 * sizeof(double));
 }
@@ -534,11 +532,11 @@ tilt(const double h[3], double a, double n[3])
     double axis[3] = {h[2], 0.0, -h[0]};
     int k;
 
-    unit(axis);
+    refmodel_unit(axis);
     for (k = 0; k < 3; k++) {
         n[k] = cos(a) * h[k] + sin(a) * axis[k];
     }
-    unit(n);
+    refmodel_unit(n);
 }
 
 /* H15 (bench scene h15-edge-highlight: H = normalize(N_A + N_B) on the shared edge) and H14
@@ -561,20 +559,14 @@ test_h14_h15(void)
         tilt(h, 0.3, nb);
         memcpy(nc, h, sizeof(nc));
         nc[1] += 0.5;
-        unit(nc);
+        refmodel_unit(nc);
         memcpy(nd, h, sizeof(nd));
         nd[1] -= 0.5;
-        unit(nd);
+        refmodel_unit(nd);
         {
-            const double p0[3][2] = {{10, 6}, {50, 58}, {56, 10}};
-            const double n0[3][3] = {{na[0], na[1], na[2]}, {nb[0], nb[1], nb[2]},
-                                     {nc[0], nc[1], nc[2]}};
-            const double p1[3][2] = {{50, 58}, {10, 6}, {6, 50}};
-            const double n1[3][3] = {{nb[0], nb[1], nb[2]}, {na[0], na[1], na[2]},
-                                     {nd[0], nd[1], nd[2]}};
+            const double a[2] = {10, 6}, b[2] = {50, 58}, c[2] = {56, 10}, d[2] = {6, 50};
 
-            scene_push(&s, p0, n0);
-            scene_push(&s, p1, n1);
+            push_pair(&s, a, b, c, d, na, nb, nc, nd);
         }
         if (measure(&s, SHADE_HIGHLIGHT, &r) != 0 || measure(&s, SHADE_GOURAUD, &g) != 0) {
             r.peak_loss = 999;
@@ -591,7 +583,7 @@ test_h14_h15(void)
         tilt(h, 0.4, nb);
         tilt(h, -0.3, nc);
         nc[1] += 0.2;
-        unit(nc);
+        refmodel_unit(nc);
         {
             const double p[3][2] = {{8, 8}, {56, 12}, {16, 56}};
             const double n[3][3] = {{na[0], na[1], na[2]}, {nb[0], nb[1], nb[2]},

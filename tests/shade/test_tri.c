@@ -53,16 +53,6 @@ case_init(struct case_ *c, double n, const double l[3], enum shade_method meth)
     }
 }
 
-static void
-unit(double v[3])
-{
-    double s = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-
-    v[0] /= s;
-    v[1] /= s;
-    v[2] /= s;
-}
-
 /* A random triangle of extent <= size px inside the framebuffer, normals within spread of a
  * direction near H (so highlights are present). */
 static void
@@ -74,7 +64,7 @@ random_tri(struct shade_vertex v[3], const struct case_ *c, double size, double 
                       c->ref.h[1] + tcheck_uniform(-0.1, 0.1), c->ref.h[2]};
     int k, q;
 
-    unit(base);
+    refmodel_unit(base);
     for (k = 0; k < 3; k++) {
         double nn[3];
 
@@ -84,7 +74,7 @@ random_tri(struct shade_vertex v[3], const struct case_ *c, double size, double 
         for (q = 0; q < 3; q++) {
             nn[q] = base[q] + tcheck_uniform(-spread, spread);
         }
-        unit(nn);
+        refmodel_unit(nn);
         for (q = 0; q < 3; q++) {
             v[k].n[q] = (int16_t)llround(nn[q] * 16384);
             v[k].rgb[q] = (uint8_t)(tcheck_rand64() >> 56);
@@ -190,7 +180,7 @@ test_methods(void)
                 struct shade_vertex v[3];
                 double l[3] = {-0.3, -0.5, -1}, peak, e;
 
-                unit(l);
+                refmodel_unit(l);
                 case_init(&c, ns[ni], l, cases[ci].m);
                 random_tri(v, &c, 40, 0.15);
                 if (draw(&c, v, 1) != 0) {
@@ -233,7 +223,7 @@ test_peak_loss(void)
             struct shade_vertex v[3];
             double l[3] = {-0.3, -0.5, -1}, peak;
 
-            unit(l);
+            refmodel_unit(l);
             case_init(&c, 1000, l, ms[mi]);
             random_tri(v, &c, 60, 0.25);
             if (draw(&c, v, 1) != 0 ||
@@ -267,7 +257,7 @@ test_gouraud_sw_identical(void)
     double l[3] = {0.2, -0.4, -1};
     int i;
 
-    unit(l);
+    refmodel_unit(l);
     case_init(&c, 30, l, SHADE_GOURAUD);
     for (i = 0; i < 20; i++) {
         random_tri(&v[3 * i], &c, 50, 0.4);
@@ -461,7 +451,7 @@ test_adaptive_terminator(void)
         for (k = 0; k < 3; k++) {
             double nn[3] = {tcheck_uniform(-0.06, 0.06), tcheck_uniform(-0.06, 0.06), -1};
 
-            unit(nn);
+            refmodel_unit(nn);
             for (q = 0; q < 3; q++) {
                 t[k].n[q] = (int16_t)llround(nn[q] * 16384);
             }
