@@ -691,7 +691,7 @@ chk_coverage(const struct bench_rows *rows, const char *scene, struct text *t)
 }
 
 /* max over n of one metric for each listed label; pass when all are within bound. */
-enum metric { M_MAX_ERR, M_PEAK, M_SEAM };
+enum metric { M_MAX_ERR, M_PEAK, M_SEAM, M_SEAM_EXCESS };
 
 static double
 metric_of(const struct bench_row *r, enum metric m)
@@ -701,6 +701,8 @@ metric_of(const struct bench_row *r, enum metric m)
         return r->m.peak_loss;
     case M_SEAM:
         return isnan(r->m.seam_err) ? 0.0 : r->m.seam_err;
+    case M_SEAM_EXCESS:
+        return isnan(r->m.seam_err) ? 0.0 : r->m.seam_err - r->m.inner_jump;
     default:
         return r->m.max_err[3];
     }
@@ -711,7 +713,8 @@ static int
 chk_bound_n(const struct bench_rows *rows, const char *scene, const char *const *labels,
             size_t nl, enum metric m, double bound, double n, struct text *t)
 {
-    static const char *const names[] = {"max err", "peak loss", "seam err"};
+    static const char *const names[] = {"max err", "peak loss", "seam err",
+                                         "seam err beyond the jumps inside a triangle"};
     int pass = 1, seen = 0;
     size_t i, k;
 
@@ -857,7 +860,12 @@ run_case(const struct bench_rows *rows, const struct hard_case *hc, struct text 
         break;
     case 8:
         pass &= chk_bound(rows, s, LIST(slerp_phong), M_MAX_ERR, 1.0, t);
-        pass &= chk_bound(rows, s, LIST(slerp_phong), M_SEAM, 1.0, t);
+        /* A recurrence whose end misses the next triangle's start jumps at the seam by more
+         * than the method's own error jumps between neighbours inside a triangle (8-bit
+         * rounding alone makes those up to 1.0, so an absolute bound of 1 leaves the kernel
+         * nothing): bound the excess, report the absolute jump. */
+        (void)chk_bound(rows, s, LIST(slerp_phong), M_SEAM, INFINITY, t);
+        pass &= chk_bound(rows, s, LIST(slerp_phong), M_SEAM_EXCESS, 0.25, t);
         break;
     case 10:
         /* The reference itself is singular where the normals cancel: no error bound, the

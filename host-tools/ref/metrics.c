@@ -74,6 +74,7 @@ seams(const struct ref_image *ref, const struct ref_metrics_opts *o, const uint8
 
     if (ref->tri_id == NULL) {
         m->seam_err = NAN;
+        m->inner_jump = NAN;
         return;
     }
     for (j = 0; j < h; j++) {
@@ -95,11 +96,15 @@ seams(const struct ref_image *ref, const struct ref_metrics_opts *o, const uint8
                 size_t q = nb[k];
                 double d;
 
-                if (!covered(ref, q) || ref->tri_id[q] < 0 || ref->tri_id[q] == ref->tri_id[p]) {
+                if (!covered(ref, q) || ref->tri_id[q] < 0) {
+                    continue;
+                }
+                d = error_jump(ref, o, img, p, q);
+                if (ref->tri_id[q] == ref->tri_id[p]) {
+                    m->inner_jump = fmax(m->inner_jump, d);
                     continue;
                 }
                 m->seam_pairs++;
-                d = error_jump(ref, o, img, p, q);
                 if (d > m->seam_err) {
                     m->seam_err = d;
                 }

@@ -29,6 +29,9 @@
  *                a smooth method scores about its local error, a cracked one its jump.
  *                seam_pairs counts the pairs; seam_err is 0 when there are none and NAN without
  *                tri_id.
+ *   inner_jump   the same jump over pairs owned by the SAME triangle: what the method's own
+ *                error does between neighbours (8-bit rounding alone gives up to 1.0), so
+ *                seam_err - inner_jump is what a boundary adds; NAN without tri_id.
  *   stray_px     pixels the reference does NOT cover whose image colour differs from the
  *                background (coverage disagreements); 0 without a mask.
  */
@@ -51,6 +54,7 @@ struct ref_metrics {
     double peak_loss_tri;
     double peak_pos_err;
     double seam_err;
+    double inner_jump;
     uint64_t seam_pairs;
     uint64_t stray_px;
 };

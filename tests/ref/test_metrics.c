@@ -186,18 +186,21 @@ test_metrics_seam(void **state)
     }
     assert_int_equal(ref_metrics_compute(&ref, img, W, H, NULL, &m), 0);
     assert_near(m.seam_err, 2.0, 1e-12);
+    assert_near(m.inner_jump, 0.0, 1e-12);
     fill(img, 100);
     for (y = 0; y < H; y++) {
         img[(y * W + 0) * 3 + 1] = 102;
     }
     assert_int_equal(ref_metrics_compute(&ref, img, W, H, NULL, &m), 0);
     assert_near(m.seam_err, 0.0, 1e-12);
+    assert_near(m.inner_jump, 2.0, 1e-12);
     assert_near(m.max_err[3], 2.0, 0);
     /* Without a triangle-id plane the seam error is undefined (NAN), not 0. */
     free(ref.tri_id);
     ref.tri_id = NULL;
     assert_int_equal(ref_metrics_compute(&ref, img, W, H, NULL, &m), 0);
     assert_true(isnan(m.seam_err));
+    assert_true(isnan(m.inner_jump));
     assert_true(isnan(m.peak_loss_tri));
     ref_image_free(&ref);
 }
