@@ -46,7 +46,13 @@ shade_material_prepare(struct shade_material *m, const struct shade_material_par
         return -EINVAL;
     }
     memset(m, 0, sizeof(*m));
-    m->p = *p;
+    /* field by field: the caller's padding byte after rgb stays zero here, so a memcmp of two
+     * prepared materials' p (plan.c's table cache) compares only values */
+    memcpy(m->p.rgb, p->rgb, sizeof(m->p.rgb));
+    m->p.ka = p->ka;
+    m->p.kd = p->kd;
+    m->p.ks = p->ks;
+    m->p.n = p->n;
     for (c = 0; c < 3; c++) {
         m->amb[c] = (q8_16_t)((uint32_t)p->rgb[c] * (uint32_t)p->ka);
         m->dif[c] = ((uint32_t)p->rgb[c] * (uint32_t)p->kd) << 7;
