@@ -33,6 +33,23 @@
 #define TAU_PEAK_Q16 37837 /* 1/sqrt(3): where |tau| / (1 + tau^2)^2 peaks */
 #define TAU_CAP_Q16  (16 << 16)
 
+/* The last line's invariants: the spans of one triangle row come as chunks of <= 256 px of
+ * one lerp line (tri.c), and n0 x dn, |dn|^2, so |n0 x dn| (isqrt64) and tau' (a 64-bit
+ * division), are the same on all of them (n0 moves along dn); the material's part depends on
+ * the material and delta only. Reused only when those inputs are equal, so the bound is bit
+ * for bit the one computed afresh (no state that changes a result). */
+static struct {
+    const struct shade_material *m;
+    uint32_t mat[5]; /* what the bound reads of *m: dif[3], spec, n (re-prepared in place) */
+    int32_t delta;
+    int32_t dn[3];
+    int64_t cr[3];
+    struct arc_bound b; /* all but tau0 */
+    int sft;
+    uint32_t mq;
+    int valid;
+} line_cache;
+
 void
 span_arc_bound_init(const struct shade_env *env, const struct shade_span_in *s,
                     struct arc_bound *b)
@@ -50,43 +67,75 @@ span_arc_bound_init(const struct shade_env *env, const struct shade_span_in *s,
     int sft;
     int c;
 
-    {
-        /* slope bound parts (levels per radian, Q.8): C kd; 255 ks times g(n) = max_g n cos^(n-1)
-         * g sin g <= 0.61 sqrt(n) + 0.4 (Q16.16); budget 4 eps = 2.8 delta */
-        uint32_t dif = m->dif[0] > m->dif[1] ? m->dif[0] : m->dif[1];
-
-        b->m = m;
-        b->dif = (dif > m->dif[2] ? dif : m->dif[2]) >> 15;
-        b->spec = m->spec >> 15;
-        b->g = fx_isqrt32((uint32_t)m->p.n) * 157u + 26214u;
-        b->n = (uint32_t)m->p.n >> 16;
-        b->eps4 = (uint32_t)(((uint64_t)(uint32_t)(env->delta > 0 ? env->delta : 1) * 717u) >> 16);
-    }
     cr[0] = (int64_t)n[1] * d[2] - (int64_t)n[2] * d[1];
     cr[1] = (int64_t)n[2] * d[0] - (int64_t)n[0] * d[2];
     cr[2] = (int64_t)n[0] * d[1] - (int64_t)n[1] * d[0];
-    for (c = 0; c < 3; c++) {
-        uint64_t a = (uint64_t)(cr[c] < 0 ? -cr[c] : cr[c]);
+    if (line_cache.valid && line_cache.m == m && line_cache.mat[0] == m->dif[0] &&
+        line_cache.mat[1] == m->dif[1] && line_cache.mat[2] == m->dif[2] &&
+        line_cache.mat[3] == m->spec && line_cache.mat[4] == (uint32_t)m->p.n &&
+        line_cache.delta == env->delta &&
+        line_cache.dn[0] == d[0] && line_cache.dn[1] == d[1] && line_cache.dn[2] == d[2] &&
+        line_cache.cr[0] == cr[0] && line_cache.cr[1] == cr[1] && line_cache.cr[2] == cr[2]) {
+        *b = line_cache.b;
+        sft = line_cache.sft;
+        mq = line_cache.mq;
+        b->tau0 = 0;
+        if (b->c == 0 || b->c == 0xffffffffu) {
+            return;
+        }
+    } else {
+        {
+            /* slope bound parts (levels per radian, Q.8): C kd; 255 ks times g(n) = max_g n
+             * cos^(n-1) g sin g <= 0.61 sqrt(n) + 0.4 (Q16.16); budget 4 eps = 2.8 delta */
+            uint32_t dif = m->dif[0] > m->dif[1] ? m->dif[0] : m->dif[1];
 
-        big = a > big ? a : big;
-    }
-    sft = big >> 31 ? 64 - q_clz64(big) - 31 : 0;
-    for (c = 0; c < 3; c++) {
-        int64_t v = cr[c] >> sft;
+            b->m = m;
+            b->dif = (dif > m->dif[2] ? dif : m->dif[2]) >> 15;
+            b->spec = m->spec >> 15;
+            b->g = fx_isqrt32((uint32_t)m->p.n) * 157u + 26214u;
+            b->n = (uint32_t)m->p.n >> 16;
+            b->eps4 =
+                (uint32_t)(((uint64_t)(uint32_t)(env->delta > 0 ? env->delta : 1) * 717u) >> 16);
+        }
+        for (c = 0; c < 3; c++) {
+            uint64_t a = (uint64_t)(cr[c] < 0 ? -cr[c] : cr[c]);
 
-        mm += (uint64_t)(v * v);
+            big = a > big ? a : big;
+        }
+        sft = big >> 31 ? 64 - q_clz64(big) - 31 : 0;
+        for (c = 0; c < 3; c++) {
+            int64_t v = cr[c] >> sft;
+
+            mm += (uint64_t)(v * v);
+        }
+        mq = fx_isqrt64(mm); /* m = |n0 x dn| = mq 2^sft (Q4.60): line distance times |dn| */
+        b->tau0 = 0;
+        if (e2 == 0) {
+            b->c = 0; /* constant normal */
+        } else if (mq == 0 || (e2 >> sft) >= mq) {
+            b->c = 0xffffffffu; /* dtau/dj >= 1 (or the line through 0): every pixel exact */
+        } else {
+            b->c = (uint32_t)(((e2 >> sft) << 32) / mq); /* tau' = |dn|^2 / m, UQ0.32 */
+        }
+        line_cache.m = m;
+        line_cache.mat[0] = m->dif[0];
+        line_cache.mat[1] = m->dif[1];
+        line_cache.mat[2] = m->dif[2];
+        line_cache.mat[3] = m->spec;
+        line_cache.mat[4] = (uint32_t)m->p.n;
+        line_cache.delta = env->delta;
+        for (c = 0; c < 3; c++) {
+            line_cache.dn[c] = d[c];
+            line_cache.cr[c] = cr[c];
+        }
+        line_cache.b = *b;
+        line_cache.sft = sft;
+        line_cache.mq = mq;
+        line_cache.valid = 1;
+        if (b->c == 0 || b->c == 0xffffffffu) {
+            return;
+        }
     }
-    mq = fx_isqrt64(mm); /* m = |n0 x dn| = mq 2^sft (Q4.60): distance of the line times |dn| */
-    b->tau0 = 0;
-    if (e2 == 0) {
-        b->c = 0; /* constant normal */
-        return;
-    }
-    if (mq == 0 || (e2 >> sft) >= mq) {
-        b->c = 0xffffffffu; /* dtau/dj >= 1 (or the line through 0): every pixel exact */
-        return;
-    }
-    b->c = (uint32_t)(((e2 >> sft) << 32) / mq); /* tau' = |dn|^2 / m, UQ0.32 */
     {
         int64_t num = t0 >> sft; /* tau(0) = (n0 . dn) / m, Q16.16 clamped to +-2^14 */
         int64_t lim = (int64_t)mq << 14;
