@@ -704,8 +704,15 @@ to_sv(const struct pv *p, struct setup_vertex *sv)
 
 static uint8_t plan_rgb[3 * SHADE_SPAN_MAX];
 
-/* One run of w pixels at (x, y) per pixel (phong): normals from the root's planes, z from the
- * root's plane (so PIXELS depths are the input triangle's, bit for bit). */
+/* Runs of at least this many pixels go through slerp (its per-span set-up, ~700 instructions,
+ * and its pieces pay only on long runs; shorter ones: phong). */
+#ifndef PLAN_SLERP_MIN
+#define PLAN_SLERP_MIN 48
+#endif
+
+/* One run of w pixels at (x, y) per pixel (phong or slerp, both within 1 level of the
+ * reference): normals from the root's planes, z from the root's plane (so PIXELS depths are the
+ * input triangle's, bit for bit). */
 static int
 shade_run(struct plan_run *r, int y, int x, int w)
 {
@@ -717,7 +724,11 @@ shade_run(struct plan_run *r, int y, int x, int w)
         s.n0[c] = setup_plane_at(&r->npl[c], x - r->root.bx0, y - r->root.by0);
         s.dn[c] = r->npl[c].dx;
     }
-    span_phong(&r->j->env, &s, plan_rgb);
+    if (w >= PLAN_SLERP_MIN) {
+        span_slerp(&r->j->env, &s, plan_rgb);
+    } else {
+        span_phong(&r->j->env, &s, plan_rgb);
+    }
     return tri_emit_span(r->j, y, x, w, plan_rgb);
 }
 
