@@ -176,9 +176,12 @@ slope_q8(const struct arc_bound *b, int32_t xh, uint32_t sg, uint64_t dth)
     return b->dif + (uint32_t)(((uint64_t)b->spec * g) >> 16);
 }
 
-/* |tau| range of the piece [p0, p0 + len] -> is its deviation times the slope within budget? */
-static int
-piece_fits(const struct arc_bound *b, int p0, int len, int32_t xh, uint32_t sg)
+/* The bound's two sides for the piece [p0, p0 + len] (N.H = xh, sin gamma = sg at p0): the
+ * deviation times the slope *lhs against the budget *rhs (2^-40 units, < 2^60); the piece fits
+ * when *lhs <= *rhs. */
+static void
+piece_sides(const struct arc_bound *b, int p0, int len, int32_t xh, uint32_t sg, uint64_t *lhs,
+            uint64_t *rhs)
 {
     uint64_t dtau = ((uint64_t)b->c * (uint32_t)len) >> 16; /* Q16.16 */
     int64_t ta = (int64_t)b->tau0 + (int64_t)(((uint64_t)b->c * (uint32_t)p0) >> 16);
@@ -189,9 +192,6 @@ piece_fits(const struct arc_bound *b, int p0, int len, int32_t xh, uint32_t sg)
     uint64_t u;
     uint64_t ul;
 
-    if (dtau > DTAU_MAX_Q16) {
-        return len == 1;
-    }
     if (ta < 0 && tb > 0) {
         lo = 0;
         hi = -ta > tb ? -ta : tb;
@@ -206,23 +206,34 @@ piece_fits(const struct arc_bound *b, int p0, int len, int32_t xh, uint32_t sg)
     /* the piece turns by <= dtau cos^2(theta) <= dtau / (1 + lo^2) */
     ul = lo > TAU_CAP_Q16 ? (uint64_t)TAU_CAP_Q16 : (uint64_t)lo;
     ul = 65536u + ((ul * ul) >> 16);
-    /* dtau^2 tau S <= 4 eps (1 + tau^2)^2, both sides in 2^-40 units (< 2^60) */
-    return ((dtau * dtau * ts) >> 16) *
-               slope_q8(b, xh, sg, (uint32_t)(dtau << 16) / (uint32_t)ul) <=
-           u * u * b->eps4;
+    /* dtau^2 tau S <= 4 eps (1 + tau^2)^2 */
+    *lhs = ((dtau * dtau * ts) >> 16) *
+           slope_q8(b, xh, sg, (uint32_t)(dtau << 16) / (uint32_t)ul);
+    *rhs = u * u * b->eps4;
 }
 
-int
-span_arc_piece(const struct arc_bound *b, int p0, int lmax, int32_t xh)
+/* |tau| range of the piece [p0, p0 + len] -> is its deviation times the slope within budget? */
+static int
+piece_fits(const struct arc_bound *b, int p0, int len, int32_t xh, uint32_t sg)
 {
-    int len = lmax;
+    uint64_t lhs;
+    uint64_t rhs;
+
+    if ((((uint64_t)b->c * (uint32_t)len) >> 16) > DTAU_MAX_Q16) {
+        return len == 1;
+    }
+    piece_sides(b, p0, len, xh, sg, &lhs, &rhs);
+    return lhs <= rhs;
+}
+
+/* sin gamma = sqrt((1 - x)(1 + x)) (x = N.H = cos gamma, Q2.30) by the LUT rsqrt (2^-15), plus
+ * 2^-12 of margin, Q16.16 */
+static uint32_t
+sin_gamma(int32_t xh)
+{
     uint32_t sg = 1u << 16;
 
-    if (b->c == 0) {
-        return lmax;
-    }
     if (xh > -Q30_ONE && xh < Q30_ONE) {
-        /* sin gamma = sqrt((1 - x)(1 + x)) by the LUT rsqrt (2^-15), plus 2^-12 of margin */
         uint32_t v = (uint32_t)(((uint64_t)(Q30_ONE - xh) * (uint64_t)(Q30_ONE + xh)) >> 30);
         int hs;
         uint32_t r = v ? fx_rsqrt32(v, &hs) : 0;
@@ -230,10 +241,69 @@ span_arc_piece(const struct arc_bound *b, int p0, int lmax, int32_t xh)
         sg = v ? (uint32_t)(((uint64_t)v * r) >> (45 - hs)) + 16u : 16u;
         sg = sg > (1u << 16) ? 1u << 16 : sg;
     }
+    return sg;
+}
+
+int
+span_arc_piece(const struct arc_bound *b, int p0, int lmax, int32_t xh)
+{
+    int len = lmax;
+    uint32_t sg;
+
+    if (b->c == 0) {
+        return lmax;
+    }
+    sg = sin_gamma(xh);
     while (len > 1 && !piece_fits(b, p0, len, xh, sg)) {
         len >>= 1;
     }
     return len;
+}
+
+/* Slerp's piece length without the powers of two (span_arc_piece halves, so its pieces are
+ * 1/2 to 1 of the longest that fits, and usually costs two tries): the bound grows like len^2
+ * at a nearly constant f and slope, so one evaluation at the guess *g gives the length where
+ * it would be met, len sqrt(rhs / lhs). Accepted when the guess fits; then the next piece's
+ * guess is that length (measured on the bench's large: a margin of 15/16 or 13/16 costs more
+ * in shorter pieces than it saves in retries). Else it is tried at the shorter length, at least
+ * 1/16 shorter, down to 1 px. Every piece passes the same bound as span_arc_piece()'s; only the
+ * lengths are no longer powers of two. lmax <= the series' range (DTAU_MAX_Q16) and <= 256. */
+static int
+slerp_piece_len(const struct arc_bound *b, int p0, int lmax, int32_t xh, int *g)
+{
+    uint32_t sg = sin_gamma(xh);
+    int len = *g < lmax ? *g : lmax;
+
+    len = len < 1 ? 1 : len;
+    for (;;) {
+        uint64_t lhs;
+        uint64_t rhs;
+        int next = 2 * len;
+
+        piece_sides(b, p0, len, xh, sg, &lhs, &rhs);
+        if (rhs < 4 * lhs) {
+            /* q = rhs / lhs in Q8 from 22-bit parts (32-bit division), next = len sqrt(q)
+             * by Newton from above (2 len >= the root) */
+            int sh = 64 - q_clz64(lhs) - 22;
+            uint32_t l = (uint32_t)(sh > 0 ? lhs >> sh : lhs);
+            uint32_t r = (uint32_t)(sh > 0 ? rhs >> sh : rhs);
+            uint32_t nn = ((uint32_t)(len * len) * ((r << 8) / l)) >> 8;
+            uint32_t x = (uint32_t)next;
+            int it;
+
+            for (it = 0; it < 4 && x > 0; it++) {
+                x = (x + nn / x) >> 1;
+            }
+            next = (int)x;
+        }
+        if (lhs <= rhs || len == 1) {
+            *g = next < 1 ? 1 : next;
+            return len;
+        }
+        /* the bound grows faster than len^2 near a highlight: at least 1/16 shorter */
+        len = next < len - 1 - (len >> 4) ? next : len - 1 - (len >> 4);
+        len = len < 1 ? 1 : len;
+    }
 }
 
 /* The exact unit normal at pixel j and its N.L, N.H. */
@@ -426,7 +496,9 @@ span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
     struct end ends[2];
     int w = s->w;
     int p0 = 0;
-    int len = SHADE_SLERP_RESTART;
+    int len;
+    int guess = SHADE_SLERP_RESTART;
+    int lmax = SHADE_SLERP_RESTART;
     int cur = 0;
 
     if (w <= 4) {
@@ -444,15 +516,21 @@ span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
         return;
     }
     span_arc_bound_init(env, s, &bd);
+    if (bd.c != 0) {
+        /* the series' range: dtau = c len <= DTAU_MAX_Q16 (c saturated: 1 px) */
+        uint32_t lt = bd.c == 0xffffffffu ? 1u : ((uint32_t)DTAU_MAX_Q16 << 16) / bd.c;
+
+        lmax = lt < (uint32_t)lmax ? (lt < 1 ? 1 : (int)lt) : lmax;
+    }
     shade_tail_load(&tail, env);
     end_at(env, s, 0, &ends[0]);
     env->exact_evals++;
     while (p0 < w - 1) {
         int rem = w - 1 - p0;
 
-        /* the next piece: at most twice the last one, halved until the bound holds */
-        len = 2 * len > SHADE_SLERP_RESTART ? SHADE_SLERP_RESTART : 2 * len;
-        len = span_arc_piece(&bd, p0, len < rem ? len : rem, ends[cur].x[1]);
+        /* the next piece: the longest the bound allows, from the last one's guess */
+        len = bd.c == 0 ? (rem < lmax ? rem : lmax)
+                        : slerp_piece_len(&bd, p0, rem < lmax ? rem : lmax, ends[cur].x[1], &guess);
         end_at(env, s, p0 + len, &ends[cur ^ 1]);
         env->exact_evals++;
         piece(env, &tail, &ends[cur], &ends[cur ^ 1], len, rgb + 3 * p0);
