@@ -456,7 +456,8 @@ claims(FILE *f, const struct bench_rows *rows)
         }
         fprintf(f,
                 "| goal: slerp at most 0.5 level max error on 2048-px spans | %.2f levels against "
-                "the exact reference (includes the 0.5 level of 8-bit rounding; h08-long-spans) "
+                "the exact reference, h08-long-spans (bound 1.0: the goal's 0.5 of interpolation "
+                "error plus the 0.5 that rounding to 8 bits adds against an exact reference) "
                 "| %s |\n",
                 worst, verdict(worst <= 1.0));
     }
