@@ -17,7 +17,9 @@
  * - x(j-1); we run it in difference form, D(j) = x(j+1) - x(j): x += D, D -= k x, with
  * k = 2 (1 - cos phi) kept as a normalized mantissa (km * 2^-ks) and D with e extra fraction
  * bits (METHODS 10: the quadratic growth of rounding is cut by 2^e). Seeds without any
- * trigonometry: sin^2(psi/2) = |N_a - N_b|^2 / 4 (full relative precision), then short series
+ * trigonometry and without unit vectors: sin^2 psi = L^2 |n0 x dn|^2 / (|N_a|^2 |N_b|^2) from
+ * the line's invariant and the ends' rsqrt (chord2_line: full relative precision), hence
+ * sin^2(psi/2) = |N_a - N_b|^2 / 4 by a series; then short series
  * (psi <= 0.35 rad per piece: every dropped term < 3e-6 relative) for psi^2, k and
  * rho = sin(phi) / sin(psi), and D(0) = -k/2 x_a + (x_b - x_a + 2 sin^2(psi/2) x_a) rho.
  * Every piece end is exact, so is the last pixel (seam, H8).
@@ -47,6 +49,7 @@ static struct {
     struct arc_bound b; /* all but tau0 */
     int sft;
     uint32_t mq;
+    uint64_t mm; /* |n0 x dn|^2 2^-2sft: slerp's seeds (sin^2 psi) */
     int valid;
 } line_cache;
 
@@ -131,6 +134,7 @@ span_arc_bound_init(const struct shade_env *env, const struct shade_span_in *s,
         line_cache.b = *b;
         line_cache.sft = sft;
         line_cache.mq = mq;
+        line_cache.mm = mm;
         line_cache.valid = 1;
         if (b->c == 0 || b->c == 0xffffffffu) {
             return;
@@ -306,10 +310,12 @@ slerp_piece_len(const struct arc_bound *b, int p0, int lmax, int32_t xh, int *g)
     }
 }
 
-/* The exact unit normal at pixel j and its N.L, N.H. */
+/* The exact N.L, N.H at pixel j, and 1/|N| of the lerp normal there (r 2^-(32 - sh/2) =
+ * 2^30 / |N|, for the seeds' sin^2 psi). */
 struct end {
-    int32_t n[3];
     int32_t x[2];
+    uint32_t r;
+    int sh;
 };
 
 static void
@@ -324,10 +330,14 @@ end_at(const struct shade_env *env, const struct shade_span_in *s, int j, struct
         q += (uint64_t)((int64_t)n[c] * n[c]);
     }
     if (q == 0) {
-        /* a zero lerp normal: -V, as span_unit_normal */
-        e->n[0] = 0;
-        e->n[1] = 0;
-        e->n[2] = -Q30_ONE;
+        /* a zero lerp normal: -V, as span_unit_normal (only where every pixel is exact:
+         * the line through 0 has n0 x dn = 0, so r is never read) */
+        static const int32_t mv[3] = {0, 0, -Q30_ONE};
+
+        e->x[0] = q30_dot3(mv, env->lt->l);
+        e->x[1] = q30_dot3(mv, env->lt->h);
+        e->r = 0;
+        e->sh = 0;
     } else {
         /* 1/|n| from the 32-bit mantissa m = q 2^(s-32) in [1, 4) (UQ2.30): the LUT rsqrt with
          * one Newton step (2^-15), then one more in 32-bit mulhu arithmetic (~2^-29): a third
@@ -340,13 +350,66 @@ end_at(const struct shade_env *env, const struct shade_span_in *s, int j, struct
 
         r = q_mulhu(r, (3u << 28) - t) << 3;
         r = r > 0x7fffffffu ? 0x7fffffffu : r;
-        for (c = 0; c < 3; c++) {
-            /* unit component, Q2.30: n r 2^-(32 - sh/2) */
-            e->n[c] = (int32_t)(((int64_t)n[c] * r) >> (32 - sh / 2));
+        e->r = r;
+        e->sh = sh;
+        for (c = 0; c < 2; c++) {
+            /* N.V / |N| without the unit vector: |N.V| 2^(sh/2) < 2^62 (|N| 2^(sh/2) < 2^32,
+             * |V| = 2^30), so the dot is scaled up first (full precision at any |N|), then
+             * times r: x = dot r 2^-(62 - sh/2), Q2.30 */
+            const int32_t *v = c ? env->lt->h : env->lt->l;
+            int64_t dt = (int64_t)n[0] * v[0] + (int64_t)n[1] * v[1] + (int64_t)n[2] * v[2];
+
+            dt = (int64_t)((uint64_t)dt << (sh / 2)) >> 31;
+            e->x[c] = (int32_t)((dt * (int64_t)r) >> 31);
         }
     }
-    e->x[0] = q30_dot3(e->n, env->lt->l);
-    e->x[1] = q30_dot3(e->n, env->lt->h);
+}
+
+/* 4 sin^2(psi/2) (Q4.60) between the ends a (pixel p) and b (pixel p + len) of one lerp line:
+ * N_a x N_b = len (n0 x dn), so sin^2 psi = len^2 |n0 x dn|^2 / (|N_a|^2 |N_b|^2) from the
+ * line's invariant mm (|n0 x dn|^2 = mm 2^2sft) and the ends' 1/|N|, no unit vectors; then
+ * 2 (1 - cos psi) = s + s^2/4 + s^3/8 + 5 s^4/64 + 7 s^5/128 (s <= 0.118: the dropped terms
+ * < 1e-6 relative). */
+static int64_t
+chord2_line(uint64_t mm, int sft, const struct end *a, const struct end *b, int len)
+{
+    int zm;
+    uint32_t mn;
+    uint32_t rq;
+    uint64_t pr;
+    int zp;
+    uint32_t sm;
+    int ex;
+    int s32sh;
+    uint32_t s32;
+    uint32_t s2;
+    uint32_t f;
+    uint32_t cm;
+    int sc;
+
+    if (mm == 0 || a->r == 0 || b->r == 0) {
+        return 0;
+    }
+    zm = q_clz64(mm);
+    mn = (uint32_t)((mm << zm) >> 32);    /* mm = mn 2^(32 - zm) */
+    rq = q_mulhu(a->r, b->r) << 2;       /* ra rb = rq 2^30 (r < 2^31) */
+    pr = (uint64_t)q_mulhu(mn, q_mulhu(rq, rq)) * (uint32_t)(len * len);
+    zp = q_clz64(pr);
+    sm = (uint32_t)((pr << zp) >> 32);
+    /* s = pr 2^(2 sft + sha + shb - zm - 92) = sm 2^ex */
+    ex = 2 * sft + a->sh + b->sh - zm - 92 + 32 - zp;
+    s32sh = -(ex + 32); /* s in UQ0.32 = sm >> s32sh */
+    s32 = s32sh <= 0 ? 0xffffffffu : (s32sh >= 32 ? 0 : sm >> s32sh);
+    s2 = q_mulhu(s32, s32);
+    f = 0x80000000u + (((s32 >> 2) + (s2 >> 3) + q_mulhu(q_mulhu(s2, s32), 0x14000000u) +
+                        q_mulhu(q_mulhu(s2, s2), 0x0e000000u)) >>
+                       1); /* UQ1.31 */
+    cm = q_mulhu(sm, f); /* c2 = cm 2^(ex + 1) */
+    sc = ex + 1 + 60;
+    if (sc >= 0) {
+        return sc > 30 ? (int64_t)1 << 61 : (int64_t)((uint64_t)cm << sc);
+    }
+    return sc <= -32 ? 0 : (int64_t)(cm >> -sc);
 }
 
 /* One pixel from exact N.L, N.H (not through shade_tail_pixel: its only call must stay the
@@ -364,9 +427,8 @@ put_exact(const struct shade_env *env, const struct end *e, uint8_t *p)
 /* Pixels p0 .. p0 + len - 1 of the arc from a (pixel p0) to b (pixel p0 + len). */
 static void
 piece(const struct shade_env *env, const struct shade_tail *tail, const struct end *a,
-      const struct end *b, int len, uint8_t *p)
+      const struct end *b, int64_t c2, int len, uint8_t *p)
 {
-    int64_t c2 = 0;
     uint32_t cq;
     uint32_t p1;
     uint32_t psi2;
@@ -385,12 +447,7 @@ piece(const struct shade_env *env, const struct shade_tail *tail, const struct e
         put_exact(env, a, p);
         return;
     }
-    for (v = 0; v < 3; v++) {
-        int64_t dd = (int64_t)a->n[v] - b->n[v];
-
-        c2 += dd * dd; /* |N_a - N_b|^2 = 4 sin^2(psi/2), Q4.60 (<= 0.125: psi <= 0.35) */
-    }
-    /* the series in UQ0.32 (their terms need no more): psi^2 = c2 (1 + c2/12 + c2^2/90),
+    /* c2 = |N_a - N_b|^2 = 4 sin^2(psi/2), Q4.60 (<= 0.125: psi <= 0.35); the series in UQ0.32 (their terms need no more): psi^2 = c2 (1 + c2/12 + c2^2/90),
      * phi^2 = psi^2 / len^2, k = phi^2 (1 - phi^2/12), psi / sin psi = 1 + psi^2/6 +
      * 7 psi^4/360 + 31 psi^6/15120, sin phi / phi = 1 - phi^2/6 + phi^4/120 */
     cq = (uint32_t)((uint64_t)c2 >> 28);
@@ -474,18 +531,20 @@ span_slerp_arc(struct shade_env *env, const int32_t na[3], const int32_t nb[3], 
 {
     struct shade_tail tail;
     struct end ends[2];
+    int64_t c2 = 0;
     int k;
 
     for (k = 0; k < 3; k++) {
-        ends[0].n[k] = na[k];
-        ends[1].n[k] = nb[k];
+        int64_t dd = (int64_t)na[k] - nb[k];
+
+        c2 += dd * dd; /* unit ends: |N_a - N_b|^2 = 4 sin^2(psi/2) directly */
     }
-    for (k = 0; k < 2; k++) {
-        ends[k].x[0] = q30_dot3(ends[k].n, env->lt->l);
-        ends[k].x[1] = q30_dot3(ends[k].n, env->lt->h);
-    }
+    ends[0].x[0] = q30_dot3(na, env->lt->l);
+    ends[0].x[1] = q30_dot3(na, env->lt->h);
+    ends[1].x[0] = q30_dot3(nb, env->lt->l);
+    ends[1].x[1] = q30_dot3(nb, env->lt->h);
     shade_tail_load(&tail, env);
-    piece(env, &tail, &ends[0], &ends[1], len, rgb);
+    piece(env, &tail, &ends[0], &ends[1], c2, len, rgb);
 }
 
 void
@@ -533,7 +592,10 @@ span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
                         : slerp_piece_len(&bd, p0, rem < lmax ? rem : lmax, ends[cur].x[1], &guess);
         end_at(env, s, p0 + len, &ends[cur ^ 1]);
         env->exact_evals++;
-        piece(env, &tail, &ends[cur], &ends[cur ^ 1], len, rgb + 3 * p0);
+        piece(env, &tail, &ends[cur], &ends[cur ^ 1],
+              len > 1 ? chord2_line(line_cache.mm, line_cache.sft, &ends[cur], &ends[cur ^ 1], len)
+                      : 0,
+              len, rgb + 3 * p0);
         cur ^= 1;
         p0 += len;
     }
