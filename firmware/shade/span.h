@@ -82,22 +82,6 @@ void span_segments_fixed(struct shade_env *env, const struct shade_span_in *s, i
                          uint8_t *rgb);
 
 /*
- * The adaptive plan's segments: a tree of nodes of 2^l px (l <= SHADE_SEG_M_MAX), each filled
- * linearly when the bound holds on its own arc (R = max N.H over the node, not the triangle),
- * else split at the middle; nodes failing at 4 px and terminator nodes go per pixel (phong).
- * span_segments_bound() prepares the per-triangle part of the bound from the normal plane's
- * x-gradient dn (Q2.30, 25 % margin as span_segments_m).
- */
-struct seg_bound {
-    int lmax;  /* largest level the diffuse half allows */
-    int spec;  /* the specular term is present */
-    int64_t k; /* node of 2^l px fine where (n/2) (-log2 R^2) >= k + 2l, Q.27 */
-};
-void span_segments_bound(const struct shade_env *env, const q2_30_t dn[3], struct seg_bound *b);
-void span_segments_tree(struct shade_env *env, const struct shade_span_in *s,
-                        const struct seg_bound *b, uint8_t *rgb);
-
-/*
  * Adaptive normalization by bisection (METHODS 9), scalar variant: N.L and N.H at dyadic nodes
  * x_mid = (x_l + x_r) / z_i with z_i = 2 cos(psi / 2^i), plain averaging below the level i* where
  * the length deficit d_i drops under delta; spans are cut into power-of-two segments of at most

@@ -164,10 +164,6 @@ tri_setup_planes(struct tri_job *j, struct setup_vertex sv[3], struct setup_tri 
     return 0;
 }
 
-/* Adaptive only: spans this short cost less per pixel (phong: ~145 instructions per pixel plus
- * ~150 per span on rv32, test_shade_target) than the tree's two end evaluations (~350 each). */
-#define SHADE_TREE_MIN_W 5
-
 /* The CPU span loop shared by gouraud-sw and the per-pixel kernels. */
 static int
 draw_spans(struct tri_job *j, enum shade_method m)
@@ -179,7 +175,6 @@ draw_spans(struct tri_job *j, enum shade_method m)
     struct setup_span sp;
     uint8_t lit_rgb[3][3];
     int seg_m = -1;
-    struct seg_bound tree;
     int err;
     int k;
     int c;
@@ -197,9 +192,7 @@ draw_spans(struct tri_job *j, enum shade_method m)
     if (err != 0) {
         return err > 0 ? 0 : err;
     }
-    if (m == SHADE_SEGMENTS && j->adaptive) {
-        span_segments_bound(&j->env, (q2_30_t[3]){pl[0].dx, pl[1].dx, pl[2].dx}, &tree);
-    } else if (m == SHADE_SEGMENTS) {
+    if (m == SHADE_SEGMENTS) {
         /* one segment length for the whole triangle: omega from the x-gradient of the normal
          * plane, R = 1 if the highlight cap touches the triangle, else the vertices' max N.H */
         q2_30_t r2 = 0;
@@ -250,13 +243,7 @@ draw_spans(struct tri_job *j, enum shade_method m)
                     span_slerp(&j->env, &s, line_rgb);
                     break;
                 case SHADE_SEGMENTS:
-                    if (j->adaptive && w < SHADE_TREE_MIN_W) {
-                        span_phong(&j->env, &s, line_rgb);
-                    } else if (j->adaptive) {
-                        span_segments_tree(&j->env, &s, &tree, line_rgb);
-                    } else {
-                        span_segments_fixed(&j->env, &s, seg_m, line_rgb);
-                    }
+                    span_segments_fixed(&j->env, &s, seg_m, line_rgb);
                     break;
                 default:
                     span_bisection(&j->env, &s, line_rgb);
@@ -332,8 +319,7 @@ shade_triangle(struct shade_ctx *ctx, const struct shade_material *mat,
             j.nu[k][2] = -Q30_ONE; /* a zero normal faces the viewer */
         }
     }
-    j.adaptive = m == SHADE_ADAPTIVE;
-    err = j.adaptive ? plan_draw(&j) : run_method(&j, m);
+    err = m == SHADE_ADAPTIVE ? plan_draw(&j) : run_method(&j, m);
     ctx->last.exact_evals = j.env.exact_evals;
     ctx->last.culled = ctx->last.pieces == 0;
     ctx->total.triangles++;

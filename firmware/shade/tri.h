@@ -20,7 +20,6 @@ struct tri_job {
     struct rast_dev *dev;
     const struct setup_cfg *cfg;
     struct shade_tri_stats *st;
-    int adaptive; /* the plan chose the method: segments may still fall back to phong */
     const struct setup_tri *t; /* set by tri_setup_planes: tri_emit_span z-tests with its plane */
 };
 
