@@ -474,7 +474,7 @@ lerp_normal(const struct tri_job *j, int64_t d, const int64_t w[2], int32_t nn[3
     }
     /* shift so that every component is below 2^30 */
     if (m >> 30 != 0) {
-        sh = 64 - __builtin_clzll(m >> 30);
+        sh = 64 - q_clz64(m >> 30);
     }
     for (k = 0; k < 3; k++) {
         n32[k] = (int32_t)(n[k] >> sh);
