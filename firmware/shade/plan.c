@@ -13,7 +13,9 @@
  * circle, i.e. |f''| psi_max^2 / 6. Since E is monotone, "bound <= delta_g" is "R^2 <= T(psi^2)":
  * a per-material table of thresholds over quarter octaves of psi^2 (plan_table), so a test is
  * a comparison (num <= T den for an edge's interior maximum R^2 = num / den), no log, no sqrt.
- * The kink of max(0, N.L) (vertex N.L of both signs) never passes.
+ * The kink of max(0, N.L) (vertex N.L of both signs) never passes. The lerp normal's direction
+ * sweeps the arc at a non-uniform rate where its length changes (split points, short input
+ * normals): edge_skew adds that to psi^2. An edge over 90 degrees never passes: it is split.
  *
  * Error budget of a Gouraud piece: Q9.6 vertex colours (setup_emit_tri_q6, 1/128 level, not the
  * 8-bit colours' 1/2), the device's output rounding (1/2), the curvature (<= delta_g =
@@ -28,6 +30,9 @@
  * all pass but which fails as a whole (a highlight inside) gets its centroid (interior edges
  * only). Depth <= PLAN_DEPTH_MAX, explicit stack, static vertex pool; what cannot be split
  * further goes per pixel (phong) over its own coverage, normals from the triangle's planes.
+ * A (sub-)triangle whose pieces would cost more than its pixels (cheaper_per_pixel: highlight
+ * cores at high n, the kink, wide spreads) goes per pixel at once; below the input triangle it
+ * widens the sides its neighbours split (PIECE_WIDE), so the rounded split points leave no gap.
  */
 #include "firmware/shade/tri.h"
 
@@ -168,6 +173,7 @@ struct plan_table {
     struct shade_material_params p;
     q8_16_t delta;
     int32_t t[PLAN_BUCKETS]; /* R^2 threshold (Q2.30) per psi^2 bucket; PLAN_NEVER: fails */
+    uint32_t rsqrt_n;        /* 1 / sqrt n, Q.16 (edge_skew's specular slope), rounded up */
 };
 
 static struct plan_table plan_tab;
@@ -226,6 +232,11 @@ plan_table_build(struct plan_table *tb, const struct shade_material *m, q8_16_t 
     tb->m = m;
     tb->p = m->p;
     tb->delta = delta;
+    {
+        uint32_t sq = fx_isqrt64((uint64_t)(m->p.n > Q16_ONE ? m->p.n : Q16_ONE) << 16);
+
+        tb->rsqrt_n = (uint32_t)(((uint64_t)1 << 32) / sq) + 1; /* sq = sqrt n, Q.16 */
+    }
     if (spec && m->p.n >= 2 * Q16_ONE) {
         int64_t n = m->p.n;
         int64_t lmax = grid_lambda(m, SHADE_POW_LUT_SIZE);
@@ -292,7 +303,7 @@ plan_table_build(struct plan_table *tb, const struct shade_material *m, q8_16_t 
     }
 }
 
-static const int32_t *
+static const struct plan_table *
 plan_table_get(const struct shade_material *m, q8_16_t delta)
 {
     struct plan_table *tb = &plan_tab;
@@ -300,7 +311,7 @@ plan_table_get(const struct shade_material *m, q8_16_t delta)
     if (tb->m != m || tb->delta != delta || memcmp(&tb->p, &m->p, sizeof(m->p)) != 0) {
         plan_table_build(tb, m, delta);
     }
-    return tb->t;
+    return tb;
 }
 
 /* The bucket of psi^2 (Q.60): -1 below the table (always passes). */
@@ -341,6 +352,7 @@ struct pv {
     uint32_t z;     /* Q0.32 */
     int32_t ns[3];  /* unnormalized lerp normal */
     int32_t nu[3];  /* unit, Q2.30 */
+    int32_t len;    /* |ns| (ns units): the lerp's skew between unequal lengths */
     q2_30_t d, h;   /* N.L, N.H */
     int16_t q6[3];  /* shaded colour, Q9.6 */
     uint8_t on;     /* bit i: on the input triangle's edge i (vertex i -> i + 1) */
@@ -376,8 +388,71 @@ static struct {
 } mids[PLAN_HASH];
 static uint16_t mid_gen;
 
+/* sqrt of a Q.60 value, in Q.30, rounded up (fx_rsqrt32: relative error < 2^-15). */
+static uint64_t
+sqrt_q60_up(uint64_t x)
+{
+    int s;
+    int hs;
+    uint32_t m;
+    uint64_t v;
+
+    if (x == 0) {
+        return 0;
+    }
+    s = q_clz64(x) & ~1;
+    m = (uint32_t)((x << s) >> 32); /* in [2^30, 2^32): fx_rsqrt32's half shift is 0 */
+    v = ((uint64_t)m * fx_rsqrt32(m, &hs)) >> (30 + s / 2);
+    return v + (v >> 13) + 1;
+}
+
+/*
+ * The skew of the lerp between normals of unequal lengths Lmin < Lmax (split points: a midpoint
+ * lerp normal is shorter than its ends; short input normals, H16): its direction sweeps the arc
+ * at a non-uniform rate, off the uniform angle by at most psi rho / 4, rho = (Lmax - Lmin) /
+ * Lmin (first order in psi). The shading moves by the slope times that: the diffuse slope
+ * C kd sin(theta_L) peaks where its curvature C kd cos(theta_L) vanishes, so the diffuse part
+ * is within C kd psi^2 / 6 sqrt(1 + x^2), x = 1.5 rho / psi; the specular slope is <= E(R) /
+ * sqrt n (its curvature envelope over sqrt n), within 255 ks E(R) psi^2 / 6 (1 + x / sqrt n).
+ * In the bound's K psi^2 / 6: psi^2 becomes psi^2 max(sqrt(1 + x^2), 1 + x / sqrt n). x <=
+ * 1/64 is skipped (tested as 2.25 rho^2 <= psi^2 / 4096, no square root): it adds <= 1.6 % to
+ * the curvature term, within the budget's margin, as does the symmetric part of the
+ * non-uniform rate (psi^3 / 64, <= 3 % at the psi that pass). rho >= 1 (input normals of very
+ * unequal lengths, H16) fails: such an edge is split, or its triangle drawn per pixel.
+ */
 static void
-edge_info(const struct pv *p, const struct pv *q, struct pe *e)
+edge_skew(const struct pv *p, const struct pv *q, struct pe *e, uint32_t rsqrt_n)
+{
+    int32_t lmin = p->len < q->len ? p->len : q->len;
+    int32_t dl = p->len < q->len ? q->len - p->len : p->len - q->len;
+    uint64_t psi;
+    uint64_t lin;
+    uint64_t dif;
+    uint64_t rho30;
+    uint32_t rel;
+
+    if (dl == 0) {
+        return;
+    }
+    if (lmin < (1 << 20) || (int64_t)dl >= (int64_t)lmin) {
+        e->wide = 1; /* rho >= 1: split without a bound */
+        return;
+    }
+    rel = (uint32_t)dl / ((uint32_t)lmin >> 12) + 1; /* rho, Q.12, rounded up (< 2^12 + 2) */
+    rho30 = (uint64_t)rel << 18;
+    if ((rho30 * rho30 >> 2) * 9 <= e->psi2 >> 12) {
+        return; /* x <= 1/64: the skew adds <= 1.6 % to the curvature term (budget margin) */
+    }
+    psi = sqrt_q60_up(e->psi2); /* Q.30 */
+    /* specular: psi^2 + 1.5 psi rho / sqrt n (rsqrt_n Q.16); diffuse: psi sqrt(psi^2 + 2.25
+     * rho^2), both Q.60 */
+    lin = e->psi2 + ((((psi * rel * 3) >> 1) * rsqrt_n) << 2);
+    dif = psi * sqrt_q60_up(e->psi2 + (rho30 * rho30 >> 2) * 9);
+    e->psi2 = lin > dif ? lin : dif;
+}
+
+static void
+edge_info(const struct pv *p, const struct pv *q, struct pe *e, uint32_t rsqrt_n)
 {
     int32_t dv[3] = {p->nu[0] - q->nu[0], p->nu[1] - q->nu[1], p->nu[2] - q->nu[2]};
     uint64_t ch2 = (uint64_t)dot60(dv, dv); /* chord^2, Q.60 */
@@ -392,7 +467,10 @@ edge_info(const struct pv *p, const struct pv *q, struct pe *e)
     /* psi^2 <= chord^2 (1 + chord^2 / 6) up to 90 degrees, plus the unit vectors' rounding */
     e->psi2 = ch2 + (((c30 * c30) >> 16) * 10923) + ((uint64_t)1 << 34); /* 10923/2^16 > 1/6 */
     e->term = (p->d > 0) != (q->d > 0);
-    e->wide = ch2 > ((uint64_t)2 << 60);
+    e->wide = ch2 > ((uint64_t)2 << 60) || p->len <= 0 || q->len <= 0;
+    if (!e->wide) {
+        edge_skew(p, q, e, rsqrt_n);
+    }
     dx = dx < 0 ? -dx : dx;
     dy = dy < 0 ? -dy : dy;
     e->longish = (dx > dy ? dx : dy) >= PLAN_SPLIT_MIN;
@@ -429,7 +507,7 @@ edge_below(const struct pe *e, int32_t t)
 static int
 edge_pass(const int32_t *tab, const struct pe *e)
 {
-    return !e->term && edge_below(e, plan_threshold(tab, e->psi2, PLAN_EDGE_SLACK));
+    return !e->term && !e->wide && edge_below(e, plan_threshold(tab, e->psi2, PLAN_EDGE_SLACK));
 }
 
 /* The whole (sub-)triangle meets the Gouraud bound. */
@@ -440,7 +518,7 @@ tri_pass(const int32_t *tab, const struct pv *v[3], const struct pe e[3])
     int32_t t;
     int k;
 
-    if (e[0].term || e[1].term || e[2].term) {
+    if (e[0].term || e[1].term || e[2].term || e[0].wide || e[1].wide || e[2].wide) {
         return 0;
     }
     for (k = 1; k < 3; k++) {
@@ -475,6 +553,21 @@ pv_colour(struct tri_job *j, struct pv *p, const int32_t u[3])
     }
 }
 
+/* An input normal (ns = Q1.14 << PLAN_NS_SHIFT) of unit length within 2^-12 (the wire's
+ * rounding): its length counts as exactly 1, so edges between two of them skip edge_skew. The
+ * skew left out is <= slope psi 2^-13 (the slope: <= C kd, or E(R) / sqrt n <= 4100 levels/rad
+ * at n = 1000, times the psi that pass there): < 0.01 level. */
+static int
+unit_q14(const int32_t ns[3])
+{
+    int32_t a = ns[0] >> PLAN_NS_SHIFT;
+    int32_t b = ns[1] >> PLAN_NS_SHIFT;
+    int32_t c = ns[2] >> PLAN_NS_SHIFT;
+    int32_t d = (int32_t)((uint32_t)(a * a) + (uint32_t)(b * b) + (uint32_t)(c * c)) - (1 << 28);
+
+    return d >= -(1 << 17) && d <= (1 << 17);
+}
+
 /*
  * The decision data of a vertex whose ns (and, if have_unit, nu) is set: nu, N.L, N.H, from ns
  * alone, so both sides of an edge see the same. dns: the colour's normal is ns + dns (the
@@ -488,6 +581,11 @@ pv_light(struct tri_job *j, struct pv *p, int have_unit, const int32_t *dns)
         p->nu[0] = 0;
         p->nu[1] = 0;
         p->nu[2] = -Q30_ONE;
+    }
+    if (have_unit && unit_q14(p->ns)) {
+        p->len = 1 << (14 + PLAN_NS_SHIFT); /* exactly 1: no skew between unit input normals */
+    } else {
+        p->len = (int32_t)(dot60(p->ns, p->nu) >> 30);
     }
     p->h = q30_dot3(p->nu, j->env.lt->h);
     p->d = q30_dot3(p->nu, j->env.lt->l);
@@ -541,8 +639,8 @@ cheaper_per_pixel(const int32_t *tab, const struct pv *v[3], const struct pe e[3
     if (area >= PLAN_BIG_AREA) {
         return 0; /* the refinement localizes (a highlight core, the kink): always pays here */
     }
-    if (e[0].term || e[1].term || e[2].term) {
-        return 1; /* the kink stays per pixel: a small triangle saves little of it */
+    if (e[0].term || e[1].term || e[2].term || e[0].wide || e[1].wide || e[2].wide) {
+        return 1; /* the kink, or a wide spread, stays per pixel: a small triangle saves little */
     }
     if ((int64_t)Q30_ONE - v[0]->h <= (int64_t)(psi2 >> 30) &&
         (int64_t)Q30_ONE - v[1]->h <= (int64_t)(psi2 >> 30) &&
@@ -573,6 +671,16 @@ cheaper_per_pixel(const int32_t *tab, const struct pv *v[3], const struct pe e[3
     }
 }
 
+/* Twice the area of a (sub-)triangle in (1/16 px)^2, from its Q12.16 positions. */
+static int64_t
+area2(const struct pv *v[3])
+{
+    int64_t d = (int64_t)(v[1]->x - v[0]->x) * (v[2]->y - v[0]->y) -
+                (int64_t)(v[2]->x - v[0]->x) * (v[1]->y - v[0]->y);
+
+    return (d < 0 ? -d : d) >> 24;
+}
+
 /* st->pieces is 8 bits: saturate (a subdivided triangle may have thousands). */
 static void
 count_piece(struct tri_job *j)
@@ -585,12 +693,14 @@ count_piece(struct tri_job *j)
 struct plan_run {
     struct tri_job *j;
     const int32_t *tab;
+    uint32_t rsqrt_n;
     struct setup_tri root;       /* the input triangle's setup (coverage, z plane) */
     struct setup_vertex rsv[3];
     struct setup_plane npl[3];   /* its normal planes (Q1.14 -> Q2.30), once needed */
     int have_npl;
     struct setup_cfg cfg;        /* pieces: no culling (their facing is the root's) */
     int redge[3];                /* input edge i -> the root setup's edge index */
+    int clip_root;               /* per-pixel runs clipped to the input triangle (PIECE_WIDE) */
     int npool;
 };
 
@@ -710,6 +820,43 @@ static uint8_t plan_rgb[3 * SHADE_SPAN_MAX];
 #define PLAN_SLERP_MIN 48
 #endif
 
+/* The input triangle's coverage test of pixel (x, y) (its edge functions, top-left bias). */
+static int
+root_covers(const struct setup_tri *rt, int x, int y)
+{
+    int k;
+
+    for (k = 0; k < 3; k++) {
+        if (rt->c[k] + (int64_t)rt->a[k] * (x - rt->bx0) + (int64_t)rt->b[k] * (y - rt->by0) +
+                rt->bias[k] < 0) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* A widened piece's run, clipped to the input triangle: the widening (1/8 px) and the grown
+ * bbox leave at most a pixel outside at each end. Returns 0 when nothing is left. */
+static int
+clip_run_to_root(const struct setup_tri *rt, int y, int *x, int *w)
+{
+    int x0 = *x;
+    int x1 = *x + *w;
+
+    if (y < rt->by0 || y >= rt->by1) {
+        return 0;
+    }
+    while (x0 < x1 && !root_covers(rt, x0, y)) {
+        x0++;
+    }
+    while (x1 > x0 && !root_covers(rt, x1 - 1, y)) {
+        x1--;
+    }
+    *x = x0;
+    *w = x1 - x0;
+    return *w > 0;
+}
+
 /* One run of w pixels at (x, y) per pixel (phong or slerp, both within 1 level of the
  * reference): normals from the root's planes, z from the root's plane (so PIXELS depths are the
  * input triangle's, bit for bit). */
@@ -719,6 +866,9 @@ shade_run(struct plan_run *r, int y, int x, int w)
     struct shade_span_in s;
     int c;
 
+    if (r->clip_root && !clip_run_to_root(&r->root, y, &x, &w)) {
+        return 0;
+    }
     s.w = w;
     for (c = 0; c < 3; c++) {
         s.n0[c] = setup_plane_at(&r->npl[c], x - r->root.bx0, y - r->root.by0);
@@ -818,9 +968,40 @@ on_root_edges(const struct plan_run *r, struct setup_tri *t, const struct setup_
     t->by1 = t->by1 + 1 < rt->by1 ? t->by1 + 1 : rt->by1;
 }
 
-/* One piece: a TRI with the vertices' Q9.6 colours, or per pixel. */
+/*
+ * A sub-triangle drawn per pixel instead of split (PIECE_WIDE) leaves whole the edges that fail
+ * their test, while the neighbour across each of them splits it: the neighbour's split points,
+ * rounded to 1/16 px, lie within 1/32 px per axis (sqrt 2 / 32 px) of the exact edge, and so do
+ * the edge's own rounded ends: the neighbour's polyline stays within sqrt 2 / 16 = 0.088 px of
+ * this side's line, and pixel centres between the two would belong to neither. Those sides
+ * (never an input edge: a piece's side on one takes the input edge's own function) are widened
+ * by (|a| + |b|) 3 / 32 >= 0.094 |grad E|, i.e. >= 0.094 px: such centres are drawn twice (both
+ * within the bound, at the input triangle's depths), none is left out; the widened piece is
+ * clipped to the input triangle (clip_root), so the outline stays the unsplit one.
+ */
+enum piece_kind { PIECE_PIXELS, PIECE_GOURAUD, PIECE_WIDE };
+
+static void
+widen_split_sides(struct setup_tri *t, const struct setup_vertex sv[3], unsigned split_mask)
+{
+    int k;
+
+    for (k = 0; k < 3; k++) {
+        int i = (int)(t->v[k] - sv);
+        int n = (int)(t->v[(k + 1) % 3] - sv);
+        int edge = (i + 1) % 3 == n ? i : n; /* v[edge] -> v[edge + 1] in plan_draw's order */
+        int32_t a = t->a[k] < 0 ? -t->a[k] : t->a[k];
+        int32_t b = t->b[k] < 0 ? -t->b[k] : t->b[k];
+
+        if (split_mask & (1u << edge)) {
+            t->c[k] += ((int64_t)a + b) * 3 / 32 + 1;
+        }
+    }
+}
+
+/* One piece: a TRI with the vertices' Q9.6 colours, or per pixel (widened: PIECE_WIDE). */
 static int
-piece(struct plan_run *r, const int v[3], int gouraud)
+piece(struct plan_run *r, const int v[3], enum piece_kind kind, unsigned split_mask)
 {
     struct setup_vertex sv[3];
     struct setup_tri t;
@@ -837,10 +1018,16 @@ piece(struct plan_run *r, const int v[3], int gouraud)
         return err < 0 ? err : 0;
     }
     if (t.swapped == r->root.swapped) {
-        on_root_edges(r, &t, sv, v);
+        on_root_edges(r, &t, sv, v); /* also grows the bbox by the pixel widening may need */
+        if (kind == PIECE_WIDE) {
+            widen_split_sides(&t, sv, split_mask);
+        }
     }
-    if (!gouraud) {
-        return per_pixel(r, &t);
+    if (kind != PIECE_GOURAUD) {
+        r->clip_root = kind == PIECE_WIDE;
+        err = per_pixel(r, &t);
+        r->clip_root = 0;
+        return err;
     }
     err = setup_emit_tri_q6(r->j->dev, &t, (const int16_t(*)[3])q6);
     if (err == 0) {
@@ -998,7 +1185,12 @@ plan_draw(struct tri_job *j)
             return few_pixels(r, px, n);
         }
     }
-    r->tab = plan_table_get(j->env.m, j->env.delta);
+    {
+        const struct plan_table *tb = plan_table_get(j->env.m, j->env.delta);
+
+        r->tab = tb->t;
+        r->rsqrt_n = tb->rsqrt_n;
+    }
     for (k = 0; k < 3; k++) {
         /* root setup edge k runs from rsv[a] to rsv[b]: input edge min(a, b) unless {0, 2} */
         int a = (int)(r->root.v[k] - r->rsv);
@@ -1038,15 +1230,11 @@ plan_draw(struct tri_job *j)
         int room = t.depth < PLAN_DEPTH_MAX && r->npool + 3 <= PLAN_POOL;
 
         for (k = 0; k < 3; k++) {
-            edge_info(pv3[k], pv3[(k + 1) % 3], &e[k]);
+            edge_info(pv3[k], pv3[(k + 1) % 3], &e[k], r->rsqrt_n);
         }
-        if (t.depth == 0 && (e[0].wide || e[1].wide || e[2].wide)) {
-            /* spread > 90 degrees (H11): the whole of it per pixel. (Pieces of such a triangle
-             * would need the angle's skew between unequal-length lerp normals in the bound.) */
-            j->st->method = SHADE_PHONG;
-            j->st->pieces = 1;
-            return per_pixel(r, &r->root);
-        }
+        /* A spread over 90 degrees (H11) has its wide edges split without a test (edge_pass)
+         * until the pieces' bound, skew included, holds; what stays small and wide, or costs
+         * more in pieces than per pixel, goes per pixel (cheaper_per_pixel). */
         if (t.depth == 0 && !tri_pass(r->tab, pv3, e) &&
             cheaper_per_pixel(r->tab, pv3, e, r->root.d)) {
             j->st->method = SHADE_PHONG;
@@ -1059,10 +1247,27 @@ plan_draw(struct tri_job *j)
             }
         }
         /* an edge that fails its own test is split, whatever the triangle: its neighbour across
-         * it decides the same */
-        for (k = 0; room && k < 3; k++) {
+         * it decides the same (or, drawn per pixel, overlaps it: PIECE_WIDE) */
+        for (k = 0; k < 3; k++) {
             if (e[k].longish && !edge_pass(r->tab, &e[k])) {
                 mask |= 1u << k;
+            }
+        }
+        if (t.depth > 0 && mask != 0 && !tri_pass(r->tab, pv3, e) &&
+            cheaper_per_pixel(r->tab, pv3, e, area2(pv3))) {
+            /* a highlight core or the kink: per pixel beats the pieces it would take */
+            err = piece(r, v, PIECE_WIDE, mask);
+            count_piece(j);
+            if (err != 0) {
+                return err;
+            }
+            continue;
+        }
+        if (!room) {
+            mask = 0;
+        }
+        for (k = 0; k < 3; k++) {
+            if (mask & (1u << k)) {
                 m[k] = midpoint(r, v[k], v[(k + 1) % 3]);
             }
         }
@@ -1083,7 +1288,7 @@ plan_draw(struct tri_job *j)
                     count_piece(j);
                 }
             } else {
-                err = piece(r, v, 1);
+                err = piece(r, v, PIECE_GOURAUD, 0);
             }
         } else if (room && e[0].longish && e[1].longish && e[2].longish) {
             /* every edge passes, the whole does not (a highlight inside): its centroid */
@@ -1099,7 +1304,7 @@ plan_draw(struct tri_job *j)
             j->st->pieces = 1;
             return per_pixel(r, &r->root);
         } else {
-            err = piece(r, v, 0);
+            err = piece(r, v, PIECE_PIXELS, 0);
             count_piece(j);
         }
         if (err != 0) {

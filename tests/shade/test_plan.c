@@ -30,6 +30,15 @@
  */
 #define PIECE_BOUND (0.5 + 1.0 / 128 + 0.4375 + 0.02)
 
+/*
+ * Pixels written twice inside one input triangle: a sub-triangle drawn per pixel instead of
+ * split widens its failing sides (plan.c, PIECE_WIDE: the neighbour's rounded split
+ * points would otherwise leave gaps), so the centres in those strips are drawn twice, both
+ * within PIECE_BOUND. Gaps and outline changes stay forbidden (cov_far, twice == 0). The share
+ * is bounded here by the strips' area: measured 0-8.8 % of the pixels on these tests.
+ */
+#define OVERDRAW_MAX 0.12
+
 static struct rtest R;
 
 struct scene {
@@ -206,11 +215,11 @@ test_random_bound(void)
             cpu += (long)s.ctx.last.cpu_pixels;
             px += r.drawn;
         }
-        TCHECK(worst <= PIECE_BOUND && overdraw * 2000 <= px && cov_far == 0,
+        TCHECK(worst <= PIECE_BOUND && overdraw <= OVERDRAW_MAX * px && cov_far == 0,
                "plan_random_bound n=%g: max err %.3f <= %.3f levels, pixels written twice by "
-               "pieces of one triangle %ld <= 0.05 %% of %ld, "
+               "pieces of one triangle %ld <= %.0f %% of %ld, "
                "coverage differences beyond 1/16 px %ld == 0 (%ld pieces, %.1f %% per pixel)",
-               ns[ni], worst, PIECE_BOUND, overdraw, px, cov_far, pieces,
+               ns[ni], worst, PIECE_BOUND, overdraw, 100 * OVERDRAW_MAX, px, cov_far, pieces,
                px ? 100.0 * (double)cpu / (double)px : 0.0);
     }
 }
@@ -264,12 +273,14 @@ check_mesh(const char *name, struct scene *s, const struct shade_vertex *v, cons
         }
         bad += d > 1.0 / 16;
     }
-    TCHECK(split > 0 && twice == 0 && inner * 2000 <= drawn && bad == 0 && worst <= PIECE_BOUND,
+    TCHECK(split > 0 && twice == 0 && inner <= OVERDRAW_MAX * drawn && bad == 0 &&
+               worst <= PIECE_BOUND,
            "plan_watertight %s: %d triangles, %ld subdivided (> 0), pixels of two triangles %ld "
-           "== 0, written twice inside one %ld <= 0.05 %% of %ld, "
+           "== 0, written twice inside one %ld <= %.0f %% of %ld, "
            "coverage differences beyond 1/16 px of the outline %ld == 0, max err %.3f <= %.3f, "
            "%ld px per pixel",
-           name, ntri, split, twice, inner, drawn, bad, worst, PIECE_BOUND, cpu);
+           name, ntri, split, twice, inner, 100 * OVERDRAW_MAX, drawn, bad, worst, PIECE_BOUND,
+           cpu);
 }
 
 /* A fan of 12 triangles around a centre whose normal is H: a curved cap with the highlight at
@@ -374,13 +385,14 @@ hard_case(const char *name, double n, const double (*nn)[3], int want_method, in
     measure(&s, v, draw_alone(&s, v), &r);
     TCHECK((want_method < 0 || s.ctx.last.method == want_method) &&
                (!want_split || s.ctx.last.pieces > 1) && r.err <= PIECE_BOUND &&
-               r.peak_loss <= max_loss && r.written == r.drawn,
+               r.peak_loss <= max_loss && r.written - r.drawn <= OVERDRAW_MAX * r.drawn &&
+               r.cov_far == 0,
            "plan_hard %s n=%g: method %s (want %s), %u pieces%s, max err %.3f <= %.3f, peak "
-           "loss %.2f <= %.2f, overdraw %ld",
+           "loss %.2f <= %.2f, overdraw %ld of %ld, coverage differences %ld == 0",
            name, n, shade_method_name(s.ctx.last.method),
            want_method < 0 ? "any" : shade_method_name((enum shade_method)want_method),
            s.ctx.last.pieces, want_split ? " (> 1)" : "", r.err, PIECE_BOUND, r.peak_loss,
-           max_loss, r.written - r.drawn);
+           max_loss, r.written - r.drawn, r.drawn, r.cov_far);
 }
 
 static void
@@ -425,12 +437,13 @@ test_hard_cases(void)
         hard_case("terminator", 10, (const double(*)[3])nn, SHADE_ADAPTIVE, 1, 1e9);
     }
     {
-        /* spread > 90 degrees (H11): per pixel as a whole, 160 and 120 degrees */
+        /* spread > 90 degrees (H11), 160 and 120 degrees: split until the pieces' bound (the
+         * lerp's skew included) holds, per pixel where that costs less */
         double nn[3][3] = {{1, 0, -0.2}, {-1, 0.1, -0.2}, {0, 1, -0.3}};
         double nw[3][3] = {{0.87, 0, -0.5}, {-0.87, 0, -0.5}, {0, 0.3, -1}};
 
-        hard_case("spread 160", 10, (const double(*)[3])nn, SHADE_PHONG, 0, 1e9);
-        hard_case("spread 120", 100, (const double(*)[3])nw, SHADE_PHONG, 0, 2);
+        hard_case("spread 160", 10, (const double(*)[3])nn, -1, 0, 1e9);
+        hard_case("spread 120", 100, (const double(*)[3])nw, -1, 0, 2);
     }
     for (k = 0; k < 2; k++) {
         double n = k ? 1000 : 100;
