@@ -607,18 +607,22 @@ pv_light(struct tri_job *j, struct pv *p, int have_unit, const int32_t *dns)
 }
 
 /*
- * A failing input triangle: is per pixel cheaper than subdividing it? Estimated rv32 costs
- * (make bench): a Gouraud piece ~PLAN_PIECE_COST instructions (setup, TRI, about one new
- * vertex), per pixel ~150 a pixel plus ~1500 a triangle. The pieces needed: psi^2 shrinks
- * with their area, so ~psi^2 / psi^2_ok pieces, psi^2_ok the largest bucket whose threshold
- * admits the triangle's R^2; pieces under ~18 px would go per pixel anyway.
+ * A failing (sub-)triangle: is per pixel cheaper than subdividing it? The pieces needed: psi^2
+ * shrinks with their area, so ~psi^2 / psi^2_ok pieces, psi^2_ok the largest bucket whose
+ * threshold admits the triangle's R^2 (pessimistic: R is the triangle's largest N.H, so most
+ * pieces need fewer); against per pixel at ~150 instructions a pixel plus ~1500 a triangle.
+ * PLAN_PIECE_COST and PLAN_PIECE_MIN are tuned on make bench for that pessimism (a piece costs
+ * ~3000-4000 instructions; 1800 and 18 px cost 0.3-2 % more over the scenes, 36 px 2-4 %).
  */
 #ifndef PLAN_FEW_PIXELS
 #define PLAN_FEW_PIXELS 4 /* triangles of <= 4 pixel centres: each pixel exactly */
 #endif
 #define PLAN_SMALL_BOX 9 /* bbox pixels counted one by one */
 #ifndef PLAN_PIECE_COST
-#define PLAN_PIECE_COST 1800
+#define PLAN_PIECE_COST 1000
+#endif
+#ifndef PLAN_PIECE_MIN
+#define PLAN_PIECE_MIN 12 /* px: pieces smaller on average than this: per pixel */
 #endif
 #ifndef PLAN_BIG_AREA
 #define PLAN_BIG_AREA 1000 /* px: from here the estimate (uniform pieces) is too pessimistic */
@@ -664,7 +668,7 @@ cheaper_per_pixel(const int32_t *tab, const struct pv *v[3], const struct pe e[3
         int sh = (b0 - b) / 4 + 1;
         int64_t pieces = (int64_t)1 << (sh < 30 ? sh : 30);
 
-        if (pieces * 18 > area) {
+        if (pieces * PLAN_PIECE_MIN > area) {
             return 1;
         }
         return pieces * PLAN_PIECE_COST > area * 150 + 1500;
