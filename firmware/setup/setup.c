@@ -7,7 +7,7 @@
  *   A = -16 dy, B = 16 dx             < 2^21: int32
  *   colour numerators  255 * 2^16 * 2  < 2^25: int32;  general/z numerators < 2^42: int64
  * No 64-bit division in setup_triangle/setup_emit_tri (setup_span_begin does six, once per
- * triangle, to seed its exact per-row stepping). D ~= d32 * 2^(k - 32) with d32 = D normalized to [2^31, 2^32) and
+ * triangle, to seed its exact per-row stepping: 32-bit ones when the numerators fit). D ~= d32 * 2^(k - 32) with d32 = D normalized to [2^31, 2^32) and
  * recip ~= 2^63 / d32 (recip32: one 32-bit divu and a Newton step), so
  *     N * 2^(4 + F) / D ~= (N * recip) >> (k + 27 - F)
  * for a result with F fraction bits (4: the subpixels per pixel). The relative error of recip is
@@ -310,84 +310,124 @@ setup_plane_orig(const struct setup_tri *t, const int32_t a_orig[3], struct setu
     }
 }
 
-/* floor(n / den) and the remainder in [0, den), den > 0 */
-static void
+/*
+ * floor(n / den) and the remainder in [0, den), den > 0. A numerator that fits int32 (every
+ * edge of a triangle under ~2^11 px, and every step) takes one 32-bit div and rem instead of
+ * the 64-bit library division (~100 instructions each on rv32); same quotient and remainder.
+ */
+static inline void
 floor_div(int64_t n, int32_t den, int64_t *q, int32_t *r)
 {
-    int64_t qq = n / den, rr = n % den;
+#ifndef SETUP_WIDE_ONLY
+    if (n == (int32_t)n) {
+        int32_t qq = (int32_t)n / den, rr = (int32_t)n % den;
 
-    if (rr < 0) {
-        rr += den;
-        qq--;
+        if (rr < 0) {
+            rr += den;
+            qq--;
+        }
+        *q = qq;
+        *r = rr;
+        return;
     }
-    *q = qq;
-    *r = (int32_t)rr;
+#endif
+    {
+        int64_t qq = n / den, rr = n % den;
+
+        if (rr < 0) {
+            rr += den;
+            qq--;
+        }
+        *q = qq;
+        *r = (int32_t)rr;
+    }
 }
 
 void
 setup_span_begin(struct setup_span_iter *it, const struct setup_tri *t)
 {
-    it->t = t;
-    it->y = t->by0;
-    for (int k = 0; k < 3; k++) {
-        int64_t e = t->c[k] + t->bias[k]; /* biased value at the centre of (bx0, by0) */
-        int32_t a = t->a[k], b = t->b[k];
+    int32_t h = t->by1 - t->by0;
+    int32_t j0 = 0, j1 = h; /* rows relative to by0 */
+    int64_t q;
+    int32_t r;
 
+    it->bx0 = t->bx0;
+    it->w = t->bx1 - t->bx0;
+    /* Horizontal edges (a = 0, b != 0: e + b j >= 0) limit the rows. */
+    for (int k = 0; k < 3 && h > 0; k++) {
+        int64_t e = t->c[k] + t->bias[k]; /* biased value at the centre of (bx0, by0) */
+        int32_t b = t->b[k];
+
+        if (t->a[k] != 0) {
+            continue;
+        }
+        if (b > 0) {
+            /* rows j >= ceil(-e / b) */
+            floor_div(b - 1 - e, b, &q, &r);
+            j0 = q > j0 ? (q < h ? (int32_t)q : h) : j0;
+        } else if (b < 0) {
+            /* rows j <= floor(e / -b) */
+            floor_div(e, -b, &q, &r);
+            j1 = q + 1 < j1 ? (q + 1 > 0 ? (int32_t)(q + 1) : 0) : j1;
+        } else if (e < 0) {
+            j1 = 0; /* degenerate: nothing (setup culls zero area) */
+        }
+    }
+    it->y = t->by0 + j0;
+    it->y1 = t->by0 + (j1 > j0 ? j1 : j0);
+    for (int k = 0; k < 3; k++) {
+        int32_t a = t->a[k], b = t->b[k];
+        int64_t e = t->c[k] + t->bias[k] + (int64_t)b * j0; /* biased, first row */
+        int64_t sq;
+
+        it->edge[k].upper = a < 0;
         if (a > 0) {
             /* covered for i >= ceil(-e / a) = floor((a - 1 - e) / a); stepping e by b */
-            it->edge[k].kind = 1;
             it->edge[k].den = a;
-            floor_div(a - 1 - e, a, &it->edge[k].q, &it->edge[k].r);
-            floor_div(-(int64_t)b, a, &it->edge[k].sq, &it->edge[k].sr);
+            floor_div(a - 1 - e, a, &q, &it->edge[k].r);
+            floor_div(-(int64_t)b, a, &sq, &it->edge[k].sr);
         } else if (a < 0) {
             /* covered for i <= floor(e / -a) */
-            it->edge[k].kind = -1;
             it->edge[k].den = -a;
-            floor_div(e, -a, &it->edge[k].q, &it->edge[k].r);
-            floor_div(b, -a, &it->edge[k].sq, &it->edge[k].sr);
+            floor_div(e, -a, &q, &it->edge[k].r);
+            floor_div(b, -a, &sq, &it->edge[k].sr);
         } else {
-            it->edge[k].kind = 0;
-            it->edge[k].q = e;
-            it->edge[k].sq = b;
+            /* applied to the rows above: a lower bound of 0 that never moves */
+            it->edge[k].den = 1;
+            it->edge[k].r = it->edge[k].sr = 0;
+            q = sq = 0;
         }
+        it->edge[k].q = (int32_t)q;
+        it->edge[k].sq = (int32_t)sq;
     }
 }
 
 bool
 setup_span_next(struct setup_span_iter *it, struct setup_span *s)
 {
-    const struct setup_tri *t = it->t;
-
-    while (it->y < t->by1) {
-        int64_t lo = 0, hi = t->bx1 - t->bx0; /* relative to bx0, half-open */
-        int ok = 1;
+    while (it->y < it->y1) {
+        int32_t lo = 0, hi = it->w; /* relative to bx0, half-open */
 
         for (int k = 0; k < 3; k++) {
             __typeof__(it->edge[0]) *e = &it->edge[k];
 
-            if (e->kind > 0) {
-                lo = e->q > lo ? e->q : lo;
-            } else if (e->kind < 0) {
+            if (e->upper) {
                 hi = e->q + 1 < hi ? e->q + 1 : hi;
-            } else if (e->q < 0) {
-                ok = 0;
+            } else {
+                lo = e->q > lo ? e->q : lo;
             }
             /* next row */
-            if (e->kind != 0) {
-                e->q += e->sq;
-                e->r += e->sr;
-                if (e->r >= e->den) {
-                    e->r -= e->den;
-                    e->q++;
-                }
-            } else {
-                e->q += e->sq;
+            e->q += e->sq;
+            e->r += e->sr;
+            if (e->r >= e->den) {
+                e->r -= e->den;
+                e->q++;
             }
         }
         s->y = (int16_t)it->y++;
-        if (ok && lo < hi) {
-            s->x0 = (int16_t)(t->bx0 + lo);
-            s->x1 = (int16_t)(t->bx0 + hi);
+        if (lo < hi) {
+            s->x0 = (int16_t)(it->bx0 + lo);
+            s->x1 = (int16_t)(it->bx0 + hi);
             return true;
         }
     }

@@ -133,20 +133,21 @@ setup_plane_at(const struct setup_plane *p, int i, int j)
 /*
  * Row-by-row coverage. Each call of setup_span_next() yields the next row (ascending y) that
  * has covered pixels, with the covered run [x0, x1) (non-empty, within the scissor). Rows with
- * no covered pixel are skipped. The iterator is exact (integer, no division per row).
+ * no covered pixel are skipped. The iterator is exact (integer, no division per row): a
+ * horizontal edge limits the rows once, in setup_span_begin(); every other edge bounds the run
+ * by an exact quotient q + r / den (px from bx0), stepped per row. |q| < 2^30 for any vertex in
+ * range (|c| < 2^33 and |a| >= 16, steps |b / a| <= 2^16 over <= 4096 rows), so int32.
  */
 struct setup_span {
     int16_t y, x0, x1;
 };
 
 struct setup_span_iter {
-    const struct setup_tri *t;
-    int32_t y;
-    /* per edge: the bound (as an exact quotient q + r/den, stepped by sq + sr/den per row) */
+    int32_t y, y1;  /* next row, end of the rows (half-open) */
+    int32_t bx0, w; /* the bbox's left column and width */
     struct {
-        int64_t q, sq;
-        int32_t r, sr, den;
-        int32_t kind;   /* 1: lower bound (a > 0), -1: upper bound (a < 0), 0: row test */
+        int32_t q, sq, r, sr, den;
+        int32_t upper; /* 0: covered for i >= q (a > 0); 1: for i <= q (a < 0) */
     } edge[3];
 };
 

@@ -1,6 +1,7 @@
 /*
  * tests/raster/setup_dump.c: prints a CRC-32C of every TRI command word and every setup plane
- * (normal-like wide attributes, the kept depth plane) that setup produces for 20000
+ * (normal-like wide attributes, the kept depth plane) and every span of the span iterator
+ * (setup_span_begin/next: its 32-bit divisions against the 64-bit ones) that setup produces for 20000
  * deterministic random triangles: small ones, slivers, huge ones, H3 range-limit vertices
  * (+-32767 subpixels), extreme colours and depths. Built twice, with setup's 32-bit fast paths
  * and with -DSETUP_WIDE_ONLY (the 64-bit reference paths); tests/raster/setup32.sh requires the
@@ -34,6 +35,7 @@ main(void)
     struct rtest r;
     uint32_t seed = 2024, crc = 0, words[RAST_TRI_WORDS + 12];
     int tris = 0, planes = 0;
+    long spans = 0;
 
     if (rtest_open(&r, W, H, 4096) != 0) {
         printf("FAIL open\n");
@@ -85,12 +87,25 @@ main(void)
             crc ^= rtest_crc(words, (size_t)n * 4) + (uint32_t)i;
             crc = crc * 0x9e3779b1u;
             planes++;
+            {
+                struct setup_span_iter it;
+                struct setup_span sp;
+
+                setup_span_begin(&it, &t);
+                while (setup_span_next(&it, &sp)) {
+                    words[0] = (uint32_t)sp.y << 16 | (uint16_t)sp.x0;
+                    words[1] = (uint32_t)sp.x1;
+                    crc ^= rtest_crc(words, 8) + (uint32_t)i;
+                    crc = crc * 0x9e3779b1u;
+                    spans++;
+                }
+            }
         }
     }
     if (rast_finish(&r.dev) != 0) {
         printf("FAIL device error\n");
         return 1;
     }
-    printf("setup %d tris %d planes crc %08x\n", tris, planes, (unsigned)crc);
+    printf("setup %d tris %d planes %ld spans crc %08x\n", tris, planes, spans, (unsigned)crc);
     return 0;
 }
