@@ -851,48 +851,126 @@ piece(struct plan_run *r, const int v[3], int gouraud)
 
 /*
  * The covered pixel centres of a triangle whose bbox has at most PLAN_SMALL_BOX pixels (setup's
- * own edge functions): their count, offsets in px[] (i + 8 j); -1 for a larger bbox.
+ * own edge functions, the rasterizer's rule): their count, offsets in px[] (i + 8 j, row-major);
+ * -1 for a larger bbox, and for the rare clipped triangle whose edge values or twice-area d do
+ * not fit few_pixels' 32-bit arithmetic (d >= 2^16; unclipped, a 9-px bbox has d < 2^13): it
+ * then takes the general path.
  */
+#define PLAN_FEW_D (1 << 16)
 static int
 small_cover(const struct setup_tri *t, uint8_t px[PLAN_SMALL_BOX])
 {
     int w = t->bx1 - t->bx0;
     int h = t->by1 - t->by0;
+    int32_t e0, e1, e2;
     int n = 0;
-    int i;
+    int x;
+    int y;
     int k;
 
-    if (w * h > PLAN_SMALL_BOX || w > 8) {
+    if (w * h > PLAN_SMALL_BOX || w > 8 || t->d >= PLAN_FEW_D) {
         return -1;
     }
-    for (i = 0; i < w * h; i++) {
-        int x = i % w;
-        int y = i / w;
+    for (k = 0; k < 3; k++) {
+        /* |c| < 2^29, |a|, |b| < 2^24: every value below at |x|, |y| <= 8 stays within int32 */
+        if (t->c[k] != (int32_t)t->c[k] || (uint32_t)(t->c[k] + (1 << 29)) >= (1u << 30) ||
+            (uint32_t)(t->a[k] + (1 << 24)) >= (1u << 25) ||
+            (uint32_t)(t->b[k] + (1 << 24)) >= (1u << 25)) {
+            return -1;
+        }
+    }
+    e0 = (int32_t)t->c[0] + t->bias[0];
+    e1 = (int32_t)t->c[1] + t->bias[1];
+    e2 = (int32_t)t->c[2] + t->bias[2];
+    for (y = 0; y < h; y++) {
+        int32_t f0 = e0;
+        int32_t f1 = e1;
+        int32_t f2 = e2;
 
-        for (k = 0; k < 3; k++) {
-            if (t->c[k] + (int64_t)t->a[k] * x + (int64_t)t->b[k] * y + t->bias[k] < 0) {
-                break;
+        for (x = 0; x < w; x++) {
+            if ((f0 | f1 | f2) >= 0) {
+                px[n++] = (uint8_t)(x + 8 * y);
             }
+            f0 += t->a[0];
+            f1 += t->a[1];
+            f2 += t->a[2];
         }
-        if (k == 3) {
-            px[n++] = (uint8_t)(x + 8 * y);
-        }
+        e0 += t->b[0];
+        e1 += t->b[1];
+        e2 += t->b[2];
     }
     return n;
 }
 
-/* A triangle of a few pixel centres: each pixel exactly (phong on its own normal); cheaper than
- * lighting three vertices, and within the per-pixel kernel's bound. */
+/*
+ * The lerp normal at a covered pixel centre (Q2.30, as the normal planes give it) from the
+ * barycentrics: edge k's value e[k] there (unbiased, in [0, d]) weighs the vertex opposite to
+ * it, nv[k], so N = sum e[k] nv[k] 2^16 / d, exact up to setup's reciprocal of d (relative error
+ * < 2^-29) and one floor. |sum| <= d max|n| < 2^31 (d < PLAN_FEW_D, Q1.14 components).
+ */
+static void
+few_normal(const struct setup_tri *t, const int32_t nv[3][3], const int32_t e[3], int32_t n[3])
+{
+    int c;
+
+    for (c = 0; c < 3; c++) {
+        int32_t sum = e[0] * nv[0][c] + e[1] * nv[1][c] + e[2] * nv[2][c];
+
+        n[c] = (int32_t)(((int64_t)sum * t->recip) >> (t->rshift - 12));
+    }
+}
+
+/*
+ * A triangle of a few pixel centres: each pixel exactly (phong on its own normal); cheaper than
+ * lighting three vertices, and within the per-pixel kernel's bound. No normal planes: each
+ * run's first normal (and the next pixel's, for the increment) from the barycentrics; pixels
+ * next to each other in a row are one run, one PIXELS command.
+ */
 static int
 few_pixels(struct plan_run *r, const uint8_t px[PLAN_SMALL_BOX], int n)
 {
+    const struct setup_tri *t = &r->root;
+    int32_t nv[3][3];
     int err = 0;
     int i;
+    int k;
 
-    need_planes(r);
-    r->j->t = &r->root;
-    for (i = 0; i < n && err == 0; i++) {
-        err = shade_run(r, r->root.by0 + (px[i] >> 3), r->root.bx0 + (px[i] & 7), 1);
+    for (k = 0; k < 3; k++) {
+        const q1_14_t *vn = r->j->v[t->v[(k + 2) % 3] - r->rsv].n;
+
+        nv[k][0] = vn[0];
+        nv[k][1] = vn[1];
+        nv[k][2] = vn[2];
+    }
+    r->j->t = t;
+    for (i = 0; i < n && err == 0;) {
+        struct shade_span_in s;
+        int x = px[i] & 7;
+        int y = px[i] >> 3;
+        int32_t e[3];
+        int w = 1;
+
+        s.dn[0] = s.dn[1] = s.dn[2] = 0;
+        while (i + w < n && px[i + w] == px[i] + w && (px[i] + w) >> 3 == y) {
+            w++;
+        }
+        for (k = 0; k < 3; k++) {
+            e[k] = (int32_t)t->c[k] + t->a[k] * x + t->b[k] * y;
+        }
+        few_normal(t, (const int32_t(*)[3])nv, e, s.n0);
+        if (w > 1) {
+            for (k = 0; k < 3; k++) {
+                e[k] += t->a[k];
+            }
+            few_normal(t, (const int32_t(*)[3])nv, e, s.dn);
+            for (k = 0; k < 3; k++) {
+                s.dn[k] -= s.n0[k];
+            }
+        }
+        s.w = w;
+        span_phong(&r->j->env, &s, plan_rgb);
+        err = tri_emit_span(r->j, t->by0 + y, t->bx0 + x, w, plan_rgb);
+        i += w;
     }
     return err;
 }
