@@ -732,51 +732,21 @@ shade_run(struct plan_run *r, int y, int x, int w)
     return tri_emit_span(r->j, y, x, w, plan_rgb);
 }
 
-/* Boxes up to this many pixels are scanned directly: cheaper than the span iterator's six
- * 64-bit divisions per triangle. */
-#define PLAN_SCAN_BOX 32
-
-/* Per pixel (phong) over the coverage of t (setup's edge functions, the rasterizer's rule). */
+/* Per pixel (phong, slerp on long runs) over the coverage of t (setup's span iterator: the
+ * rasterizer's rule; for small boxes too, since it has no 64-bit division left, measured cheaper
+ * than scanning the box). */
 static int
 per_pixel(struct plan_run *r, const struct setup_tri *t)
 {
-    int w = t->bx1 - t->bx0;
-    int h = t->by1 - t->by0;
+    struct setup_span_iter it;
+    struct setup_span sp;
     int err = 0;
-    int y;
 
     need_planes(r);
     r->j->t = &r->root;
-    if (w * h > PLAN_SCAN_BOX) {
-        struct setup_span_iter it;
-        struct setup_span sp;
-
-        setup_span_begin(&it, t);
-        while (err == 0 && setup_span_next(&it, &sp)) {
-            err = shade_run(r, sp.y, sp.x0, sp.x1 - sp.x0);
-        }
-        return err;
-    }
-    for (y = 0; y < h && err == 0; y++) {
-        int64_t e0 = t->c[0] + (int64_t)t->b[0] * y + t->bias[0];
-        int64_t e1 = t->c[1] + (int64_t)t->b[1] * y + t->bias[1];
-        int64_t e2 = t->c[2] + (int64_t)t->b[2] * y + t->bias[2];
-        int x0 = -1;
-        int x;
-
-        for (x = 0; x < w; x++) {
-            if ((e0 | e1 | e2) >= 0) {
-                x0 = x0 < 0 ? x : x0;
-            } else if (x0 >= 0) {
-                break;
-            }
-            e0 += t->a[0];
-            e1 += t->a[1];
-            e2 += t->a[2];
-        }
-        if (x0 >= 0) {
-            err = shade_run(r, t->by0 + y, t->bx0 + x0, x - x0);
-        }
+    setup_span_begin(&it, t);
+    while (err == 0 && setup_span_next(&it, &sp)) {
+        err = shade_run(r, sp.y, sp.x0, sp.x1 - sp.x0);
     }
     return err;
 }
