@@ -1046,6 +1046,7 @@ plan_draw(struct tri_job *j)
             return few_pixels(r, px, n);
         }
     }
+    tri_unit_normals(j);
     r->tab = plan_table_get(j->env.m, j->env.delta);
     for (k = 0; k < 3; k++) {
         /* root setup edge k runs from rsv[a] to rsv[b]: input edge min(a, b) unless {0, 2} */

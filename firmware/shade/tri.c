@@ -297,7 +297,6 @@ shade_triangle(struct shade_ctx *ctx, const struct shade_material *mat,
     struct tri_job j;
     enum shade_method m = ctx->method;
     int err;
-    int k;
 
     if ((unsigned)ctx->method >= SHADE_METHOD_COUNT || (unsigned)ctx->brdf >= SHADE_BRDF_COUNT ||
         mat == NULL || v == NULL) {
@@ -310,14 +309,8 @@ shade_triangle(struct shade_ctx *ctx, const struct shade_material *mat,
     j.cfg = cfg;
     j.st = &ctx->last;
     j.t = NULL;
-    for (k = 0; k < 3; k++) {
-        int32_t n[3] = {v[k].n[0], v[k].n[1], v[k].n[2]};
-
-        if (fx_normalize3(n, j.nu[k]) != 0) {
-            j.nu[k][0] = 0;
-            j.nu[k][1] = 0;
-            j.nu[k][2] = -Q30_ONE; /* a zero normal faces the viewer */
-        }
+    if (m != SHADE_ADAPTIVE) {
+        tri_unit_normals(&j); /* plan_draw calls it once past its few-pixel case */
     }
     err = m == SHADE_ADAPTIVE ? plan_draw(&j) : run_method(&j, m);
     ctx->last.exact_evals = j.env.exact_evals;

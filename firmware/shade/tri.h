@@ -8,6 +8,7 @@
 
 #include <stdint.h>
 
+#include "firmware/fixed/fxmath.h"
 #include "firmware/setup/setup.h"
 #include "firmware/shade/eval.h"
 #include "firmware/shade/shade.h"
@@ -16,7 +17,7 @@
 struct tri_job {
     struct shade_env env;
     const struct shade_vertex *v; /* the caller's vertices */
-    int32_t nu[3][3];             /* unit vertex normals, Q2.30 */
+    int32_t nu[3][3];             /* unit vertex normals, Q2.30 (tri_unit_normals) */
     struct rast_dev *dev;
     const struct setup_cfg *cfg;
     struct shade_tri_stats *st;
@@ -33,6 +34,25 @@ int tri_emit_rgb(struct tri_job *j, const int32_t xy[3][2], const uint32_t z[3],
  * (culled or clipped away), or a negative errno from setup. */
 int tri_setup_planes(struct tri_job *j, struct setup_vertex sv[3], struct setup_tri *t,
                      struct setup_plane pl[3], const uint8_t (*rgb)[3]);
+
+/* j->nu from the caller's normals (fx_normalize3; a zero normal faces the viewer). shade_triangle
+ * calls it before every method but adaptive, whose plan_draw calls it only once past the
+ * triangles of a few pixel centres (those need no unit vertex normal: ~750 instructions). */
+static inline void
+tri_unit_normals(struct tri_job *j)
+{
+    int k;
+
+    for (k = 0; k < 3; k++) {
+        int32_t n[3] = {j->v[k].n[0], j->v[k].n[1], j->v[k].n[2]};
+
+        if (fx_normalize3(n, j->nu[k]) != 0) {
+            j->nu[k][0] = 0;
+            j->nu[k][1] = 0;
+            j->nu[k][2] = -Q30_ONE; /* a zero normal faces the viewer */
+        }
+    }
+}
 
 /* Queue one PIXELS run of w pixels at (x0, y) and count it in the statistics. 0 or -errno. */
 int tri_emit_span(struct tri_job *j, int y, int x0, int w, const uint8_t *rgb);
