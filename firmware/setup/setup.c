@@ -402,38 +402,6 @@ setup_span_begin(struct setup_span_iter *it, const struct setup_tri *t)
     }
 }
 
-bool
-setup_span_next(struct setup_span_iter *it, struct setup_span *s)
-{
-    while (it->y < it->y1) {
-        int32_t lo = 0, hi = it->w; /* relative to bx0, half-open */
-
-        for (int k = 0; k < 3; k++) {
-            __typeof__(it->edge[0]) *e = &it->edge[k];
-
-            if (e->upper) {
-                hi = e->q + 1 < hi ? e->q + 1 : hi;
-            } else {
-                lo = e->q > lo ? e->q : lo;
-            }
-            /* next row */
-            e->q += e->sq;
-            e->r += e->sr;
-            if (e->r >= e->den) {
-                e->r -= e->den;
-                e->q++;
-            }
-        }
-        s->y = (int16_t)it->y++;
-        if (lo < hi) {
-            s->x0 = (int16_t)(it->bx0 + lo);
-            s->x1 = (int16_t)(it->bx0 + hi);
-            return true;
-        }
-    }
-    return false;
-}
-
 /*
  * The depth plane as the device gets it (Q24.7, half an LSB added so its truncation rounds).
  * setup_triangle() keeps it in t->z for setup_emit_pixels_tri(), the TRI writer computes it

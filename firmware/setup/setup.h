@@ -152,7 +152,39 @@ struct setup_span_iter {
 };
 
 void setup_span_begin(struct setup_span_iter *it, const struct setup_tri *t);
-bool setup_span_next(struct setup_span_iter *it, struct setup_span *s);
+
+/* Inline: a few instructions a row, called once per row by every per-pixel kernel. */
+static inline bool
+setup_span_next(struct setup_span_iter *it, struct setup_span *s)
+{
+    while (it->y < it->y1) {
+        int32_t lo = 0, hi = it->w; /* relative to bx0, half-open */
+
+        for (int k = 0; k < 3; k++) {
+            __typeof__(it->edge[0]) *e = &it->edge[k];
+
+            if (e->upper) {
+                hi = e->q + 1 < hi ? e->q + 1 : hi;
+            } else {
+                lo = e->q > lo ? e->q : lo;
+            }
+            /* next row */
+            e->q += e->sq;
+            e->r += e->sr;
+            if (e->r >= e->den) {
+                e->r -= e->den;
+                e->q++;
+            }
+        }
+        s->y = (int16_t)it->y++;
+        if (lo < hi) {
+            s->x0 = (int16_t)(it->bx0 + lo);
+            s->x1 = (int16_t)(it->bx0 + hi);
+            return true;
+        }
+    }
+    return false;
+}
 
 /*
  * Writes the TRI command for t (Gouraud colours and depth from t->v) into the driver's ring.
