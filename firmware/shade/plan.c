@@ -516,9 +516,10 @@ pv_light(struct tri_job *j, struct pv *p, int have_unit, const int32_t *dns)
  * admits the triangle's R^2; pieces under ~18 px would go per pixel anyway.
  */
 #ifndef PLAN_FEW_PIXELS
-#define PLAN_FEW_PIXELS 4 /* triangles of <= 4 pixel centres: each pixel exactly */
+#define PLAN_FEW_PIXELS 12 /* triangles of <= 12 pixel centres: each pixel exactly (was 4 when
+                            * few_pixels set up normal planes and lit vertices first) */
 #endif
-#define PLAN_SMALL_BOX 9 /* bbox pixels counted one by one */
+#define PLAN_SMALL_BOX 32 /* bbox pixels counted one by one (<= 32: offsets i + 8 j fit 8 bits) */
 #ifndef PLAN_PIECE_COST
 #define PLAN_PIECE_COST 1800
 #endif
@@ -625,8 +626,8 @@ need_planes(struct plan_run *r)
 static void
 place(struct plan_run *r, struct pv *p, uint64_t zlerp)
 {
-    int64_t ox = ((int64_t)to_q4(p->x) << 12) - p->x;
-    int64_t oy = ((int64_t)to_q4(p->y) << 12) - p->y;
+    int64_t ox = (int64_t)to_q4(p->x) * 4096 - p->x; /* not << 12: x < 0 is valid */
+    int64_t oy = (int64_t)to_q4(p->y) * 4096 - p->y;
     int64_t z = (int64_t)zlerp + ((r->root.z.dx * ox + r->root.z.dy * oy) >> 15);
     int32_t dns[3];
     int c;
@@ -822,9 +823,9 @@ piece(struct plan_run *r, const int v[3], int gouraud)
 /*
  * The covered pixel centres of a triangle whose bbox has at most PLAN_SMALL_BOX pixels (setup's
  * own edge functions, the rasterizer's rule): their count, offsets in px[] (i + 8 j, row-major);
- * -1 for a larger bbox, and for the rare clipped triangle whose edge values or twice-area d do
- * not fit few_pixels' 32-bit arithmetic (d >= 2^16; unclipped, a 9-px bbox has d < 2^13): it
- * then takes the general path.
+ * -1 for a larger bbox (or one wider than 8 px), and for the rare triangle whose edge values
+ * or twice-area d do not fit few_pixels' 32-bit arithmetic (d >= 2^16, 128 px^2: a clipped
+ * one, or a long sliver): it then takes the general path.
  */
 #define PLAN_FEW_D (1 << 16)
 static int
@@ -842,7 +843,7 @@ small_cover(const struct setup_tri *t, uint8_t px[PLAN_SMALL_BOX])
         return -1;
     }
     for (k = 0; k < 3; k++) {
-        /* |c| < 2^29, |a|, |b| < 2^24: every value below at |x|, |y| <= 8 stays within int32 */
+        /* |c| < 2^29, |a|, |b| < 2^24: every value below (x <= 7, y <= 31) stays within int32 */
         if (t->c[k] != (int32_t)t->c[k] || (uint32_t)(t->c[k] + (1 << 29)) >= (1u << 30) ||
             (uint32_t)(t->a[k] + (1 << 24)) >= (1u << 25) ||
             (uint32_t)(t->b[k] + (1 << 24)) >= (1u << 25)) {

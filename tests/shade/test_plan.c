@@ -6,7 +6,8 @@
  * twice by two pieces of one triangle (a centre within 1/32 px of its edge next to a rounded
  * split point) <= 0.05 %, every piece within the stated bound against the double reference, and
  * the plan's choices on the hard cases (terminator, spread > 90 degrees, highlight inside / at a
- * vertex / on an edge, a flat triangle).
+ * vertex / on an edge, a flat triangle), and the few-pixel path (each pixel exactly from the
+ * barycentrics: coverage exactly the rasterizer's, phong's accuracy).
  */
 #include <math.h>
 #include <stdio.h>
@@ -107,6 +108,7 @@ struct tri_result {
     long written;     /* pixel writes by the device */
     long drawn;       /* distinct pixels drawn */
     long cov_far;     /* coverage differences farther than 1/16 px from the outline */
+    long cov_diff;    /* coverage differences anywhere */
 };
 
 /* The frame of one drawn triangle against the reference (lerp of its Q1.14 normals). */
@@ -132,6 +134,7 @@ measure(const struct scene *s, const struct shade_vertex v[3], long written,
             double x = 16.0 * i + 8, y = 16.0 * j + 8, b1, b2, nn[3], ref[3];
 
             r->drawn += px != EMPTY;
+            r->cov_diff += in != (px != EMPTY);
             if (in != (px != EMPTY)) {
                 double d = fmin(edge_dist(&v[0], &v[1], i, j),
                                 fmin(edge_dist(&v[1], &v[2], i, j), edge_dist(&v[2], &v[0], i, j)));
@@ -449,6 +452,72 @@ test_hard_cases(void)
     }
 }
 
+/*
+ * Small triangles (0.6-5 px, normals spread up to 0.8 rad around H, some across the
+ * terminator, a few reaching past the frame's left edge): those of <= PLAN_FEW_PIXELS (12)
+ * pixel centres go each pixel exactly, their normals from the barycentrics; the coverage must be
+ * exactly the reference's (the rasterizer's rule, no outline tolerance), every pixel written
+ * once, and the error within phong's (0.56 level on spans) plus 0.05 of margin.
+ */
+#define FEW_BOUND 0.61
+static void
+test_few_pixels(void)
+{
+    static const double ns[] = {10, 100, 1000};
+    int ni;
+
+    for (ni = 0; ni < 3; ni++) {
+        double worst = 0, other = 0;
+        long cov = 0, overdraw = 0, px = 0;
+        int few = 0, drawn = 0;
+        int t;
+
+        for (t = 0; t < 400; t++) {
+            struct scene s;
+            struct shade_vertex v[3];
+            struct tri_result r;
+            double l[3] = {-0.3, -0.5, -1};
+            double size = urand(0.6, 5), spread = urand(0.05, 0.8);
+            double cx = urand(8, W - 8), cy = urand(8, H - 8);
+            double off = t % 3 == 0 ? urand(-0.8, 0.8) : 0; /* towards the terminator */
+            int k;
+
+            scene_init(&s, ns[ni], l);
+            for (k = 0; k < 3; k++) {
+                double nn[3] = {s.ref.h[0] + urand(-spread, spread) + off,
+                                s.ref.h[1] + urand(-spread, spread) - off, s.ref.h[2]};
+
+                v[k].x = (int32_t)llround((cx + urand(-size / 2, size / 2)) * 16);
+                v[k].y = (int32_t)llround((cy + urand(-size / 2, size / 2)) * 16);
+                v[k].z = (uint32_t)(tcheck_rand64() >> 40) << 8;
+                set_normal(&v[k], nn);
+            }
+            if (t % 40 == 0) {
+                v[0].x = (int32_t)llround(urand(-40, -1) * 16); /* clipped by the frame */
+                v[1].x = (int32_t)llround(urand(0, 2) * 16);
+            }
+            measure(&s, v, draw_alone(&s, v), &r);
+            if (r.drawn > 0 && s.ctx.last.method == SHADE_PHONG &&
+                s.ctx.last.cpu_pixels == (uint32_t)r.drawn && r.drawn <= 12) {
+                few++;
+                worst = fmax(worst, r.err);
+            } else {
+                other = fmax(other, r.err);
+            }
+            cov += r.cov_diff;
+            overdraw += r.written - r.drawn;
+            px += r.drawn;
+            drawn += r.drawn > 0;
+        }
+        TCHECK(worst <= FEW_BOUND && other <= PIECE_BOUND && cov == 0 && overdraw == 0 &&
+                   few * 10 >= drawn * 7,
+               "plan_few_pixels n=%g: max err %.3f <= %.2f levels each pixel exactly (the others "
+               "%.3f <= %.3f), coverage differences %ld == 0, overdraw %ld == 0 (%ld px; %d of "
+               "%d drawn triangles each pixel exactly, >= 70 %%)",
+               ns[ni], worst, FEW_BOUND, other, PIECE_BOUND, cov, overdraw, px, few, drawn);
+    }
+}
+
 int
 main(void)
 {
@@ -457,6 +526,7 @@ main(void)
         return tcheck_done();
     }
     test_random_bound();
+    test_few_pixels();
     test_fan(1000);
     test_fan(10);
     test_sphere(100);
