@@ -20,6 +20,7 @@
 #ifndef HAL_RAST_H
 #define HAL_RAST_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -83,12 +84,19 @@ void rast_set_scissor(struct rast_dev *dev, int x0, int y0, int x1, int y1);
  */
 int rast_reserve_slow(struct rast_dev *dev, uint32_t n, uint32_t **out) HAL_MUST_CHECK;
 
+/* rast_reserve()'s fast path alone: the n words at dev->ring[dev->tail] fit before the end and
+ * are free by the last RING_HEAD read (callers that keep the slow path out of line use it). */
+static inline bool
+rast_reserve_fits(const struct rast_dev *dev, uint32_t n)
+{
+    return n != 0 && n < dev->ring_words / 2 && dev->tail + n <= dev->ring_words &&
+           (dev->head + dev->ring_words - dev->tail - 1) % dev->ring_words >= n;
+}
+
 static inline HAL_MUST_CHECK int
 rast_reserve(struct rast_dev *dev, uint32_t n, uint32_t **out)
 {
-    /* Fast path: the words fit before the end and are free by the last RING_HEAD read. */
-    if (n != 0 && n < dev->ring_words / 2 && dev->tail + n <= dev->ring_words &&
-        (dev->head + dev->ring_words - dev->tail - 1) % dev->ring_words >= n) {
+    if (rast_reserve_fits(dev, n)) {
         *out = &dev->ring[dev->tail];
         return 0;
     }

@@ -523,15 +523,20 @@ setup_draw(struct rast_dev *dev, const struct setup_vertex v[3], const struct se
     return emit_tri(dev, &t, NULL);
 }
 
-/* The general PIXELS writer: any n, cut into chunks that fit half the ring. */
-static int __attribute__((noinline))
-emit_pixels_chunks(struct rast_dev *dev, const struct setup_tri *t, uint32_t zf, int y, int x0,
-                   int n, const uint8_t *rgb)
+/* The general PIXELS writer (setup.h: setup_emit_pixels_tri() inlines the one-command case). */
+int
+setup_emit_pixels_chunks(struct rast_dev *dev, const struct setup_tri *t, int y, int x0, int n,
+                         const uint8_t *rgb)
 {
+    uint32_t zf = t != NULL ? t->zflags : 0;
     uint32_t hdr = RAST_PIXELS_HDR_LEN(zf);
     uint32_t chunk_max = dev->ring_words / 2 - 1 - hdr;
     uint32_t zs = 0;
 
+    if (n < 0 || y < 0 || (uint32_t)y >= dev->fb.height || x0 < 0 ||
+        (uint32_t)x0 + (uint32_t)n > dev->fb.width) {
+        return -EINVAL;
+    }
     if (zf != 0) {
         /* the TRI's depth at (x0, y): the same wrapping plane arithmetic, so bit-identical */
         zs = (uint32_t)setup_plane_at(&t->z, x0 - t->bx0, y - t->by0);
@@ -560,42 +565,6 @@ emit_pixels_chunks(struct rast_dev *dev, const struct setup_tri *t, uint32_t zf,
         x0 += (int)c;
         n -= (int)c;
     }
-    return 0;
-}
-
-/*
- * The per-pixel kernels' runs are short (a few px on small triangles) and fit one command: that
- * case is straight-line code with few live registers (the chunk loop is emit_pixels_chunks);
- * the same words.
- */
-int
-setup_emit_pixels_tri(struct rast_dev *dev, const struct setup_tri *t, int y, int x0, int n,
-                      const uint8_t *rgb)
-{
-    uint32_t zf = t != NULL ? t->zflags : 0;
-    uint32_t hdr = RAST_PIXELS_HDR_LEN(zf);
-    uint32_t *w, *px;
-
-    if (n < 0 || y < 0 || (uint32_t)y >= dev->fb.height || x0 < 0 ||
-        (uint32_t)x0 + (uint32_t)n > dev->fb.width) {
-        return -EINVAL;
-    }
-    if (n == 0 || (uint32_t)n >= dev->ring_words / 2 - 1 - hdr ||
-        rast_reserve(dev, hdr + (uint32_t)n, &w) != 0) {
-        return emit_pixels_chunks(dev, t, zf, y, x0, n, rgb);
-    }
-    w[0] = RAST_CMD_HDR(RAST_OP_PIXELS, hdr + (uint32_t)n);
-    w[RAST_PIXELS_XY] = RAST_PACK16(x0, y);
-    w[RAST_PIXELS_COUNT] = (uint32_t)n | RAST_SPAN_FLAGS(zf);
-    if (zf != 0) {
-        w[RAST_PIXELS_ZS] = (uint32_t)setup_plane_at(&t->z, x0 - t->bx0, y - t->by0);
-        w[RAST_PIXELS_ZDX] = (uint32_t)t->z.dx;
-    }
-    px = w + hdr;
-    for (const uint8_t *end = rgb + 3 * n; rgb < end; rgb += 3) {
-        *px++ = (uint32_t)rgb[0] << 16 | (uint32_t)rgb[1] << 8 | rgb[2];
-    }
-    rast_commit(dev, hdr + (uint32_t)n);
     return 0;
 }
 

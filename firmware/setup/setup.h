@@ -38,6 +38,7 @@
 #include <stdint.h>
 
 #include "hal/bits.h"
+#include "hal/rast.h"
 
 struct rast_dev;
 
@@ -223,7 +224,39 @@ int setup_emit_pixels(struct rast_dev *dev, int y, int x0, int n,
  * bit for bit the depth (and the LESS test and z write) the TRI gives it. Use it for runs of
  * t's own coverage (setup_span_next). t == NULL: no z, as setup_emit_pixels().
  */
-int setup_emit_pixels_tri(struct rast_dev *dev, const struct setup_tri *t, int y, int x0, int n,
-                          const uint8_t *rgb) HAL_MUST_CHECK;
+int setup_emit_pixels_chunks(struct rast_dev *dev, const struct setup_tri *t, int y, int x0,
+                             int n, const uint8_t *rgb) HAL_MUST_CHECK;
+
+/* Inline: the per-pixel kernels write one short run a row, which fits one command and the
+ * ring's free space: straight-line code in the caller; anything else (long or invalid runs, a
+ * full ring) setup_emit_pixels_chunks(). The same words either way. */
+static inline HAL_MUST_CHECK int
+setup_emit_pixels_tri(struct rast_dev *dev, const struct setup_tri *t, int y, int x0, int n,
+                      const uint8_t *rgb)
+{
+    uint32_t zf = t != NULL ? t->zflags : 0;
+    uint32_t hdr = RAST_PIXELS_HDR_LEN(zf);
+    uint32_t len = hdr + (uint32_t)n;
+    uint32_t *w, *px;
+
+    if (n <= 0 || y < 0 || (uint32_t)y >= dev->fb.height || x0 < 0 ||
+        (uint32_t)x0 + (uint32_t)n > dev->fb.width || !rast_reserve_fits(dev, len)) {
+        return setup_emit_pixels_chunks(dev, t, y, x0, n, rgb);
+    }
+    w = &dev->ring[dev->tail];
+    w[0] = RAST_CMD_HDR(RAST_OP_PIXELS, len);
+    w[RAST_PIXELS_XY] = RAST_PACK16(x0, y);
+    w[RAST_PIXELS_COUNT] = (uint32_t)n | RAST_SPAN_FLAGS(zf);
+    if (zf != 0) {
+        w[RAST_PIXELS_ZS] = (uint32_t)setup_plane_at(&t->z, x0 - t->bx0, y - t->by0);
+        w[RAST_PIXELS_ZDX] = (uint32_t)t->z.dx;
+    }
+    px = w + hdr;
+    for (const uint8_t *end = rgb + 3 * n; rgb < end; rgb += 3) {
+        *px++ = (uint32_t)rgb[0] << 16 | (uint32_t)rgb[1] << 8 | rgb[2];
+    }
+    rast_commit(dev, len);
+    return 0;
+}
 
 #endif /* FIRMWARE_SETUP_SETUP_H */

@@ -54,18 +54,6 @@ tri_emit_rgb(struct tri_job *j, const int32_t xy[3][2], const uint32_t z[3],
     return err;
 }
 
-int
-tri_emit_span(struct tri_job *j, int y, int x0, int w, const uint8_t *rgb)
-{
-    int err = setup_emit_pixels_tri(j->dev, j->t, y, x0, w, rgb);
-
-    if (err == 0) {
-        j->st->spans++;
-        j->st->cpu_pixels += (uint32_t)w;
-    }
-    return err;
-}
-
 static void
 vertex_xyz(const struct tri_job *j, int32_t xy[3][2], uint32_t z[3])
 {
