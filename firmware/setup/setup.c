@@ -301,6 +301,19 @@ setup_plane(const struct setup_tri *t, int32_t a0, int32_t a1, int32_t a2, struc
 }
 
 void
+setup_planes3_orig(const struct setup_tri *t, const int32_t a0[3], const int32_t a1[3],
+                   const int32_t a2[3], struct setup_plane p[3])
+{
+    const int32_t *b1 = t->swapped ? a2 : a1, *b2 = t->swapped ? a1 : a2;
+    struct geom g;
+
+    geom_of(t, &g);
+    for (int c = 0; c < 3; c++) {
+        plane(&g, a0[c], b1[c], b2[c], 16, 0, &p[c]);
+    }
+}
+
+void
 setup_plane_orig(const struct setup_tri *t, const int32_t a_orig[3], struct setup_plane *p)
 {
     if (t->swapped) {

@@ -121,6 +121,12 @@ void setup_plane(const struct setup_tri *t, int32_t a0, int32_t a1, int32_t a2,
 /* Same, for attributes given in the caller's original vertex order (undoes the facing swap). */
 void setup_plane_orig(const struct setup_tri *t, const int32_t a_orig[3], struct setup_plane *p);
 
+/* Three planes at once (a vector attribute, e.g. a normal): p[c] through a0[c], a1[c], a2[c] of
+ * the caller's vertices 0, 1, 2 in original order; the same planes as three setup_plane_orig()
+ * calls, with the triangle's shared terms computed once. */
+void setup_planes3_orig(const struct setup_tri *t, const int32_t a0[3], const int32_t a1[3],
+                        const int32_t a2[3], struct setup_plane p[3]);
+
 /*
  * The plane value at the centre of pixel (bx0 + i, by0 + j): offsets from the bbox origin of
  * the setup_tri the plane came from (wrapping arithmetic, any i, j).

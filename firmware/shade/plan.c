@@ -609,11 +609,14 @@ need_planes(struct plan_run *r)
     int c;
 
     if (!r->have_npl) {
-        for (c = 0; c < 3; c++) {
-            int32_t a[3] = {r->j->v[0].n[c], r->j->v[1].n[c], r->j->v[2].n[c]};
+        int32_t a[3][3];
 
-            setup_plane_orig(&r->root, a, &r->npl[c]);
+        for (c = 0; c < 3; c++) {
+            a[0][c] = r->j->v[0].n[c];
+            a[1][c] = r->j->v[1].n[c];
+            a[2][c] = r->j->v[2].n[c];
         }
+        setup_planes3_orig(&r->root, a[0], a[1], a[2], r->npl);
         r->have_npl = 1;
     }
 }

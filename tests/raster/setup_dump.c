@@ -1,11 +1,12 @@
 /*
- * tests/raster/setup_dump.c: prints a CRC-32C of every TRI command word and every setup plane
- * (normal-like wide attributes, the kept depth plane) and every span of the span iterator
- * (setup_span_begin/next: its 32-bit divisions against the 64-bit ones) that setup produces for 20000
- * deterministic random triangles: small ones, slivers, huge ones, H3 range-limit vertices
- * (+-32767 subpixels), extreme colours and depths. Built twice, with setup's 32-bit fast paths
- * and with -DSETUP_WIDE_ONLY (the 64-bit reference paths); tests/raster/setup32.sh requires the
- * two outputs to be equal, i.e. the fast paths bit-identical to the 64-bit ones.
+ * tests/raster/setup_dump.c: prints a CRC-32C of every TRI command word, every setup plane
+ * (normal-like wide attributes, the kept depth plane; setup_planes3_orig must give the same
+ * planes, else it prints FAIL and exits 1) and every span of the span iterator (its 32-bit
+ * divisions against the 64-bit ones) that setup produces for 20000 deterministic random
+ * triangles: small ones, slivers, huge ones, H3 range-limit vertices (+-32767 subpixels),
+ * extreme colours and depths. Built twice, with setup's 32-bit fast paths and with
+ * -DSETUP_WIDE_ONLY (the 64-bit reference paths); tests/raster/setup32.sh requires the two
+ * outputs to be equal, i.e. the fast paths bit-identical to the 64-bit ones.
  */
 #include <stdio.h>
 
@@ -67,7 +68,8 @@ main(void)
             tris++;
         }
         if (setup_triangle(&t, v, &r.cfg) == 0 && t.bx0 < t.bx1 && t.by0 < t.by1) {
-            struct setup_plane p;
+            struct setup_plane p, p3[3];
+            int32_t av[3][3]; /* [vertex][component] */
             int n = 0;
 
             for (int c = 0; c < 3; c++) {
@@ -80,6 +82,18 @@ main(void)
                 words[n++] = (uint32_t)p.at0;
                 words[n++] = (uint32_t)p.dx;
                 words[n++] = (uint32_t)p.dy;
+                av[0][c] = a[0];
+                av[1][c] = a[1];
+                av[2][c] = a[2];
+            }
+            /* the three-plane form must give the same planes */
+            setup_planes3_orig(&t, av[0], av[1], av[2], p3);
+            for (int c = 0; c < 3; c++) {
+                if ((uint32_t)p3[c].at0 != words[3 * c] || (uint32_t)p3[c].dx != words[3 * c + 1] ||
+                    (uint32_t)p3[c].dy != words[3 * c + 2]) {
+                    printf("FAIL setup_planes3_orig differs from setup_plane_orig (triangle %d)\n", i);
+                    return 1;
+                }
             }
             words[n++] = (uint32_t)t.z.at0;
             words[n++] = (uint32_t)t.z.dx;
