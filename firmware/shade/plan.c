@@ -846,10 +846,9 @@ small_cover(const struct setup_tri *t, uint8_t px[PLAN_SMALL_BOX])
         return -1;
     }
     for (k = 0; k < 3; k++) {
-        /* |c| < 2^29, |a|, |b| < 2^24: every value below (x <= 7, y <= 31) stays within int32 */
-        if (t->c[k] != (int32_t)t->c[k] || (uint32_t)(t->c[k] + (1 << 29)) >= (1u << 30) ||
-            (uint32_t)(t->a[k] + (1 << 24)) >= (1u << 25) ||
-            (uint32_t)(t->b[k] + (1 << 24)) >= (1u << 25)) {
+        /* |c| < 2^29 and |a|, |b| = 16 |dy|, 16 |dx| < 2^20 (Q12.4 vertices): every value below
+         * (x <= 7, y <= 31) stays within int32 */
+        if ((uint64_t)(t->c[k] + (1 << 29)) >= (1u << 30)) {
             return -1;
         }
     }
