@@ -28,6 +28,8 @@
  * all pass but which fails as a whole (a highlight inside) gets its centroid (interior edges
  * only). Depth <= PLAN_DEPTH_MAX, explicit stack, static vertex pool; what cannot be split
  * further goes per pixel (phong) over its own coverage, normals from the triangle's planes.
+ * A triangle of <= PLAN_FEW_PIXELS pixel centres skips all of it: each pixel by phong, its
+ * normal from the barycentrics (few_pixels; no vertex normalization, lighting or planes).
  */
 #include "firmware/shade/tri.h"
 
