@@ -390,8 +390,12 @@ setup_span_begin(struct setup_span_iter *it, const struct setup_tri *t)
     it->y1 = t->by0 + (j1 > j0 ? j1 : j0);
     for (int k = 0; k < 3; k++) {
         int32_t a = t->a[k], b = t->b[k];
-        int64_t e = t->c[k] + t->bias[k] + (int64_t)b * j0; /* biased, first row */
+        int64_t e = t->c[k] + t->bias[k]; /* biased, first row */
         int64_t sq;
+
+        if (j0 != 0) {
+            e += (int64_t)b * j0;
+        }
 
         it->edge[k].upper = a < 0;
         if (a > 0) {
