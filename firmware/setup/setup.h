@@ -38,6 +38,7 @@
 #include <stdint.h>
 
 #include "hal/bits.h"
+#include "hal/rast.h"
 
 struct rast_dev;
 
@@ -120,6 +121,12 @@ void setup_plane(const struct setup_tri *t, int32_t a0, int32_t a1, int32_t a2,
 /* Same, for attributes given in the caller's original vertex order (undoes the facing swap). */
 void setup_plane_orig(const struct setup_tri *t, const int32_t a_orig[3], struct setup_plane *p);
 
+/* Three planes at once (a vector attribute, e.g. a normal): p[c] through a0[c], a1[c], a2[c] of
+ * the caller's vertices 0, 1, 2 in original order; the same planes as three setup_plane_orig()
+ * calls, with the triangle's shared terms computed once. */
+void setup_planes3_orig(const struct setup_tri *t, const int32_t a0[3], const int32_t a1[3],
+                        const int32_t a2[3], struct setup_plane p[3]);
+
 /*
  * The plane value at the centre of pixel (bx0 + i, by0 + j): offsets from the bbox origin of
  * the setup_tri the plane came from (wrapping arithmetic, any i, j).
@@ -133,25 +140,58 @@ setup_plane_at(const struct setup_plane *p, int i, int j)
 /*
  * Row-by-row coverage. Each call of setup_span_next() yields the next row (ascending y) that
  * has covered pixels, with the covered run [x0, x1) (non-empty, within the scissor). Rows with
- * no covered pixel are skipped. The iterator is exact (integer, no division per row).
+ * no covered pixel are skipped. The iterator is exact (integer, no division per row): a
+ * horizontal edge limits the rows once, in setup_span_begin(); every other edge bounds the run
+ * by an exact quotient q + r / den (px from bx0), stepped per row. |q| < 2^30 for any vertex in
+ * range (|c| < 2^33 and |a| >= 16, steps |b / a| <= 2^16 over <= 4096 rows), so int32.
  */
 struct setup_span {
     int16_t y, x0, x1;
 };
 
 struct setup_span_iter {
-    const struct setup_tri *t;
-    int32_t y;
-    /* per edge: the bound (as an exact quotient q + r/den, stepped by sq + sr/den per row) */
+    int32_t y, y1;  /* next row, end of the rows (half-open) */
+    int32_t bx0, w; /* the bbox's left column and width */
     struct {
-        int64_t q, sq;
-        int32_t r, sr, den;
-        int32_t kind;   /* 1: lower bound (a > 0), -1: upper bound (a < 0), 0: row test */
+        int32_t q, sq, r, sr, den;
+        int32_t upper; /* 0: covered for i >= q (a > 0); 1: for i <= q (a < 0) */
     } edge[3];
 };
 
 void setup_span_begin(struct setup_span_iter *it, const struct setup_tri *t);
-bool setup_span_next(struct setup_span_iter *it, struct setup_span *s);
+
+/* Inline: a few instructions a row, called once per row by every per-pixel kernel. */
+static inline bool
+setup_span_next(struct setup_span_iter *it, struct setup_span *s)
+{
+    while (it->y < it->y1) {
+        int32_t lo = 0, hi = it->w; /* relative to bx0, half-open */
+
+        for (int k = 0; k < 3; k++) {
+            __typeof__(it->edge[0]) *e = &it->edge[k];
+
+            if (e->upper) {
+                hi = e->q + 1 < hi ? e->q + 1 : hi;
+            } else {
+                lo = e->q > lo ? e->q : lo;
+            }
+            /* next row */
+            e->q += e->sq;
+            e->r += e->sr;
+            if (e->r >= e->den) {
+                e->r -= e->den;
+                e->q++;
+            }
+        }
+        s->y = (int16_t)it->y++;
+        if (lo < hi) {
+            s->x0 = (int16_t)(it->bx0 + lo);
+            s->x1 = (int16_t)(it->bx0 + hi);
+            return true;
+        }
+    }
+    return false;
+}
 
 /*
  * Writes the TRI command for t (Gouraud colours and depth from t->v) into the driver's ring.
@@ -190,7 +230,39 @@ int setup_emit_pixels(struct rast_dev *dev, int y, int x0, int n,
  * bit for bit the depth (and the LESS test and z write) the TRI gives it. Use it for runs of
  * t's own coverage (setup_span_next). t == NULL: no z, as setup_emit_pixels().
  */
-int setup_emit_pixels_tri(struct rast_dev *dev, const struct setup_tri *t, int y, int x0, int n,
-                          const uint8_t *rgb) HAL_MUST_CHECK;
+int setup_emit_pixels_chunks(struct rast_dev *dev, const struct setup_tri *t, int y, int x0,
+                             int n, const uint8_t *rgb) HAL_MUST_CHECK;
+
+/* Inline: the per-pixel kernels write one short run a row, which fits one command and the
+ * ring's free space: straight-line code in the caller; anything else (long or invalid runs, a
+ * full ring) setup_emit_pixels_chunks(). The same words either way. */
+static inline HAL_MUST_CHECK int
+setup_emit_pixels_tri(struct rast_dev *dev, const struct setup_tri *t, int y, int x0, int n,
+                      const uint8_t *rgb)
+{
+    uint32_t zf = t != NULL ? t->zflags : 0;
+    uint32_t hdr = RAST_PIXELS_HDR_LEN(zf);
+    uint32_t len = hdr + (uint32_t)n;
+    uint32_t *w, *px;
+
+    if (n <= 0 || y < 0 || (uint32_t)y >= dev->fb.height || x0 < 0 ||
+        (uint32_t)x0 + (uint32_t)n > dev->fb.width || !rast_reserve_fits(dev, len)) {
+        return setup_emit_pixels_chunks(dev, t, y, x0, n, rgb);
+    }
+    w = &dev->ring[dev->tail];
+    w[0] = RAST_CMD_HDR(RAST_OP_PIXELS, len);
+    w[RAST_PIXELS_XY] = RAST_PACK16(x0, y);
+    w[RAST_PIXELS_COUNT] = (uint32_t)n | RAST_SPAN_FLAGS(zf);
+    if (zf != 0) {
+        w[RAST_PIXELS_ZS] = (uint32_t)setup_plane_at(&t->z, x0 - t->bx0, y - t->by0);
+        w[RAST_PIXELS_ZDX] = (uint32_t)t->z.dx;
+    }
+    px = w + hdr;
+    for (const uint8_t *end = rgb + 3 * n; rgb < end; rgb += 3) {
+        *px++ = (uint32_t)rgb[0] << 16 | (uint32_t)rgb[1] << 8 | rgb[2];
+    }
+    rast_commit(dev, len);
+    return 0;
+}
 
 #endif /* FIRMWARE_SETUP_SETUP_H */

@@ -33,6 +33,8 @@
  * A (sub-)triangle whose pieces would cost more than its pixels (cheaper_per_pixel: highlight
  * cores at high n, the kink, wide spreads) goes per pixel at once; below the input triangle it
  * widens the sides its neighbours split (PIECE_WIDE), so the rounded split points leave no gap.
+ * A triangle of <= PLAN_FEW_PIXELS pixel centres skips all of it: each pixel by phong, its
+ * normal from the barycentrics (few_pixels; no vertex normalization, lighting or planes).
  */
 #include "firmware/shade/tri.h"
 
@@ -615,9 +617,10 @@ pv_light(struct tri_job *j, struct pv *p, int have_unit, const int32_t *dns)
  * ~3000-4000 instructions; 1800 and 18 px cost 0.3-2 % more over the scenes, 36 px 2-4 %).
  */
 #ifndef PLAN_FEW_PIXELS
-#define PLAN_FEW_PIXELS 4 /* triangles of <= 4 pixel centres: each pixel exactly */
+#define PLAN_FEW_PIXELS 12 /* triangles of <= 12 pixel centres: each pixel exactly (was 4 when
+                            * few_pixels set up normal planes and lit vertices first) */
 #endif
-#define PLAN_SMALL_BOX 9 /* bbox pixels counted one by one */
+#define PLAN_SMALL_BOX 32 /* bbox pixels counted one by one (<= 32: offsets i + 8 j fit 8 bits) */
 #ifndef PLAN_PIECE_COST
 #define PLAN_PIECE_COST 1000
 #endif
@@ -722,11 +725,14 @@ need_planes(struct plan_run *r)
     int c;
 
     if (!r->have_npl) {
-        for (c = 0; c < 3; c++) {
-            int32_t a[3] = {r->j->v[0].n[c], r->j->v[1].n[c], r->j->v[2].n[c]};
+        int32_t a[3][3];
 
-            setup_plane_orig(&r->root, a, &r->npl[c]);
+        for (c = 0; c < 3; c++) {
+            a[0][c] = r->j->v[0].n[c];
+            a[1][c] = r->j->v[1].n[c];
+            a[2][c] = r->j->v[2].n[c];
         }
+        setup_planes3_orig(&r->root, a[0], a[1], a[2], r->npl);
         r->have_npl = 1;
     }
 }
@@ -739,8 +745,8 @@ need_planes(struct plan_run *r)
 static void
 place(struct plan_run *r, struct pv *p, uint64_t zlerp)
 {
-    int64_t ox = ((int64_t)to_q4(p->x) << 12) - p->x;
-    int64_t oy = ((int64_t)to_q4(p->y) << 12) - p->y;
+    int64_t ox = (int64_t)to_q4(p->x) * 4096 - p->x; /* not << 12: x < 0 is valid */
+    int64_t oy = (int64_t)to_q4(p->y) * 4096 - p->y;
     int64_t z = (int64_t)zlerp + ((r->root.z.dx * ox + r->root.z.dy * oy) >> 15);
     int32_t dns[3];
     int c;
@@ -886,51 +892,21 @@ shade_run(struct plan_run *r, int y, int x, int w)
     return tri_emit_span(r->j, y, x, w, plan_rgb);
 }
 
-/* Boxes up to this many pixels are scanned directly: cheaper than the span iterator's six
- * 64-bit divisions per triangle. */
-#define PLAN_SCAN_BOX 32
-
-/* Per pixel (phong) over the coverage of t (setup's edge functions, the rasterizer's rule). */
+/* Per pixel (phong, slerp on long runs) over the coverage of t (setup's span iterator: the
+ * rasterizer's rule; for small boxes too, since it has no 64-bit division left, measured cheaper
+ * than scanning the box). */
 static int
 per_pixel(struct plan_run *r, const struct setup_tri *t)
 {
-    int w = t->bx1 - t->bx0;
-    int h = t->by1 - t->by0;
+    struct setup_span_iter it;
+    struct setup_span sp;
     int err = 0;
-    int y;
 
     need_planes(r);
     r->j->t = &r->root;
-    if (w * h > PLAN_SCAN_BOX) {
-        struct setup_span_iter it;
-        struct setup_span sp;
-
-        setup_span_begin(&it, t);
-        while (err == 0 && setup_span_next(&it, &sp)) {
-            err = shade_run(r, sp.y, sp.x0, sp.x1 - sp.x0);
-        }
-        return err;
-    }
-    for (y = 0; y < h && err == 0; y++) {
-        int64_t e0 = t->c[0] + (int64_t)t->b[0] * y + t->bias[0];
-        int64_t e1 = t->c[1] + (int64_t)t->b[1] * y + t->bias[1];
-        int64_t e2 = t->c[2] + (int64_t)t->b[2] * y + t->bias[2];
-        int x0 = -1;
-        int x;
-
-        for (x = 0; x < w; x++) {
-            if ((e0 | e1 | e2) >= 0) {
-                x0 = x0 < 0 ? x : x0;
-            } else if (x0 >= 0) {
-                break;
-            }
-            e0 += t->a[0];
-            e1 += t->a[1];
-            e2 += t->a[2];
-        }
-        if (x0 >= 0) {
-            err = shade_run(r, t->by0 + y, t->bx0 + x0, x - x0);
-        }
+    setup_span_begin(&it, t);
+    while (err == 0 && setup_span_next(&it, &sp)) {
+        err = shade_run(r, sp.y, sp.x0, sp.x1 - sp.x0);
     }
     return err;
 }
@@ -1042,48 +1018,129 @@ piece(struct plan_run *r, const int v[3], enum piece_kind kind, unsigned split_m
 
 /*
  * The covered pixel centres of a triangle whose bbox has at most PLAN_SMALL_BOX pixels (setup's
- * own edge functions): their count, offsets in px[] (i + 8 j); -1 for a larger bbox.
+ * own edge functions, the rasterizer's rule): their count, offsets in px[] (i + 8 j, row-major);
+ * -1 for a larger bbox (or one wider than 8 px), and for the rare triangle whose edge values
+ * or twice-area d do not fit few_pixels' 32-bit arithmetic (d >= 2^16, 128 px^2: a clipped
+ * one, or a long sliver): it then takes the general path.
  */
+#define PLAN_FEW_D (1 << 16)
 static int
 small_cover(const struct setup_tri *t, uint8_t px[PLAN_SMALL_BOX])
 {
     int w = t->bx1 - t->bx0;
     int h = t->by1 - t->by0;
+    int32_t e0, e1, e2;
     int n = 0;
-    int i;
+    int x;
+    int y;
     int k;
 
-    if (w * h > PLAN_SMALL_BOX || w > 8) {
+    if (w * h > PLAN_SMALL_BOX || w > 8 || t->d >= PLAN_FEW_D) {
         return -1;
     }
-    for (i = 0; i < w * h; i++) {
-        int x = i % w;
-        int y = i / w;
+    for (k = 0; k < 3; k++) {
+        /* |c| < 2^29 and |a|, |b| = 16 |dy|, 16 |dx| < 2^20 (Q12.4 vertices): every value below
+         * (x <= 7, y <= 31) stays within int32 */
+        if ((uint64_t)(t->c[k] + (1 << 29)) >= (1u << 30)) {
+            return -1;
+        }
+    }
+    e0 = (int32_t)t->c[0] + t->bias[0];
+    e1 = (int32_t)t->c[1] + t->bias[1];
+    e2 = (int32_t)t->c[2] + t->bias[2];
+    for (y = 0; y < h; y++) {
+        int32_t f0 = e0;
+        int32_t f1 = e1;
+        int32_t f2 = e2;
 
-        for (k = 0; k < 3; k++) {
-            if (t->c[k] + (int64_t)t->a[k] * x + (int64_t)t->b[k] * y + t->bias[k] < 0) {
-                break;
+        for (x = 0; x < w; x++) {
+            if ((f0 | f1 | f2) >= 0) {
+                px[n++] = (uint8_t)(x + 8 * y);
             }
+            f0 += t->a[0];
+            f1 += t->a[1];
+            f2 += t->a[2];
         }
-        if (k == 3) {
-            px[n++] = (uint8_t)(x + 8 * y);
-        }
+        e0 += t->b[0];
+        e1 += t->b[1];
+        e2 += t->b[2];
     }
     return n;
 }
 
-/* A triangle of a few pixel centres: each pixel exactly (phong on its own normal); cheaper than
- * lighting three vertices, and within the per-pixel kernel's bound. */
+/*
+ * The lerp normal at a covered pixel centre (Q2.30, as the normal planes give it) from the
+ * barycentrics: edge k's value e[k] there (unbiased, in [0, d]) weighs the vertex opposite to
+ * it, nv[k], so N = sum e[k] nv[k] 2^16 / d, exact up to setup's reciprocal of d (relative error
+ * < 2^-29) and one floor. |sum| <= d max|n| < 2^31 (d < PLAN_FEW_D, Q1.14 components).
+ */
+static void
+few_normal(const struct setup_tri *t, const int32_t nv[3][3], const int32_t e[3], int32_t n[3])
+{
+    /* (sum recip) >> sh with sh = rshift - 12 = bits(d) + 15 in [16, 31] (d < 2^16): the two
+     * words of the product, shifted as 32-bit words */
+    unsigned sh = t->rshift - 12;
+    int c;
+
+    for (c = 0; c < 3; c++) {
+        int32_t sum = e[0] * nv[0][c] + e[1] * nv[1][c] + e[2] * nv[2][c];
+        int64_t p = (int64_t)sum * t->recip;
+
+        n[c] = (int32_t)((uint32_t)(p >> 32) << (32 - sh) | (uint32_t)p >> sh);
+    }
+}
+
+/*
+ * A triangle of a few pixel centres: each pixel exactly (phong on its own normal); cheaper than
+ * lighting three vertices, and within the per-pixel kernel's bound. No normal planes: each
+ * run's first normal (and the next pixel's, for the increment) from the barycentrics; pixels
+ * next to each other in a row are one run, one PIXELS command.
+ */
 static int
 few_pixels(struct plan_run *r, const uint8_t px[PLAN_SMALL_BOX], int n)
 {
+    const struct setup_tri *t = &r->root;
+    int32_t nv[3][3];
     int err = 0;
     int i;
+    int k;
 
-    need_planes(r);
-    r->j->t = &r->root;
-    for (i = 0; i < n && err == 0; i++) {
-        err = shade_run(r, r->root.by0 + (px[i] >> 3), r->root.bx0 + (px[i] & 7), 1);
+    for (k = 0; k < 3; k++) {
+        const q1_14_t *vn = r->j->v[t->v[(k + 2) % 3] - r->rsv].n;
+
+        nv[k][0] = vn[0];
+        nv[k][1] = vn[1];
+        nv[k][2] = vn[2];
+    }
+    r->j->t = t;
+    for (i = 0; i < n && err == 0;) {
+        struct shade_span_in s;
+        int x = px[i] & 7;
+        int y = px[i] >> 3;
+        int32_t e[3];
+        int w = 1;
+
+        s.dn[0] = s.dn[1] = s.dn[2] = 0;
+        while (i + w < n && px[i + w] == px[i] + w && (px[i] + w) >> 3 == y) {
+            w++;
+        }
+        for (k = 0; k < 3; k++) {
+            e[k] = (int32_t)t->c[k] + t->a[k] * x + t->b[k] * y;
+        }
+        few_normal(t, (const int32_t(*)[3])nv, e, s.n0);
+        if (w > 1) {
+            for (k = 0; k < 3; k++) {
+                e[k] += t->a[k];
+            }
+            few_normal(t, (const int32_t(*)[3])nv, e, s.dn);
+            for (k = 0; k < 3; k++) {
+                s.dn[k] -= s.n0[k];
+            }
+        }
+        s.w = w;
+        span_phong(&r->j->env, &s, plan_rgb);
+        err = tri_emit_span(r->j, t->by0 + y, t->bx0 + x, w, plan_rgb);
+        i += w;
     }
     return err;
 }
@@ -1189,6 +1246,7 @@ plan_draw(struct tri_job *j)
             return few_pixels(r, px, n);
         }
     }
+    tri_unit_normals(j);
     {
         const struct plan_table *tb = plan_table_get(j->env.m, j->env.delta);
 

@@ -54,18 +54,6 @@ tri_emit_rgb(struct tri_job *j, const int32_t xy[3][2], const uint32_t z[3],
     return err;
 }
 
-int
-tri_emit_span(struct tri_job *j, int y, int x0, int w, const uint8_t *rgb)
-{
-    int err = setup_emit_pixels_tri(j->dev, j->t, y, x0, w, rgb);
-
-    if (err == 0) {
-        j->st->spans++;
-        j->st->cpu_pixels += (uint32_t)w;
-    }
-    return err;
-}
-
 static void
 vertex_xyz(const struct tri_job *j, int32_t xy[3][2], uint32_t z[3])
 {
@@ -297,7 +285,6 @@ shade_triangle(struct shade_ctx *ctx, const struct shade_material *mat,
     struct tri_job j;
     enum shade_method m = ctx->method;
     int err;
-    int k;
 
     if ((unsigned)ctx->method >= SHADE_METHOD_COUNT || (unsigned)ctx->brdf >= SHADE_BRDF_COUNT ||
         mat == NULL || v == NULL) {
@@ -310,14 +297,8 @@ shade_triangle(struct shade_ctx *ctx, const struct shade_material *mat,
     j.cfg = cfg;
     j.st = &ctx->last;
     j.t = NULL;
-    for (k = 0; k < 3; k++) {
-        int32_t n[3] = {v[k].n[0], v[k].n[1], v[k].n[2]};
-
-        if (fx_normalize3(n, j.nu[k]) != 0) {
-            j.nu[k][0] = 0;
-            j.nu[k][1] = 0;
-            j.nu[k][2] = -Q30_ONE; /* a zero normal faces the viewer */
-        }
+    if (m != SHADE_ADAPTIVE) {
+        tri_unit_normals(&j); /* plan_draw calls it once past its few-pixel case */
     }
     err = m == SHADE_ADAPTIVE ? plan_draw(&j) : run_method(&j, m);
     ctx->last.exact_evals = j.env.exact_evals;
