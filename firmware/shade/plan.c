@@ -10,8 +10,9 @@
  * E(R) = sup over R' <= R of n R'^(n-2) max(1, n (1 - R'^2)) (the envelope of the specular
  * curvature, non-decreasing in R). Linear interpolation over a triangle whose longest edge spans
  * psi_max is off by at most |f''| r^2 / 2 with r <= psi_max / sqrt 3 the smallest enclosing
- * circle, i.e. |f''| psi_max^2 / 6. Since E is monotone, "bound <= delta_g" is "R^2 <= T(psi^2)":
- * a per-material table of thresholds over quarter octaves of psi^2 (plan_table), so a test is
+ * circle (tighter from all three sides: tri_pass), i.e. |f''| psi_max^2 / 6. Since E is
+ * monotone, "bound <= delta_g" is "R^2 <= T(psi^2)": a per-material table of thresholds over
+ * quarter octaves of psi^2 (plan_table), so a test is
  * a comparison (num <= T den for an edge's interior maximum R^2 = num / den), no log, no sqrt.
  * The kink of max(0, N.L) (vertex N.L of both signs) never passes. The lerp normal's direction
  * sweeps the arc at a non-uniform rate where its length changes (split points, short input
@@ -509,7 +510,10 @@ edge_below(const struct pe *e, int32_t t)
 static int
 edge_pass(const int32_t *tab, const struct pe *e)
 {
-    return !e->term && !e->wide && edge_below(e, plan_threshold(tab, e->psi2, PLAN_EDGE_SLACK));
+    /* along the edge alone linear interpolation is off by |f''| psi^2 / 8: the table's psi^2 / 6
+     * at 3/4 of psi^2 */
+    return !e->term && !e->wide &&
+           edge_below(e, plan_threshold(tab, e->psi2 - (e->psi2 >> 2), PLAN_EDGE_SLACK));
 }
 
 /* The whole (sub-)triangle meets the Gouraud bound. */
@@ -517,16 +521,25 @@ static int
 tri_pass(const int32_t *tab, const struct pv *v[3], const struct pe e[3])
 {
     uint64_t psi2 = e[0].psi2;
+    uint64_t quarter_sum = 0;
+    uint64_t equiv;
     int32_t t;
     int k;
 
     if (e[0].term || e[1].term || e[2].term || e[0].wide || e[1].wide || e[2].wide) {
         return 0;
     }
-    for (k = 1; k < 3; k++) {
+    for (k = 0; k < 3; k++) {
         psi2 = e[k].psi2 > psi2 ? e[k].psi2 : psi2;
+        quarter_sum += e[k].psi2 >> 2;
     }
-    t = plan_threshold(tab, psi2, 0);
+    /* The smallest enclosing circle of a triangle with squared sides A >= B >= C has r^2 <=
+     * max(A / 4, (2A + B + C) / 12) (A / 4 when obtuse; A / 3 only when equilateral), so
+     * |f''| r^2 / 2 is the table's |f''| psi^2 / 6 at psi^2 = max(3A / 4, (A + A + B + C) / 4):
+     * a grid's right triangles get a quarter more room than psi_max^2. */
+    equiv = (psi2 >> 2) + quarter_sum;
+    equiv = equiv > psi2 - (psi2 >> 2) ? equiv : psi2 - (psi2 >> 2);
+    t = plan_threshold(tab, equiv, 0);
     if (t >= Q30_ONE) {
         return 1;
     }

@@ -27,7 +27,8 @@ out=$(echo "$out" | tr -d '\r')
 echo "$out" | grep -qE '^FAULT mcause=5 mepc=0x800[0-9a-f]{5} mtval=0x0a200000$'
 check $? "the fault report names mcause, mepc and mtval"
 
-out=$(make --no-print-directory BOARD=nonsense 2>&1); rc=$?
+# MAKEFLAGS= : under `make -jN test` the nested make would add a jobserver warning line
+out=$(MAKEFLAGS= make --no-print-directory BOARD=nonsense 2>&1); rc=$?
 [ $rc -ne 0 ] && [ "$(echo "$out" | wc -l)" -eq 1 ] && echo "$out" | grep -q "Unknown BOARD 'nonsense'.*qemu-virt"
 check $? "make BOARD=nonsense: one line naming the known boards, non-zero exit"
 
