@@ -425,7 +425,30 @@ put_exact(const struct shade_env *env, const struct end *e, uint8_t *p)
 }
 
 /* Pixels p0 .. p0 + len - 1 of the arc from a (pixel p0) to b (pixel p0 + len). */
-static void
+/* The pixel loop: x_l = N.L and x_h = N.H by the recurrence. Inlined twice, once with the
+ * table BRDF as a constant (the bench's and the default: no per-pixel BRDF test, two registers
+ * fewer), once for the others. */
+static inline __attribute__((always_inline)) void
+piece_loop(const struct shade_tail *tail, enum shade_brdf brdf, int32_t xl, int32_t dl, int32_t xh,
+           int32_t dh, int32_t km, int shift, int e, int len, uint8_t *p)
+{
+    /* locals, so the byte stores cannot force reloads (they may alias anything) */
+    struct shade_tail t = *tail;
+    uint8_t *end = p + 3 * len;
+
+    t.brdf = brdf;
+    while (p != end) {
+        shade_tail_pixel(&t, xl, Q30_ONE - xh, p);
+        p += 3;
+        xl += dl >> e;
+        dl -= q_mulh(km, xl) >> shift;
+        xh += dh >> e;
+        dh -= q_mulh(km, xh) >> shift;
+    }
+}
+
+/* flatten: both copies of the pixel loop get shade_tail_pixel inlined */
+static __attribute__((flatten)) void
 piece(const struct shade_env *env, const struct shade_tail *tail, const struct end *a,
       const struct end *b, int64_t c2, int len, uint8_t *p)
 {
@@ -441,7 +464,6 @@ piece(const struct shade_env *env, const struct shade_tail *tail, const struct e
     int e = 0;
     int32_t dq[2];
     int v;
-    int j;
 
     if (len == 1) {
         put_exact(env, a, p);
@@ -498,10 +520,6 @@ piece(const struct shade_env *env, const struct shade_tail *tail, const struct e
         dq[v] = (int32_t)(t2 - t1) + (e > 0 ? 1 << (e - 1) : 0);
     }
     {
-        /* locals, so the byte stores cannot force reloads (they may alias anything) */
-        const struct shade_tail t = *tail;
-        int32_t xl = a->x[0];
-        int32_t dl = dq[0];
         int32_t xh = a->x[1];
         int32_t dh = dq[1];
 
@@ -513,14 +531,10 @@ piece(const struct shade_env *env, const struct shade_tail *tail, const struct e
             xh = -(Q30_ONE / 2);
             dh = e > 0 ? 1 << (e - 1) : 0;
         }
-
-        for (j = 0; j < len; j++) {
-            shade_tail_pixel(&t, xl, Q30_ONE - xh, p);
-            p += 3;
-            xl += dl >> e;
-            dl -= q_mulh(km, xl) >> shift;
-            xh += dh >> e;
-            dh -= q_mulh(km, xh) >> shift;
+        if (tail->brdf == SHADE_BRDF_TABLE) {
+            piece_loop(tail, SHADE_BRDF_TABLE, a->x[0], dq[0], xh, dh, km, shift, e, len, p);
+        } else {
+            piece_loop(tail, tail->brdf, a->x[0], dq[0], xh, dh, km, shift, e, len, p);
         }
     }
 }

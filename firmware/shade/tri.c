@@ -4,8 +4,8 @@
  * Owns the dispatch by method, the vertex lighting of the Gouraud family (TRI commands: the
  * rasterizer interpolates), and the span loop of the CPU methods: the rasterizer's own coverage
  * (setup_span_next), the normal planes of setup (Q1.14 normals -> Q2.30 planes), spans cut into
- * chunks of at most SHADE_CHUNK pixels whose first normal comes from the exact plane, a kernel
- * of span.h per chunk, and PIXELS commands.
+ * chunks of at most SHADE_CHUNK pixels (slerp: whole spans) whose first normal comes from the
+ * exact plane, a kernel of span.h per chunk, and PIXELS commands.
  */
 #include "firmware/shade/shade.h"
 
@@ -17,10 +17,13 @@
 #include "firmware/shade/tri.h"
 
 /* Chunk length of the CPU span loop: bounds the line buffer and the plane-increment drift
- * (<= 256 * 2^-30 per normal component). */
+ * (<= 256 * 2^-30 per normal component). slerp takes whole spans (<= SHADE_SPAN_MAX px; its
+ * normals n0 + j dn are the plane's at0 + dx i all the same, wrapping): a chunk would cost it a
+ * bound set-up, an exact first end and a cut piece (~4 instructions per pixel on the bench's
+ * 1248-px spans). */
 #define SHADE_CHUNK 256
 
-static uint8_t line_rgb[3 * SHADE_CHUNK];
+static uint8_t line_rgb[3 * SHADE_SPAN_MAX];
 
 static void
 to_setup_vertex(struct setup_vertex *sv, int32_t x, int32_t y, uint32_t z24, const uint8_t rgb[3])
@@ -164,9 +167,10 @@ tri_setup_planes(struct tri_job *j, struct setup_vertex sv[3], struct setup_tri 
     return 0;
 }
 
-/* The CPU span loop shared by gouraud-sw and the per-pixel kernels. */
-static int
-draw_spans(struct tri_job *j, enum shade_method m)
+/* The CPU span loop shared by gouraud-sw and the per-pixel kernels, in chunks of at most
+ * chunk px (a constant at each caller below, so each gets its own copy). */
+static inline __attribute__((always_inline)) int
+draw_spans_chunked(struct tri_job *j, enum shade_method m, int chunk)
 {
     struct setup_vertex sv[3];
     struct setup_tri t;
@@ -213,8 +217,8 @@ draw_spans(struct tri_job *j, enum shade_method m)
     while (setup_span_next(&it, &sp)) {
         int x;
 
-        for (x = sp.x0; x < sp.x1; x += SHADE_CHUNK) {
-            int w = sp.x1 - x < SHADE_CHUNK ? sp.x1 - x : SHADE_CHUNK;
+        for (x = sp.x0; x < sp.x1; x += chunk) {
+            int w = sp.x1 - x < chunk ? sp.x1 - x : chunk;
             int px = x - t.bx0;
             int py = sp.y - t.by0;
 
@@ -260,6 +264,19 @@ draw_spans(struct tri_job *j, enum shade_method m)
 }
 
 static int
+draw_spans(struct tri_job *j, enum shade_method m)
+{
+    return draw_spans_chunked(j, m, SHADE_CHUNK);
+}
+
+/* noinline: inlined, its copy would change shade_triangle's code for every other method */
+static __attribute__((noinline)) int
+draw_slerp_spans(struct tri_job *j)
+{
+    return draw_spans_chunked(j, SHADE_SLERP, SHADE_SPAN_MAX);
+}
+
+static int
 run_method(struct tri_job *j, enum shade_method m)
 {
     j->st->method = (uint8_t)m;
@@ -279,9 +296,10 @@ run_method(struct tri_job *j, enum shade_method m)
         }
         return err;
     }
+    case SHADE_SLERP:
+        return draw_slerp_spans(j);
     case SHADE_GOURAUD_SW:
     case SHADE_PHONG:
-    case SHADE_SLERP:
     case SHADE_SEGMENTS:
     case SHADE_BISECTION:
         return draw_spans(j, m);
