@@ -265,49 +265,54 @@ span_arc_piece(const struct arc_bound *b, int p0, int lmax, int32_t xh)
 }
 
 /* Slerp's piece length without the powers of two (span_arc_piece halves, so its pieces are
- * 1/2 to 1 of the longest that fits, and usually costs two tries): the bound grows like len^2
- * at a nearly constant f and slope, so one evaluation at the guess *g gives the length where
- * it would be met, len sqrt(rhs / lhs). Accepted when the guess fits; then the next piece's
- * guess is that length (measured on the bench's large: a margin of 15/16 or 13/16 costs more
- * in shorter pieces than it saves in retries). Else it is tried at the shorter length, at least
- * 1/16 shorter, down to 1 px. Every piece passes the same bound as span_arc_piece()'s; only the
- * lengths are no longer powers of two. lmax <= the series' range (DTAU_MAX_Q16) and <= 256. */
+ * 1/2 to 1 of the longest that fits, and usually costs two tries): one evaluation of the bound
+ * at the guess *g. It grows like len^2 at a nearly constant f and slope, so the length where it
+ * would be met is len sqrt(rhs / lhs). When the guess fits it is taken, and that length is the
+ * next piece's guess (measured on the bench's large: a margin of 15/16 or 13/16 costs more in
+ * shorter pieces than it saves). When it does not, the shorter length L' = floor(len sqrt(rhs /
+ * lhs)) is taken without another evaluation: f's maximum over [tau_a, tau_b] and the slope's
+ * bound at N.H <= xh + sg dth + dth^2/2 (dth the turn) bound those of any shorter piece from
+ * the same start, so the guess's deviation times slope scaled by (L' / len)^2 <= the budget is
+ * the bound for L' (the ratio is rounded down: rhs truncated, lhs rounded up, floor isqrt).
+ * lmax <= the series' range (DTAU_MAX_Q16) and <= 256. */
 static int
 slerp_piece_len(const struct arc_bound *b, int p0, int lmax, int32_t xh, int *g)
 {
     uint32_t sg = sin_gamma(xh);
     int len = *g < lmax ? *g : lmax;
+    uint64_t lhs;
+    uint64_t rhs;
+    uint32_t x;
 
     len = len < 1 ? 1 : len;
-    for (;;) {
-        uint64_t lhs;
-        uint64_t rhs;
-        int next = 2 * len;
-
-        piece_sides(b, p0, len, xh, sg, &lhs, &rhs);
-        if (rhs < 4 * lhs) {
-            /* q = rhs / lhs in Q8 from 22-bit parts (32-bit division), next = len sqrt(q)
-             * by Newton from above (2 len >= the root) */
-            int sh = 64 - q_clz64(lhs) - 22;
-            uint32_t l = (uint32_t)(sh > 0 ? lhs >> sh : lhs);
-            uint32_t r = (uint32_t)(sh > 0 ? rhs >> sh : rhs);
-            uint32_t nn = ((uint32_t)(len * len) * ((r << 8) / l)) >> 8;
-            uint32_t x = (uint32_t)next;
-            int it;
-
-            for (it = 0; it < 4 && x > 0; it++) {
-                x = (x + nn / x) >> 1;
-            }
-            next = (int)x;
-        }
-        if (lhs <= rhs || len == 1) {
-            *g = next < 1 ? 1 : next;
-            return len;
-        }
-        /* the bound grows faster than len^2 near a highlight: at least 1/16 shorter */
-        len = next < len - 1 - (len >> 4) ? next : len - 1 - (len >> 4);
-        len = len < 1 ? 1 : len;
+    piece_sides(b, p0, len, xh, sg, &lhs, &rhs);
+    if (rhs >= 4 * lhs) {
+        *g = 2 * len; /* fits with room to spare: twice as long next */
+        return len;
     }
+    {
+        /* q = rhs / lhs in Q8 from 22-bit parts (32-bit division; lhs rounded up, so q never
+         * exceeds the ratio), nn = len^2 q <= len^2 rhs / lhs, x = floor(sqrt(nn)) by Newton
+         * from above (x decreases to the floor root, then x^2 <= nn stops it) */
+        int sh = 64 - q_clz64(lhs) - 22;
+        uint32_t l = (uint32_t)(sh > 0 ? lhs >> sh : lhs) + 1u;
+        uint32_t r = (uint32_t)(sh > 0 ? rhs >> sh : rhs);
+        uint32_t nn = ((uint32_t)(len * len) * ((r << 8) / l)) >> 8;
+
+        x = (uint32_t)(lhs <= rhs ? 2 * len : len);
+        while (x * x > nn) {
+            x = (x + nn / x) >> 1;
+        }
+    }
+    if (lhs <= rhs || len == 1) {
+        *g = x < 1 ? 1 : (int)x;
+        return len;
+    }
+    /* x < len (q < 1); a 1-px piece is exact */
+    len = (int)x < len - 1 - (len >> 4) ? (int)x : len - 1 - (len >> 4);
+    len = len < 1 ? 1 : len;
+    *g = len;
+    return len;
 }
 
 /* The exact N.L, N.H at pixel j, and 1/|N| of the lerp normal there (r 2^-(32 - sh/2) =
@@ -318,50 +323,104 @@ struct end {
     int sh;
 };
 
-static void
-end_at(const struct shade_env *env, const struct shade_span_in *s, int j, struct end *e)
+/* The span's lerp normal N(j) = n0 + j dn without its components: N.L and N.H are affine and
+ * |N|^2 quadratic in j, exact in 64 bits (Q4.60; the span's normals do not wrap: the plane's
+ * values inside the triangle), so an end costs two multiply-adds and a Horner step instead of
+ * three components and three dot products. */
+struct line {
+    int64_t l0, l1; /* N.L = l0 + j l1 */
+    int64_t h0, h1; /* N.H = h0 + j h1 */
+    uint64_t q0, q1, q2; /* |N|^2 = q0 + j (q1 + j q2) */
+    int32_t vl, vh; /* -V's N.L, N.H (a zero lerp normal) */
+};
+
+static int64_t
+dot64(const int32_t *a, const int32_t *b)
 {
-    int32_t n[3];
-    uint64_t q = 0;
-    int c;
+    return (int64_t)a[0] * b[0] + (int64_t)a[1] * b[1] + (int64_t)a[2] * b[2];
+}
 
-    for (c = 0; c < 3; c++) {
-        n[c] = q_add_wrap(s->n0[c], (int32_t)((uint32_t)s->dn[c] * (uint32_t)j));
-        q += (uint64_t)((int64_t)n[c] * n[c]);
+static void
+line_init(const struct shade_env *env, const struct shade_span_in *s, struct line *ln)
+{
+    static const int32_t mv[3] = {0, 0, -Q30_ONE};
+
+    ln->l0 = dot64(s->n0, env->lt->l);
+    ln->l1 = dot64(s->dn, env->lt->l);
+    ln->h0 = dot64(s->n0, env->lt->h);
+    ln->h1 = dot64(s->dn, env->lt->h);
+    ln->q0 = (uint64_t)dot64(s->n0, s->n0);
+    ln->q1 = (uint64_t)dot64(s->n0, s->dn) << 1;
+    ln->q2 = (uint64_t)dot64(s->dn, s->dn);
+    ln->vl = q30_dot3(mv, env->lt->l);
+    ln->vh = q30_dot3(mv, env->lt->h);
+}
+
+/* v 2^-k as int32 for 0 <= k <= 31 (the caller knows it fits): no 64-bit shift call */
+static inline int32_t
+shr64_32(int64_t v, int k)
+{
+    uint32_t lo = (uint32_t)v;
+    uint32_t hi = (uint32_t)((uint64_t)v >> 32);
+
+    return (int32_t)((lo >> k) | ((hi << 1) << (31 - k)));
+}
+
+/* (d r) 2^-31 (d signed, r < 2^31): the full product, as (int64 d r) >> 31 */
+static inline int32_t
+mul_r31(int32_t d, uint32_t r)
+{
+    int64_t p = (int64_t)d * (int64_t)r;
+
+    return (int32_t)((uint32_t)(p >> 32) << 1 | (uint32_t)p >> 31);
+}
+
+static void
+end_at(const struct line *ln, int j, struct end *e)
+{
+    uint64_t ju = (uint32_t)j; /* j >= 0: unsigned products, the same bits as signed */
+    uint64_t q = ln->q0 + ju * (ln->q1 + ju * ln->q2);
+    uint32_t hi = (uint32_t)(q >> 32);
+    uint32_t lo = (uint32_t)q;
+    int sh = 0;
+
+    if (hi == 0) {
+        if (lo == 0) {
+            /* a zero lerp normal: -V, as span_unit_normal (only where every pixel is exact:
+             * the line through 0 has n0 x dn = 0, so r is never read) */
+            e->x[0] = ln->vl;
+            e->x[1] = ln->vh;
+            e->r = 0;
+            e->sh = 0;
+            return;
+        }
+        hi = lo;
+        lo = 0;
+        sh = 32;
     }
-    if (q == 0) {
-        /* a zero lerp normal: -V, as span_unit_normal (only where every pixel is exact:
-         * the line through 0 has n0 x dn = 0, so r is never read) */
-        static const int32_t mv[3] = {0, 0, -Q30_ONE};
+    {
+        /* 1/|n| from the 32-bit mantissa m = q 2^(sh-32) in [1, 4) (UQ2.30, sh even): the LUT
+         * rsqrt with one Newton step (2^-15), then one more in 32-bit mulhu arithmetic
+         * (~2^-29): a third of fx_normalize3's cost (2 Newton steps in 64 bits), each
+         * component within ~3 ulp */
+        int z = q_clz32(hi) & ~1;
+        uint32_t m = z ? hi << z | lo >> (32 - z) : hi;
+        uint32_t r = fx_rsqrt_lut[(m >> 24) - 64]; /* UQ1.31 */
+        int k;
 
-        e->x[0] = q30_dot3(mv, env->lt->l);
-        e->x[1] = q30_dot3(mv, env->lt->h);
-        e->r = 0;
-        e->sh = 0;
-    } else {
-        /* 1/|n| from the 32-bit mantissa m = q 2^(s-32) in [1, 4) (UQ2.30): the LUT rsqrt with
-         * one Newton step (2^-15), then one more in 32-bit mulhu arithmetic (~2^-29): a third
-         * of fx_normalize3's cost (2 Newton steps in 64 bits), each component within ~3 ulp */
-        int sh = q_clz64(q) & ~1;
-        uint32_t m = (uint32_t)((q << sh) >> 32);
-        int hs;
-        uint32_t r = fx_rsqrt32(m, &hs); /* hs = 0: m >= 2^30 */
-        uint32_t t = q_mulhu(m, q_mulhu(r, r));
-
-        r = q_mulhu(r, (3u << 28) - t) << 3;
+        r = q_mulhu(r, (3u << 28) - q_mulhu(m, q_mulhu(r, r))) << 3;
         r = r > 0x7fffffffu ? 0x7fffffffu : r;
+        r = q_mulhu(r, (3u << 28) - q_mulhu(m, q_mulhu(r, r))) << 3;
+        r = r > 0x7fffffffu ? 0x7fffffffu : r;
+        sh += z;
         e->r = r;
         e->sh = sh;
-        for (c = 0; c < 2; c++) {
-            /* N.V / |N| without the unit vector: |N.V| 2^(sh/2) < 2^62 (|N| 2^(sh/2) < 2^32,
-             * |V| = 2^30), so the dot is scaled up first (full precision at any |N|), then
-             * times r: x = dot r 2^-(62 - sh/2), Q2.30 */
-            const int32_t *v = c ? env->lt->h : env->lt->l;
-            int64_t dt = (int64_t)n[0] * v[0] + (int64_t)n[1] * v[1] + (int64_t)n[2] * v[2];
-
-            dt = (int64_t)((uint64_t)dt << (sh / 2)) >> 31;
-            e->x[c] = (int32_t)((dt * (int64_t)r) >> 31);
-        }
+        /* N.V / |N| without the unit vector: |N.V| 2^(sh/2) < 2^62 (|N| 2^(sh/2) < 2^32,
+         * |V| = 2^30), so the dot is scaled up first (full precision at any |N|), then
+         * times r: x = dot r 2^-(62 - sh/2), Q2.30 */
+        k = 31 - sh / 2;
+        e->x[0] = mul_r31(shr64_32((int64_t)((uint64_t)ln->l0 + ju * (uint64_t)ln->l1), k), r);
+        e->x[1] = mul_r31(shr64_32((int64_t)((uint64_t)ln->h0 + ju * (uint64_t)ln->h1), k), r);
     }
 }
 
@@ -566,6 +625,7 @@ span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
 {
     struct arc_bound bd;
     struct shade_tail tail;
+    struct line ln;
     struct end ends[2];
     int w = s->w;
     int p0 = 0;
@@ -596,7 +656,8 @@ span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
         lmax = lt < (uint32_t)lmax ? (lt < 1 ? 1 : (int)lt) : lmax;
     }
     shade_tail_load(&tail, env);
-    end_at(env, s, 0, &ends[0]);
+    line_init(env, s, &ln);
+    end_at(&ln, 0, &ends[0]);
     env->exact_evals++;
     while (p0 < w - 1) {
         int rem = w - 1 - p0;
@@ -604,7 +665,7 @@ span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
         /* the next piece: the longest the bound allows, from the last one's guess */
         len = bd.c == 0 ? (rem < lmax ? rem : lmax)
                         : slerp_piece_len(&bd, p0, rem < lmax ? rem : lmax, ends[cur].x[1], &guess);
-        end_at(env, s, p0 + len, &ends[cur ^ 1]);
+        end_at(&ln, p0 + len, &ends[cur ^ 1]);
         env->exact_evals++;
         piece(env, &tail, &ends[cur], &ends[cur ^ 1],
               len > 1 ? chord2_line(line_cache.mm, line_cache.sft, &ends[cur], &ends[cur ^ 1], len)
