@@ -49,7 +49,8 @@ static struct {
     struct arc_bound b; /* all but tau0 */
     int sft;
     uint32_t mq;
-    uint64_t mm; /* |n0 x dn|^2 2^-2sft: slerp's seeds (sin^2 psi) */
+    uint32_t mn; /* |n0 x dn|^2 = mn 2^(mz + 124), mn normalized (0: the line through 0): */
+    int mz;      /* slerp's seeds (sin^2 psi) */
     int valid;
 } line_cache;
 
@@ -134,7 +135,13 @@ span_arc_bound_init(const struct shade_env *env, const struct shade_span_in *s,
         line_cache.b = *b;
         line_cache.sft = sft;
         line_cache.mq = mq;
-        line_cache.mm = mm;
+        {
+            /* mm = |n0 x dn|^2 2^-2sft = mn 2^(32 - zm) */
+            int zm = mm ? q_clz64(mm) : 0;
+
+            line_cache.mn = (uint32_t)((mm << zm) >> 32);
+            line_cache.mz = 2 * sft - zm - 92;
+        }
         line_cache.valid = 1;
         if (b->c == 0 || b->c == 0xffffffffu) {
             return;
@@ -424,16 +431,22 @@ end_at(const struct line *ln, int j, struct end *e)
     }
 }
 
-/* 4 sin^2(psi/2) (Q4.60) between the ends a (pixel p) and b (pixel p + len) of one lerp line:
- * N_a x N_b = len (n0 x dn), so sin^2 psi = len^2 |n0 x dn|^2 / (|N_a|^2 |N_b|^2) from the
- * line's invariant mm (|n0 x dn|^2 = mm 2^2sft) and the ends' 1/|N|, no unit vectors; then
+/* 4 sin^2(psi/2) = c2 as a mantissa and exponent: c2 = m 2^ex, m in [2^31, 2^32) (m = 0: c2 = 0).
+ * Keeping it normalized spares the seeds a 64-bit value and its renormalization. */
+struct chord {
+    uint32_t m;
+    int ex;
+};
+
+/* c2 between the ends a (pixel p) and b (pixel p + len) of one lerp line: N_a x N_b = len
+ * (n0 x dn), so sin^2 psi = len^2 |n0 x dn|^2 / (|N_a|^2 |N_b|^2) from the line's invariant
+ * (|n0 x dn|^2 = mn 2^(mz + 124), mn normalized) and the ends' 1/|N|, no unit vectors; then
  * 2 (1 - cos psi) = s + s^2/4 + s^3/8 + 5 s^4/64 + 7 s^5/128 (s <= 0.118: the dropped terms
  * < 1e-6 relative). */
-static int64_t
-chord2_line(uint64_t mm, int sft, const struct end *a, const struct end *b, int len)
+static struct chord
+chord2_line(uint32_t mn, int mz, const struct end *a, const struct end *b, int len)
 {
-    int zm;
-    uint32_t mn;
+    struct chord c = {0, 0};
     uint32_t rq;
     uint64_t pr;
     int zp;
@@ -443,32 +456,36 @@ chord2_line(uint64_t mm, int sft, const struct end *a, const struct end *b, int 
     uint32_t s32;
     uint32_t s2;
     uint32_t f;
-    uint32_t cm;
-    int sc;
 
-    if (mm == 0 || a->r == 0 || b->r == 0) {
-        return 0;
+    if (mn == 0 || a->r == 0 || b->r == 0) {
+        return c;
     }
-    zm = q_clz64(mm);
-    mn = (uint32_t)((mm << zm) >> 32);    /* mm = mn 2^(32 - zm) */
     rq = q_mulhu(a->r, b->r) << 2;       /* ra rb = rq 2^30 (r < 2^31) */
     pr = (uint64_t)q_mulhu(mn, q_mulhu(rq, rq)) * (uint32_t)(len * len);
     zp = q_clz64(pr);
     sm = (uint32_t)((pr << zp) >> 32);
-    /* s = pr 2^(2 sft + sha + shb - zm - 92) = sm 2^ex */
-    ex = 2 * sft + a->sh + b->sh - zm - 92 + 32 - zp;
+    /* s = pr 2^(mz + sha + shb) = sm 2^ex */
+    ex = mz + a->sh + b->sh + 32 - zp;
     s32sh = -(ex + 32); /* s in UQ0.32 = sm >> s32sh */
     s32 = s32sh <= 0 ? 0xffffffffu : (s32sh >= 32 ? 0 : sm >> s32sh);
     s2 = q_mulhu(s32, s32);
     f = 0x80000000u + (((s32 >> 2) + (s2 >> 3) + q_mulhu(q_mulhu(s2, s32), 0x14000000u) +
                         q_mulhu(q_mulhu(s2, s2), 0x0e000000u)) >>
                        1); /* UQ1.31 */
-    cm = q_mulhu(sm, f); /* c2 = cm 2^(ex + 1) */
-    sc = ex + 1 + 60;
-    if (sc >= 0) {
-        return sc > 30 ? (int64_t)1 << 61 : (int64_t)((uint64_t)cm << sc);
+    c.m = q_mulhu(sm, f); /* c2 = m 2^(ex + 1), m in [2^30, 2^32) (sm, f >= 2^31) */
+    c.ex = ex + 1;
+    if (c.m < 0x80000000u) {
+        c.m <<= 1;
+        c.ex--;
     }
-    return sc <= -32 ? 0 : (int64_t)(cm >> -sc);
+    return c;
+}
+
+/* x 2^-k for any k >= 0 (floor, as the 64-bit shift would give) */
+static inline int32_t
+sra_sat(int32_t x, int k)
+{
+    return x >> (k < 31 ? k : 31);
 }
 
 /* One pixel from exact N.L, N.H (not through shade_tail_pixel: its only call must stay the
@@ -509,9 +526,10 @@ piece_loop(const struct shade_tail *tail, enum shade_brdf brdf, int32_t xl, int3
 /* flatten: both copies of the pixel loop get shade_tail_pixel inlined */
 static __attribute__((flatten)) void
 piece(const struct shade_env *env, const struct shade_tail *tail, const struct end *a,
-      const struct end *b, int64_t c2, int len, uint8_t *p)
+      const struct end *b, struct chord c2, int len, uint8_t *p)
 {
-    uint32_t cq;
+    uint32_t cq = 0;
+    uint32_t c31 = 0;
     uint32_t p1;
     uint32_t psi2;
     uint32_t w2;
@@ -528,10 +546,17 @@ piece(const struct shade_env *env, const struct shade_tail *tail, const struct e
         put_exact(env, a, p);
         return;
     }
-    /* c2 = |N_a - N_b|^2 = 4 sin^2(psi/2), Q4.60 (<= 0.125: psi <= 0.35); the series in UQ0.32 (their terms need no more): psi^2 = c2 (1 + c2/12 + c2^2/90),
-     * phi^2 = psi^2 / len^2, k = phi^2 (1 - phi^2/12), psi / sin psi = 1 + psi^2/6 +
-     * 7 psi^4/360 + 31 psi^6/15120, sin phi / phi = 1 - phi^2/6 + phi^4/120 */
-    cq = (uint32_t)((uint64_t)c2 >> 28);
+    if (c2.m != 0 && c2.ex > -64) {
+        /* c2 in UQ0.32 (the series) and 2^31 c2 (cos psi); c2 <= 0.125: ex <= -34 */
+        int sq = -(c2.ex + 32);
+
+        cq = sq < 32 ? c2.m >> sq : 0;
+        c31 = sq < 31 ? c2.m >> (sq + 1) : 0;
+    }
+    /* c2 = |N_a - N_b|^2 = 4 sin^2(psi/2) (<= 0.125: psi <= 0.35); the series in UQ0.32 (their
+     * terms need no more): psi^2 = c2 (1 + c2/12 + c2^2/90), phi^2 = psi^2 / len^2,
+     * k = phi^2 (1 - phi^2/12), psi / sin psi = 1 + psi^2/6 + 7 psi^4/360 + 31 psi^6/15120,
+     * sin phi / phi = 1 - phi^2/6 + phi^4/120 */
     p1 = 0x80000000u + ((q_mulhu(cq, 0x15555555u) + q_mulhu(q_mulhu(cq, cq), 0x02d82d83u)) >> 1);
     psi2 = q_mulhu(cq, p1) << 1;
     w2 = psi2 / (uint32_t)(len * len);
@@ -546,17 +571,15 @@ piece(const struct shade_env *env, const struct shade_tail *tail, const struct e
 
         rho = q_mulhu(a1, b1) << 1; /* rho len = (psi / sin psi)(sin phi / phi), UQ1.31 */
     }
-    if (c2 != 0) {
-        /* k at full relative precision: the normalized mantissa of c2 times the series
-         * factor times 1/len^2 (normalized): km in [2^28, 2^30.02), k = km 2^-ks */
-        int z = q_clz64((uint64_t)c2);
-        uint32_t cn = (uint32_t)(((uint64_t)c2 << z) >> 32); /* c2 = cn 2^-(28+z) */
+    if (c2.m != 0) {
+        /* k at full relative precision: c2's mantissa times the series factor times 1/len^2
+         * (normalized): km in [2^28, 2^30.02), k = km 2^-ks */
         uint32_t r2 = 0xffffffffu / (uint32_t)(len * len) + 1u;
         int zr = q_clz32(r2);
         uint32_t pk = q_mulhu(p1, 0xffffffffu - q_mulhu(w2, 0x15555555u)); /* UQ1.31 */
 
-        km = (int32_t)(q_mulhu(q_mulhu(cn, pk), r2 << zr) >> 1);
-        ks = 26 + z + zr;
+        km = (int32_t)(q_mulhu(q_mulhu(c2.m, pk), r2 << zr) >> 1);
+        ks = -2 - c2.ex + zr;
         /* e: D 2^(30+e) < 2^29 with |D| <= phi < 2^((30.02 - ks) / 2) */
         e = (ks - 32) / 2 - 1;
         e = e < 0 ? 0 : e;
@@ -568,15 +591,19 @@ piece(const struct shade_env *env, const struct shade_tail *tail, const struct e
     }
     for (v = 0; v < 2; v++) {
         int32_t xa = a->x[v];
-        /* x_b - x_a cos(psi), with 1 - cos psi = c2 / 2 (UQ0.32: c2 >> 29) */
-        int64_t bb = (int64_t)b->x[v] - xa +
-                     (((int64_t)xa * (int64_t)(uint32_t)((uint64_t)c2 >> 29)) >> 32);
-        int64_t t1 = km ? ((int64_t)xa * km) >> (ks + 1 - e) : 0;
-        int64_t t2 = ((((bb * rho) >> 31) * (int64_t)rl) >> (32 - e));
+        /* x_b - x_a cos(psi), with 1 - cos psi = c2 / 2 (2^31 c2 <= 2^28: a signed mulh);
+         * |bb| < 2^29 */
+        int32_t bb = b->x[v] - xa + q_mulh(xa, (int32_t)c31);
+        /* k x_a / 2 in D's units: (x_a km) 2^-(ks + 1 - e), ks + 1 - e >= 33 */
+        int32_t t1 = km ? sra_sat(q_mulh(xa, km), ks - 31 - e) : 0;
+        /* bb rho / len in D's units (e < 32; |bb rho| 2^-31 < 2^30) */
+        int32_t br = (int32_t)(((int64_t)bb * (int64_t)(uint64_t)rho) >> 31);
+        int64_t pl = (int64_t)br * (int64_t)(uint64_t)rl;
+        int32_t t2 = e > 0 ? shr64_32(pl, 32 - e) : (int32_t)(pl >> 32);
 
         /* + half an x ulp: x += D >> e then rounds to nearest instead of down (no bias that
          * grows with the piece length); the updates of D keep the offset */
-        dq[v] = (int32_t)(t2 - t1) + (e > 0 ? 1 << (e - 1) : 0);
+        dq[v] = t2 - t1 + (e > 0 ? 1 << (e - 1) : 0);
     }
     {
         int32_t xh = a->x[1];
@@ -617,7 +644,17 @@ span_slerp_arc(struct shade_env *env, const int32_t na[3], const int32_t nb[3], 
     ends[1].x[0] = q30_dot3(nb, env->lt->l);
     ends[1].x[1] = q30_dot3(nb, env->lt->h);
     shade_tail_load(&tail, env);
-    piece(env, &tail, &ends[0], &ends[1], c2, len, rgb);
+    {
+        struct chord ch = {0, 0};
+
+        if (c2 != 0) {
+            int z = q_clz64((uint64_t)c2);
+
+            ch.m = (uint32_t)(((uint64_t)c2 << z) >> 32); /* c2 = m 2^(32 - z - 60) */
+            ch.ex = -28 - z;
+        }
+        piece(env, &tail, &ends[0], &ends[1], ch, len, rgb);
+    }
 }
 
 void
@@ -668,8 +705,8 @@ span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
         end_at(&ln, p0 + len, &ends[cur ^ 1]);
         env->exact_evals++;
         piece(env, &tail, &ends[cur], &ends[cur ^ 1],
-              len > 1 ? chord2_line(line_cache.mm, line_cache.sft, &ends[cur], &ends[cur ^ 1], len)
-                      : 0,
+              len > 1 ? chord2_line(line_cache.mn, line_cache.mz, &ends[cur], &ends[cur ^ 1], len)
+                      : (struct chord){0, 0},
               len, rgb + 3 * p0);
         cur ^= 1;
         p0 += len;
