@@ -506,7 +506,7 @@ put_exact(const struct shade_env *env, const struct end *e, uint8_t *p)
  * fewer), once for the others. */
 static inline __attribute__((always_inline)) void
 piece_loop(const struct shade_tail *tail, enum shade_brdf brdf, int32_t xl, int32_t dl, int32_t xh,
-           int32_t dh, int32_t km, int shift, int e, int len, uint8_t *p)
+           int32_t dh, int32_t km, int e, int len, uint8_t *p)
 {
     /* locals, so the byte stores cannot force reloads (they may alias anything) */
     struct shade_tail t = *tail;
@@ -517,9 +517,9 @@ piece_loop(const struct shade_tail *tail, enum shade_brdf brdf, int32_t xl, int3
         shade_tail_pixel(&t, xl, Q30_ONE - xh, p);
         p += 3;
         xl += dl >> e;
-        dl -= q_mulh(km, xl) >> shift;
+        dl -= q_mulh(km, xl) >> e;
         xh += dh >> e;
-        dh -= q_mulh(km, xh) >> shift;
+        dh -= q_mulh(km, xh) >> e;
     }
 }
 
@@ -536,6 +536,7 @@ piece(const struct shade_env *env, const struct shade_tail *tail, const struct e
     uint32_t rl;
     uint32_t rho;
     int32_t km = 0;
+    int32_t kq;
     int ks = 0;
     int shift = 0;
     int e = 0;
@@ -585,10 +586,16 @@ piece(const struct shade_env *env, const struct shade_tail *tail, const struct e
         e = e < 0 ? 0 : e;
         shift = ks - 32 - e;
         if (shift < 0 || shift > 31) {
-            km = 0; /* phi too small for k to matter (k < 2^-62) */
+            /* phi too small for k to matter (k < 2^-62): a straight line, e = 0 too (shift
+             * <= 31 keeps e <= 29, so x += D >> e never shifts by 32 or more) */
+            km = 0;
             shift = 0;
+            e = 0;
         }
     }
+    /* the loop's k: km 2^-(shift - e) (shift - e <= 3: 27 bits or more), so that D and k x
+     * share the one shift by e (a register fewer in the pixel loop) */
+    kq = km >> (shift - e);
     for (v = 0; v < 2; v++) {
         int32_t xa = a->x[v];
         /* x_b - x_a cos(psi), with 1 - cos psi = c2 / 2 (2^31 c2 <= 2^28: a signed mulh);
@@ -618,9 +625,9 @@ piece(const struct shade_env *env, const struct shade_tail *tail, const struct e
             dh = e > 0 ? 1 << (e - 1) : 0;
         }
         if (tail->brdf == SHADE_BRDF_TABLE) {
-            piece_loop(tail, SHADE_BRDF_TABLE, a->x[0], dq[0], xh, dh, km, shift, e, len, p);
+            piece_loop(tail, SHADE_BRDF_TABLE, a->x[0], dq[0], xh, dh, kq, e, len, p);
         } else {
-            piece_loop(tail, tail->brdf, a->x[0], dq[0], xh, dh, km, shift, e, len, p);
+            piece_loop(tail, tail->brdf, a->x[0], dq[0], xh, dh, kq, e, len, p);
         }
     }
 }
