@@ -190,7 +190,7 @@ slope_q8(const struct arc_bound *b, int32_t xh, uint32_t sg, uint64_t dth)
 /* The bound's two sides for the piece [p0, p0 + len] (N.H = xh, sin gamma = sg at p0): the
  * deviation times the slope *lhs against the budget *rhs (2^-40 units, < 2^60); the piece fits
  * when *lhs <= *rhs. */
-static void
+static inline __attribute__((always_inline)) void
 piece_sides(const struct arc_bound *b, int p0, int len, int32_t xh, uint32_t sg, uint64_t *lhs,
             uint64_t *rhs)
 {
