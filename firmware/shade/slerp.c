@@ -15,8 +15,9 @@
  * The recurrence on a piece of L px from the unit normal N_a (pixel p0) to N_b (pixel p0 + L),
  * psi between them, phi = psi / L: any linear functional x = N.V obeys x(j+1) = 2 cos(phi) x(j)
  * - x(j-1); we run it in difference form, D(j) = x(j+1) - x(j): x += D, D -= k x, with
- * k = 2 (1 - cos phi) kept as a normalized mantissa (km * 2^-ks) and D with e extra fraction
- * bits (METHODS 10: the quadratic growth of rounding is cut by 2^e). Seeds without any
+ * k = 2 (1 - cos phi) computed as a normalized mantissa (km * 2^-ks) and D with e extra fraction
+ * bits (METHODS 10: the quadratic growth of rounding is cut by 2^e); the loop's k is km shifted
+ * to D's scale (>= 27 bits), so both updates shift by e. Seeds without any
  * trigonometry and without unit vectors: sin^2 psi = L^2 |n0 x dn|^2 / (|N_a|^2 |N_b|^2) from
  * the line's invariant and the ends' rsqrt (chord2_line: full relative precision), hence
  * sin^2(psi/2) = |N_a - N_b|^2 / 4 by a series; then short series
@@ -25,6 +26,9 @@
  * Every piece end is exact, so is the last pixel (seam, H8).
  *
  * Ranges: x in [-1, 1] Q2.30; per pixel 2 x (sra, add, mulh, sra, sub) plus the shading tail.
+ * Cost (bench large, n = 100, QEMU exec trace): the pixel loop 60.1 instructions, a piece ~870
+ * (seeds ~270, c2 and the next length ~240, the bound ~225, the exact end ~140), pieces 53 px
+ * on average: firmware/shade/README.md.
  */
 #include "firmware/shade/span.h"
 
@@ -35,10 +39,10 @@
 #define TAU_PEAK_Q16 37837 /* 1/sqrt(3): where |tau| / (1 + tau^2)^2 peaks */
 #define TAU_CAP_Q16  (16 << 16)
 
-/* The last line's invariants: the spans of one triangle row come as chunks of <= 256 px of
- * one lerp line (tri.c), and n0 x dn, |dn|^2, so |n0 x dn| (isqrt64) and tau' (a 64-bit
- * division), are the same on all of them (n0 moves along dn); the material's part depends on
- * the material and delta only. Reused only when those inputs are equal, so the bound is bit
+/* The last line's invariants: n0 x dn and |dn|^2, so |n0 x dn| (isqrt64) and tau' (a 64-bit
+ * division), are the same on every span of one lerp line (n0 moves along dn: the pieces of a
+ * cut span, the rows of a triangle whose normals do not change with y); the material's part
+ * depends on the material and delta only. Reused only when those inputs are equal, so the bound is bit
  * for bit the one computed afresh (no state that changes a result). */
 static struct {
     const struct shade_material *m;

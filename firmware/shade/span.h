@@ -50,10 +50,12 @@ void span_phong(struct shade_env *env, const struct shade_span_in *s, uint8_t *r
  * lerp) at the ends of pieces of at most SHADE_SLERP_RESTART pixels; on each piece N.L and N.H
  * follow x(j+1) = 2 cos(phi) x(j) - x(j-1), run as D -= k x, x += D with k = 2 (1 - cos phi)
  * in a normalized fixed-point format (Q2.30 data, mulh), seeded without trigonometry from the
- * two end normals; the piece length comes from span_arc_piece() (the uniform-angle vs
- * renormalized-lerp deviation times the material's steepest slope <= 0.7 delta), so the
- * result follows the reference, not only exact slerp. w <= 4: every pixel exact. Measured
- * numbers: firmware/shade/README.md (tests/shade/test_slerp.c, test_target.c).
+ * two end normals; the piece length meets span_arc_piece()'s bound (the uniform-angle vs
+ * renormalized-lerp deviation times the material's steepest slope <= 0.7 delta; one evaluation
+ * per piece, not a power of two), so the result follows the reference, not only exact slerp.
+ * w <= 4: every pixel exact. Takes whole spans (tri.c, plan.c): a cut span costs a bound
+ * set-up, an exact first end and a cut piece. Measured numbers: firmware/shade/README.md
+ * (tests/shade/test_slerp.c, test_target.c).
  */
 #define SHADE_SLERP_RESTART 256
 void span_slerp(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);

@@ -4,9 +4,9 @@
  *     them against the host build: bit-identical results);
  *  2. measures retired instructions per pixel of each span kernel under -icount shift=0
  *     (timer_instret64 around the span loops, emulation excluded), separating the per-span setup
- *     from the per-pixel cost by two widths, and checks that slerp needs >= 35 % fewer
+ *     from the per-pixel cost by two widths, and checks that slerp needs >= 40 % fewer
  *     instructions per pixel than the classic Phong baseline (table BRDF; the METHODS.md 13
- *     claim and the goal are 40 %: not met since slerp follows the reference, see the README).
+ *     claim and the goal).
  */
 #include <stdio.h>
 
@@ -79,12 +79,11 @@ main(void)
                (unsigned)((c - a) / ((uint64_t)REPS * (W_LONG - W_SHORT))));
     }
     for (si = 0; si < 2; si++) {
-        /* The goal is >= 40 % fewer (METHODS 13); slerp's pieces between exact normals (the
-         * price of following the renormalized-lerp reference, H8) cost it: measured 37-39 %
-         * fewer, checked at >= 35 % (firmware/shade/README.md, "Known causes not yet fixed"). */
-        CHECK(per_px[VEC_SLERP][si] * 20 <= per_px[VEC_PHONG][si] * 13,
-              "slerp >= 35 %% fewer instructions per pixel than phong (n=%s; goal 40 %%): "
-              "%u.%u vs %u.%u",
+        /* The goal is >= 40 % fewer (METHODS 13), amortized piece ends included (slerp's
+         * pieces between exact normals follow the renormalized-lerp reference, H8): measured
+         * 49.0 / 48.6 % fewer at n = 40 / 1000 (firmware/shade/README.md). */
+        CHECK(per_px[VEC_SLERP][si] * 10 <= per_px[VEC_PHONG][si] * 6,
+              "slerp >= 40 %% fewer instructions per pixel than phong (n=%s): %u.%u vs %u.%u",
               si == 0 ? "40" : "1000", per_px[VEC_SLERP][si] / 10, per_px[VEC_SLERP][si] % 10,
               per_px[VEC_PHONG][si] / 10, per_px[VEC_PHONG][si] % 10);
         CHECK(per_px[VEC_GOURAUD][si] < per_px[VEC_SLERP][si],
