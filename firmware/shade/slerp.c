@@ -284,8 +284,10 @@ span_arc_piece(const struct arc_bound *b, int p0, int lmax, int32_t xh)
  * lhs)) is taken without another evaluation: f's maximum over [tau_a, tau_b] and the slope's
  * bound at N.H <= xh + sg dth + dth^2/2 (dth the turn) bound those of any shorter piece from
  * the same start, so the guess's deviation times slope scaled by (L' / len)^2 <= the budget is
- * the bound for L' (the ratio is rounded down: rhs truncated, lhs rounded up, floor isqrt).
- * lmax <= the series' range (DTAU_MAX_Q16) and <= 256. */
+ * the bound for L' (the ratio is rounded down: rhs truncated, lhs rounded up, floor isqrt),
+ * and at least 1/16 shorter than the guess (as when the shorter length was evaluated again:
+ * without it the bench's large reaches 0.7529 levels at n = 100, with it 0.7493, at the same
+ * cost). lmax <= the series' range (DTAU_MAX_Q16) and <= 256. */
 static int
 slerp_piece_len(const struct arc_bound *b, int p0, int lmax, int32_t xh, int *g)
 {
@@ -319,7 +321,7 @@ slerp_piece_len(const struct arc_bound *b, int p0, int lmax, int32_t xh, int *g)
         *g = x < 1 ? 1 : (int)x;
         return len;
     }
-    /* x < len (q < 1); a 1-px piece is exact */
+    /* x < len (q < 1); at least 1/16 shorter (above); a 1-px piece is exact */
     len = (int)x < len - 1 - (len >> 4) ? (int)x : len - 1 - (len >> 4);
     len = len < 1 ? 1 : len;
     *g = len;
