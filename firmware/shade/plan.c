@@ -724,6 +724,67 @@ struct plan_run {
     int npool;
 };
 
+/*
+ * A small input triangle's verdict before any normalization, from its Q1.14 normals when all
+ * three are unit within 2^-12 (unit_q14): lower bounds for what tri_pass tests, the chords'
+ * squares less 2^-10 for psi^2 (|u - n| <= 2^-12 per normal), the enclosing-circle psi^2 from
+ * those, and R >= the largest vertex N.H less 2^-12. If R^2 exceeds the table's threshold even
+ * there, tri_pass fails; and a failing triangle under 2 PLAN_PIECE_MIN px goes per pixel in
+ * cheaper_per_pixel whatever its estimate (>= 2 pieces): the same drawing, without the unit
+ * normals, lighting and edge data (~1.5-2 k instructions).
+ */
+#define PLAN_QUICK_AREA (2 * PLAN_PIECE_MIN)
+
+static int
+surely_per_pixel(const struct plan_run *r, const struct tri_job *j)
+{
+    const int32_t *h = j->env.lt->h;
+    uint64_t c2[3];
+    uint64_t a = 0;
+    uint64_t quarter_sum = 0;
+    uint64_t equiv;
+    int64_t rmax = 0;
+    int32_t t;
+    int k;
+
+    if ((r->root.d >> 9) >= PLAN_QUICK_AREA) {
+        return 0;
+    }
+    for (k = 0; k < 3; k++) {
+        const int16_t *p = j->v[k].n;
+        const int16_t *q = j->v[(k + 1) % 3].n;
+        int32_t ns[3] = {p[0] * (1 << PLAN_NS_SHIFT), p[1] * (1 << PLAN_NS_SHIFT),
+                         p[2] * (1 << PLAN_NS_SHIFT)};
+        uint32_t d2 = 0;
+        int64_t nh;
+        int c;
+
+        if (!unit_q14(ns)) {
+            return 0;
+        }
+        for (c = 0; c < 3; c++) {
+            int32_t d = p[c] - q[c];
+
+            d2 += (uint32_t)(d * d); /* Q.28, < 3 2^30 */
+        }
+        c2[k] = d2 > (1u << 18) ? (uint64_t)(d2 - (1u << 18)) << 32 : 0; /* Q.60 */
+        nh = ((int64_t)p[0] * h[0] + (int64_t)p[1] * h[1] + (int64_t)p[2] * h[2]) >> 14;
+        rmax = nh > rmax ? nh : rmax;
+    }
+    for (k = 0; k < 3; k++) {
+        a = c2[k] > a ? c2[k] : a;
+        quarter_sum += c2[k] >> 2;
+    }
+    equiv = (a >> 2) + quarter_sum;
+    equiv = equiv > a - (a >> 2) ? equiv : a - (a >> 2);
+    t = plan_threshold(r->tab, equiv, 0);
+    rmax -= (int64_t)1 << 18; /* N.H of the unit normal >= the Q1.14 one's less 2^-12 */
+    if (t >= Q30_ONE) {
+        return 0;
+    }
+    return t < 0 || (rmax > 0 && ((rmax * rmax) >> 30) > t);
+}
+
 /* Q12.16 -> Q12.4, rounded to nearest (ties up): the device's position of a split point */
 static int32_t
 to_q4(int32_t x16)
@@ -1259,13 +1320,18 @@ plan_draw(struct tri_job *j)
             return few_pixels(r, px, n);
         }
     }
-    tri_unit_normals(j);
     {
         const struct plan_table *tb = plan_table_get(j->env.m, j->env.delta);
 
         r->tab = tb->t;
         r->rsqrt_n = tb->rsqrt_n;
     }
+    if (surely_per_pixel(r, j)) {
+        j->st->method = SHADE_PHONG;
+        j->st->pieces = 1;
+        return per_pixel(r, &r->root);
+    }
+    tri_unit_normals(j);
     for (k = 0; k < 3; k++) {
         /* root setup edge k runs from rsv[a] to rsv[b]: input edge min(a, b) unless {0, 2} */
         int a = (int)(r->root.v[k] - r->rsv);
