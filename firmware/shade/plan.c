@@ -729,11 +729,15 @@ struct plan_run {
  * three are unit within 2^-12 (unit_q14): lower bounds for what tri_pass tests, the chords'
  * squares less 2^-10 for psi^2 (|u - n| <= 2^-12 per normal), the enclosing-circle psi^2 from
  * those, and R >= the largest vertex N.H less 2^-12. If R^2 exceeds the table's threshold even
- * there, tri_pass fails; and a failing triangle under 2 PLAN_PIECE_MIN px goes per pixel in
- * cheaper_per_pixel whatever its estimate (>= 2 pieces): the same drawing, without the unit
- * normals, lighting and edge data (~1.5-2 k instructions).
+ * there, tri_pass fails, and a triangle this small goes per pixel: without the unit normals,
+ * lighting and edge data (~1.5-2 k instructions). Under 2 PLAN_PIECE_MIN px that is what
+ * cheaper_per_pixel would choose anyway (>= 2 pieces); up to PLAN_QUICK_AREA it is a policy,
+ * tuned on make bench (sums at n = 10 / 100 / 1000 against 24 px: 36 px -1.7 / -1.5 / -1.6 %,
+ * 64 px -3.1 / -2.4 / -2.7 %, 128 px -4.3 / -2.7 / -2.7 %; sphere-fine at n = 1000 +3 %).
  */
-#define PLAN_QUICK_AREA (2 * PLAN_PIECE_MIN)
+#ifndef PLAN_QUICK_AREA
+#define PLAN_QUICK_AREA 128 /* px */
+#endif
 
 static int
 surely_per_pixel(const struct plan_run *r, const struct tri_job *j)
