@@ -756,16 +756,20 @@ surely_per_pixel(const struct plan_run *r, const struct tri_job *j)
     }
     for (k = 0; k < 3; k++) {
         const int16_t *p = j->v[k].n;
-        const int16_t *q = j->v[(k + 1) % 3].n;
         int32_t ns[3] = {p[0] * (1 << PLAN_NS_SHIFT), p[1] * (1 << PLAN_NS_SHIFT),
                          p[2] * (1 << PLAN_NS_SHIFT)};
+
+        if (!unit_q14(ns)) {
+            return 0; /* also keeps the chords' squares below in range (|d| <= 2^15 + 2^3) */
+        }
+    }
+    for (k = 0; k < 3; k++) {
+        const int16_t *p = j->v[k].n;
+        const int16_t *q = j->v[(k + 1) % 3].n;
         uint32_t d2 = 0;
         int64_t nh;
         int c;
 
-        if (!unit_q14(ns)) {
-            return 0;
-        }
         for (c = 0; c < 3; c++) {
             int32_t d = p[c] - q[c];
 
