@@ -657,14 +657,20 @@ cheaper_per_pixel(const int32_t *tab, const struct pv *v[3], const struct pe e[3
         psi2 = e[k].psi2 > psi2 ? e[k].psi2 : psi2;
     }
     if (area >= PLAN_BIG_AREA) {
-        return 0; /* the refinement localizes (a highlight core, the kink): always pays here */
-    }
-    if (e[0].term || e[1].term || e[2].term || e[0].wide || e[1].wide || e[2].wide) {
+        /* the refinement localizes (a highlight core, the kink), so the pieces are estimated
+         * at the darkest vertex's N.H: per pixel only when even that needs too many */
+        int64_t hmin = v[0]->h;
+
+        for (k = 1; k < 3; k++) {
+            hmin = v[k]->h < hmin ? v[k]->h : hmin;
+        }
+        hmin = hmin > 0 ? hmin : 0;
+        r2 = (hmin * hmin) >> 30;
+    } else if (e[0].term || e[1].term || e[2].term || e[0].wide || e[1].wide || e[2].wide) {
         return 1; /* the kink, or a wide spread, stays per pixel: a small triangle saves little */
-    }
-    if ((int64_t)Q30_ONE - v[0]->h <= (int64_t)(psi2 >> 30) &&
-        (int64_t)Q30_ONE - v[1]->h <= (int64_t)(psi2 >> 30) &&
-        (int64_t)Q30_ONE - v[2]->h <= (int64_t)(psi2 >> 30)) {
+    } else if ((int64_t)Q30_ONE - v[0]->h <= (int64_t)(psi2 >> 30) &&
+               (int64_t)Q30_ONE - v[1]->h <= (int64_t)(psi2 >> 30) &&
+               (int64_t)Q30_ONE - v[2]->h <= (int64_t)(psi2 >> 30)) {
         r2 = Q30_ONE;
     } else {
         for (k = 0; k < 3; k++) {

@@ -546,7 +546,7 @@ main(void)
     test_random_bound();
     test_few_pixels();
     test_fan(1000);
-    test_fan(10);
+    test_fan(100);
     test_sphere(100);
     test_sphere(10);
     test_hard_cases();
