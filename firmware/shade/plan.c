@@ -311,7 +311,10 @@ plan_table_get(const struct shade_material *m, q8_16_t delta)
 {
     struct plan_table *tb = &plan_tab;
 
-    if (tb->m != m || tb->delta != delta || memcmp(&tb->p, &m->p, sizeof(m->p)) != 0) {
+    /* field by field: memcmp of the padded struct cost ~130 instructions a triangle */
+    if (tb->m != m || tb->delta != delta || tb->p.n != m->p.n || tb->p.ks != m->p.ks ||
+        tb->p.kd != m->p.kd || tb->p.ka != m->p.ka || tb->p.rgb[0] != m->p.rgb[0] ||
+        tb->p.rgb[1] != m->p.rgb[1] || tb->p.rgb[2] != m->p.rgb[2]) {
         plan_table_build(tb, m, delta);
     }
     return tb;
