@@ -10,10 +10,10 @@
  * E(R) = sup over R' <= R of n R'^(n-2) max(1, n (1 - R'^2)) (the envelope of the specular
  * curvature, non-decreasing in R). Linear interpolation over a triangle whose longest edge spans
  * psi_max is off by at most |f''| r^2 / 2 with r <= psi_max / sqrt 3 the smallest enclosing
- * circle (tighter from all three sides: tri_pass), i.e. |f''| psi_max^2 / 6. Since E is
- * monotone, "bound <= delta_g" is "R^2 <= T(psi^2)": a per-material table of thresholds over
- * quarter octaves of psi^2 (plan_table), so a test is
- * a comparison (num <= T den for an edge's interior maximum R^2 = num / den), no log, no sqrt.
+ * circle (tighter from all three sides: tri_pass; along an edge alone psi^2 / 8), i.e.
+ * |f''| psi_max^2 / 6. Since E is monotone, "bound <= delta_g" is "R^2 <= T(psi^2)": a
+ * per-material table of thresholds over quarter octaves of psi^2 (plan_table), so a test is a
+ * comparison (num <= T den for an edge's interior maximum R^2 = num / den), no log, no sqrt.
  * The kink of max(0, N.L) (vertex N.L of both signs) never passes. The lerp normal's direction
  * sweeps the arc at a non-uniform rate where its length changes (split points, short input
  * normals): edge_skew adds that to psi^2. An edge over 90 degrees never passes: it is split.
@@ -35,7 +35,9 @@
  * cores at high n, the kink, wide spreads) goes per pixel at once; below the input triangle it
  * widens the sides its neighbours split (PIECE_WIDE), so the rounded split points leave no gap.
  * A triangle of <= PLAN_FEW_PIXELS pixel centres skips all of it: each pixel by phong, its
- * normal from the barycentrics (few_pixels; no vertex normalization, lighting or planes).
+ * normal from the barycentrics (few_pixels; no vertex normalization, lighting or planes); one
+ * under PLAN_QUICK_AREA px that fails the bound even at lower bounds taken from its Q1.14
+ * normals goes per pixel before any of it (surely_per_pixel).
  */
 #include "firmware/shade/tri.h"
 
