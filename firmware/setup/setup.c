@@ -38,6 +38,21 @@ mulhsu32(int32_t m, uint32_t u)
 #endif
 }
 
+/* floor(a * b / 2^32) for signed a, b: one mulh on rv32 (the Q9.6 path's start values). */
+static inline int32_t
+mulh32(int32_t a, int32_t b)
+{
+#if defined(__riscv) && __riscv_xlen == 32
+    int32_t h;
+
+    /* GCC expands the int64 product of two sign-extended int32 into four mul/mulhu */
+    __asm__("mulh %0, %1, %2" : "=r"(h) : "r"(a), "r"(b));
+    return h;
+#else
+    return (int32_t)(((int64_t)a * b) >> 32);
+#endif
+}
+
 /* (n * recip + round) >> sh, modulo 2^32, for any int64 n (96-bit intermediate). */
 static int32_t
 mul_recip_wide(int64_t n, uint32_t recip, unsigned sh)
@@ -259,19 +274,43 @@ geom_of(const struct setup_tri *t, struct geom *g)
 }
 
 /*
- * The plane through a0, a1, a2 at the vertices with F fraction bits added, at the centre of
- * (bx0, by0). narrow: |a| < 2^8 (colours), so the numerators fit int32 (< 2^25).
+ * The low 32 bits of (dx ox + dy oy + 8) >> 4 (the 64-bit sum) from the 32-bit halves of the
+ * products (mul, mulh) and the carries: the same bits as the int64 expression, which GCC builds
+ * from four multiplies per product on rv32.
  */
+static inline uint32_t
+start_shr4(int32_t dx, int32_t ox, int32_t dy, int32_t oy)
+{
+    uint32_t l1 = (uint32_t)dx * (uint32_t)ox, l2 = (uint32_t)dy * (uint32_t)oy;
+    uint32_t lo = l1 + l2, lo8 = lo + 8;
+    uint32_t hi = (uint32_t)mulh32(dx, ox) + (uint32_t)mulh32(dy, oy) + (lo < l1) + (lo8 < lo);
+
+    return lo8 >> 4 | hi << 28;
+}
+
+/*
+ * The plane through a0, a1, a2 at the vertices with F fraction bits added, at the centre of
+ * (bx0, by0). narrow (PLANE_NARROW): the numerators fit int32: |a| < 2^8 (colours, < 2^25), or
+ * |a| < 2^16 and every vertex difference |d| < 2^14 (Q9.6 colours on a piece: < 2^31).
+ * PLANE_MULH: the start value by start_shr4() (the Q9.6 path only: the same bits; plain
+ * Gouraud keeps its code, the baseline of the bench).
+ */
+#define PLANE_NARROW 1
+#ifndef SETUP_WIDE_ONLY
+#define PLANE_MULH 2
+#else
+#define PLANE_MULH 0 /* the reference build: the int64 start value */
+#endif
 static inline __attribute__((always_inline)) void
 plane(const struct geom *g, int32_t a0, int32_t a1, int32_t a2, unsigned frac, int narrow,
       struct setup_plane *p)
 {
     int32_t da1 = a1 - a0, da2 = a2 - a0;
     unsigned sh = g->rshift - frac;
-    int64_t nx = narrow ? (int64_t)(da1 * g->dy2 - da2 * g->dy1)
-                        : (int64_t)da1 * g->dy2 - (int64_t)da2 * g->dy1;
-    int64_t ny = narrow ? (int64_t)(da2 * g->dx1 - da1 * g->dx2)
-                        : (int64_t)da2 * g->dx1 - (int64_t)da1 * g->dx2;
+    int64_t nx = (narrow & PLANE_NARROW) ? (int64_t)(da1 * g->dy2 - da2 * g->dy1)
+                                         : (int64_t)da1 * g->dy2 - (int64_t)da2 * g->dy1;
+    int64_t ny = (narrow & PLANE_NARROW) ? (int64_t)(da2 * g->dx1 - da1 * g->dx2)
+                                         : (int64_t)da2 * g->dx1 - (int64_t)da1 * g->dx2;
     int wrapped = 0;
 
     p->dx = grad(nx, g->recip, sh, &wrapped);
@@ -282,7 +321,9 @@ plane(const struct geom *g, int32_t a0, int32_t a1, int32_t a2, unsigned frac, i
      * numerators: a sliver's gradient may wrap int32, and only the exact offset keeps the start
      * right modulo 2^32.
      */
-    if (!wrapped) {
+    if (!wrapped && (narrow & PLANE_MULH)) {
+        p->at0 = (int32_t)((uint32_t)a0 * (1u << frac) + start_shr4(p->dx, g->ox, p->dy, g->oy));
+    } else if (!wrapped) {
         p->at0 = (int32_t)((uint32_t)a0 * (1u << frac) +
                            (uint32_t)(((int64_t)p->dx * g->ox + (int64_t)p->dy * g->oy + 8) >> 4));
     } else {
@@ -442,26 +483,43 @@ emit_tri(struct rast_dev *dev, const struct setup_tri *t, const int16_t (*q6)[3]
     struct geom g;
     uint32_t *w;
     int err;
+    int zmulh = q6 != NULL ? PLANE_MULH : 0; /* constant in each caller */
 
     /* All planes first, into locals: stores into the ring could alias t and the vertices. */
     geom_of(t, &g);
     if (q6 == NULL) {
-        plane(&g, v0->r, v1->r, v2->r, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_R]);
-        plane(&g, v0->g, v1->g, v2->g, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_G]);
-        plane(&g, v0->b, v1->b, v2->b, RAST_COLOR_FRAC, 1, &pl[RAST_ATTR_B]);
+        plane(&g, v0->r, v1->r, v2->r, RAST_COLOR_FRAC, PLANE_NARROW, &pl[RAST_ATTR_R]);
+        plane(&g, v0->g, v1->g, v2->g, RAST_COLOR_FRAC, PLANE_NARROW, &pl[RAST_ATTR_G]);
+        plane(&g, v0->b, v1->b, v2->b, RAST_COLOR_FRAC, PLANE_NARROW, &pl[RAST_ATTR_B]);
     } else {
         /* caller's order: undo the facing swap; 6 of the 16 fraction bits are the input's */
         const int16_t *c1 = q6[t->swapped ? 2 : 1], *c2 = q6[t->swapped ? 1 : 2];
+        /* every vertex difference within +-16383 subpixels (< 1024 px: every piece): int16
+         * values (|da| < 2^16) keep the numerators in int32 (< 2^31), the same values */
+        int fit = ((uint32_t)(g.dx1 + 16383) | (uint32_t)(g.dy1 + 16383) |
+                   (uint32_t)(g.dx2 + 16383) | (uint32_t)(g.dy2 + 16383)) < 0x7fffu;
 
-        for (int c = 0; c < 3; c++) {
-            plane(&g, q6[0][c], c1[c], c2[c], RAST_COLOR_FRAC - 6, 0, &pl[RAST_ATTR_R + c]);
+#ifdef SETUP_WIDE_ONLY
+        fit = 0; /* the reference build: int64 numerators (setup32.sh compares the two) */
+#endif
+
+        if (fit) {
+            for (int c = 0; c < 3; c++) {
+                plane(&g, q6[0][c], c1[c], c2[c], RAST_COLOR_FRAC - 6, PLANE_NARROW | PLANE_MULH,
+                      &pl[RAST_ATTR_R + c]);
+            }
+        } else {
+            for (int c = 0; c < 3; c++) {
+                plane(&g, q6[0][c], c1[c], c2[c], RAST_COLOR_FRAC - 6, PLANE_MULH,
+                      &pl[RAST_ATTR_R + c]);
+            }
         }
     }
     if (t->zflags != 0) {
         /* recomputed rather than read from t->z (cheaper here, measured): zplane() without
          * its half LSB, which the loop below adds, so the same bits */
         plane(&g, (int32_t)(v0->z & RAST_Z_MAX), (int32_t)(v1->z & RAST_Z_MAX),
-              (int32_t)(v2->z & RAST_Z_MAX), RAST_Z_FRAC, 0, &pl[RAST_ATTR_Z]);
+              (int32_t)(v2->z & RAST_Z_MAX), RAST_Z_FRAC, zmulh, &pl[RAST_ATTR_Z]);
     } else {
         /* No z test or write: the device ignores depth, so the plane is not computed. */
         pl[RAST_ATTR_Z] = (struct setup_plane){0, 0, 0};
@@ -509,6 +567,15 @@ setup_triangle(struct setup_tri *t, const struct setup_vertex v[3], const struct
         geom_of(t, &g);
         zplane(t, &g, &t->z);
     }
+    return err;
+}
+
+int
+setup_triangle_tri(struct setup_tri *t, const struct setup_vertex v[3], const struct setup_cfg *cfg)
+{
+    int err = triangle(t, v, cfg);
+
+    t->z = (struct setup_plane){0, 0, 0};
     return err;
 }
 

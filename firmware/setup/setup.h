@@ -113,6 +113,14 @@ struct setup_tri {
 int setup_triangle(struct setup_tri *t, const struct setup_vertex v[3],
                    const struct setup_cfg *cfg) HAL_MUST_CHECK;
 
+/*
+ * setup_triangle() without the kept depth plane (t->z is zero): for a triangle that only a TRI
+ * writer (setup_emit_tri*) draws, which computes its depth plane itself, at the bbox origin it
+ * is given then (a caller may move the bbox, as plan.c's pieces do). Not for setup_emit_pixels_tri().
+ */
+int setup_triangle_tri(struct setup_tri *t, const struct setup_vertex v[3],
+                       const struct setup_cfg *cfg) HAL_MUST_CHECK;
+
 
 /* The plane through the attribute values a0, a1, a2 at t->v[0..2] (in rasterizer order!). */
 void setup_plane(const struct setup_tri *t, int32_t a0, int32_t a1, int32_t a2,

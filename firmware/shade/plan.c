@@ -1006,7 +1006,8 @@ piece(struct plan_run *r, const int v[3], enum piece_kind kind, unsigned split_m
         to_sv(&pool[v[k]], &sv[k]);
         memcpy(q6[k], pool[v[k]].q6, sizeof(q6[k]));
     }
-    err = setup_triangle(&t, sv, &r->cfg);
+    /* a TRI piece needs no kept depth plane (the TRI writer computes it at the moved bbox) */
+    err = kind == PIECE_GOURAUD ? setup_triangle_tri(&t, sv, &r->cfg) : setup_triangle(&t, sv, &r->cfg);
     if (err != 0 || t.bx0 >= t.bx1 || t.by0 >= t.by1) {
         return err < 0 ? err : 0;
     }

@@ -1,8 +1,9 @@
 /*
  * tests/raster/setup_dump.c: prints a CRC-32C of every TRI command word, every setup plane
  * (normal-like wide attributes, the kept depth plane; setup_planes3_orig must give the same
- * planes, else it prints FAIL and exits 1) and every span of the span iterator (its 32-bit
- * divisions against the 64-bit ones) that setup produces for 20000 deterministic random
+ * planes, else it prints FAIL and exits 1), every Q9.6 TRI (setup_triangle_tri +
+ * setup_emit_tri_q6: its 32-bit numerators and mulh start values against the int64 ones) and
+ * every span of the span iterator (its 32-bit divisions against the 64-bit ones) that setup produces for 20000 deterministic random
  * triangles: small ones, slivers, huge ones, H3 range-limit vertices (+-32767 subpixels),
  * extreme colours and depths. Built twice, with setup's 32-bit fast paths and with
  * -DSETUP_WIDE_ONLY (the 64-bit reference paths); tests/raster/setup32.sh requires the two
@@ -35,7 +36,7 @@ main(void)
 {
     struct rtest r;
     uint32_t seed = 2024, crc = 0, words[RAST_TRI_WORDS + 12];
-    int tris = 0, planes = 0;
+    int tris = 0, planes = 0, q6tris = 0;
     long spans = 0;
 
     if (rtest_open(&r, W, H, 4096) != 0) {
@@ -66,6 +67,25 @@ main(void)
             crc ^= rtest_crc(&r.dev.ring[end - RAST_TRI_WORDS], RAST_TRI_WORDS * 4) + (uint32_t)i;
             crc = crc * 0x9e3779b1u;
             tris++;
+        }
+        /* the Q9.6 TRI (adaptive pieces): int16 colours, any in the first half, [0, 2^15) after */
+        if (setup_triangle_tri(&t, v, &r.cfg) == 0 && t.bx0 < t.bx1 && t.by0 < t.by1) {
+            int16_t q6[3][3];
+
+            for (int k = 0; k < 3; k++) {
+                for (int c = 0; c < 3; c++) {
+                    uint32_t x = rtest_rand(&seed);
+
+                    q6[k][c] = (int16_t)(i < NTRI / 2 ? x : (x & 1) ? x & 0x7fffu : (x & 2) ? 0x7fff : 0);
+                }
+            }
+            if (setup_emit_tri_q6(&r.dev, &t, (const int16_t(*)[3])q6) == 0) {
+                uint32_t end = r.dev.tail == 0 ? r.dev.ring_words : r.dev.tail;
+
+                crc ^= rtest_crc(&r.dev.ring[end - RAST_TRI_WORDS], RAST_TRI_WORDS * 4) + (uint32_t)i;
+                crc = crc * 0x9e3779b1u;
+                q6tris++;
+            }
         }
         if (setup_triangle(&t, v, &r.cfg) == 0 && t.bx0 < t.bx1 && t.by0 < t.by1) {
             struct setup_plane p, p3[3];
@@ -120,6 +140,7 @@ main(void)
         printf("FAIL device error\n");
         return 1;
     }
-    printf("setup %d tris %d planes %ld spans crc %08x\n", tris, planes, spans, (unsigned)crc);
+    printf("setup %d tris %d planes %ld spans %d q6-tris crc %08x\n", tris, planes, spans, q6tris,
+           (unsigned)crc);
     return 0;
 }

@@ -91,6 +91,37 @@ measure_setup(struct rtest *r)
                (unsigned)((b2 - b1) / SETUP_TRIS), ok);
         CHECK(rast_finish(&r->dev) == 0, "split: rendered");
     }
+    {
+        /* The adaptive method's TRI piece: setup_triangle_tri() + setup_emit_tri_q6() (Q9.6
+         * colours), mesh-like depth, z on: printed for the record (plan.c's pieces). */
+        static struct setup_tri ts[SETUP_TRIS];
+        static int16_t q6[SETUP_TRIS][3][3];
+        uint64_t b0, b1, b2;
+        int ok = 0;
+
+        for (int i = 0; i < SETUP_TRIS; i++) {
+            for (int k = 0; k < 3; k++) {
+                for (int c = 0; c < 3; c++) {
+                    q6[i][k][c] = (int16_t)(rtest_rand(&seed) & 0x3fffu);
+                }
+            }
+        }
+        b0 = timer_instret64();
+        for (int i = 0; i < SETUP_TRIS; i++) {
+            ok += setup_triangle_tri(&ts[i], v[i], &r->cfg) == 0;
+        }
+        b1 = timer_instret64();
+        for (int i = 0; i < SETUP_TRIS; i++) {
+            if (ts[i].bx0 < ts[i].bx1 && ts[i].by0 < ts[i].by1) {
+                ok += setup_emit_tri_q6(&r->dev, &ts[i], (const int16_t(*)[3])q6[i]) == 0;
+            }
+        }
+        b2 = timer_instret64();
+        printf("Q9.6 piece, mesh-like depth, z on: setup_triangle_tri() %u + setup_emit_tri_q6() "
+               "%u instructions per triangle (%d ok)\n", (unsigned)((b1 - b0) / SETUP_TRIS),
+               (unsigned)((b2 - b1) / SETUP_TRIS), ok);
+        CHECK(rast_finish(&r->dev) == 0, "Q9.6 pieces: rendered");
+    }
     r->cfg.zflags = 0;
     printf("setup_draw(), no z buffer (colour planes only): %u instructions per triangle\n",
            (unsigned)setup_cost(r, v, &drawn));
