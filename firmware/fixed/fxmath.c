@@ -54,6 +54,23 @@ fx_isqrt64(uint64_t x)
     return v;
 }
 
+uint64_t
+fx_sqrt_q60_up(uint64_t x)
+{
+    int s;
+    int hs;
+    uint32_t m;
+    uint64_t v;
+
+    if (x == 0) {
+        return 0;
+    }
+    s = q_clz64(x) & ~1;
+    m = (uint32_t)((x << s) >> 32); /* in [2^30, 2^32): fx_rsqrt32's half shift is 0 */
+    v = ((uint64_t)m * fx_rsqrt32(m, &hs)) >> (30 + s / 2);
+    return v + (v >> 13) + 2; /* fx_rsqrt32 is within 2^-15; the shift floors (<= 1) */
+}
+
 uint32_t
 fx_rsqrt64(uint64_t x, int newton, int *shift)
 {

@@ -25,6 +25,11 @@
 uint32_t fx_isqrt32(uint32_t x);
 uint32_t fx_isqrt64(uint64_t x);
 
+/* sqrt of a Q.60 value in Q.30 (i.e. of x itself), rounded up: sqrt(x) <= result <= sqrt(x)
+ * (1 + 2^-12) + 3, from fx_rsqrt32 (no Newton step in 64 bits, no fix-up loop: the bounds'
+ * square roots in the adaptive plan, where an upper bound is what is needed). */
+uint64_t fx_sqrt_q60_up(uint64_t x);
+
 /*
  * Reciprocal square root of x > 0 from a 192-entry LUT on the normalized mantissa plus `newton`
  * (1 or 2) Newton steps computed in 64 bits (METHODS.md H16: r*(3 - m*r^2) overflows int32).

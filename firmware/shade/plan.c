@@ -396,24 +396,6 @@ static struct {
 } mids[PLAN_HASH];
 static uint16_t mid_gen;
 
-/* sqrt of a Q.60 value, in Q.30, rounded up (fx_rsqrt32: relative error < 2^-15). */
-static uint64_t
-sqrt_q60_up(uint64_t x)
-{
-    int s;
-    int hs;
-    uint32_t m;
-    uint64_t v;
-
-    if (x == 0) {
-        return 0;
-    }
-    s = q_clz64(x) & ~1;
-    m = (uint32_t)((x << s) >> 32); /* in [2^30, 2^32): fx_rsqrt32's half shift is 0 */
-    v = ((uint64_t)m * fx_rsqrt32(m, &hs)) >> (30 + s / 2);
-    return v + (v >> 13) + 1;
-}
-
 /*
  * The skew of the lerp between normals of unequal lengths Lmin < Lmax (split points: a midpoint
  * lerp normal is shorter than its ends; short input normals, H16): its direction sweeps the arc
@@ -451,11 +433,11 @@ edge_skew(const struct pv *p, const struct pv *q, struct pe *e, uint32_t rsqrt_n
     if ((rho30 * rho30 >> 2) * 9 <= e->psi2 >> 12) {
         return; /* x <= 1/64: the skew adds <= 1.6 % to the curvature term (budget margin) */
     }
-    psi = sqrt_q60_up(e->psi2); /* Q.30 */
+    psi = fx_sqrt_q60_up(e->psi2); /* Q.30 */
     /* specular: psi^2 + 1.5 psi rho / sqrt n (rsqrt_n Q.16); diffuse: psi sqrt(psi^2 + 2.25
      * rho^2), both Q.60 */
     lin = e->psi2 + ((((psi * rel * 3) >> 1) * rsqrt_n) << 2);
-    dif = psi * sqrt_q60_up(e->psi2 + (rho30 * rho30 >> 2) * 9);
+    dif = psi * fx_sqrt_q60_up(e->psi2 + (rho30 * rho30 >> 2) * 9);
     e->psi2 = lin > dif ? lin : dif;
 }
 

@@ -35,6 +35,25 @@ test_tables(void)
     TCHECK(bad == 0, "test_fixed_tables_match_their_formulas (%d mismatches)", bad);
 }
 
+/* fx_sqrt_q60_up: an upper bound within 2^-12 + 3 (run last: the other tests keep their random
+ * sequence) */
+static void
+test_sqrt_up(void)
+{
+    int bad = 0;
+    int i;
+
+    for (i = 0; i < 200000; i++) {
+        uint64_t x = tcheck_rand64() >> (tcheck_rand64() % 64);
+        uint64_t v = fx_sqrt_q60_up(x);
+        uint64_t r = fx_isqrt64(x);
+
+        bad += !((unsigned __int128)v * v >= x && v <= r + (r >> 12) + 3);
+    }
+    bad += fx_sqrt_q60_up(0) != 0;
+    TCHECK(bad == 0, "test_fixed_sqrt_q60_up_is_a_tight_upper_bound (%d wrong of 200k)", bad);
+}
+
 static void
 test_isqrt(void)
 {
@@ -53,6 +72,7 @@ test_isqrt(void)
     bad += fx_isqrt64(~0ull) != 0xffffffffu;
     bad += fx_isqrt32(0) != 0 || fx_isqrt32(0xffffffffu) != 0xffffu;
     TCHECK(bad == 0, "test_fixed_isqrt_is_exact_floor (%d wrong of 400k)", bad);
+
 }
 
 static void
@@ -209,5 +229,6 @@ main(void)
     test_normalize();
     test_pow();
     test_cordic();
+    test_sqrt_up();
     return tcheck_done();
 }
