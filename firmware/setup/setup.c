@@ -19,6 +19,7 @@
 #include <errno.h>
 #include <stddef.h>
 
+#include "firmware/fixed/q.h"
 #include "hal/rast.h"
 
 #define RAST_Z_HALF (1u << (RAST_Z_FRAC - 1)) /* half an LSB of Q24.7: truncation rounds */
@@ -35,21 +36,6 @@ mulhsu32(int32_t m, uint32_t u)
     return h;
 #else
     return (int32_t)(((int64_t)m * (int64_t)(uint64_t)u) >> 32);
-#endif
-}
-
-/* floor(a * b / 2^32) for signed a, b: one mulh on rv32 (the Q9.6 path's start values). */
-static inline int32_t
-mulh32(int32_t a, int32_t b)
-{
-#if defined(__riscv) && __riscv_xlen == 32
-    int32_t h;
-
-    /* GCC expands the int64 product of two sign-extended int32 into four mul/mulhu */
-    __asm__("mulh %0, %1, %2" : "=r"(h) : "r"(a), "r"(b));
-    return h;
-#else
-    return (int32_t)(((int64_t)a * b) >> 32);
 #endif
 }
 
@@ -283,7 +269,7 @@ start_shr4(int32_t dx, int32_t ox, int32_t dy, int32_t oy)
 {
     uint32_t l1 = (uint32_t)dx * (uint32_t)ox, l2 = (uint32_t)dy * (uint32_t)oy;
     uint32_t lo = l1 + l2, lo8 = lo + 8;
-    uint32_t hi = (uint32_t)mulh32(dx, ox) + (uint32_t)mulh32(dy, oy) + (lo < l1) + (lo8 < lo);
+    uint32_t hi = (uint32_t)q_mulh(dx, ox) + (uint32_t)q_mulh(dy, oy) + (lo < l1) + (lo8 < lo);
 
     return lo8 >> 4 | hi << 28;
 }

@@ -503,13 +503,26 @@ edge_pass(const int32_t *tab, const struct pe *e)
            edge_below(e, plan_threshold(tab, e->psi2 - (e->psi2 >> 2), PLAN_EDGE_SLACK));
 }
 
+/*
+ * The psi^2 at which the table's |f''| psi^2 / 6 bounds a triangle of squared sides A >= B >= C
+ * (a = A, quarter_sum = (A + B + C) / 4): its smallest enclosing circle has r^2 <= max(A / 4,
+ * (2A + B + C) / 12) (A / 4 when obtuse; A / 3 only when equilateral), and |f''| r^2 / 2 is that
+ * at max(3A / 4, (A + A + B + C) / 4): a grid's right triangles get a quarter more room.
+ */
+static uint64_t
+enclosing_psi2(uint64_t a, uint64_t quarter_sum)
+{
+    uint64_t acute = (a >> 2) + quarter_sum;
+
+    return acute > a - (a >> 2) ? acute : a - (a >> 2);
+}
+
 /* The whole (sub-)triangle meets the Gouraud bound. */
 static int
 tri_pass(const int32_t *tab, const struct pv *v[3], const struct pe e[3])
 {
     uint64_t psi2 = e[0].psi2;
     uint64_t quarter_sum = 0;
-    uint64_t equiv;
     int32_t t;
     int k;
 
@@ -520,13 +533,7 @@ tri_pass(const int32_t *tab, const struct pv *v[3], const struct pe e[3])
         psi2 = e[k].psi2 > psi2 ? e[k].psi2 : psi2;
         quarter_sum += e[k].psi2 >> 2;
     }
-    /* The smallest enclosing circle of a triangle with squared sides A >= B >= C has r^2 <=
-     * max(A / 4, (2A + B + C) / 12) (A / 4 when obtuse; A / 3 only when equilateral), so
-     * |f''| r^2 / 2 is the table's |f''| psi^2 / 6 at psi^2 = max(3A / 4, (A + A + B + C) / 4):
-     * a grid's right triangles get a quarter more room than psi_max^2. */
-    equiv = (psi2 >> 2) + quarter_sum;
-    equiv = equiv > psi2 - (psi2 >> 2) ? equiv : psi2 - (psi2 >> 2);
-    t = plan_threshold(tab, equiv, 0);
+    t = plan_threshold(tab, enclosing_psi2(psi2, quarter_sum), 0);
     if (t >= Q30_ONE) {
         return 1;
     }
@@ -555,16 +562,13 @@ pv_colour(struct tri_job *j, struct pv *p, const int32_t u[3])
     }
 }
 
-/* An input normal (ns = Q1.14 << PLAN_NS_SHIFT) of unit length within 2^-12 (the wire's
+/* An input normal (Q1.14 components a, b, c) of unit length within 2^-12 (the wire's
  * rounding): its length counts as exactly 1, so edges between two of them skip edge_skew. The
  * skew left out is <= slope psi 2^-13 (the slope: <= C kd, or E(R) / sqrt n <= 4100 levels/rad
  * at n = 1000, times the psi that pass there): < 0.01 level. */
 static int
-unit_q14(const int32_t ns[3])
+unit_q14(int32_t a, int32_t b, int32_t c)
 {
-    int32_t a = ns[0] >> PLAN_NS_SHIFT;
-    int32_t b = ns[1] >> PLAN_NS_SHIFT;
-    int32_t c = ns[2] >> PLAN_NS_SHIFT;
     int32_t d = (int32_t)((uint32_t)(a * a) + (uint32_t)(b * b) + (uint32_t)(c * c)) - (1 << 28);
 
     return d >= -(1 << 17) && d <= (1 << 17);
@@ -584,7 +588,8 @@ pv_light(struct tri_job *j, struct pv *p, int have_unit, const int32_t *dns)
         p->nu[1] = 0;
         p->nu[2] = -Q30_ONE;
     }
-    if (have_unit && unit_q14(p->ns)) {
+    if (have_unit && unit_q14(p->ns[0] >> PLAN_NS_SHIFT, p->ns[1] >> PLAN_NS_SHIFT,
+                              p->ns[2] >> PLAN_NS_SHIFT)) {
         p->len = 1 << (14 + PLAN_NS_SHIFT); /* exactly 1: no skew between unit input normals */
     } else {
         p->len = (int32_t)(dot60(p->ns, p->nu) >> 30);
@@ -739,7 +744,6 @@ surely_per_pixel(const struct plan_run *r, const struct tri_job *j)
     uint64_t c2[3];
     uint64_t a = 0;
     uint64_t quarter_sum = 0;
-    uint64_t equiv;
     int64_t rmax = 0;
     int32_t t;
     int k;
@@ -749,10 +753,8 @@ surely_per_pixel(const struct plan_run *r, const struct tri_job *j)
     }
     for (k = 0; k < 3; k++) {
         const int16_t *p = j->v[k].n;
-        int32_t ns[3] = {p[0] * (1 << PLAN_NS_SHIFT), p[1] * (1 << PLAN_NS_SHIFT),
-                         p[2] * (1 << PLAN_NS_SHIFT)};
 
-        if (!unit_q14(ns)) {
+        if (!unit_q14(p[0], p[1], p[2])) {
             return 0; /* also keeps the chords' squares below in range (|d| <= 2^15 + 2^3) */
         }
     }
@@ -776,9 +778,7 @@ surely_per_pixel(const struct plan_run *r, const struct tri_job *j)
         a = c2[k] > a ? c2[k] : a;
         quarter_sum += c2[k] >> 2;
     }
-    equiv = (a >> 2) + quarter_sum;
-    equiv = equiv > a - (a >> 2) ? equiv : a - (a >> 2);
-    t = plan_threshold(r->tab, equiv, 0);
+    t = plan_threshold(r->tab, enclosing_psi2(a, quarter_sum), 0);
     rmax -= (int64_t)1 << 18; /* N.H of the unit normal >= the Q1.14 one's less 2^-12 */
     if (t >= Q30_ONE) {
         return 0;
