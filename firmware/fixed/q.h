@@ -83,6 +83,14 @@ q30_mul_floor(q2_30_t a, q2_30_t b)
     return (q2_30_t)(((int64_t)a * b) >> 30);
 }
 
+/* Dot product of two 3-vectors, the full 64-bit sum (Q4.60 for Q2.30 inputs). Precondition: the
+ * sum and each partial sum fit int64 (e.g. one vector unit, |components| <= 2^30). */
+static inline int64_t
+q_dot3_64(const int32_t a[3], const int32_t b[3])
+{
+    return (int64_t)a[0] * b[0] + (int64_t)a[1] * b[1] + (int64_t)a[2] * b[2];
+}
+
 /* Dot product of two Q2.30 3-vectors in 64 bits, rounded to Q2.30. Precondition: |a.b| < 2. */
 static inline q2_30_t
 q30_dot3(const int32_t a[3], const int32_t b[3])

@@ -71,8 +71,9 @@ shade_tail_load(struct shade_tail *t, const struct shade_env *env)
     t->brdf = env->brdf;
 }
 
-/* d = N.L and lambda (Q2.30) -> three bytes at rgb. Same arithmetic as shade_combine. */
-static inline void
+/* d = N.L and lambda (Q2.30) -> three bytes at rgb. Same arithmetic as shade_combine. Always
+ * inlined: it is the pixel loops' body (GCC's flatten missed it in two of them). */
+static inline __attribute__((always_inline)) void
 shade_tail_pixel(const struct shade_tail *t, q2_30_t d, q2_30_t lambda, uint8_t *rgb)
 {
     q2_30_t s;

@@ -48,12 +48,6 @@
 #include "firmware/shade/span.h"
 #include "hal/rast_cmd.h"
 
-static int64_t
-dot60(const int32_t p[3], const int32_t q[3])
-{
-    return (int64_t)p[0] * q[0] + (int64_t)p[1] * q[1] + (int64_t)p[2] * q[2];
-}
-
 /* det(p, q, r) of Q2.30 vectors, in Q.60 after one rounding step (sign is what matters). */
 static int64_t
 det3(const int32_t p[3], const int32_t q[3], const int32_t r[3])
@@ -64,7 +58,7 @@ det3(const int32_t p[3], const int32_t q[3], const int32_t r[3])
     x[0] = (int32_t)(((int64_t)q[1] * r[2] - (int64_t)q[2] * r[1]) >> 30);
     x[1] = (int32_t)(((int64_t)q[2] * r[0] - (int64_t)q[0] * r[2]) >> 30);
     x[2] = (int32_t)(((int64_t)q[0] * r[1] - (int64_t)q[1] * r[0]) >> 30);
-    return dot60(p, x);
+    return q_dot3_64(p, x);
 }
 
 unsigned
@@ -445,7 +439,7 @@ static void
 edge_info(const struct pv *p, const struct pv *q, struct pe *e, uint32_t rsqrt_n)
 {
     int32_t dv[3] = {p->nu[0] - q->nu[0], p->nu[1] - q->nu[1], p->nu[2] - q->nu[2]};
-    uint64_t ch2 = (uint64_t)dot60(dv, dv); /* chord^2, Q.60 */
+    uint64_t ch2 = (uint64_t)q_dot3_64(dv, dv); /* chord^2, Q.60 */
     uint64_t c30 = ch2 >> 30;
     int64_t c = Q30_ONE - (int64_t)(ch2 >> 31); /* cos psi */
     int64_t a = p->h;
@@ -592,7 +586,7 @@ pv_light(struct tri_job *j, struct pv *p, int have_unit, const int32_t *dns)
                               p->ns[2] >> PLAN_NS_SHIFT)) {
         p->len = 1 << (14 + PLAN_NS_SHIFT); /* exactly 1: no skew between unit input normals */
     } else {
-        p->len = (int32_t)(dot60(p->ns, p->nu) >> 30);
+        p->len = (int32_t)(q_dot3_64(p->ns, p->nu) >> 30);
     }
     p->h = q30_dot3(p->nu, j->env.lt->h);
     p->d = q30_dot3(p->nu, j->env.lt->l);
@@ -715,6 +709,7 @@ struct plan_run {
     struct setup_tri root;       /* the input triangle's setup (coverage, z plane) */
     struct setup_vertex rsv[3];
     struct setup_plane npl[3];   /* its normal planes (Q1.14 -> Q2.30), once needed */
+    struct duff_plane dpl;       /* and span_duff's per-plane part (their dx) */
     int have_npl;
     struct setup_cfg cfg;        /* pieces: no culling (their facing is the root's) */
     int redge[3];                /* input edge i -> the root setup's edge index */
@@ -808,6 +803,10 @@ need_planes(struct plan_run *r)
             a[2][c] = r->j->v[2].n[c];
         }
         setup_planes3_orig(&r->root, a[0], a[1], a[2], r->npl);
+        a[0][0] = r->npl[0].dx;
+        a[0][1] = r->npl[1].dx;
+        a[0][2] = r->npl[2].dx;
+        span_duff_prepare(&r->dpl, &r->j->env, a[0]);
         r->have_npl = 1;
     }
 }
@@ -962,7 +961,7 @@ shade_run(struct plan_run *r, int y, int x, int w)
     if (w >= PLAN_SLERP_MIN) {
         span_slerp(&r->j->env, &s, plan_rgb);
     } else {
-        span_phong(&r->j->env, &s, plan_rgb);
+        span_duff_run(&r->dpl, s.n0, w, plan_rgb);
     }
     return tri_emit_span(r->j, y, x, w, plan_rgb);
 }
@@ -1176,7 +1175,11 @@ static int
 few_pixels(struct plan_run *r, const uint8_t px[PLAN_SMALL_BOX], int n)
 {
     const struct setup_tri *t = &r->root;
+    struct duff_plane pl;
     int32_t nv[3][3];
+    int32_t n0[3];
+    int32_t dn[3];
+    int32_t e[3];
     int err = 0;
     int i;
     int k;
@@ -1189,32 +1192,40 @@ few_pixels(struct plan_run *r, const uint8_t px[PLAN_SMALL_BOX], int n)
         nv[k][2] = vn[2];
     }
     r->j->t = t;
+    /* the normal's x increment, the same for every run (the normal is affine): from the first
+     * two covered neighbours in a row (inside, where few_normal's sum is in range); none: the
+     * runs are single pixels and never step */
+    dn[0] = dn[1] = dn[2] = 0;
+    for (i = 0; i + 1 < n; i++) {
+        if (px[i + 1] == px[i] + 1 && px[i + 1] >> 3 == px[i] >> 3) {
+            for (k = 0; k < 3; k++) {
+                e[k] = (int32_t)t->c[k] + t->a[k] * (px[i] & 7) + t->b[k] * (px[i] >> 3);
+            }
+            few_normal(t, (const int32_t(*)[3])nv, e, n0);
+            for (k = 0; k < 3; k++) {
+                e[k] += t->a[k];
+            }
+            few_normal(t, (const int32_t(*)[3])nv, e, dn);
+            for (k = 0; k < 3; k++) {
+                dn[k] -= n0[k];
+            }
+            break;
+        }
+    }
+    span_duff_prepare(&pl, &r->j->env, dn);
     for (i = 0; i < n && err == 0;) {
-        struct shade_span_in s;
         int x = px[i] & 7;
         int y = px[i] >> 3;
-        int32_t e[3];
         int w = 1;
 
-        s.dn[0] = s.dn[1] = s.dn[2] = 0;
         while (i + w < n && px[i + w] == px[i] + w && (px[i] + w) >> 3 == y) {
             w++;
         }
         for (k = 0; k < 3; k++) {
             e[k] = (int32_t)t->c[k] + t->a[k] * x + t->b[k] * y;
         }
-        few_normal(t, (const int32_t(*)[3])nv, e, s.n0);
-        if (w > 1) {
-            for (k = 0; k < 3; k++) {
-                e[k] += t->a[k];
-            }
-            few_normal(t, (const int32_t(*)[3])nv, e, s.dn);
-            for (k = 0; k < 3; k++) {
-                s.dn[k] -= s.n0[k];
-            }
-        }
-        s.w = w;
-        span_phong(&r->j->env, &s, plan_rgb);
+        few_normal(t, (const int32_t(*)[3])nv, e, n0);
+        span_duff_run(&pl, n0, w, plan_rgb);
         err = tri_emit_span(r->j, t->by0 + y, t->bx0 + x, w, plan_rgb);
         i += w;
     }

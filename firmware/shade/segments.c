@@ -12,12 +12,6 @@
 
 #include "firmware/fixed/fxmath.h"
 
-static int64_t
-dot64(const int32_t p[3], const int32_t q[3])
-{
-    return (int64_t)p[0] * q[0] + (int64_t)p[1] * q[1] + (int64_t)p[2] * q[2];
-}
-
 static int
 log2_floor64(uint64_t v)
 {
@@ -101,7 +95,7 @@ static int
 choose_m(const struct shade_env *env, const int32_t na[3], const int32_t nb[3], int w)
 {
     int32_t dif[3] = {nb[0] - na[0], nb[1] - na[1], nb[2] - na[2]};
-    uint64_t d2 = (uint64_t)dot64(dif, dif);               /* chord^2, Q4.60 */
+    uint64_t d2 = (uint64_t)q_dot3_64(dif, dif);               /* chord^2, Q4.60 */
     uint64_t psi2 = d2 + (((d2 >> 30) * (d2 >> 30)) / 12); /* psi^2 ~ c^2 (1 + c^2/12), Q.60 */
     uint64_t w1 = (uint64_t)(w - 1);
     int64_t c30 = q30_dot3(na, nb);
@@ -115,7 +109,7 @@ int
 span_segments_m(const struct shade_env *env, const q2_30_t dn[3], q2_30_t r2)
 {
     /* omega^2 ~ |dN/dx|^2 (unit-length normals), Q.60 */
-    uint64_t om2 = (uint64_t)dot64(dn, dn);
+    uint64_t om2 = (uint64_t)q_dot3_64(dn, dn);
 
     return m_from_bound(env, om2 + om2 / 4, (uint64_t)bound_b_r2(env, r2));
 }

@@ -65,7 +65,7 @@ span_arc_bound_init(const struct shade_env *env, const struct shade_span_in *s,
     const struct shade_material *m = env->m;
     const int32_t *n = s->n0;
     const int32_t *d = s->dn;
-    int64_t t0 = (int64_t)n[0] * d[0] + (int64_t)n[1] * d[1] + (int64_t)n[2] * d[2];
+    int64_t t0 = q_dot3_64(n, d);
     uint64_t e2 = (uint64_t)((int64_t)d[0] * d[0]) + (uint64_t)((int64_t)d[1] * d[1]) +
                   (uint64_t)((int64_t)d[2] * d[2]);
     int64_t cr[3];
@@ -347,24 +347,18 @@ struct line {
     int32_t vl, vh; /* -V's N.L, N.H (a zero lerp normal) */
 };
 
-static int64_t
-dot64(const int32_t *a, const int32_t *b)
-{
-    return (int64_t)a[0] * b[0] + (int64_t)a[1] * b[1] + (int64_t)a[2] * b[2];
-}
-
 static void
 line_init(const struct shade_env *env, const struct shade_span_in *s, struct line *ln)
 {
     static const int32_t mv[3] = {0, 0, -Q30_ONE};
 
-    ln->l0 = dot64(s->n0, env->lt->l);
-    ln->l1 = dot64(s->dn, env->lt->l);
-    ln->h0 = dot64(s->n0, env->lt->h);
-    ln->h1 = dot64(s->dn, env->lt->h);
-    ln->q0 = (uint64_t)dot64(s->n0, s->n0);
-    ln->q1 = (uint64_t)dot64(s->n0, s->dn) << 1;
-    ln->q2 = (uint64_t)dot64(s->dn, s->dn);
+    ln->l0 = q_dot3_64(s->n0, env->lt->l);
+    ln->l1 = q_dot3_64(s->dn, env->lt->l);
+    ln->h0 = q_dot3_64(s->n0, env->lt->h);
+    ln->h1 = q_dot3_64(s->dn, env->lt->h);
+    ln->q0 = (uint64_t)q_dot3_64(s->n0, s->n0);
+    ln->q1 = (uint64_t)q_dot3_64(s->n0, s->dn) << 1;
+    ln->q2 = (uint64_t)q_dot3_64(s->dn, s->dn);
     ln->vl = q30_dot3(mv, env->lt->l);
     ln->vh = q30_dot3(mv, env->lt->h);
 }

@@ -46,6 +46,29 @@ void span_gouraud(const q8_16_t i0[3], const q8_16_t di[3], int w, uint8_t *rgb)
 void span_phong(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);
 
 /*
+ * Exact per-pixel Phong by Duff's reformulation (Duff 1979): N.L, N.H and |N|^2 of the lerp
+ * normal forward-differenced along the span (restarted exactly every 32 px), 1/|N| by one Newton
+ * step from the previous pixel's, lambda = |N/|N| - H|^2 / 2 from the scalars. Chunks with
+ * |N|^2 near 1/4 or changing > 2^-8 a pixel go to span_phong. Bound and cost as measured by
+ * test_span.c and test_target.c: at the declaration's numbers in firmware/shade/README.md.
+ */
+void span_duff(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);
+/* The same in two steps for many spans of one normal plane (the same dn, env and light): what
+ * they share once, then each span from its first normal (a row of ~5-30 px pays ~60
+ * instructions of set-up instead of ~180). */
+struct duff_plane {
+    struct shade_env *env;
+    struct shade_tail tail;
+    int32_t dn[3];
+    int32_t dn16[3]; /* dn 2^4 (0 when big) */
+    int32_t dl, dh;  /* dn.L, dn.H, Q2.30 */
+    int32_t d2, q2;  /* 2 |dn|^2 and |dn|^2, Q2.30 */
+    int big;         /* a component of dn >= 1/8: spans of w > 1 go to span_phong */
+};
+void span_duff_prepare(struct duff_plane *pl, struct shade_env *env, const int32_t dn[3]);
+void span_duff_run(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *rgb);
+
+/*
  * Spherical-angular interpolation (METHODS 10), piecewise: exact unit normals (renormalized
  * lerp) at the ends of pieces of at most SHADE_SLERP_RESTART pixels; on each piece N.L and N.H
  * follow x(j+1) = 2 cos(phi) x(j) - x(j-1), run as D -= k x, x += D with k = 2 (1 - cos phi)

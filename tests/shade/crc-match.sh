@@ -11,7 +11,7 @@ host=$("$HOSTBUILD/shade_vectors_host" | grep -E '^(crc|tri) ') ; check $? "host
 qemu=$(tests/run-qemu "$BUILD/tests/test_shade_target.elf" 2>/dev/null | tr -d '\r' | grep -E '^(crc|tri) ')
 check $? "QEMU vectors ran"
 n=$(echo "$host" | grep -c '^crc ')
-[ "$n" = 40 ] ; check $? "host printed 40 kernel x BRDF CRCs ($n)"
+[ "$n" = 48 ] ; check $? "host printed 48 kernel x BRDF CRCs ($n)"
 n=$(echo "$host" | grep -c '^tri ')
 [ "$n" = 18 ] ; check $? "host printed 18 method x BRDF framebuffer CRCs ($n)"
 z=$(echo "$host" | grep -c ' 00000000$')

@@ -112,6 +112,7 @@ struct kernel {
 
 static const struct kernel kernels[] = {
     {"phong", span_phong},
+    {"duff", span_duff},
     {"slerp", span_slerp},
     {"segments", span_segments},
     {"bisection", span_bisection},
@@ -127,6 +128,7 @@ test_random(void)
     /* max abs error bounds (levels) vs the nlerp reference, table BRDF, per kernel and n */
     static const double bound[NKERN][4] = {
         {1.0, 1.0, 1.0, 1.5}, /* phong: Q1.15 components, 1 Newton step */
+        {0.6, 0.6, 0.6, 0.6}, /* duff: exact scalars, one Newton step a pixel */
         {1.0, 1.0, 1.0, 1.0}, /* slerp: pieces sized so slerp stays within 0.35 of nlerp */
         {1.0, 1.0, 1.0, 1.0}, /* segments: delta = 0.5 bound + rounding */
         {1.0, 1.0, 1.0, 1.0}, /* bisection: slerp at dyadic points, segments sized alike */

@@ -27,7 +27,7 @@ rnd_pm(int32_t r)
     return (int32_t)(rnd() % (uint32_t)(2 * r + 1)) - r;
 }
 
-const char *const vec_kernel_names[VEC_KERNELS] = {"gouraud", "phong", "slerp", "segments",
+const char *const vec_kernel_names[VEC_KERNELS] = {"gouraud", "phong", "duff", "slerp", "segments",
                                                    "bisection"};
 
 static const q16_16_t vec_ns[4] = {Q16_C(1.0), Q16_C(1.5), Q16_C(40.0), Q16_C(1000.0)};
@@ -80,6 +80,9 @@ vec_run_kernel(int kernel, struct shade_env *env, const struct shade_span_in *s,
     }
     case VEC_PHONG:
         span_phong(env, s, rgb);
+        break;
+    case VEC_DUFF:
+        span_duff(env, s, rgb);
         break;
     case VEC_SLERP:
         span_slerp(env, s, rgb);

@@ -10,7 +10,7 @@
 
 #include "firmware/shade/span.h"
 
-enum { VEC_GOURAUD, VEC_PHONG, VEC_SLERP, VEC_SEGMENTS, VEC_BISECTION, VEC_KERNELS };
+enum { VEC_GOURAUD, VEC_PHONG, VEC_DUFF, VEC_SLERP, VEC_SEGMENTS, VEC_BISECTION, VEC_KERNELS };
 #define VEC_SPANS 24
 
 extern const char *const vec_kernel_names[VEC_KERNELS];

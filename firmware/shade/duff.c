@@ -1,0 +1,198 @@
+/*
+ * firmware/shade/duff.c - exact per-pixel Phong by Duff's reformulation (Duff 1979; METHODS.md
+ * §12's "exact reformulation" anchor): along a span the lerp normal N(j) = n0 + j dn gives N.L
+ * and N.H affine in j and |N|^2 quadratic, so the kernel forward-differences those three scalars
+ * (4 adds a pixel) instead of stepping and normalizing N's components.
+ *
+ * 1/|N| (r) follows from the previous pixel's r by two Newton steps: the relative change of |N|^2
+ * from one pixel to the next is at most 2^-4 here (DUFF_D1_MAX over DUFF_N2_MIN), so the seed is
+ * within 2^-5, the first step leaves 1.5 2^-10 and the second 3.4 2^-20 (a diffuse error of
+ * 0.001 level; one step from a 2^-8 change would leave 0.03, but the torus's 27-px triangles
+ * change by 2^-7.5 a pixel). lambda is taken as
+ * (1 + |N|^2 r^2) / 2 - N.H r, which is |N r - H|^2 / 2: first-order insensitive to r's error
+ * near the highlight, as span_phong's Q1.15 form is (H12), so n = 1000 peaks stay exact.
+ *
+ * The three scalars restart exactly (64-bit dot products at the chunk's first normal) every
+ * DUFF_CHUNK pixels: rounded Q2.30 increments drift by j/2 ulp and the quadratic's second
+ * difference by j^2/4 ulp, <= 2^-22 at 32 px (a lambda error <= 0.03 level at n = 1000).
+ * A chunk whose |N|^2 could reach 1/4 or change faster than DUFF_D1_MAX a pixel (normals near
+ * opposite, or a few pixels with a huge spread) is left to span_phong.
+ */
+#include "firmware/shade/span.h"
+
+#include "firmware/fixed/fxmath.h"
+
+#define DUFF_CHUNK  32
+#define DUFF_N2_MIN (1 << 28) /* |N|^2 > 1/4 (Q2.30): r < 2 fits UQ2.30 below 2^31 */
+#define DUFF_D1_MAX (1 << 24) /* |N|^2 changes by <= 2^-6 a pixel */
+/* A component of dn >= 1/8 a pixel: |N|^2 then changes too fast for any chunk (and the 64-bit
+ * dots below stay far from overflow without it) */
+#define DN_BIG(d) ((uint32_t)(d) + (1u << 27) >= (1u << 28))
+
+/* sum of the three mulh(a_i, b_i): a.b 2^(sa + sb - 32) for inputs at scales 2^sa, 2^sb, within
+ * 3 ulp (rounded down); wrapping adds (callers keep the sum in range, or check it after) */
+static inline int32_t
+dot_mulh(const int32_t a[3], const int32_t b[3])
+{
+    return (int32_t)((uint32_t)q_mulh(a[0], b[0]) + (uint32_t)q_mulh(a[1], b[1]) +
+                     (uint32_t)q_mulh(a[2], b[2]));
+}
+
+/* |n|^2 of a Q2.30 n in Q2.30, saturated at 2 (the squares' sum is unsigned: any n) */
+static inline int32_t
+norm2_mulh_q30(const int32_t n[3])
+{
+    uint32_t q = (uint32_t)q_mulh(n[0], n[0]) + (uint32_t)q_mulh(n[1], n[1]) +
+                 (uint32_t)q_mulh(n[2], n[2]);
+
+    return q >= 1u << 29 ? INT32_MAX : (int32_t)(q << 2);
+}
+
+/* One chunk's scalars, Q2.30, and r = 2^30 / |N| (UQ2.30, < 2^31). */
+struct duff_run {
+    int32_t nl, nh, n2, d1;
+    uint32_t r;
+};
+
+/* The pixel loop, inlined twice: once with the table BRDF as a constant and N.H >= 0 known (the
+ * bench's and the default case: no per-pixel tests), once for the rest (N.H clamped at 0, which
+ * leaves lambda >= 1 - 2^-25 and the highlight at 0, where lambda would overflow Q2.30). */
+static inline __attribute__((always_inline)) void
+duff_loop(const struct shade_tail *__restrict tail, enum shade_brdf brdf, int clamp_nh,
+          struct duff_run *u, int32_t dl, int32_t dh, int32_t d2, int len, uint8_t *__restrict p)
+{
+    /* the tail's fields as locals, so the byte stores cannot force reloads */
+    struct shade_tail t = *tail;
+    uint8_t *end = p + 3 * len;
+    int32_t nl = u->nl;
+    int32_t nh = u->nh;
+    uint32_t n2 = (uint32_t)u->n2;
+    int32_t d1 = u->d1;
+    uint32_t r = u->r;
+
+    t.brdf = brdf;
+    while (p != end) {
+        /* two Newton steps for this pixel's |N|^2 from the last pixel's r (n2 r^2 is UQ6.26) */
+        uint32_t tt = q_mulhu(n2, q_mulhu(r, r));
+        int32_t x = clamp_nh && nh < 0 ? 0 : nh;
+        int32_t lam;
+
+        r = q_mulhu(r, (3u << 26) - tt) << 5;
+        tt = q_mulhu(n2, q_mulhu(r, r));
+        r = q_mulhu(r, (3u << 26) - tt) << 5;
+        tt = q_mulhu(n2, q_mulhu(r, r));
+        /* (1 + n2 r^2) / 2 - N.H r, Q2.30 (mulh of two 2^30 scales is 2^28) */
+        lam = (int32_t)(((1u << 26) + tt) << 3) - q_mulh(x, (int32_t)r) * 4;
+        shade_tail_pixel(&t, q_mulh(nl, (int32_t)r) * 4, lam, p);
+        p += 3;
+        nl += dl;
+        nh += dh;
+        n2 += (uint32_t)d1;
+        d1 += d2;
+    }
+    u->r = r;
+}
+
+static void
+duff_chunk(const struct duff_plane *pl, struct duff_run *u, int len, uint8_t *p)
+{
+    if (pl->tail.brdf == SHADE_BRDF_TABLE && u->nh >= 0 &&
+        u->nh + (int64_t)(len - 1) * pl->dh >= 0) {
+        duff_loop(&pl->tail, SHADE_BRDF_TABLE, 0, u, pl->dl, pl->dh, pl->d2, len, p);
+    } else {
+        duff_loop(&pl->tail, pl->tail.brdf, 1, u, pl->dl, pl->dh, pl->d2, len, p);
+    }
+}
+
+/* Is |N|^2 > 1/4 on the whole chunk, changing by <= DUFF_D1_MAX a pixel? d1 is affine and
+ * rising (d2 >= 0), so its ends bound it; |N|^2 is convex, so it stays above n2 + j min(d1, 0). */
+static int
+duff_chunk_ok(const struct duff_run *u, int32_t d2, int len)
+{
+    if (len == 1) {
+        return u->n2 > DUFF_N2_MIN;
+    }
+    if (d2 > 2 * DUFF_D1_MAX || u->d1 < -DUFF_D1_MAX || u->d1 + (len - 2) * d2 > DUFF_D1_MAX) {
+        return 0;
+    }
+    return u->n2 + (len - 1) * (u->d1 < 0 ? u->d1 : 0) > DUFF_N2_MIN;
+}
+
+void
+span_duff_prepare(struct duff_plane *pl, struct shade_env *env, const int32_t dn[3])
+{
+    uint32_t q2_36;
+    int c;
+
+    pl->env = env;
+    shade_tail_load(&pl->tail, env);
+    pl->big = DN_BIG(dn[0]) || DN_BIG(dn[1]) || DN_BIG(dn[2]);
+    for (c = 0; c < 3; c++) {
+        pl->dn[c] = dn[c];
+        pl->dn16[c] = pl->big ? 0 : dn[c] * 16; /* dn.V by mulh at 2^-32, |dn|^2 at 2^-36 */
+    }
+    /* the increments accumulate over a chunk: rounded, 2^-31 + 3 2^-32 each */
+    pl->dl = (dot_mulh(pl->dn16, env->lt->l) + 2) >> 2;
+    pl->dh = (dot_mulh(pl->dn16, env->lt->h) + 2) >> 2;
+    q2_36 = (uint32_t)q_mulh(pl->dn16[0], pl->dn16[0]) + (uint32_t)q_mulh(pl->dn16[1], pl->dn16[1]) +
+            (uint32_t)q_mulh(pl->dn16[2], pl->dn16[2]); /* < 3 2^30 */
+    pl->d2 = (int32_t)((q2_36 + 16) >> 5);
+    pl->q2 = (int32_t)((q2_36 + 32) >> 6);
+}
+
+void
+span_duff_run(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *rgb)
+{
+    int32_t n[3];
+    uint32_t r = 0;
+    int p = 0;
+    int c;
+
+    for (c = 0; c < 3; c++) {
+        n[c] = n0[c];
+    }
+    for (;;) {
+        int len = w - p < DUFF_CHUNK ? w - p : DUFF_CHUNK;
+        struct duff_run u;
+
+        u.n2 = norm2_mulh_q30(n);
+        /* 2 n.dn + |dn|^2 (n.dn 2^32 by mulh: in range once n2 < 2, checked next) */
+        u.d1 = (int32_t)((uint32_t)((dot_mulh(n, pl->dn16) + 1) >> 1) + (uint32_t)pl->q2);
+        if ((pl->big && len > 1) || !duff_chunk_ok(&u, pl->d2, len)) {
+            struct shade_span_in sub = {len, {n[0], n[1], n[2]}, {pl->dn[0], pl->dn[1], pl->dn[2]}};
+
+            span_phong(pl->env, &sub, rgb + 3 * p);
+            r = 0;
+        } else {
+            u.nl = dot_mulh(n, pl->env->lt->l) * 4; /* Q.28 to Q2.30 */
+            u.nh = dot_mulh(n, pl->env->lt->h) * 4;
+            if (r == 0) {
+                /* the first seed: the LUT alone (2^-8; n2 in (1/4, 2): a mantissa in [1, 4) by
+                 * one shift); the loop's steps make it ~2^-30 */
+                uint32_t m = (uint32_t)u.n2 < Q30_ONE ? (uint32_t)u.n2 << 2 : (uint32_t)u.n2;
+
+                r = fx_rsqrt_lut[(m >> 24) - 64];
+                r = (uint32_t)u.n2 < Q30_ONE ? r : r >> 1;
+            }
+            u.r = r;
+            duff_chunk(pl, &u, len, rgb + 3 * p);
+            r = u.r;
+        }
+        p += len;
+        if (p >= w) {
+            return;
+        }
+        for (c = 0; c < 3; c++) {
+            n[c] = q_add_wrap(n[c], (int32_t)((uint32_t)pl->dn[c] * DUFF_CHUNK));
+        }
+    }
+}
+
+void
+span_duff(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
+{
+    struct duff_plane pl;
+
+    span_duff_prepare(&pl, env, s->dn);
+    span_duff_run(&pl, s->n0, s->w, rgb);
+}
