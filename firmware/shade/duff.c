@@ -61,8 +61,7 @@ static inline __attribute__((always_inline)) void
 duff_loop(const struct shade_tail *__restrict tail, enum shade_brdf brdf, int clamp_nh,
           struct duff_run *u, int32_t dl, int32_t dh, int32_t d2, int len, uint8_t *__restrict p)
 {
-    /* the tail's fields as locals, so the byte stores cannot force reloads */
-    struct shade_tail t = *tail;
+    /* restrict: the byte stores cannot force the tail's fields to be reloaded */
     uint8_t *end = p + 3 * len;
     int32_t nl = u->nl;
     int32_t nh = u->nh;
@@ -70,7 +69,6 @@ duff_loop(const struct shade_tail *__restrict tail, enum shade_brdf brdf, int cl
     int32_t d1 = u->d1;
     uint32_t r = u->r;
 
-    t.brdf = brdf;
     while (p != end) {
         /* two Newton steps for this pixel's |N|^2 from the last pixel's r (n2 r^2 is UQ6.26) */
         uint32_t tt = q_mulhu(n2, q_mulhu(r, r));
@@ -83,7 +81,7 @@ duff_loop(const struct shade_tail *__restrict tail, enum shade_brdf brdf, int cl
         tt = q_mulhu(n2, q_mulhu(r, r));
         /* (1 + n2 r^2) / 2 - N.H r, Q2.30 (mulh of two 2^30 scales is 2^28) */
         lam = (int32_t)(((1u << 26) + tt) << 3) - q_mulh(x, (int32_t)r) * 4;
-        shade_tail_pixel(&t, q_mulh(nl, (int32_t)r) * 4, lam, p);
+        shade_tail_pixel_brdf(tail, brdf, q_mulh(nl, (int32_t)r) * 4, lam, p);
         p += 3;
         nl += dl;
         nh += dh;

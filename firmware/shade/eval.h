@@ -71,28 +71,37 @@ shade_tail_load(struct shade_tail *t, const struct shade_env *env)
     t->brdf = env->brdf;
 }
 
-/* d = N.L and lambda (Q2.30) -> three bytes at rgb. Same arithmetic as shade_combine. Always
- * inlined: it is the pixel loops' body (GCC's flatten missed it in two of them). */
+/* d = N.L and lambda (Q2.30) -> three bytes at rgb, for the BRDF brdf (a constant in loops
+ * specialized for one). Same arithmetic as shade_combine. Always inlined: it is the pixel loops'
+ * body (GCC's flatten missed it in two of them). */
 static inline __attribute__((always_inline)) void
-shade_tail_pixel(const struct shade_tail *t, q2_30_t d, q2_30_t lambda, uint8_t *rgb)
+shade_tail_pixel_brdf(const struct shade_tail *t, enum shade_brdf brdf, q2_30_t d, q2_30_t lambda,
+                      uint8_t *rgb)
 {
     q2_30_t s;
     uint32_t du = d > 0 ? (uint32_t)d << 1 : 0u;
     q8_16_t sp;
 
-    if (t->brdf == SHADE_BRDF_TABLE) {
+    if (brdf == SHADE_BRDF_TABLE) {
         if ((uint32_t)lambda >= (uint32_t)Q30_ONE) {
             s = lambda < 0 ? Q30_ONE : 0;
         } else {
             s = brdf_table_lookup(t->lut, t->pow_mult, lambda);
         }
     } else {
-        s = brdf_spec_other(t->m, t->brdf, lambda);
+        s = brdf_spec_other(t->m, brdf, lambda);
     }
     sp = (q8_16_t)(q_mulhu(t->spec, s > 0 ? (uint32_t)s << 1 : 0u) >> 6);
     rgb[0] = (uint8_t)q8_16_to_u8_sat(t->amb0 + (q8_16_t)(q_mulhu(t->dif0, du) >> 6) + sp);
     rgb[1] = (uint8_t)q8_16_to_u8_sat(t->amb1 + (q8_16_t)(q_mulhu(t->dif1, du) >> 6) + sp);
     rgb[2] = (uint8_t)q8_16_to_u8_sat(t->amb2 + (q8_16_t)(q_mulhu(t->dif2, du) >> 6) + sp);
+}
+
+/* The same for the tail's own BRDF. */
+static inline __attribute__((always_inline)) void
+shade_tail_pixel(const struct shade_tail *t, q2_30_t d, q2_30_t lambda, uint8_t *rgb)
+{
+    shade_tail_pixel_brdf(t, t->brdf, d, lambda, rgb);
 }
 
 /* lambda = |N - H|^2 / 2 for a unit N (Q2.30), in 64 bits. */

@@ -626,6 +626,9 @@ pv_light(struct tri_job *j, struct pv *p, int have_unit, const int32_t *dns)
 #ifndef PLAN_PIECE_MIN
 #define PLAN_PIECE_MIN 12 /* px: pieces smaller on average than this: per pixel */
 #endif
+#ifndef PLAN_PX_COST
+#define PLAN_PX_COST 150 /* instructions a pixel per pixel (span_duff, its share of the rows) */
+#endif
 #ifndef PLAN_BIG_AREA
 #define PLAN_BIG_AREA 1000 /* px: from here the estimate (uniform pieces) is too pessimistic */
 #endif
@@ -679,7 +682,7 @@ cheaper_per_pixel(const int32_t *tab, const struct pv *v[3], const struct pe e[3
         if (pieces * PLAN_PIECE_MIN > area) {
             return 1;
         }
-        return pieces * PLAN_PIECE_COST > area * 150 + 1500;
+        return pieces * PLAN_PIECE_COST > area * PLAN_PX_COST + 1500;
     }
 }
 

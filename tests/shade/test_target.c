@@ -6,7 +6,7 @@
  *     (timer_instret64 around the span loops, emulation excluded), separating the per-span setup
  *     from the per-pixel cost by two widths, and checks that slerp needs >= 40 % fewer
  *     instructions per pixel than the classic Phong baseline (table BRDF; the METHODS.md 13
- *     claim and the goal).
+ *     claim and the goal), and span_duff >= 30 % fewer.
  */
 #include <stdio.h>
 
@@ -85,6 +85,12 @@ main(void)
         CHECK(per_px[VEC_SLERP][si] * 10 <= per_px[VEC_PHONG][si] * 6,
               "slerp >= 40 %% fewer instructions per pixel than phong (n=%s): %u.%u vs %u.%u",
               si == 0 ? "40" : "1000", per_px[VEC_SLERP][si] / 10, per_px[VEC_SLERP][si] % 10,
+              per_px[VEC_PHONG][si] / 10, per_px[VEC_PHONG][si] % 10);
+        /* Duff's exact reformulation, the adaptive plan's per-pixel kernel: measured 87.1 / 81.5
+         * against 144.4 / 138.8 (40 / 41 % fewer) */
+        CHECK(per_px[VEC_DUFF][si] * 10 <= per_px[VEC_PHONG][si] * 7,
+              "duff >= 30 %% fewer instructions per pixel than phong (n=%s): %u.%u vs %u.%u",
+              si == 0 ? "40" : "1000", per_px[VEC_DUFF][si] / 10, per_px[VEC_DUFF][si] % 10,
               per_px[VEC_PHONG][si] / 10, per_px[VEC_PHONG][si] % 10);
         CHECK(per_px[VEC_GOURAUD][si] < per_px[VEC_SLERP][si],
               "gouraud span is the cheapest (n=%s)", si == 0 ? "40" : "1000");
