@@ -4,10 +4,10 @@
  * and N.H affine in j and |N|^2 quadratic, so the kernel forward-differences those three scalars
  * (4 adds a pixel) instead of stepping and normalizing N's components.
  *
- * 1/|N| (r) follows from the previous pixel's r by two Newton steps: the relative change of |N|^2
- * from one pixel to the next is at most 2^-4 here (DUFF_D1_MAX over DUFF_N2_MIN), so the seed is
+ * 1/|N| (r) follows from the previous pixel's r by two Newton steps: |N|^2 changes from one pixel
+ * to the next by at most 1/16 of its least value on the chunk (duff_chunk_ok), so the seed is
  * within 2^-5, the first step leaves 1.5 2^-10 and the second 3.4 2^-20 (a diffuse error of
- * 0.001 level; one step from a 2^-8 change would leave 0.03, but the torus's 27-px triangles
+ * 0.001 level; one step from a 2^-8 change would leave 0.03, and the torus's 27-px triangles
  * change by 2^-7.5 a pixel). lambda is taken as
  * (1 + |N|^2 r^2) / 2 - N.H r, which is |N r - H|^2 / 2: first-order insensitive to r's error
  * near the highlight, as span_phong's Q1.15 form is (H12), so n = 1000 peaks stay exact.
@@ -15,16 +15,16 @@
  * The three scalars restart exactly (64-bit dot products at the chunk's first normal) every
  * DUFF_CHUNK pixels: rounded Q2.30 increments drift by j/2 ulp and the quadratic's second
  * difference by j^2/4 ulp, <= 2^-22 at 32 px (a lambda error <= 0.03 level at n = 1000).
- * A chunk whose |N|^2 could reach 1/4 or change faster than DUFF_D1_MAX a pixel (normals near
- * opposite, or a few pixels with a huge spread) is left to span_phong.
+ * A chunk whose |N|^2 could reach 1/16 or change faster than that (normals near opposite, or a
+ * few pixels with a huge spread) is left to span_phong.
  */
 #include "firmware/shade/span.h"
 
 #include "firmware/fixed/fxmath.h"
 
 #define DUFF_CHUNK  32
-#define DUFF_N2_MIN (1 << 28) /* |N|^2 > 1/4 (Q2.30): r < 2 fits UQ2.30 below 2^31 */
-#define DUFF_D1_MAX (1 << 24) /* |N|^2 changes by <= 2^-6 a pixel */
+#define DUFF_N2_MIN (1 << 26) /* |N|^2 > 1/16 (Q2.30): r < 4 fits UQ3.29 below 2^31 */
+#define DUFF_D_RANGE (1 << 25) /* |d1|, d2 below this: the chunk's products fit int32 */
 /* A component of dn >= 1/8 a pixel: |N|^2 then changes too fast for any chunk (and the 64-bit
  * dots below stay far from overflow without it) */
 #define DN_BIG(d) ((uint32_t)(d) + (1u << 27) >= (1u << 28))
@@ -48,7 +48,7 @@ norm2_mulh_q30(const int32_t n[3])
     return q >= 1u << 29 ? INT32_MAX : (int32_t)(q << 2);
 }
 
-/* One chunk's scalars, Q2.30, and r = 2^30 / |N| (UQ2.30, < 2^31). */
+/* One chunk's scalars, Q2.30, and r = 2^29 / |N| (UQ3.29, < 2^31). */
 struct duff_run {
     int32_t nl, nh, n2, d1;
     uint32_t r;
@@ -70,18 +70,18 @@ duff_loop(const struct shade_tail *__restrict tail, enum shade_brdf brdf, int cl
     uint32_t r = u->r;
 
     while (p != end) {
-        /* two Newton steps for this pixel's |N|^2 from the last pixel's r (n2 r^2 is UQ6.26) */
+        /* two Newton steps for this pixel's |N|^2 from the last pixel's r (n2 r^2 is UQ8.24) */
         uint32_t tt = q_mulhu(n2, q_mulhu(r, r));
         int32_t x = clamp_nh && nh < 0 ? 0 : nh;
         int32_t lam;
 
-        r = q_mulhu(r, (3u << 26) - tt) << 5;
+        r = q_mulhu(r, (3u << 24) - tt) << 7;
         tt = q_mulhu(n2, q_mulhu(r, r));
-        r = q_mulhu(r, (3u << 26) - tt) << 5;
+        r = q_mulhu(r, (3u << 24) - tt) << 7;
         tt = q_mulhu(n2, q_mulhu(r, r));
-        /* (1 + n2 r^2) / 2 - N.H r, Q2.30 (mulh of two 2^30 scales is 2^28) */
-        lam = (int32_t)(((1u << 26) + tt) << 3) - q_mulh(x, (int32_t)r) * 4;
-        shade_tail_pixel_brdf(tail, brdf, q_mulh(nl, (int32_t)r) * 4, lam, p);
+        /* (1 + n2 r^2) / 2 - N.H r, Q2.30 (mulh of 2^30 and r's 2^29 is 2^27) */
+        lam = (int32_t)(((1u << 24) + tt) << 5) - q_mulh(x, (int32_t)r) * 8;
+        shade_tail_pixel_brdf(tail, brdf, q_mulh(nl, (int32_t)r) * 8, lam, p);
         p += 3;
         nl += dl;
         nh += dh;
@@ -102,18 +102,22 @@ duff_chunk(const struct duff_plane *pl, struct duff_run *u, int len, uint8_t *p)
     }
 }
 
-/* Is |N|^2 > 1/4 on the whole chunk, changing by <= DUFF_D1_MAX a pixel? d1 is affine and
- * rising (d2 >= 0), so its ends bound it; |N|^2 is convex, so it stays above n2 + j min(d1, 0). */
+/* Is |N|^2 > 1/16 on the whole chunk, changing by <= 1/16 of its least value a pixel? d1 is
+ * affine and rising (d2 >= 0), so its ends bound it; |N|^2 is convex, so it stays above
+ * n2 + j min(d1, 0). */
 static int
 duff_chunk_ok(const struct duff_run *u, int32_t d2, int len)
 {
+    int32_t lb;
+
     if (len == 1) {
         return u->n2 > DUFF_N2_MIN;
     }
-    if (d2 > 2 * DUFF_D1_MAX || u->d1 < -DUFF_D1_MAX || u->d1 + (len - 2) * d2 > DUFF_D1_MAX) {
+    if (d2 >= DUFF_D_RANGE || u->d1 <= -DUFF_D_RANGE || u->d1 >= DUFF_D_RANGE) {
         return 0;
     }
-    return u->n2 + (len - 1) * (u->d1 < 0 ? u->d1 : 0) > DUFF_N2_MIN;
+    lb = u->n2 + (len - 1) * (u->d1 < 0 ? u->d1 : 0);
+    return lb > DUFF_N2_MIN && -u->d1 <= lb >> 4 && u->d1 + (len - 2) * d2 <= lb >> 4;
 }
 
 void
@@ -165,12 +169,11 @@ span_duff_run(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *
             u.nl = dot_mulh(n, pl->env->lt->l) * 4; /* Q.28 to Q2.30 */
             u.nh = dot_mulh(n, pl->env->lt->h) * 4;
             if (r == 0) {
-                /* the first seed: the LUT alone (2^-8; n2 in (1/4, 2): a mantissa in [1, 4) by
-                 * one shift); the loop's steps make it ~2^-30 */
-                uint32_t m = (uint32_t)u.n2 < Q30_ONE ? (uint32_t)u.n2 << 2 : (uint32_t)u.n2;
+                /* the first seed: the LUT alone (2^-8; n2 in (1/16, 2): one even shift to a
+                 * mantissa in [1, 4)); the loop's steps make it ~2^-22 */
+                int sh = (uint32_t)u.n2 >= Q30_ONE ? 0 : (uint32_t)u.n2 >= 1u << 28 ? 2 : 4;
 
-                r = fx_rsqrt_lut[(m >> 24) - 64];
-                r = (uint32_t)u.n2 < Q30_ONE ? r : r >> 1;
+                r = fx_rsqrt_lut[(((uint32_t)u.n2 << sh) >> 24) - 64] >> (2 - sh / 2);
             }
             u.r = r;
             duff_chunk(pl, &u, len, rgb + 3 * p);
