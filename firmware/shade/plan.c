@@ -30,11 +30,12 @@
  * triangle's depth plane. 1, 2 or 3 split edges give 2, 3 or 4 children; a triangle whose edges
  * all pass but which fails as a whole (a highlight inside) gets its centroid (interior edges
  * only). Depth <= PLAN_DEPTH_MAX, explicit stack, static vertex pool; what cannot be split
- * further goes per pixel (phong) over its own coverage, normals from the triangle's planes.
+ * further goes per pixel over its own coverage (span_duff: exact per-pixel Phong, Duff's
+ * reformulation; reported as SHADE_PHONG), normals from the triangle's planes.
  * A (sub-)triangle whose pieces would cost more than its pixels (cheaper_per_pixel: highlight
  * cores at high n, the kink, wide spreads) goes per pixel at once; below the input triangle it
  * widens the sides its neighbours split (PIECE_WIDE), so the rounded split points leave no gap.
- * A triangle of <= PLAN_FEW_PIXELS pixel centres skips all of it: each pixel by phong, its
+ * A triangle of <= PLAN_FEW_PIXELS pixel centres skips all of it: each pixel by span_duff, its
  * normal from the barycentrics (few_pixels; no vertex normalization, lighting or planes); one
  * under PLAN_QUICK_AREA px that fails the bound even at lower bounds taken from its Q1.14
  * normals goes per pixel before any of it (surely_per_pixel).
@@ -901,12 +902,6 @@ to_sv(const struct pv *p, struct setup_vertex *sv)
 
 static uint8_t plan_rgb[3 * SHADE_SPAN_MAX];
 
-/* Runs of at least this many pixels go through slerp (its per-span set-up, ~700 instructions,
- * and its pieces pay only on long runs; shorter ones: phong). */
-#ifndef PLAN_SLERP_MIN
-#define PLAN_SLERP_MIN 48
-#endif
-
 /* The input triangle's coverage test of pixel (x, y) (its edge functions, top-left bias). */
 static int
 root_covers(const struct setup_tri *rt, int x, int y)
@@ -944,9 +939,10 @@ clip_run_to_root(const struct setup_tri *rt, int y, int *x, int *w)
     return *w > 0;
 }
 
-/* One run of w pixels at (x, y) per pixel (phong or slerp, both within 1 level of the
- * reference): normals from the root's planes, z from the root's plane (so PIXELS depths are the
- * input triangle's, bit for bit). */
+/* One run of w pixels at (x, y) per pixel (span_duff, within 0.52 level of the reference; it
+ * replaced phong and, on runs >= 48 px, slerp: measured cheaper on every bench scene): normals
+ * from the root's planes, z from the root's plane (so PIXELS depths are the input triangle's,
+ * bit for bit). */
 static int
 shade_run(struct plan_run *r, int y, int x, int w)
 {
@@ -961,15 +957,11 @@ shade_run(struct plan_run *r, int y, int x, int w)
         s.n0[c] = setup_plane_at(&r->npl[c], x - r->root.bx0, y - r->root.by0);
         s.dn[c] = r->npl[c].dx;
     }
-    if (w >= PLAN_SLERP_MIN) {
-        span_slerp(&r->j->env, &s, plan_rgb);
-    } else {
-        span_duff_run(&r->dpl, s.n0, w, plan_rgb);
-    }
+    span_duff_run(&r->dpl, s.n0, w, plan_rgb);
     return tri_emit_span(r->j, y, x, w, plan_rgb);
 }
 
-/* Per pixel (phong, slerp on long runs) over the coverage of t (setup's span iterator: the
+/* Per pixel (span_duff) over the coverage of t (setup's span iterator: the
  * rasterizer's rule; for small boxes too, since it has no 64-bit division left, measured cheaper
  * than scanning the box). */
 static int
@@ -1169,9 +1161,9 @@ few_normal(const struct setup_tri *t, const int32_t nv[3][3], const int32_t e[3]
 }
 
 /*
- * A triangle of a few pixel centres: each pixel exactly (phong on its own normal); cheaper than
+ * A triangle of a few pixel centres: each pixel exactly (span_duff on its own normal); cheaper than
  * lighting three vertices, and within the per-pixel kernel's bound. No normal planes: each
- * run's first normal (and the next pixel's, for the increment) from the barycentrics; pixels
+ * run's first normal (and, once, the normal's x increment) from the barycentrics; pixels
  * next to each other in a row are one run, one PIXELS command.
  */
 static int
