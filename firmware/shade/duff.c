@@ -54,6 +54,34 @@ struct duff_run {
     uint32_t r;
 };
 
+/* One pixel: r (2^29 / |N|) by two Newton steps for this |N|^2 from the last pixel's r (n2 r^2
+ * is UQ8.24), then N.L r and lambda = (1 + n2 r^2) / 2 - N.H r, Q2.30 (mulh of 2^30 and r's 2^29
+ * is 2^27). nh >= 0. */
+static inline __attribute__((always_inline)) void
+duff_pixel(uint32_t n2, int32_t nh, int32_t nl, uint32_t *rp, int32_t *d, int32_t *lam)
+{
+    uint32_t r = *rp;
+    uint32_t tt = q_mulhu(n2, q_mulhu(r, r));
+
+    r = q_mulhu(r, (3u << 24) - tt) << 7;
+    tt = q_mulhu(n2, q_mulhu(r, r));
+    r = q_mulhu(r, (3u << 24) - tt) << 7;
+    tt = q_mulhu(n2, q_mulhu(r, r));
+    *lam = (int32_t)(((1u << 24) + tt) << 5) - q_mulh(nh, (int32_t)r) * 8;
+    *d = q_mulh(nl, (int32_t)r) * 8;
+    *rp = r;
+}
+
+/* The first seed of r for n2 in (1/16, 2): the LUT alone (2^-8), after one even shift to a
+ * mantissa in [1, 4); duff_pixel's steps make it ~2^-22. */
+static inline uint32_t
+duff_seed(uint32_t n2)
+{
+    int sh = n2 >= (uint32_t)Q30_ONE ? 0 : n2 >= 1u << 28 ? 2 : 4;
+
+    return fx_rsqrt_lut[((n2 << sh) >> 24) - 64] >> (2 - sh / 2);
+}
+
 /* The pixel loop, inlined twice: once with the table BRDF as a constant and N.H >= 0 known (the
  * bench's and the default case: no per-pixel tests), once for the rest (N.H clamped at 0, which
  * leaves lambda >= 1 - 2^-25 and the highlight at 0, where lambda would overflow Q2.30). */
@@ -70,18 +98,10 @@ duff_loop(const struct shade_tail *__restrict tail, enum shade_brdf brdf, int cl
     uint32_t r = u->r;
 
     while (p != end) {
-        /* two Newton steps for this pixel's |N|^2 from the last pixel's r (n2 r^2 is UQ8.24) */
-        uint32_t tt = q_mulhu(n2, q_mulhu(r, r));
-        int32_t x = clamp_nh && nh < 0 ? 0 : nh;
-        int32_t lam;
+        int32_t d, lam;
 
-        r = q_mulhu(r, (3u << 24) - tt) << 7;
-        tt = q_mulhu(n2, q_mulhu(r, r));
-        r = q_mulhu(r, (3u << 24) - tt) << 7;
-        tt = q_mulhu(n2, q_mulhu(r, r));
-        /* (1 + n2 r^2) / 2 - N.H r, Q2.30 (mulh of 2^30 and r's 2^29 is 2^27) */
-        lam = (int32_t)(((1u << 24) + tt) << 5) - q_mulh(x, (int32_t)r) * 8;
-        shade_tail_pixel_brdf(tail, brdf, q_mulh(nl, (int32_t)r) * 8, lam, p);
+        duff_pixel(n2, clamp_nh && nh < 0 ? 0 : nh, nl, &r, &d, &lam);
+        shade_tail_pixel_brdf(tail, brdf, d, lam, p);
         p += 3;
         nl += dl;
         nh += dh;
@@ -142,8 +162,29 @@ span_duff_prepare(struct duff_plane *pl, struct shade_env *env, const int32_t dn
     pl->q2 = (int32_t)((q2_36 + 32) >> 6);
 }
 
-void
-span_duff_run(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *rgb)
+/* A run of one pixel (a third of the rows of 27-px triangles, most of those of the tiny ones):
+ * no chunk, no loop set-up, and few registers to save. */
+static __attribute__((noinline)) void
+duff_one(const struct duff_plane *pl, const int32_t n[3], uint8_t *rgb)
+{
+    int32_t n2 = norm2_mulh_q30(n);
+    int32_t nh = dot_mulh(n, pl->env->lt->h) * 4;
+    int32_t d, lam;
+    uint32_t r;
+
+    if (n2 <= DUFF_N2_MIN) {
+        struct shade_span_in sub = {1, {n[0], n[1], n[2]}, {0, 0, 0}};
+
+        span_phong(pl->env, &sub, rgb);
+        return;
+    }
+    r = duff_seed((uint32_t)n2);
+    duff_pixel((uint32_t)n2, nh < 0 ? 0 : nh, dot_mulh(n, pl->env->lt->l) * 4, &r, &d, &lam);
+    shade_tail_pixel(&pl->tail, d, lam, rgb);
+}
+
+static __attribute__((noinline)) void
+duff_rows(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *rgb)
 {
     int32_t n[3];
     uint32_t r = 0;
@@ -169,11 +210,7 @@ span_duff_run(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *
             u.nl = dot_mulh(n, pl->env->lt->l) * 4; /* Q.28 to Q2.30 */
             u.nh = dot_mulh(n, pl->env->lt->h) * 4;
             if (r == 0) {
-                /* the first seed: the LUT alone (2^-8; n2 in (1/16, 2): one even shift to a
-                 * mantissa in [1, 4)); the loop's steps make it ~2^-22 */
-                int sh = (uint32_t)u.n2 >= Q30_ONE ? 0 : (uint32_t)u.n2 >= 1u << 28 ? 2 : 4;
-
-                r = fx_rsqrt_lut[(((uint32_t)u.n2 << sh) >> 24) - 64] >> (2 - sh / 2);
+                r = duff_seed((uint32_t)u.n2);
             }
             u.r = r;
             duff_chunk(pl, &u, len, rgb + 3 * p);
@@ -186,6 +223,16 @@ span_duff_run(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *
         for (c = 0; c < 3; c++) {
             n[c] = q_add_wrap(n[c], (int32_t)((uint32_t)pl->dn[c] * DUFF_CHUNK));
         }
+    }
+}
+
+void
+span_duff_run(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *rgb)
+{
+    if (w == 1) {
+        duff_one(pl, n0, rgb);
+    } else {
+        duff_rows(pl, n0, w, rgb);
     }
 }
 
