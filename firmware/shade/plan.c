@@ -617,8 +617,9 @@ pv_light(struct tri_job *j, struct pv *p, int have_unit, const int32_t *dns)
  * ~3000-4000 instructions; 1800 and 18 px cost 0.3-2 % more over the scenes, 36 px 2-4 %).
  */
 #ifndef PLAN_FEW_PIXELS
-#define PLAN_FEW_PIXELS 12 /* triangles of <= 12 pixel centres: each pixel exactly (was 4 when
-                            * few_pixels set up normal planes and lit vertices first) */
+#define PLAN_FEW_PIXELS 18 /* triangles of <= 18 pixel centres: each pixel exactly (was 4 when
+                            * few_pixels set up normal planes and lit vertices first, 12 before
+                            * span_duff; 24 measures the same: PLAN_SMALL_BOX binds) */
 #endif
 #define PLAN_SMALL_BOX 32 /* bbox pixels counted one by one (<= 32: offsets i + 8 j fit 8 bits) */
 #ifndef PLAN_PIECE_COST
@@ -730,10 +731,11 @@ struct plan_run {
  * lighting and edge data (~1.5-2 k instructions). Under 2 PLAN_PIECE_MIN px that is what
  * cheaper_per_pixel would choose anyway (>= 2 pieces); up to PLAN_QUICK_AREA it is a policy,
  * tuned on make bench (sums at n = 10 / 100 / 1000 against 24 px: 36 px -1.7 / -1.5 / -1.6 %,
- * 64 px -3.1 / -2.4 / -2.7 %, 128 px -4.3 / -2.7 / -2.7 %; sphere-fine at n = 1000 +3 %).
+ * 64 px -3.1 / -2.4 / -2.7 %, 128 px -4.3 / -2.7 / -2.7 %; sphere-fine at n = 1000 +3 %; with
+ * span_duff's cheaper pixels, 256 and 512 px a further -0.1 / -0.3 / -0.1 %).
  */
 #ifndef PLAN_QUICK_AREA
-#define PLAN_QUICK_AREA 128 /* px */
+#define PLAN_QUICK_AREA 512 /* px */
 #endif
 
 static int

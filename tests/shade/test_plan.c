@@ -469,10 +469,11 @@ test_hard_cases(void)
 
 /*
  * Small triangles (0.6-5 px, normals spread up to 0.8 rad around H, some across the
- * terminator, a few reaching past the frame's left edge): those of <= PLAN_FEW_PIXELS (12)
+ * terminator, a few reaching past the frame's left edge): those of <= PLAN_FEW_PIXELS (18)
  * pixel centres go each pixel exactly, their normals from the barycentrics; the coverage must be
  * exactly the reference's (the rasterizer's rule, no outline tolerance), every pixel written
- * once, and the error within phong's (0.56 level on spans) plus 0.05 of margin.
+ * once, and the error within the per-pixel kernel's (span_duff 0.52, phong 0.56 level on spans,
+ * where the kernel falls back to phong) plus 0.05 of margin.
  */
 #define FEW_BOUND 0.61
 static void
