@@ -732,10 +732,11 @@ struct plan_run {
  * cheaper_per_pixel would choose anyway (>= 2 pieces); up to PLAN_QUICK_AREA it is a policy,
  * tuned on make bench (sums at n = 10 / 100 / 1000 against 24 px: 36 px -1.7 / -1.5 / -1.6 %,
  * 64 px -3.1 / -2.4 / -2.7 %, 128 px -4.3 / -2.7 / -2.7 %; sphere-fine at n = 1000 +3 %; with
- * span_duff's cheaper pixels, 256 and 512 px a further -0.1 / -0.3 / -0.1 %).
+ * span_duff's cheaper pixels, 512 px would save 0.1-0.3 % more, but then test_plan's watertight
+ * spheres are never subdivided, and the crack test would test nothing).
  */
 #ifndef PLAN_QUICK_AREA
-#define PLAN_QUICK_AREA 512 /* px */
+#define PLAN_QUICK_AREA 128 /* px */
 #endif
 
 static int
