@@ -7,8 +7,8 @@
  * 1/|N| (r) follows from the previous pixel's r by two Newton steps: |N|^2 changes from one pixel
  * to the next by at most 1/16 of its least value on the chunk (duff_chunk_ok), so the seed is
  * within 2^-5, the first step leaves 1.5 2^-10 and the second 3.4 2^-20 (a diffuse error of
- * 0.001 level; one step from a 2^-8 change would leave 0.03, and the torus's 27-px triangles
- * change by 2^-7.5 a pixel). lambda is taken as
+ * 0.001 level; the torus's 27-px triangles change by 2^-7.5 a pixel). Chunks that change by
+ * <= 1/256 take one step (1.5 2^-18, 0.002 level). lambda is taken as
  * (1 + |N|^2 r^2) / 2 - N.H r, which is |N r - H|^2 / 2: first-order insensitive to r's error
  * near the highlight, as span_phong's Q1.15 form is (H12), so n = 1000 peaks stay exact.
  *
@@ -54,19 +54,21 @@ struct duff_run {
     uint32_t r;
 };
 
-/* One pixel: r (2^29 / |N|) by two Newton steps for this |N|^2 from the last pixel's r (n2 r^2
+/* One pixel: r (2^29 / |N|) by `steps` (1, 2) Newton steps for this |N|^2 from the last pixel's r (n2 r^2
  * is UQ8.24), then N.L r and lambda = (1 + n2 r^2) / 2 - N.H r, Q2.30 (mulh of 2^30 and r's 2^29
  * is 2^27). nh >= 0. */
 static inline __attribute__((always_inline)) void
-duff_pixel(uint32_t n2, int32_t nh, int32_t nl, uint32_t *rp, int32_t *d, int32_t *lam)
+duff_pixel(uint32_t n2, int32_t nh, int32_t nl, int steps, uint32_t *rp, int32_t *d, int32_t *lam)
 {
     uint32_t r = *rp;
     uint32_t tt = q_mulhu(n2, q_mulhu(r, r));
 
     r = q_mulhu(r, (3u << 24) - tt) << 7;
     tt = q_mulhu(n2, q_mulhu(r, r));
-    r = q_mulhu(r, (3u << 24) - tt) << 7;
-    tt = q_mulhu(n2, q_mulhu(r, r));
+    if (steps == 2) {
+        r = q_mulhu(r, (3u << 24) - tt) << 7;
+        tt = q_mulhu(n2, q_mulhu(r, r));
+    }
     *lam = (int32_t)(((1u << 24) + tt) << 5) - q_mulh(nh, (int32_t)r) * 8;
     *d = q_mulh(nl, (int32_t)r) * 8;
     *rp = r;
@@ -86,7 +88,7 @@ duff_seed(uint32_t n2)
  * bench's and the default case: no per-pixel tests), once for the rest (N.H clamped at 0, which
  * leaves lambda >= 1 - 2^-25 and the highlight at 0, where lambda would overflow Q2.30). */
 static inline __attribute__((always_inline)) void
-duff_loop(const struct shade_tail *__restrict tail, enum shade_brdf brdf, int clamp_nh,
+duff_loop(const struct shade_tail *__restrict tail, enum shade_brdf brdf, int clamp_nh, int steps,
           struct duff_run *u, int32_t dl, int32_t dh, int32_t d2, int len, uint8_t *__restrict p)
 {
     /* restrict: the byte stores cannot force the tail's fields to be reloaded */
@@ -100,7 +102,7 @@ duff_loop(const struct shade_tail *__restrict tail, enum shade_brdf brdf, int cl
     while (p != end) {
         int32_t d, lam;
 
-        duff_pixel(n2, clamp_nh && nh < 0 ? 0 : nh, nl, &r, &d, &lam);
+        duff_pixel(n2, clamp_nh && nh < 0 ? 0 : nh, nl, steps, &r, &d, &lam);
         shade_tail_pixel_brdf(tail, brdf, d, lam, p);
         p += 3;
         nl += dl;
@@ -112,32 +114,42 @@ duff_loop(const struct shade_tail *__restrict tail, enum shade_brdf brdf, int cl
 }
 
 static void
-duff_chunk(const struct duff_plane *pl, struct duff_run *u, int len, uint8_t *p)
+duff_chunk(const struct duff_plane *pl, struct duff_run *u, int slow, int len, uint8_t *p)
 {
-    if (pl->tail.brdf == SHADE_BRDF_TABLE && u->nh >= 0 &&
-        u->nh + (int64_t)(len - 1) * pl->dh >= 0) {
-        duff_loop(&pl->tail, SHADE_BRDF_TABLE, 0, u, pl->dl, pl->dh, pl->d2, len, p);
+    if (pl->tail.brdf != SHADE_BRDF_TABLE || u->nh < 0 ||
+        u->nh + (int64_t)(len - 1) * pl->dh < 0) {
+        duff_loop(&pl->tail, pl->tail.brdf, 1, 2, u, pl->dl, pl->dh, pl->d2, len, p);
+    } else if (slow) {
+        duff_loop(&pl->tail, SHADE_BRDF_TABLE, 0, 2, u, pl->dl, pl->dh, pl->d2, len, p);
     } else {
-        duff_loop(&pl->tail, pl->tail.brdf, 1, u, pl->dl, pl->dh, pl->d2, len, p);
+        duff_loop(&pl->tail, SHADE_BRDF_TABLE, 0, 1, u, pl->dl, pl->dh, pl->d2, len, p);
     }
 }
 
 /* Is |N|^2 > 1/16 on the whole chunk, changing by <= 1/16 of its least value a pixel? d1 is
  * affine and rising (d2 >= 0), so its ends bound it; |N|^2 is convex, so it stays above
- * n2 + j min(d1, 0). */
+ * n2 + j min(d1, 0). 0: no; DUFF_TWO_STEPS: yes; DUFF_ONE_STEP: even by <= 1/256, where one
+ * Newton step a pixel leaves <= 1.5 2^-18 (the seed within 2^-9), a diffuse error of 0.002 level. */
+#define DUFF_TWO_STEPS 1
+#define DUFF_ONE_STEP  2
 static int
 duff_chunk_ok(const struct duff_run *u, int32_t d2, int len)
 {
     int32_t lb;
+    int32_t hi;
 
     if (len == 1) {
-        return u->n2 > DUFF_N2_MIN;
+        return u->n2 > DUFF_N2_MIN ? DUFF_TWO_STEPS : 0;
     }
     if (d2 >= DUFF_D_RANGE || u->d1 <= -DUFF_D_RANGE || u->d1 >= DUFF_D_RANGE) {
         return 0;
     }
     lb = u->n2 + (len - 1) * (u->d1 < 0 ? u->d1 : 0);
-    return lb > DUFF_N2_MIN && -u->d1 <= lb >> 4 && u->d1 + (len - 2) * d2 <= lb >> 4;
+    hi = u->d1 + (len - 2) * d2;
+    if (lb <= DUFF_N2_MIN || -u->d1 > lb >> 4 || hi > lb >> 4) {
+        return 0;
+    }
+    return -u->d1 <= lb >> 8 && hi <= lb >> 8 ? DUFF_ONE_STEP : DUFF_TWO_STEPS;
 }
 
 void
@@ -179,7 +191,7 @@ duff_one(const struct duff_plane *pl, const int32_t n[3], uint8_t *rgb)
         return;
     }
     r = duff_seed((uint32_t)n2);
-    duff_pixel((uint32_t)n2, nh < 0 ? 0 : nh, dot_mulh(n, pl->env->lt->l) * 4, &r, &d, &lam);
+    duff_pixel((uint32_t)n2, nh < 0 ? 0 : nh, dot_mulh(n, pl->env->lt->l) * 4, 2, &r, &d, &lam);
     shade_tail_pixel(&pl->tail, d, lam, rgb);
 }
 
@@ -197,11 +209,14 @@ duff_rows(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *rgb)
     for (;;) {
         int len = w - p < DUFF_CHUNK ? w - p : DUFF_CHUNK;
         struct duff_run u;
+        int ok;
 
         u.n2 = norm2_mulh_q30(n);
         /* 2 n.dn + |dn|^2 (n.dn 2^32 by mulh: in range once n2 < 2, checked next) */
         u.d1 = (int32_t)((uint32_t)((dot_mulh(n, pl->dn16) + 1) >> 1) + (uint32_t)pl->q2);
-        if ((pl->big && len > 1) || !duff_chunk_ok(&u, pl->d2, len)) {
+        ok = pl->big && len > 1 ? 0 : duff_chunk_ok(&u, pl->d2, len);
+
+        if (ok == 0) {
             struct shade_span_in sub = {len, {n[0], n[1], n[2]}, {pl->dn[0], pl->dn[1], pl->dn[2]}};
 
             span_phong(pl->env, &sub, rgb + 3 * p);
@@ -210,10 +225,15 @@ duff_rows(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *rgb)
             u.nl = dot_mulh(n, pl->env->lt->l) * 4; /* Q.28 to Q2.30 */
             u.nh = dot_mulh(n, pl->env->lt->h) * 4;
             if (r == 0) {
+                /* a fresh seed takes one step here: the loop may take only one a pixel */
+                uint32_t tt;
+
                 r = duff_seed((uint32_t)u.n2);
+                tt = q_mulhu((uint32_t)u.n2, q_mulhu(r, r));
+                r = q_mulhu(r, (3u << 24) - tt) << 7;
             }
             u.r = r;
-            duff_chunk(pl, &u, len, rgb + 3 * p);
+            duff_chunk(pl, &u, ok == DUFF_TWO_STEPS, len, rgb + 3 * p);
             r = u.r;
         }
         p += len;
