@@ -629,7 +629,7 @@ setup_emit_pixels_chunks(struct rast_dev *dev, const struct setup_tri *t, int y,
         }
         px = w + hdr;
         for (uint32_t i = 0; i < c; i++, rgb += 3) {
-            px[i] = (uint32_t)rgb[0] << 16 | (uint32_t)rgb[1] << 8 | rgb[2];
+            px[i] = setup_pixel_word(rgb[0], rgb[1], rgb[2]);
         }
         rast_commit(dev, hdr + c);
         x0 += (int)c;

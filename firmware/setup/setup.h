@@ -241,21 +241,31 @@ int setup_emit_pixels(struct rast_dev *dev, int y, int x0, int n,
 int setup_emit_pixels_chunks(struct rast_dev *dev, const struct setup_tri *t, int y, int x0,
                              int n, const uint8_t *rgb) HAL_MUST_CHECK;
 
-/* Inline: the per-pixel kernels write one short run a row, which fits one command and the
- * ring's free space: straight-line code in the caller; anything else (long or invalid runs, a
- * full ring) setup_emit_pixels_chunks(). The same words either way. */
-static inline HAL_MUST_CHECK int
-setup_emit_pixels_tri(struct rast_dev *dev, const struct setup_tri *t, int y, int x0, int n,
-                      const uint8_t *rgb)
+/* One PIXELS data word: 0x00RRGGBB (hal/rast_cmd.h's PIXELS payload). */
+static inline uint32_t
+setup_pixel_word(uint32_t r, uint32_t g, uint32_t b)
+{
+    return r << 16 | g << 8 | b;
+}
+
+/*
+ * The one-command case of setup_emit_pixels_tri() in two steps, for kernels that write their
+ * pixels' words straight into the ring: setup_pixels_reserve() writes the command's header and
+ * returns where its n data words go, or NULL when the run does not fit one command in the ring's
+ * free space (or is invalid: the caller then takes setup_emit_pixels_tri(), which handles every
+ * case); setup_pixels_commit() queues it once the n words are written.
+ */
+static inline uint32_t *
+setup_pixels_reserve(struct rast_dev *dev, const struct setup_tri *t, int y, int x0, int n)
 {
     uint32_t zf = t != NULL ? t->zflags : 0;
     uint32_t hdr = RAST_PIXELS_HDR_LEN(zf);
     uint32_t len = hdr + (uint32_t)n;
-    uint32_t *w, *px;
+    uint32_t *w;
 
     if (n <= 0 || y < 0 || (uint32_t)y >= dev->fb.height || x0 < 0 ||
         (uint32_t)x0 + (uint32_t)n > dev->fb.width || !rast_reserve_fits(dev, len)) {
-        return setup_emit_pixels_chunks(dev, t, y, x0, n, rgb);
+        return NULL;
     }
     w = &dev->ring[dev->tail];
     w[0] = RAST_CMD_HDR(RAST_OP_PIXELS, len);
@@ -265,11 +275,31 @@ setup_emit_pixels_tri(struct rast_dev *dev, const struct setup_tri *t, int y, in
         w[RAST_PIXELS_ZS] = (uint32_t)setup_plane_at(&t->z, x0 - t->bx0, y - t->by0);
         w[RAST_PIXELS_ZDX] = (uint32_t)t->z.dx;
     }
-    px = w + hdr;
-    for (const uint8_t *end = rgb + 3 * n; rgb < end; rgb += 3) {
-        *px++ = (uint32_t)rgb[0] << 16 | (uint32_t)rgb[1] << 8 | rgb[2];
+    return w + hdr;
+}
+
+static inline void
+setup_pixels_commit(struct rast_dev *dev, const struct setup_tri *t, int n)
+{
+    rast_commit(dev, RAST_PIXELS_HDR_LEN(t != NULL ? t->zflags : 0) + (uint32_t)n);
+}
+
+/* Inline: the per-pixel kernels write one short run a row, which fits one command and the
+ * ring's free space: straight-line code in the caller; anything else (long or invalid runs, a
+ * full ring) setup_emit_pixels_chunks(). The same words either way. */
+static inline HAL_MUST_CHECK int
+setup_emit_pixels_tri(struct rast_dev *dev, const struct setup_tri *t, int y, int x0, int n,
+                      const uint8_t *rgb)
+{
+    uint32_t *px = setup_pixels_reserve(dev, t, y, x0, n);
+
+    if (px == NULL) {
+        return setup_emit_pixels_chunks(dev, t, y, x0, n, rgb);
     }
-    rast_commit(dev, len);
+    for (const uint8_t *end = rgb + 3 * n; rgb < end; rgb += 3) {
+        *px++ = setup_pixel_word(rgb[0], rgb[1], rgb[2]);
+    }
+    setup_pixels_commit(dev, t, n);
     return 0;
 }
 

@@ -21,6 +21,7 @@
 #include "firmware/shade/span.h"
 
 #include "firmware/fixed/fxmath.h"
+#include "firmware/setup/setup.h"
 
 #define DUFF_CHUNK  32
 #define DUFF_N2_MIN (1 << 26) /* |N|^2 > 1/16 (Q2.30): r < 4 fits UQ3.29 below 2^31 */
@@ -84,27 +85,59 @@ duff_seed(uint32_t n2)
     return fx_rsqrt_lut[((n2 << sh) >> 24) - 64] >> (2 - sh / 2);
 }
 
-/* The pixel loop, inlined twice: once with the table BRDF as a constant and N.H >= 0 known (the
- * bench's and the default case: no per-pixel tests), once for the rest (N.H clamped at 0, which
- * leaves lambda >= 1 - 2^-25 and the highlight at 0, where lambda would overflow Q2.30). */
+/* Where a run's pixels go: three bytes each at rgb, or one PIXELS data word each at words
+ * (span_duff_run_words: straight into the rasterizer's ring). One of the two is NULL. */
+struct duff_out {
+    uint8_t *rgb;
+    uint32_t *words;
+};
+
+/* Pixels j .. j + n - 1 of out's run, from the levels of pixel j and on (the fallbacks'
+ * bytes, packed where out takes words). */
+static void
+duff_out_bytes(struct duff_out out, int j, const uint8_t *rgb, int n)
+{
+    int i;
+
+    if (out.words != NULL) {
+        for (i = 0; i < n; i++) {
+            out.words[j + i] = setup_pixel_word(rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]);
+        }
+    }
+}
+
+/* The pixel loop, inlined six times: with the table BRDF as a constant and N.H >= 0 known (the
+ * bench's and the default case: no per-pixel tests), with one Newton step or two; and for the
+ * rest (N.H clamped at 0, which leaves lambda >= 1 - 2^-25 and the highlight at 0, where lambda
+ * would overflow Q2.30); each writing bytes or words. */
 static inline __attribute__((always_inline)) void
 duff_loop(const struct shade_tail *__restrict tail, enum shade_brdf brdf, int clamp_nh, int steps,
-          struct duff_run *u, int32_t dl, int32_t dh, int32_t d2, int len, uint8_t *__restrict p)
+          int words, struct duff_run *u, int32_t dl, int32_t dh, int32_t d2, int len,
+          uint8_t *__restrict p, uint32_t *__restrict wp)
 {
-    /* restrict: the byte stores cannot force the tail's fields to be reloaded */
+    /* restrict: the stores cannot force the tail's fields to be reloaded */
     uint8_t *end = p + 3 * len;
+    uint32_t *wend = wp + len;
     int32_t nl = u->nl;
     int32_t nh = u->nh;
     uint32_t n2 = (uint32_t)u->n2;
     int32_t d1 = u->d1;
     uint32_t r = u->r;
 
-    while (p != end) {
+    while (words ? wp != wend : p != end) {
         int32_t d, lam;
+        uint32_t lv[3];
 
         duff_pixel(n2, clamp_nh && nh < 0 ? 0 : nh, nl, steps, &r, &d, &lam);
-        shade_tail_pixel_brdf(tail, brdf, d, lam, p);
-        p += 3;
+        shade_tail_levels(tail, brdf, d, lam, lv);
+        if (words) {
+            *wp++ = setup_pixel_word(lv[0], lv[1], lv[2]);
+        } else {
+            p[0] = (uint8_t)lv[0];
+            p[1] = (uint8_t)lv[1];
+            p[2] = (uint8_t)lv[2];
+            p += 3;
+        }
         nl += dl;
         nh += dh;
         n2 += (uint32_t)d1;
@@ -113,16 +146,29 @@ duff_loop(const struct shade_tail *__restrict tail, enum shade_brdf brdf, int cl
     u->r = r;
 }
 
-static void
-duff_chunk(const struct duff_plane *pl, struct duff_run *u, int slow, int len, uint8_t *p)
+static inline __attribute__((always_inline)) void
+duff_chunk_to(const struct duff_plane *pl, struct duff_run *u, int slow, int len, int words,
+              uint8_t *p, uint32_t *wp)
 {
     if (pl->tail.brdf != SHADE_BRDF_TABLE || u->nh < 0 ||
         u->nh + (int64_t)(len - 1) * pl->dh < 0) {
-        duff_loop(&pl->tail, pl->tail.brdf, 1, 2, u, pl->dl, pl->dh, pl->d2, len, p);
+        duff_loop(&pl->tail, pl->tail.brdf, 1, 2, words, u, pl->dl, pl->dh, pl->d2, len, p, wp);
     } else if (slow) {
-        duff_loop(&pl->tail, SHADE_BRDF_TABLE, 0, 2, u, pl->dl, pl->dh, pl->d2, len, p);
+        duff_loop(&pl->tail, SHADE_BRDF_TABLE, 0, 2, words, u, pl->dl, pl->dh, pl->d2, len, p, wp);
     } else {
-        duff_loop(&pl->tail, SHADE_BRDF_TABLE, 0, 1, u, pl->dl, pl->dh, pl->d2, len, p);
+        duff_loop(&pl->tail, SHADE_BRDF_TABLE, 0, 1, words, u, pl->dl, pl->dh, pl->d2, len, p, wp);
+    }
+}
+
+/* Pixels j .. j + len - 1 of out's run. */
+static void
+duff_chunk(const struct duff_plane *pl, struct duff_run *u, int slow, int len, struct duff_out out,
+           int j)
+{
+    if (out.words != NULL) {
+        duff_chunk_to(pl, u, slow, len, 1, NULL, out.words + j);
+    } else {
+        duff_chunk_to(pl, u, slow, len, 0, out.rgb + 3 * j, NULL);
     }
 }
 
@@ -177,26 +223,36 @@ span_duff_prepare(struct duff_plane *pl, struct shade_env *env, const int32_t dn
 /* A run of one pixel (a third of the rows of 27-px triangles, most of those of the tiny ones):
  * no chunk, no loop set-up, and few registers to save. */
 static __attribute__((noinline)) void
-duff_one(const struct duff_plane *pl, const int32_t n[3], uint8_t *rgb)
+duff_one(const struct duff_plane *pl, const int32_t n[3], struct duff_out out)
 {
     int32_t n2 = norm2_mulh_q30(n);
     int32_t nh = dot_mulh(n, pl->env->lt->h) * 4;
     int32_t d, lam;
+    uint32_t lv[3];
     uint32_t r;
 
     if (n2 <= DUFF_N2_MIN) {
         struct shade_span_in sub = {1, {n[0], n[1], n[2]}, {0, 0, 0}};
+        uint8_t rgb[3];
 
-        span_phong(pl->env, &sub, rgb);
+        span_phong(pl->env, &sub, out.rgb != NULL ? out.rgb : rgb);
+        duff_out_bytes(out, 0, rgb, 1);
         return;
     }
     r = duff_seed((uint32_t)n2);
     duff_pixel((uint32_t)n2, nh < 0 ? 0 : nh, dot_mulh(n, pl->env->lt->l) * 4, 2, &r, &d, &lam);
-    shade_tail_pixel(&pl->tail, d, lam, rgb);
+    shade_tail_levels(&pl->tail, pl->tail.brdf, d, lam, lv);
+    if (out.words != NULL) {
+        out.words[0] = setup_pixel_word(lv[0], lv[1], lv[2]);
+    } else {
+        out.rgb[0] = (uint8_t)lv[0];
+        out.rgb[1] = (uint8_t)lv[1];
+        out.rgb[2] = (uint8_t)lv[2];
+    }
 }
 
 static __attribute__((noinline)) void
-duff_rows(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *rgb)
+duff_rows(const struct duff_plane *pl, const int32_t n0[3], int w, struct duff_out out)
 {
     int32_t n[3];
     uint32_t r = 0;
@@ -218,8 +274,10 @@ duff_rows(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *rgb)
 
         if (ok == 0) {
             struct shade_span_in sub = {len, {n[0], n[1], n[2]}, {pl->dn[0], pl->dn[1], pl->dn[2]}};
+            uint8_t rgb[3 * DUFF_CHUNK];
 
-            span_phong(pl->env, &sub, rgb + 3 * p);
+            span_phong(pl->env, &sub, out.rgb != NULL ? out.rgb + 3 * p : rgb);
+            duff_out_bytes(out, p, rgb, len);
             r = 0;
         } else {
             u.nl = dot_mulh(n, pl->env->lt->l) * 4; /* Q.28 to Q2.30 */
@@ -233,7 +291,7 @@ duff_rows(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *rgb)
                 r = q_mulhu(r, (3u << 24) - tt) << 7;
             }
             u.r = r;
-            duff_chunk(pl, &u, ok == DUFF_TWO_STEPS, len, rgb + 3 * p);
+            duff_chunk(pl, &u, ok == DUFF_TWO_STEPS, len, out, p);
             r = u.r;
         }
         p += len;
@@ -249,10 +307,24 @@ duff_rows(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *rgb)
 void
 span_duff_run(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *rgb)
 {
+    struct duff_out out = {rgb, NULL};
+
     if (w == 1) {
-        duff_one(pl, n0, rgb);
+        duff_one(pl, n0, out);
     } else {
-        duff_rows(pl, n0, w, rgb);
+        duff_rows(pl, n0, w, out);
+    }
+}
+
+void
+span_duff_run_words(const struct duff_plane *pl, const int32_t n0[3], int w, uint32_t *words)
+{
+    struct duff_out out = {NULL, words};
+
+    if (w == 1) {
+        duff_one(pl, n0, out);
+    } else {
+        duff_rows(pl, n0, w, out);
     }
 }
 

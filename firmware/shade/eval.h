@@ -71,12 +71,12 @@ shade_tail_load(struct shade_tail *t, const struct shade_env *env)
     t->brdf = env->brdf;
 }
 
-/* d = N.L and lambda (Q2.30) -> three bytes at rgb, for the BRDF brdf (a constant in loops
- * specialized for one). Same arithmetic as shade_combine. Always inlined: it is the pixel loops'
- * body (GCC's flatten missed it in two of them). */
+/* d = N.L and lambda (Q2.30) -> the three 8-bit levels lv[0..2] (R, G, B), for the BRDF brdf
+ * (a constant in loops specialized for one). Same arithmetic as shade_combine. Always inlined:
+ * it is the pixel loops' body (GCC's flatten missed it in two of them). */
 static inline __attribute__((always_inline)) void
-shade_tail_pixel_brdf(const struct shade_tail *t, enum shade_brdf brdf, q2_30_t d, q2_30_t lambda,
-                      uint8_t *rgb)
+shade_tail_levels(const struct shade_tail *t, enum shade_brdf brdf, q2_30_t d, q2_30_t lambda,
+                  uint32_t lv[3])
 {
     q2_30_t s;
     uint32_t du = d > 0 ? (uint32_t)d << 1 : 0u;
@@ -92,9 +92,22 @@ shade_tail_pixel_brdf(const struct shade_tail *t, enum shade_brdf brdf, q2_30_t 
         s = brdf_spec_other(t->m, brdf, lambda);
     }
     sp = (q8_16_t)(q_mulhu(t->spec, s > 0 ? (uint32_t)s << 1 : 0u) >> 6);
-    rgb[0] = (uint8_t)q8_16_to_u8_sat(t->amb0 + (q8_16_t)(q_mulhu(t->dif0, du) >> 6) + sp);
-    rgb[1] = (uint8_t)q8_16_to_u8_sat(t->amb1 + (q8_16_t)(q_mulhu(t->dif1, du) >> 6) + sp);
-    rgb[2] = (uint8_t)q8_16_to_u8_sat(t->amb2 + (q8_16_t)(q_mulhu(t->dif2, du) >> 6) + sp);
+    lv[0] = q8_16_to_u8_sat(t->amb0 + (q8_16_t)(q_mulhu(t->dif0, du) >> 6) + sp);
+    lv[1] = q8_16_to_u8_sat(t->amb1 + (q8_16_t)(q_mulhu(t->dif1, du) >> 6) + sp);
+    lv[2] = q8_16_to_u8_sat(t->amb2 + (q8_16_t)(q_mulhu(t->dif2, du) >> 6) + sp);
+}
+
+/* The same as three bytes at rgb. */
+static inline __attribute__((always_inline)) void
+shade_tail_pixel_brdf(const struct shade_tail *t, enum shade_brdf brdf, q2_30_t d, q2_30_t lambda,
+                      uint8_t *rgb)
+{
+    uint32_t lv[3];
+
+    shade_tail_levels(t, brdf, d, lambda, lv);
+    rgb[0] = (uint8_t)lv[0];
+    rgb[1] = (uint8_t)lv[1];
+    rgb[2] = (uint8_t)lv[2];
 }
 
 /* The same for the tail's own BRDF. */

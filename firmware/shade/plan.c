@@ -942,6 +942,25 @@ clip_run_to_root(const struct setup_tri *rt, int y, int *x, int *w)
     return *w > 0;
 }
 
+/* span_duff's run of w pixels at (x, y) with first normal n0 as one PIXELS command of r->j->t:
+ * its words straight into the ring where the command fits (no byte buffer, no packing), else
+ * through plan_rgb and setup's general writer. */
+static int
+duff_emit(struct plan_run *r, const struct duff_plane *pl, const int32_t n0[3], int y, int x,
+          int w)
+{
+    uint32_t *px = setup_pixels_reserve(r->j->dev, r->j->t, y, x, w);
+
+    if (px != NULL) {
+        span_duff_run_words(pl, n0, w, px);
+        setup_pixels_commit(r->j->dev, r->j->t, w);
+        tri_count_span(r->j, w);
+        return 0;
+    }
+    span_duff_run(pl, n0, w, plan_rgb);
+    return tri_emit_span(r->j, y, x, w, plan_rgb);
+}
+
 /* One run of w pixels at (x, y) per pixel (span_duff, within 0.52 level of the reference; it
  * replaced phong and, on runs >= 48 px, slerp: measured cheaper on every bench scene): normals
  * from the root's planes, z from the root's plane (so PIXELS depths are the input triangle's,
@@ -960,8 +979,7 @@ shade_run(struct plan_run *r, int y, int x, int w)
         s.n0[c] = setup_plane_at(&r->npl[c], x - r->root.bx0, y - r->root.by0);
         s.dn[c] = r->npl[c].dx;
     }
-    span_duff_run(&r->dpl, s.n0, w, plan_rgb);
-    return tri_emit_span(r->j, y, x, w, plan_rgb);
+    return duff_emit(r, &r->dpl, s.n0, y, x, w);
 }
 
 /* Per pixel (span_duff) over the coverage of t (setup's span iterator: the
@@ -1223,8 +1241,7 @@ few_pixels(struct plan_run *r, const uint8_t px[PLAN_SMALL_BOX], int n)
             e[k] = (int32_t)t->c[k] + t->a[k] * x + t->b[k] * y;
         }
         few_normal(t, (const int32_t(*)[3])nv, e, n0);
-        span_duff_run(&pl, n0, w, plan_rgb);
-        err = tri_emit_span(r->j, t->by0 + y, t->bx0 + x, w, plan_rgb);
+        err = duff_emit(r, &pl, n0, t->by0 + y, t->bx0 + x, w);
         i += w;
     }
     return err;
