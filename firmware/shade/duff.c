@@ -206,6 +206,11 @@ span_duff_prepare(struct duff_plane *pl, struct shade_env *env, const int32_t dn
 
     pl->env = env;
     shade_tail_load(&pl->tail, env);
+    if ((dn[0] | dn[1] | dn[2]) == 0) {
+        /* runs of single pixels (few_pixels), or a normal that does not change along x */
+        *pl = (struct duff_plane){env, pl->tail, {0, 0, 0}, {0, 0, 0}, 0, 0, 0, 0, 0};
+        return;
+    }
     pl->big = DN_BIG(dn[0]) || DN_BIG(dn[1]) || DN_BIG(dn[2]);
     for (c = 0; c < 3; c++) {
         pl->dn[c] = dn[c];

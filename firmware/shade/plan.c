@@ -1208,25 +1208,12 @@ few_pixels(struct plan_run *r, const uint8_t px[PLAN_SMALL_BOX], int n)
         nv[k][2] = vn[2];
     }
     r->j->t = t;
-    /* the normal's x increment, the same for every run (the normal is affine): from the first
-     * two covered neighbours in a row (inside, where few_normal's sum is in range); none: the
-     * runs are single pixels and never step */
+    /* the normal's x increment, the same for every run (the normal is affine): the same sum
+     * over the edges' x increments a_k (sum a_k = 0; |a_k| = 16 |dy| < 2^14 in a box of <=
+     * PLAN_SMALL_BOX px, so |sum a_k nv_k| < 3 2^28, in few_normal's range); one pixel: none */
     dn[0] = dn[1] = dn[2] = 0;
-    for (i = 0; i + 1 < n; i++) {
-        if (px[i + 1] == px[i] + 1 && px[i + 1] >> 3 == px[i] >> 3) {
-            for (k = 0; k < 3; k++) {
-                e[k] = (int32_t)t->c[k] + t->a[k] * (px[i] & 7) + t->b[k] * (px[i] >> 3);
-            }
-            few_normal(t, (const int32_t(*)[3])nv, e, n0);
-            for (k = 0; k < 3; k++) {
-                e[k] += t->a[k];
-            }
-            few_normal(t, (const int32_t(*)[3])nv, e, dn);
-            for (k = 0; k < 3; k++) {
-                dn[k] -= n0[k];
-            }
-            break;
-        }
+    if (n > 1) {
+        few_normal(t, (const int32_t(*)[3])nv, t->a, dn);
     }
     span_duff_prepare(&pl, &r->j->env, dn);
     for (i = 0; i < n && err == 0;) {
