@@ -12,9 +12,11 @@
  * (1 + |N|^2 r^2) / 2 - N.H r, which is |N r - H|^2 / 2: first-order insensitive to r's error
  * near the highlight, as span_phong's Q1.15 form is (H12), so n = 1000 peaks stay exact.
  *
- * The three scalars restart exactly (64-bit dot products at the chunk's first normal) every
- * DUFF_CHUNK pixels: rounded Q2.30 increments drift by j/2 ulp and the quadratic's second
- * difference by j^2/4 ulp, <= 2^-22 at 32 px (a lambda error <= 0.03 level at n = 1000).
+ * The three scalars restart (mulh dot products at the chunk's first normal, within 3 ulp of
+ * 2^-28) every DUFF_CHUNK pixels: rounded Q2.30 increments drift by j/2 ulp and the quadratic's
+ * second difference by j^2/4 ulp, <= 2^-20 at 64 px (a lambda error <= 0.12 level at n = 1000
+ * in the worst case; measured on test_span's random spans: 0.533 levels against 0.517 with
+ * 32-px chunks, for 3.5 fewer instructions a pixel).
  * A chunk whose |N|^2 could reach 1/16 or change faster than that (normals near opposite, or a
  * few pixels with a huge spread) is left to span_phong.
  */
@@ -23,7 +25,7 @@
 #include "firmware/fixed/fxmath.h"
 #include "firmware/setup/setup.h"
 
-#define DUFF_CHUNK  32
+#define DUFF_CHUNK  64
 #define DUFF_N2_MIN (1 << 26) /* |N|^2 > 1/16 (Q2.30): r < 4 fits UQ3.29 below 2^31 */
 #define DUFF_D_RANGE (1 << 25) /* |d1|, d2 below this: the chunk's products fit int32 */
 /* A component of dn >= 1/8 a pixel: |N|^2 then changes too fast for any chunk (and the 64-bit

@@ -47,11 +47,11 @@ void span_phong(struct shade_env *env, const struct shade_span_in *s, uint8_t *r
 
 /*
  * Exact per-pixel Phong by Duff's reformulation (Duff 1979): N.L, N.H and |N|^2 of the lerp
- * normal forward-differenced along the span (restarted exactly every 32 px), 1/|N| by one or two
+ * normal forward-differenced along the span (restarted every 64 px), 1/|N| by one or two
  * Newton steps from the previous pixel's, lambda = |N/|N| - H|^2 / 2 from the scalars. Chunks
  * with |N|^2 <= 1/16 or changing by > 1/16 of it a pixel go to span_phong. Max error 0.50 /
- * 0.51 / 0.51 / 0.52 levels at n = 1 / 10 / 100 / 1000 (the classic baseline: 0.51-0.56).
- * 82.4 / 76.8 instructions per pixel at n = 40 / 1000 (span_phong: 144.4 / 138.8). The adaptive
+ * 0.51 / 0.51 / 0.53 levels at n = 1 / 10 / 100 / 1000 (the classic baseline: 0.51-0.56).
+ * 78.6 / 73.0 instructions per pixel at n = 40 / 1000 (span_phong: 144.4 / 138.8). The adaptive
  * plan's per-pixel kernel.
  */
 void span_duff(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb);

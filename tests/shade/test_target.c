@@ -86,8 +86,8 @@ main(void)
               "slerp >= 40 %% fewer instructions per pixel than phong (n=%s): %u.%u vs %u.%u",
               si == 0 ? "40" : "1000", per_px[VEC_SLERP][si] / 10, per_px[VEC_SLERP][si] % 10,
               per_px[VEC_PHONG][si] / 10, per_px[VEC_PHONG][si] % 10);
-        /* Duff's exact reformulation, the adaptive plan's per-pixel kernel: measured 82.4 / 76.8
-         * against 144.4 / 138.8 (43 / 45 % fewer) */
+        /* Duff's exact reformulation, the adaptive plan's per-pixel kernel: measured 78.6 / 73.0
+         * against 144.4 / 138.8 (46 / 47 % fewer) */
         CHECK(per_px[VEC_DUFF][si] * 10 <= per_px[VEC_PHONG][si] * 7,
               "duff >= 30 %% fewer instructions per pixel than phong (n=%s): %u.%u vs %u.%u",
               si == 0 ? "40" : "1000", per_px[VEC_DUFF][si] / 10, per_px[VEC_DUFF][si] % 10,
