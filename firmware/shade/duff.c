@@ -28,8 +28,8 @@
 #define DUFF_CHUNK  64
 #define DUFF_N2_MIN (1 << 26) /* |N|^2 > 1/16 (Q2.30): r < 4 fits UQ3.29 below 2^31 */
 #define DUFF_D_RANGE (1 << 25) /* |d1|, d2 below this: the chunk's products fit int32 */
-/* A component of dn >= 1/8 a pixel: |N|^2 then changes too fast for any chunk (and the 64-bit
- * dots below stay far from overflow without it) */
+/* A component of dn >= 1/8 a pixel: |N|^2 then changes too fast for any chunk (and below it
+ * dn 2^4, the operand of the mulh dot products, fits int32) */
 #define DN_BIG(d) ((uint32_t)(d) + (1u << 27) >= (1u << 28))
 
 /* sum of the three mulh(a_i, b_i): a.b 2^(sa + sb - 32) for inputs at scales 2^sa, 2^sb, within
@@ -57,9 +57,9 @@ struct duff_run {
     uint32_t r;
 };
 
-/* One pixel: r (2^29 / |N|) by `steps` (1, 2) Newton steps for this |N|^2 from the last pixel's r (n2 r^2
- * is UQ8.24), then N.L r and lambda = (1 + n2 r^2) / 2 - N.H r, Q2.30 (mulh of 2^30 and r's 2^29
- * is 2^27). nh >= 0. */
+/* One pixel: r (2^29 / |N|) by `steps` (1, 2) Newton steps for this |N|^2 from the last pixel's
+ * r (n2 r^2 is UQ8.24), then N.L r and lambda = (1 + n2 r^2) / 2 - N.H r, Q2.30 (mulh of 2^30
+ * and r's 2^29 is 2^27). nh >= 0. */
 static inline __attribute__((always_inline)) void
 duff_pixel(uint32_t n2, int32_t nh, int32_t nl, int steps, uint32_t *rp, int32_t *d, int32_t *lam)
 {
@@ -177,7 +177,8 @@ duff_chunk(const struct duff_plane *pl, struct duff_run *u, int slow, int len, s
 /* Is |N|^2 > 1/16 on the whole chunk, changing by <= 1/16 of its least value a pixel? d1 is
  * affine and rising (d2 >= 0), so its ends bound it; |N|^2 is convex, so it stays above
  * n2 + j min(d1, 0). 0: no; DUFF_TWO_STEPS: yes; DUFF_ONE_STEP: even by <= 1/256, where one
- * Newton step a pixel leaves <= 1.5 2^-18 (the seed within 2^-9), a diffuse error of 0.002 level. */
+ * Newton step a pixel leaves <= 1.5 2^-18 (the seed within 2^-9), a diffuse error of 0.002
+ * level. */
 #define DUFF_TWO_STEPS 1
 #define DUFF_ONE_STEP  2
 static int
@@ -221,7 +222,8 @@ span_duff_prepare(struct duff_plane *pl, struct shade_env *env, const int32_t dn
     /* the increments accumulate over a chunk: rounded, 2^-31 + 3 2^-32 each */
     pl->dl = (dot_mulh(pl->dn16, env->lt->l) + 2) >> 2;
     pl->dh = (dot_mulh(pl->dn16, env->lt->h) + 2) >> 2;
-    q2_36 = (uint32_t)q_mulh(pl->dn16[0], pl->dn16[0]) + (uint32_t)q_mulh(pl->dn16[1], pl->dn16[1]) +
+    q2_36 = (uint32_t)q_mulh(pl->dn16[0], pl->dn16[0]) +
+            (uint32_t)q_mulh(pl->dn16[1], pl->dn16[1]) +
             (uint32_t)q_mulh(pl->dn16[2], pl->dn16[2]); /* < 3 2^30 */
     pl->d2 = (int32_t)((q2_36 + 16) >> 5);
     pl->q2 = (int32_t)((q2_36 + 32) >> 6);
