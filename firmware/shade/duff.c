@@ -313,11 +313,9 @@ duff_rows(const struct duff_plane *pl, const int32_t n0[3], int w, struct duff_o
     }
 }
 
-void
-span_duff_run(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *rgb)
+static void
+duff_run(const struct duff_plane *pl, const int32_t n0[3], int w, struct duff_out out)
 {
-    struct duff_out out = {rgb, NULL};
-
     if (w == 1) {
         duff_one(pl, n0, out);
     } else {
@@ -326,15 +324,15 @@ span_duff_run(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *
 }
 
 void
+span_duff_run(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *rgb)
+{
+    duff_run(pl, n0, w, (struct duff_out){rgb, NULL});
+}
+
+void
 span_duff_run_words(const struct duff_plane *pl, const int32_t n0[3], int w, uint32_t *words)
 {
-    struct duff_out out = {NULL, words};
-
-    if (w == 1) {
-        duff_one(pl, n0, out);
-    } else {
-        duff_rows(pl, n0, w, out);
-    }
+    duff_run(pl, n0, w, (struct duff_out){NULL, words});
 }
 
 void

@@ -810,10 +810,11 @@ need_planes(struct plan_run *r)
             a[2][c] = r->j->v[2].n[c];
         }
         setup_planes3_orig(&r->root, a[0], a[1], a[2], r->npl);
-        a[0][0] = r->npl[0].dx;
-        a[0][1] = r->npl[1].dx;
-        a[0][2] = r->npl[2].dx;
-        span_duff_prepare(&r->dpl, &r->j->env, a[0]);
+        {
+            const int32_t dx[3] = {r->npl[0].dx, r->npl[1].dx, r->npl[2].dx};
+
+            span_duff_prepare(&r->dpl, &r->j->env, dx);
+        }
         r->have_npl = 1;
     }
 }
@@ -968,18 +969,16 @@ duff_emit(struct plan_run *r, const struct duff_plane *pl, const int32_t n0[3], 
 static int
 shade_run(struct plan_run *r, int y, int x, int w)
 {
-    struct shade_span_in s;
+    int32_t n0[3];
     int c;
 
     if (r->clip_root && !clip_run_to_root(&r->root, y, &x, &w)) {
         return 0;
     }
-    s.w = w;
     for (c = 0; c < 3; c++) {
-        s.n0[c] = setup_plane_at(&r->npl[c], x - r->root.bx0, y - r->root.by0);
-        s.dn[c] = r->npl[c].dx;
+        n0[c] = setup_plane_at(&r->npl[c], x - r->root.bx0, y - r->root.by0);
     }
-    return duff_emit(r, &r->dpl, s.n0, y, x, w);
+    return duff_emit(r, &r->dpl, n0, y, x, w);
 }
 
 /* Per pixel (span_duff) over the coverage of t (setup's span iterator: the
