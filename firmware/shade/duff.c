@@ -57,21 +57,27 @@ struct duff_run {
     uint32_t r;
 };
 
+/* One Newton step of r = 2^29 / |N| (UQ3.29) for n2 = |N|^2 (Q2.30): r (3 - n2 r^2) / 2, n2 r^2
+ * in UQ8.24. */
+static inline __attribute__((always_inline)) uint32_t
+duff_newton(uint32_t n2, uint32_t r)
+{
+    return q_mulhu(r, (3u << 24) - q_mulhu(n2, q_mulhu(r, r))) << 7;
+}
+
 /* One pixel: r (2^29 / |N|) by `steps` (1, 2) Newton steps for this |N|^2 from the last pixel's
  * r (n2 r^2 is UQ8.24), then N.L r and lambda = (1 + n2 r^2) / 2 - N.H r, Q2.30 (mulh of 2^30
  * and r's 2^29 is 2^27). nh >= 0. */
 static inline __attribute__((always_inline)) void
 duff_pixel(uint32_t n2, int32_t nh, int32_t nl, int steps, uint32_t *rp, int32_t *d, int32_t *lam)
 {
-    uint32_t r = *rp;
-    uint32_t tt = q_mulhu(n2, q_mulhu(r, r));
+    uint32_t r = duff_newton(n2, *rp);
+    uint32_t tt;
 
-    r = q_mulhu(r, (3u << 24) - tt) << 7;
-    tt = q_mulhu(n2, q_mulhu(r, r));
     if (steps == 2) {
-        r = q_mulhu(r, (3u << 24) - tt) << 7;
-        tt = q_mulhu(n2, q_mulhu(r, r));
+        r = duff_newton(n2, r);
     }
+    tt = q_mulhu(n2, q_mulhu(r, r));
     *lam = (int32_t)(((1u << 24) + tt) << 5) - q_mulh(nh, (int32_t)r) * 8;
     *d = q_mulh(nl, (int32_t)r) * 8;
     *rp = r;
@@ -117,9 +123,10 @@ duff_loop(const struct shade_tail *__restrict tail, enum shade_brdf brdf, int cl
           int words, struct duff_run *u, int32_t dl, int32_t dh, int32_t d2, int len,
           uint8_t *__restrict p, uint32_t *__restrict wp)
 {
-    /* restrict: the stores cannot force the tail's fields to be reloaded */
-    uint8_t *end = p + 3 * len;
-    uint32_t *wend = wp + len;
+    /* restrict: the stores cannot force the tail's fields to be reloaded; the unused one of p
+     * and wp is NULL (no arithmetic on it) */
+    uint8_t *end = words ? p : p + 3 * len;
+    uint32_t *wend = words ? wp + len : wp;
     int32_t nl = u->nl;
     int32_t nh = u->nh;
     uint32_t n2 = (uint32_t)u->n2;
@@ -211,7 +218,10 @@ span_duff_prepare(struct duff_plane *pl, struct shade_env *env, const int32_t dn
     shade_tail_load(&pl->tail, env);
     if ((dn[0] | dn[1] | dn[2]) == 0) {
         /* runs of single pixels (few_pixels), or a normal that does not change along x */
-        *pl = (struct duff_plane){env, pl->tail, {0, 0, 0}, {0, 0, 0}, 0, 0, 0, 0, 0};
+        for (c = 0; c < 3; c++) {
+            pl->dn[c] = pl->dn16[c] = 0;
+        }
+        pl->dl = pl->dh = pl->d2 = pl->q2 = pl->big = 0;
         return;
     }
     pl->big = DN_BIG(dn[0]) || DN_BIG(dn[1]) || DN_BIG(dn[2]);
@@ -293,11 +303,7 @@ duff_rows(const struct duff_plane *pl, const int32_t n0[3], int w, struct duff_o
             u.nh = dot_mulh(n, pl->env->lt->h) * 4;
             if (r == 0) {
                 /* a fresh seed takes one step here: the loop may take only one a pixel */
-                uint32_t tt;
-
-                r = duff_seed((uint32_t)u.n2);
-                tt = q_mulhu((uint32_t)u.n2, q_mulhu(r, r));
-                r = q_mulhu(r, (3u << 24) - tt) << 7;
+                r = duff_newton((uint32_t)u.n2, duff_seed((uint32_t)u.n2));
             }
             u.r = r;
             duff_chunk(pl, &u, ok == DUFF_TWO_STEPS, len, out, p);

@@ -97,24 +97,16 @@ shade_tail_levels(const struct shade_tail *t, enum shade_brdf brdf, q2_30_t d, q
     lv[2] = q8_16_to_u8_sat(t->amb2 + (q8_16_t)(q_mulhu(t->dif2, du) >> 6) + sp);
 }
 
-/* The same as three bytes at rgb. */
-static inline __attribute__((always_inline)) void
-shade_tail_pixel_brdf(const struct shade_tail *t, enum shade_brdf brdf, q2_30_t d, q2_30_t lambda,
-                      uint8_t *rgb)
-{
-    uint32_t lv[3];
-
-    shade_tail_levels(t, brdf, d, lambda, lv);
-    rgb[0] = (uint8_t)lv[0];
-    rgb[1] = (uint8_t)lv[1];
-    rgb[2] = (uint8_t)lv[2];
-}
-
-/* The same for the tail's own BRDF. */
+/* The same as three bytes at rgb, for the tail's own BRDF. */
 static inline __attribute__((always_inline)) void
 shade_tail_pixel(const struct shade_tail *t, q2_30_t d, q2_30_t lambda, uint8_t *rgb)
 {
-    shade_tail_pixel_brdf(t, t->brdf, d, lambda, rgb);
+    uint32_t lv[3];
+
+    shade_tail_levels(t, t->brdf, d, lambda, lv);
+    rgb[0] = (uint8_t)lv[0];
+    rgb[1] = (uint8_t)lv[1];
+    rgb[2] = (uint8_t)lv[2];
 }
 
 /* lambda = |N - H|^2 / 2 for a unit N (Q2.30), in 64 bits. */
