@@ -383,6 +383,39 @@ floor_div(int64_t n, int32_t den, int64_t *q, int32_t *r)
     }
 }
 
+/* t's coverage test of pixel (x, y): its edge functions, top-left bias. */
+static bool
+setup_covers(const struct setup_tri *t, int x, int y)
+{
+    for (int k = 0; k < 3; k++) {
+        if (t->c[k] + (int64_t)t->a[k] * (x - t->bx0) + (int64_t)t->b[k] * (y - t->by0) +
+                t->bias[k] < 0) {
+            return false;
+        }
+    }
+    return true;
+}
+
+bool
+setup_clip_run(const struct setup_tri *t, int y, int *x, int *w)
+{
+    int x0 = *x;
+    int x1 = *x + *w;
+
+    if (y < t->by0 || y >= t->by1) {
+        return false;
+    }
+    while (x0 < x1 && !setup_covers(t, x0, y)) {
+        x0++;
+    }
+    while (x1 > x0 && !setup_covers(t, x1 - 1, y)) {
+        x1--;
+    }
+    *x = x0;
+    *w = x1 - x0;
+    return *w > 0;
+}
+
 void
 setup_span_begin(struct setup_span_iter *it, const struct setup_tri *t)
 {

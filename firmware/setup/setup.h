@@ -202,6 +202,13 @@ setup_span_next(struct setup_span_iter *it, struct setup_span *s)
 }
 
 /*
+ * Clips the run [*x, *x + *w) of row y to t's coverage (its edge functions and top-left rule,
+ * pixel by pixel from both ends: for runs that leave t by a pixel or two, such as the adaptive
+ * plan's widened pieces inside their input triangle). Returns 0 when nothing is left.
+ */
+bool setup_clip_run(const struct setup_tri *t, int y, int *x, int *w);
+
+/*
  * Writes the TRI command for t (Gouraud colours and depth from t->v) into the driver's ring.
  * Returns 0 or a negative errno from the driver (-EAGAIN when the ring stays full, -EIO when the
  * device stopped on an error). Does not ring the doorbell (rast_kick() does).

@@ -904,100 +904,17 @@ to_sv(const struct pv *p, struct setup_vertex *sv)
     sv->r = sv->g = sv->b = 0;
 }
 
-static uint8_t plan_rgb[3 * SHADE_SPAN_MAX];
-
-/* The input triangle's coverage test of pixel (x, y) (its edge functions, top-left bias). */
-static int
-root_covers(const struct setup_tri *rt, int x, int y)
-{
-    int k;
-
-    for (k = 0; k < 3; k++) {
-        if (rt->c[k] + (int64_t)rt->a[k] * (x - rt->bx0) + (int64_t)rt->b[k] * (y - rt->by0) +
-                rt->bias[k] < 0) {
-            return 0;
-        }
-    }
-    return 1;
-}
-
-/* A widened piece's run, clipped to the input triangle: the widening (1/8 px) and the grown
- * bbox leave at most a pixel outside at each end. Returns 0 when nothing is left. */
-static int
-clip_run_to_root(const struct setup_tri *rt, int y, int *x, int *w)
-{
-    int x0 = *x;
-    int x1 = *x + *w;
-
-    if (y < rt->by0 || y >= rt->by1) {
-        return 0;
-    }
-    while (x0 < x1 && !root_covers(rt, x0, y)) {
-        x0++;
-    }
-    while (x1 > x0 && !root_covers(rt, x1 - 1, y)) {
-        x1--;
-    }
-    *x = x0;
-    *w = x1 - x0;
-    return *w > 0;
-}
-
-/* span_duff's run of w pixels at (x, y) with first normal n0 as one PIXELS command of r->j->t:
- * its words straight into the ring where the command fits (no byte buffer, no packing), else
- * through plan_rgb and setup's general writer. */
-static int
-duff_emit(struct plan_run *r, const struct duff_plane *pl, const int32_t n0[3], int y, int x,
-          int w)
-{
-    uint32_t *px = setup_pixels_reserve(r->j->dev, r->j->t, y, x, w);
-
-    if (px != NULL) {
-        span_duff_run_words(pl, n0, w, px);
-        setup_pixels_commit(r->j->dev, r->j->t, w);
-        tri_count_span(r->j, w);
-        return 0;
-    }
-    span_duff_run(pl, n0, w, plan_rgb);
-    return tri_emit_span(r->j, y, x, w, plan_rgb);
-}
-
-/* One run of w pixels at (x, y) per pixel (span_duff, within 0.52 level of the reference; it
- * replaced phong and, on runs >= 48 px, slerp: measured cheaper on every bench scene): normals
- * from the root's planes, z from the root's plane (so PIXELS depths are the input triangle's,
- * bit for bit). */
-static int
-shade_run(struct plan_run *r, int y, int x, int w)
-{
-    int32_t n0[3];
-    int c;
-
-    if (r->clip_root && !clip_run_to_root(&r->root, y, &x, &w)) {
-        return 0;
-    }
-    for (c = 0; c < 3; c++) {
-        n0[c] = setup_plane_at(&r->npl[c], x - r->root.bx0, y - r->root.by0);
-    }
-    return duff_emit(r, &r->dpl, n0, y, x, w);
-}
-
 /* Per pixel (span_duff) over the coverage of t (setup's span iterator: the
  * rasterizer's rule; for small boxes too, since it has no 64-bit division left, measured cheaper
  * than scanning the box). */
 static int
 per_pixel(struct plan_run *r, const struct setup_tri *t)
 {
-    struct setup_span_iter it;
-    struct setup_span sp;
-    int err = 0;
+    struct duff_target o = {r->j->dev, &r->root, r->clip_root ? &r->root : NULL, r->j->st};
 
     need_planes(r);
     r->j->t = &r->root;
-    setup_span_begin(&it, t);
-    while (err == 0 && setup_span_next(&it, &sp)) {
-        err = shade_run(r, sp.y, sp.x0, sp.x1 - sp.x0);
-    }
-    return err;
+    return span_duff_tri(&r->dpl, r->npl, t, &o);
 }
 
 /*
@@ -1195,6 +1112,7 @@ few_pixels(struct plan_run *r, const uint8_t px[PLAN_SMALL_BOX], int n)
     int32_t n0[3];
     int32_t dn[3];
     int32_t e[3];
+    struct duff_target o = {r->j->dev, t, NULL, r->j->st};
     int err = 0;
     int i;
     int k;
@@ -1227,7 +1145,7 @@ few_pixels(struct plan_run *r, const uint8_t px[PLAN_SMALL_BOX], int n)
             e[k] = (int32_t)t->c[k] + t->a[k] * x + t->b[k] * y;
         }
         few_normal(t, (const int32_t(*)[3])nv, e, n0);
-        err = duff_emit(r, &pl, n0, t->by0 + y, t->bx0 + x, w);
+        err = span_duff_emit(&pl, n0, t->by0 + y, t->bx0 + x, w, &o);
         i += w;
     }
     return err;

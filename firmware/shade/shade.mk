@@ -3,7 +3,7 @@
 SHADE_SRC := firmware/fixed/fxmath.c firmware/fixed/tables.c \
              firmware/shade/names.c firmware/shade/state.c firmware/shade/brdf.c \
              firmware/shade/eval.c firmware/shade/gouraud_sw.c firmware/shade/phong.c \
-             firmware/shade/duff.c \
+             firmware/shade/duff.c firmware/shade/duff_tri.c \
              firmware/shade/slerp.c firmware/shade/segments.c firmware/shade/bisection.c \
              firmware/shade/bishop_weimer.c firmware/shade/highlight.c firmware/shade/plan.c \
              firmware/shade/tri.c

@@ -74,6 +74,27 @@ void span_duff_run_words(const struct duff_plane *pl, const int32_t n0[3], int w
                          uint32_t *words);
 
 /*
+ * The rows of a triangle, each one PIXELS command (z-tested like o->zt's TRI) written straight
+ * into the ring where it fits: span_duff_emit() one run of w pixels at (x, y) from its first
+ * normal n0; span_duff_tri() every covered pixel of t (setup's span iterator, the rasterizer's
+ * rule), each run clipped to o->clip's coverage unless NULL, its first normal from the planes
+ * np (origin: o->zt's bbox corner). Each row queued is counted in o->st. 0 or -errno.
+ */
+struct setup_tri;
+struct setup_plane;
+struct rast_dev;
+struct duff_target {
+    struct rast_dev *dev;
+    const struct setup_tri *zt;   /* the depth plane and flags of the PIXELS */
+    const struct setup_tri *clip; /* NULL, or the coverage every run is clipped to */
+    struct shade_tri_stats *st;
+};
+int span_duff_emit(const struct duff_plane *pl, const int32_t n0[3], int y, int x, int w,
+                   struct duff_target *o);
+int span_duff_tri(const struct duff_plane *pl, const struct setup_plane *np,
+                  const struct setup_tri *t, struct duff_target *o);
+
+/*
  * Spherical-angular interpolation (METHODS 10), piecewise: exact unit normals (renormalized
  * lerp) at the ends of pieces of at most SHADE_SLERP_RESTART pixels; on each piece N.L and N.H
  * follow x(j+1) = 2 cos(phi) x(j) - x(j-1), run as D -= k x, x += D with k = 2 (1 - cos phi)
