@@ -380,6 +380,11 @@ struct pe {
 /* Every split at least halves the area (>= 1/512 px^2 in Q12.4), so depth stays below 32 from
  * 2048 px; the limit is a backstop. Pool: vertices of one input triangle. */
 #define PLAN_DEPTH_MAX 32
+#define PLAN_ZIP_MAX   1024 /* split points on one side of a zipped triangle */
+#define PLAN_STACK     (3 * PLAN_DEPTH_MAX + 2 + 2 * PLAN_ZIP_MAX)
+#ifndef PLAN_ZIP_DEPTH
+#define PLAN_ZIP_DEPTH 1 /* zip triangles of depth below this (0: never) */
+#endif
 #define PLAN_POOL      4096
 #define PLAN_HASH      8192 /* midpoint cache, power of two, > PLAN_POOL */
 
@@ -1216,12 +1221,105 @@ split(struct plan_tri *stk, int sp, const int v[3], const int m[3], unsigned mas
     return sp;
 }
 
+/*
+ * The split points of side (a, b) by the edges' own rule (split at the midpoint while the part
+ * fails its test and is long enough: what subdivision gives that side, so the triangle across
+ * it gets the same points), in order from a (a excluded, b included) at ch[], with their
+ * parameters along the side (2^-31 units) at t[]. Returns how many.
+ */
+#define PLAN_T_ONE (1u << 31)
+static int
+side_points(struct plan_run *r, int a, int b, int depth, uint16_t *ch, uint32_t *t)
+{
+    struct {
+        uint16_t p, q;
+        uint8_t depth;
+        uint32_t tp, tq;
+    } st[PLAN_DEPTH_MAX + 2];
+    int sp = 1;
+    int n = 0;
+
+    st[0].p = (uint16_t)a;
+    st[0].q = (uint16_t)b;
+    st[0].depth = (uint8_t)depth;
+    st[0].tp = 0;
+    st[0].tq = PLAN_T_ONE;
+    while (sp > 0) {
+        __typeof__(st[0]) s = st[--sp];
+        struct pe e;
+
+        edge_info(&pool[s.p], &pool[s.q], &e, r->rsqrt_n);
+        if (e.longish && !edge_pass(r->tab, &e) && s.depth < PLAN_DEPTH_MAX &&
+            r->npool + 3 <= PLAN_POOL && n + sp + 2 < PLAN_ZIP_MAX) {
+            int m = midpoint(r, s.p, s.q);
+            uint32_t tm = s.tp + ((s.tq - s.tp) >> 1);
+
+            /* the far half below the near one: in order from a */
+            st[sp].p = (uint16_t)m;
+            st[sp].q = s.q;
+            st[sp].depth = (uint8_t)(s.depth + 1);
+            st[sp].tp = tm;
+            st[sp].tq = s.tq;
+            sp++;
+            st[sp].p = s.p;
+            st[sp].q = (uint16_t)m;
+            st[sp].depth = (uint8_t)(s.depth + 1);
+            st[sp].tp = s.tp;
+            st[sp].tq = tm;
+            sp++;
+        } else {
+            ch[n] = s.q;
+            t[n] = s.tq;
+            n++;
+        }
+    }
+    return n;
+}
+
+/*
+ * A triangle (b, v1, v2) whose two sides from b fail and whose third side passes: the normals
+ * change along one direction (a band of a cylinder, a long thin triangle). Midpoint subdivision
+ * would halve it in both directions at every level, into pieces as thin as the triangle is long
+ * and thin; instead both failing sides get their own split points (side_points: the same as
+ * subdivision would give them) and the triangle is zipped between the two chains, each new
+ * triangle joining the points nearest in parameter, so its cross sides run parallel to the
+ * passing side (e.g. the bench's `large`: vertical strips). The triangles are pushed at depth
+ * d; every one goes through the usual tests (an interior side that fails is split, the same
+ * way from both triangles that share it). (b, v1, v2) has the orientation of the triangle.
+ * Returns the new stack depth, or -1 (nothing pushed) when the stack has no room.
+ */
+static int
+zipper(struct plan_run *r, struct plan_tri *stk, int sp, int b, int v1, int v2, int d)
+{
+    static uint16_t c1[PLAN_ZIP_MAX], c2[PLAN_ZIP_MAX];
+    static uint32_t t1[PLAN_ZIP_MAX], t2[PLAN_ZIP_MAX];
+    int n1 = side_points(r, b, v1, d - 1, c1, t1);
+    int n2 = side_points(r, b, v2, d - 1, c2, t2);
+    int i = 0;
+    int k = 0;
+
+    if (sp + n1 + n2 + 3 * PLAN_DEPTH_MAX + 2 > PLAN_STACK) {
+        return -1;
+    }
+    sp = push(stk, sp, b, c1[0], c2[0], d);
+    while (i < n1 - 1 || k < n2 - 1) {
+        if (k == n2 - 1 || (i < n1 - 1 && t1[i + 1] <= t2[k + 1])) {
+            sp = push(stk, sp, c1[i], c1[i + 1], c2[k], d);
+            i++;
+        } else {
+            sp = push(stk, sp, c1[i], c2[k + 1], c2[k], d);
+            k++;
+        }
+    }
+    return sp;
+}
+
 int
 plan_draw(struct tri_job *j)
 {
     static struct plan_run run;
     struct plan_run *r = &run;
-    struct plan_tri stk[3 * PLAN_DEPTH_MAX + 2];
+    static struct plan_tri stk[PLAN_STACK];
     int sp;
     int err;
     int k;
@@ -1338,6 +1436,17 @@ plan_draw(struct tri_job *j)
         }
         if (!room) {
             mask = 0;
+        }
+        if (t.depth < PLAN_ZIP_DEPTH && (mask == 3 || mask == 5 || mask == 6)) {
+            /* two sides fail, the third passes: b = their shared vertex */
+            int kb = mask == 3 ? 1 : (mask == 6 ? 2 : 0);
+            int zs = zipper(r, stk, sp, v[kb], v[(kb + 1) % 3], v[(kb + 2) % 3], t.depth + 1);
+
+            if (zs >= 0) {
+                j->st->method = SHADE_ADAPTIVE;
+                sp = zs;
+                continue;
+            }
         }
         for (k = 0; k < 3; k++) {
             if (mask & (1u << k)) {
