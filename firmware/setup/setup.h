@@ -260,22 +260,17 @@ setup_pixel_word(uint32_t r, uint32_t g, uint32_t b)
  * pixels' words straight into the ring: setup_pixels_reserve() writes the command's header and
  * returns where its n data words go, or NULL when the run does not fit one command in the ring's
  * free space (or is invalid: the caller then takes setup_emit_pixels_tri(), which handles every
- * case); setup_pixels_commit() queues it once the n words are written.
+ * case); setup_pixels_commit() queues it once the n words are written. setup_pixels_header()
+ * writes the header of such a command of t at w, for a run checked by the caller (within the
+ * framebuffer, room in the ring), and returns where its data words go.
  */
 static inline uint32_t *
-setup_pixels_reserve(struct rast_dev *dev, const struct setup_tri *t, int y, int x0, int n)
+setup_pixels_header(uint32_t *w, const struct setup_tri *t, int y, int x0, int n)
 {
     uint32_t zf = t != NULL ? t->zflags : 0;
     uint32_t hdr = RAST_PIXELS_HDR_LEN(zf);
-    uint32_t len = hdr + (uint32_t)n;
-    uint32_t *w;
 
-    if (n <= 0 || y < 0 || (uint32_t)y >= dev->fb.height || x0 < 0 ||
-        (uint32_t)x0 + (uint32_t)n > dev->fb.width || !rast_reserve_fits(dev, len)) {
-        return NULL;
-    }
-    w = &dev->ring[dev->tail];
-    w[0] = RAST_CMD_HDR(RAST_OP_PIXELS, len);
+    w[0] = RAST_CMD_HDR(RAST_OP_PIXELS, hdr + (uint32_t)n);
     w[RAST_PIXELS_XY] = RAST_PACK16(x0, y);
     w[RAST_PIXELS_COUNT] = (uint32_t)n | RAST_SPAN_FLAGS(zf);
     if (zf != 0) {
@@ -283,6 +278,18 @@ setup_pixels_reserve(struct rast_dev *dev, const struct setup_tri *t, int y, int
         w[RAST_PIXELS_ZDX] = (uint32_t)t->z.dx;
     }
     return w + hdr;
+}
+
+static inline uint32_t *
+setup_pixels_reserve(struct rast_dev *dev, const struct setup_tri *t, int y, int x0, int n)
+{
+    uint32_t len = RAST_PIXELS_HDR_LEN(t != NULL ? t->zflags : 0) + (uint32_t)n;
+
+    if (n <= 0 || y < 0 || (uint32_t)y >= dev->fb.height || x0 < 0 ||
+        (uint32_t)x0 + (uint32_t)n > dev->fb.width || !rast_reserve_fits(dev, len)) {
+        return NULL;
+    }
+    return setup_pixels_header(&dev->ring[dev->tail], t, y, x0, n);
 }
 
 static inline void

@@ -67,6 +67,23 @@ span_duff_emit(const struct duff_plane *pl, const int32_t n0[3], int y, int x, i
     return duff_emit_row(pl, n0, y, x, w, o);
 }
 
+/*
+ * Can every row of t go straight into the ring with no test a row: the bbox within the
+ * framebuffer, and the ring's free space before its end taking a command for each of its rows
+ * of the full bbox width? (One test a triangle instead of ~40 instructions a row.)
+ */
+static int
+duff_tri_direct(const struct rast_dev *dev, const struct setup_tri *t)
+{
+    uint32_t w = (uint32_t)(t->bx1 - t->bx0);
+    uint32_t h = (uint32_t)(t->by1 - t->by0);
+
+    return t->bx0 >= 0 && t->by0 >= 0 && (uint32_t)t->bx1 <= dev->fb.width &&
+           (uint32_t)t->by1 <= dev->fb.height && w <= SHADE_SPAN_MAX && h <= SHADE_SPAN_MAX &&
+           (uint64_t)h * (RAST_PIXELS_HDR_WORDS + RAST_PIXELS_Z_WORDS + w) < dev->ring_words / 2 &&
+           rast_reserve_fits(dev, h * (RAST_PIXELS_HDR_WORDS + RAST_PIXELS_Z_WORDS + w));
+}
+
 int
 span_duff_tri(const struct duff_plane *pl, const struct setup_plane *np,
               const struct setup_tri *t, struct duff_target *o)
@@ -74,13 +91,17 @@ span_duff_tri(const struct duff_plane *pl, const struct setup_plane *np,
     const struct setup_tri *zt = o->zt;
     struct setup_span_iter it;
     struct setup_span sp;
+    uint32_t queued = 0; /* words written straight into the ring (direct) */
+    uint32_t spans = 0;
+    uint32_t pixels = 0;
+    int direct = duff_tri_direct(o->dev, t);
+    int err = 0;
 
     setup_span_begin(&it, t);
     while (setup_span_next(&it, &sp)) {
         int x = sp.x0;
         int w = sp.x1 - sp.x0;
         int32_t n0[3];
-        int err;
         int c;
 
         if (o->clip != NULL && !setup_clip_run(o->clip, sp.y, &x, &w)) {
@@ -89,11 +110,25 @@ span_duff_tri(const struct duff_plane *pl, const struct setup_plane *np,
         for (c = 0; c < 3; c++) {
             n0[c] = setup_plane_at(&np[c], x - zt->bx0, sp.y - zt->by0);
         }
+        if (direct) {
+            uint32_t *w0 = &o->dev->ring[o->dev->tail + queued];
+            uint32_t *words = setup_pixels_header(w0, zt, sp.y, x, w);
+
+            duff_row_words(pl, n0, w, words);
+            queued += (uint32_t)(words - w0) + (uint32_t)w;
+            spans++;
+            pixels += (uint32_t)w;
+            continue;
+        }
         err = duff_emit_row(pl, n0, sp.y, x, w, o);
         if (err != 0) {
-            return err;
+            break;
         }
     }
-    return 0;
+    if (queued != 0) {
+        rast_commit(o->dev, queued);
+    }
+    o->st->spans += spans;
+    o->st->cpu_pixels += pixels;
+    return err;
 }
-
