@@ -617,7 +617,8 @@ pv_light(struct tri_job *j, struct pv *p, int have_unit, const int32_t *dns)
  * A failing (sub-)triangle: is per pixel cheaper than subdividing it? The pieces needed: psi^2
  * shrinks with their area, so ~psi^2 / psi^2_ok pieces, psi^2_ok the largest bucket whose
  * threshold admits the triangle's R^2 (pessimistic: R is the triangle's largest N.H, so most
- * pieces need fewer); against per pixel at ~150 instructions a pixel plus ~1500 a triangle.
+ * pieces need fewer; zip: the triangle will be zipped, ~2 psi / psi_ok strips); against per
+ * pixel at ~150 instructions a pixel plus ~1500 a triangle.
  * PLAN_PIECE_COST and PLAN_PIECE_MIN are tuned on make bench for that pessimism (a piece costs
  * ~3000-4000 instructions; 1800 and 18 px cost 0.3-2 % more over the scenes, 36 px 2-4 %).
  */
@@ -640,7 +641,8 @@ pv_light(struct tri_job *j, struct pv *p, int have_unit, const int32_t *dns)
 #define PLAN_BIG_AREA 1000 /* px: from here the estimate (uniform pieces) is too pessimistic */
 #endif
 static int
-cheaper_per_pixel(const int32_t *tab, const struct pv *v[3], const struct pe e[3], int64_t d)
+cheaper_per_pixel(const int32_t *tab, const struct pv *v[3], const struct pe e[3], int64_t d,
+                  int zip)
 {
     int64_t area = d >> 9; /* px: d is twice the area in (1/16 px)^2 */
     uint64_t psi2 = e[0].psi2;
@@ -684,7 +686,8 @@ cheaper_per_pixel(const int32_t *tab, const struct pv *v[3], const struct pe e[3
     }
     {
         int sh = (b0 - b) / 4 + 1;
-        int64_t pieces = (int64_t)1 << (sh < 30 ? sh : 30);
+        /* zipped (zip: two sides fail, one passes), the strips grow with psi, not psi^2 */
+        int64_t pieces = zip ? (int64_t)2 << (sh / 2) : (int64_t)1 << (sh < 30 ? sh : 30);
 
         if (pieces * PLAN_PIECE_MIN > area) {
             return 1;
@@ -1399,6 +1402,7 @@ plan_draw(struct tri_job *j)
         int m[3] = {0, 0, 0};
         unsigned mask = 0;
         int room = t.depth < PLAN_DEPTH_MAX && r->npool + 3 <= PLAN_POOL;
+        int zip;
 
         for (k = 0; k < 3; k++) {
             edge_info(pv3[k], pv3[(k + 1) % 3], &e[k], r->rsqrt_n);
@@ -1406,8 +1410,16 @@ plan_draw(struct tri_job *j)
         /* A spread over 90 degrees (H11) has its wide edges split without a test (edge_pass)
          * until the pieces' bound, skew included, holds; what stays small and wide, or costs
          * more in pieces than per pixel, goes per pixel (cheaper_per_pixel). */
+        /* an edge that fails its own test is split, whatever the triangle: its neighbour across
+         * it decides the same (or, drawn per pixel, overlaps it: PIECE_WIDE) */
+        for (k = 0; k < 3; k++) {
+            if (e[k].longish && !edge_pass(r->tab, &e[k])) {
+                mask |= 1u << k;
+            }
+        }
+        zip = t.depth < PLAN_ZIP_DEPTH && room && (mask == 3 || mask == 5 || mask == 6);
         if (t.depth == 0 && !tri_pass(r->tab, pv3, e) &&
-            cheaper_per_pixel(r->tab, pv3, e, r->root.d)) {
+            cheaper_per_pixel(r->tab, pv3, e, r->root.d, zip)) {
             j->st->method = SHADE_PHONG;
             j->st->pieces = 1;
             return per_pixel(r, &r->root);
@@ -1417,15 +1429,8 @@ plan_draw(struct tri_job *j)
                 pv_colour(j, &pool[k], pool[k].nu);
             }
         }
-        /* an edge that fails its own test is split, whatever the triangle: its neighbour across
-         * it decides the same (or, drawn per pixel, overlaps it: PIECE_WIDE) */
-        for (k = 0; k < 3; k++) {
-            if (e[k].longish && !edge_pass(r->tab, &e[k])) {
-                mask |= 1u << k;
-            }
-        }
         if (t.depth > 0 && mask != 0 && !tri_pass(r->tab, pv3, e) &&
-            cheaper_per_pixel(r->tab, pv3, e, area2(pv3))) {
+            cheaper_per_pixel(r->tab, pv3, e, area2(pv3), 0)) {
             /* a highlight core or the kink: per pixel beats the pieces it would take */
             err = piece(r, v, PIECE_WIDE, mask);
             count_piece(j);
@@ -1437,7 +1442,7 @@ plan_draw(struct tri_job *j)
         if (!room) {
             mask = 0;
         }
-        if (t.depth < PLAN_ZIP_DEPTH && (mask == 3 || mask == 5 || mask == 6)) {
+        if (zip) {
             /* two sides fail, the third passes: b = their shared vertex */
             int kb = mask == 3 ? 1 : (mask == 6 ? 2 : 0);
             int zs = zipper(r, stk, sp, v[kb], v[(kb + 1) % 3], v[(kb + 2) % 3], t.depth + 1);

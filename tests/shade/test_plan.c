@@ -368,6 +368,78 @@ test_sphere(double n)
     check_mesh(name, &s, v, (const int(*)[3])tri, t, (const int(*)[2])out, o);
 }
 
+/*
+ * A band of 2 x 3 long thin quads (12 triangles, 90 x 24 px) whose normals turn 1.2 rad about H
+ * across its width and not at all down it (a cylinder's band, the bench's `large`): each
+ * triangle has one side of equal normals and two that fail, so the plan zips it between those
+ * two sides' own split points (plan.c, zipper) instead of halving it both ways. Watertight and
+ * within the bound at n = 10 / 100 / 1000 like every mesh; at n = 10, where the whole band
+ * meets the bound in strips, no pixel goes per pixel and a triangle takes at most one piece per
+ * split point of its two sides, each cut into parts >= 3 px (only parts >= 6 px are split,
+ * PLAN_SPLIT_MIN): 2 x 90 / 3 - 1. (Before the zipper, midpoint subdivision's estimate sent the
+ * whole band per pixel at n = 10: 12960 px.)
+ */
+#define BAND_W          90
+#define BAND_H          24
+#define BAND_PIECES_MAX (2 * BAND_W / 3 - 1)
+static void
+test_band(double n)
+{
+    enum { C = 2, ROWS = 3 };
+    struct scene s;
+    struct shade_vertex v[(C + 1) * (ROWS + 1)];
+    int tri[2 * C * ROWS][3], out[2 * (C + ROWS)][2];
+    double l[3] = {-0.3, -0.5, -1};
+    char name[32];
+    int i, j, t = 0, o = 0, most = 0;
+    long cpu = 0;
+
+    scene_init(&s, n, l);
+    for (j = 0; j <= ROWS; j++) {
+        for (i = 0; i <= C; i++) {
+            double a = 1.2 * ((double)i / C - 0.5);
+            double nn[3] = {s.ref.h[0] + sin(a), s.ref.h[1], s.ref.h[2] * cos(a)};
+            struct shade_vertex *p = &v[j * (C + 1) + i];
+
+            p->x = (int32_t)llround((6.3 + BAND_W * i) * 16);
+            p->y = (int32_t)llround((10.7 + BAND_H * j) * 16);
+            p->z = 1u << 30;
+            set_normal(p, nn);
+        }
+    }
+    for (j = 0; j < ROWS; j++) {
+        for (i = 0; i < C; i++) {
+            int a = j * (C + 1) + i, b = a + 1, c = a + C + 1, d = c + 1;
+
+            tri[t][0] = a, tri[t][1] = c, tri[t][2] = b, t++;
+            tri[t][0] = b, tri[t][1] = c, tri[t][2] = d, t++;
+        }
+    }
+    for (i = 0; i < C; i++) {
+        out[o][0] = i, out[o][1] = i + 1, o++;
+        out[o][0] = ROWS * (C + 1) + i, out[o][1] = ROWS * (C + 1) + i + 1, o++;
+    }
+    for (j = 0; j < ROWS; j++) {
+        out[o][0] = j * (C + 1), out[o][1] = (j + 1) * (C + 1), o++;
+        out[o][0] = j * (C + 1) + C, out[o][1] = (j + 1) * (C + 1) + C, o++;
+    }
+    snprintf(name, sizeof(name), "band n=%g", n);
+    check_mesh(name, &s, v, (const int(*)[3])tri, t, (const int(*)[2])out, o);
+    for (i = 0; i < t; i++) {
+        struct shade_vertex tv[3] = {v[tri[i][0]], v[tri[i][1]], v[tri[i][2]]};
+
+        (void)draw_alone(&s, tv);
+        most = s.ctx.last.pieces > most ? s.ctx.last.pieces : most;
+        cpu += (long)s.ctx.last.cpu_pixels;
+    }
+    if (n <= 10) {
+        TCHECK(most <= BAND_PIECES_MAX && cpu == 0,
+               "plan_band n=%g: at most %d pieces a triangle <= %d (strips between its failing "
+               "sides' split points), %ld px per pixel == 0",
+               n, most, BAND_PIECES_MAX, cpu);
+    }
+}
+
 /* One hard case: three normals on a 50-px triangle; what the plan did and how well. */
 static void
 hard_case(const char *name, double n, const double (*nn)[3], int want_method, int want_split,
@@ -550,6 +622,9 @@ main(void)
     test_fan(100);
     test_sphere(100);
     test_sphere(10);
+    test_band(10);
+    test_band(100);
+    test_band(1000);
     test_hard_cases();
     return tcheck_done();
 }
