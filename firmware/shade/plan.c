@@ -29,8 +29,13 @@
  * point, renormalized: not a slerp), its z the lerp corrected to the rounded position by the
  * triangle's depth plane. 1, 2 or 3 split edges give 2, 3 or 4 children; a triangle whose edges
  * all pass but which fails as a whole (a highlight inside) gets its centroid (interior edges
- * only). Depth <= PLAN_DEPTH_MAX, explicit stack, static vertex pool; what cannot be split
- * further goes per pixel over its own coverage (span_duff: exact per-pixel Phong, Duff's
+ * only). An input triangle with two failing sides and one passing (the normals change along one
+ * direction: long thin triangles, cylinders) is zipped instead: both failing sides get their
+ * split points by the same edge rule (so its neighbours' match), and triangles between the two
+ * chains run parallel to the passing side (zipper; halving would keep the triangle's shape in
+ * every piece, thousands on the bench's `large`; zipping below the input triangle measured
+ * 0.4 % worse). Depth <= PLAN_DEPTH_MAX, explicit stack, static vertex pool; what cannot be split
+ * further goes per pixel over its own coverage (span_duff_tri: exact per-pixel Phong, Duff's
  * reformulation; reported as SHADE_PHONG), normals from the triangle's planes.
  * A (sub-)triangle whose pieces would cost more than its pixels (cheaper_per_pixel: highlight
  * cores at high n, the kink, wide spreads) goes per pixel at once; below the input triangle it
@@ -382,9 +387,6 @@ struct pe {
 #define PLAN_DEPTH_MAX 32
 #define PLAN_ZIP_MAX   1024 /* split points on one side of a zipped triangle */
 #define PLAN_STACK     (3 * PLAN_DEPTH_MAX + 2 + 2 * PLAN_ZIP_MAX)
-#ifndef PLAN_ZIP_DEPTH
-#define PLAN_ZIP_DEPTH 1 /* zip triangles of depth below this (0: never) */
-#endif
 #define PLAN_POOL      4096
 #define PLAN_HASH      8192 /* midpoint cache, power of two, > PLAN_POOL */
 
@@ -1417,7 +1419,7 @@ plan_draw(struct tri_job *j)
                 mask |= 1u << k;
             }
         }
-        zip = t.depth < PLAN_ZIP_DEPTH && room && (mask == 3 || mask == 5 || mask == 6);
+        zip = t.depth == 0 && room && (mask == 3 || mask == 5 || mask == 6);
         if (t.depth == 0 && !tri_pass(r->tab, pv3, e) &&
             cheaper_per_pixel(r->tab, pv3, e, r->root.d, zip)) {
             j->st->method = SHADE_PHONG;

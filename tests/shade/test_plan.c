@@ -609,6 +609,60 @@ test_few_pixels(void)
     }
 }
 
+/*
+ * The per-pixel rows take two ways into the ring (duff_tri.c): straight in, unchecked, when the
+ * ring has room for every row of the triangle's bbox, else one checked command a row (kicking
+ * and waiting when the ring is full). The same triangles (per pixel at n = 1000: highlight
+ * cores, 20-120 px) drawn through a 64 k-word ring (every one straight in: a bbox of 120 x 120
+ * px takes < 16 k words) and a 256-word one (none fits: row by row, the ring full again and
+ * again) give the same frame, bit for bit.
+ */
+static void
+test_ring_paths(void)
+{
+    static const uint32_t ring[2] = {1u << 16, 256};
+    uint32_t crc[2] = {0, 1};
+    long cpu[2] = {0, 0};
+    int m;
+
+    for (m = 0; m < 2; m++) {
+        uint32_t seed = 12345;
+        int err = rtest_open(&R, W, H, ring[m]);
+        int t;
+
+        err = err == 0 ? rtest_clear(&R, EMPTY) : err;
+        for (t = 0; t < 20 && err == 0; t++) {
+            struct scene s;
+            struct shade_vertex v[3];
+            double l[3] = {-0.3, -0.5, -1};
+            double size = 20 + (rtest_rand(&seed) % 100);
+            double cx = size / 2 + rtest_rand(&seed) % (unsigned)(W - size);
+            double cy = size / 2 + rtest_rand(&seed) % (unsigned)(H - size);
+            int k;
+
+            scene_init(&s, 1000, l);
+            for (k = 0; k < 3; k++) {
+                double a = 2 * M_PI * (k + 0.1 * (rtest_rand(&seed) % 8)) / 3;
+                double nn[3] = {s.ref.h[0] + 0.3 * cos(a), s.ref.h[1] + 0.3 * sin(a), s.ref.h[2]};
+
+                v[k].x = (int32_t)llround((cx + size / 2 * cos(a)) * 16);
+                v[k].y = (int32_t)llround((cy + size / 2 * sin(a)) * 16);
+                v[k].z = (uint32_t)rtest_rand(&seed) << 8 >> 8 << 8;
+                set_normal(&v[k], nn);
+            }
+            err = shade_triangle(&s.ctx, &s.m, v, &R.dev, &R.cfg);
+            cpu[m] += (long)s.ctx.last.cpu_pixels;
+        }
+        err = err == 0 ? rast_kick(&R.dev) : err;
+        err = err == 0 ? rast_finish(&R.dev) : err;
+        crc[m] = err != 0 ? (uint32_t)m : rtest_crc(R.fb, (size_t)W * H * 4);
+    }
+    TCHECK(crc[0] == crc[1] && cpu[0] == cpu[1] && cpu[0] > 1000,
+           "plan_ring_paths: a 64 k-word and a 256-word ring give the same frame (crc %08x, "
+           "%08x) and the same %ld px per pixel (> 1000)",
+           (unsigned)crc[0], (unsigned)crc[1], cpu[0]);
+}
+
 int
 main(void)
 {
@@ -626,5 +680,6 @@ main(void)
     test_band(100);
     test_band(1000);
     test_hard_cases();
+    test_ring_paths();
     return tcheck_done();
 }
