@@ -1137,10 +1137,14 @@ few_pixels(struct plan_run *r, const uint8_t px[PLAN_SMALL_BOX], int n)
     r->j->t = t;
     /* the normal's x increment, the same for every run (the normal is affine): the same sum
      * over the edges' x increments a_k (sum a_k = 0; |a_k| = 16 |dy| < 2^14 in a box of <=
-     * PLAN_SMALL_BOX px, so |sum a_k nv_k| < 3 2^28, in few_normal's range); one pixel: none */
+     * PLAN_SMALL_BOX px, so |sum a_k nv_k| < 3 2^28, in few_normal's range); only runs of
+     * two or more pixels use it */
     dn[0] = dn[1] = dn[2] = 0;
-    if (n > 1) {
-        few_normal(t, (const int32_t(*)[3])nv, t->a, dn);
+    for (i = 0; i + 1 < n; i++) {
+        if (px[i + 1] == px[i] + 1 && (px[i] & 7) != 7) {
+            few_normal(t, (const int32_t(*)[3])nv, t->a, dn);
+            break;
+        }
     }
     span_duff_prepare(&pl, &r->j->env, dn);
     for (i = 0; i < n && err == 0;) {
