@@ -7,7 +7,8 @@
  *   A = -16 dy, B = 16 dx             < 2^21: int32
  *   colour numerators  255 * 2^16 * 2  < 2^25: int32;  general/z numerators < 2^42: int64
  * No 64-bit division in setup_triangle/setup_emit_tri (setup_span_begin does six, once per
- * triangle, to seed its exact per-row stepping: 32-bit ones when the numerators fit). D ~= d32 * 2^(k - 32) with d32 = D normalized to [2^31, 2^32) and
+ * triangle, to seed its exact per-row stepping: 32-bit ones when the numerators fit).
+ * D ~= d32 * 2^(k - 32) with d32 = D normalized to [2^31, 2^32) and
  * recip ~= 2^63 / d32 (recip32: one 32-bit divu and a Newton step), so
  *     N * 2^(4 + F) / D ~= (N * recip) >> (k + 27 - F)
  * for a result with F fraction bits (4: the subpixels per pixel). The relative error of recip is

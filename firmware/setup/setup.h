@@ -116,7 +116,8 @@ int setup_triangle(struct setup_tri *t, const struct setup_vertex v[3],
 /*
  * setup_triangle() without the kept depth plane (t->z is zero): for a triangle that only a TRI
  * writer (setup_emit_tri*) draws, which computes its depth plane itself, at the bbox origin it
- * is given then (a caller may move the bbox, as plan.c's pieces do). Not for setup_emit_pixels_tri().
+ * is given then (a caller may move the bbox, as plan.c's pieces do). Not for
+ * setup_emit_pixels_tri().
  */
 int setup_triangle_tri(struct setup_tri *t, const struct setup_vertex v[3],
                        const struct setup_cfg *cfg) HAL_MUST_CHECK;
@@ -142,7 +143,8 @@ void setup_planes3_orig(const struct setup_tri *t, const int32_t a0[3], const in
 static inline int32_t
 setup_plane_at(const struct setup_plane *p, int i, int j)
 {
-    return (int32_t)((uint32_t)p->at0 + (uint32_t)p->dx * (uint32_t)i + (uint32_t)p->dy * (uint32_t)j);
+    return (int32_t)((uint32_t)p->at0 + (uint32_t)p->dx * (uint32_t)i +
+                     (uint32_t)p->dy * (uint32_t)j);
 }
 
 /*

@@ -246,7 +246,8 @@ plan_table_build(struct plan_table *tb, const struct shade_material *m, q8_16_t 
         int64_t n = m->p.n;
         int64_t lmax = grid_lambda(m, SHADE_POW_LUT_SIZE);
 
-        sm[PLAN_GRID] = lmax >= Q30_ONE ? 0 : (((n * pow_n2(m, SHADE_POW_LUT_SIZE)) >> 30) * n) >> 16;
+        sm[PLAN_GRID] =
+            lmax >= Q30_ONE ? 0 : (((n * pow_n2(m, SHADE_POW_LUT_SIZE)) >> 30) * n) >> 16;
         for (i = PLAN_GRID - 1; i >= 0; i--) {
             int64_t e = (n * pow_n2(m, i * PLAN_GRID_STEP)) >> 30;
 
@@ -1010,7 +1011,8 @@ piece(struct plan_run *r, const int v[3], enum piece_kind kind, unsigned split_m
         memcpy(q6[k], pool[v[k]].q6, sizeof(q6[k]));
     }
     /* a TRI piece needs no kept depth plane (the TRI writer computes it at the moved bbox) */
-    err = kind == PIECE_GOURAUD ? setup_triangle_tri(&t, sv, &r->cfg) : setup_triangle(&t, sv, &r->cfg);
+    err = kind == PIECE_GOURAUD ? setup_triangle_tri(&t, sv, &r->cfg)
+                                : setup_triangle(&t, sv, &r->cfg);
     if (err != 0 || t.bx0 >= t.bx1 || t.by0 >= t.by1) {
         return err < 0 ? err : 0;
     }
