@@ -176,12 +176,6 @@ span_duff_run(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *
 }
 
 void
-span_duff_run_words(const struct duff_plane *pl, const int32_t n0[3], int w, uint32_t *words)
-{
-    duff_run(pl, n0, w, (struct duff_out){NULL, words});
-}
-
-void
 span_duff(struct shade_env *env, const struct shade_span_in *s, uint8_t *rgb)
 {
     struct duff_plane pl;

@@ -82,7 +82,7 @@ duff_seed(uint32_t n2)
 }
 
 /* Where a run's pixels go: three bytes each at rgb, or one PIXELS data word each at words
- * (span_duff_run_words: straight into the rasterizer's ring). One of the two is NULL. */
+ * (duff_tri.c's rows: straight into the rasterizer's ring). One of the two is NULL. */
 struct duff_out {
     uint8_t *rgb;
     uint32_t *words;

@@ -68,10 +68,6 @@ struct duff_plane {
 };
 void span_duff_prepare(struct duff_plane *pl, struct shade_env *env, const int32_t dn[3]);
 void span_duff_run(const struct duff_plane *pl, const int32_t n0[3], int w, uint8_t *rgb);
-/* The same with each pixel as one PIXELS data word (setup_pixel_word) at words[0 .. w - 1]:
- * written straight into the ring (setup_pixels_reserve), no byte buffer to pack. */
-void span_duff_run_words(const struct duff_plane *pl, const int32_t n0[3], int w,
-                         uint32_t *words);
 
 /*
  * The rows of a triangle, each one PIXELS command (z-tested like o->zt's TRI) written straight

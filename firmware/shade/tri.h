@@ -57,20 +57,14 @@ tri_unit_normals(struct tri_job *j)
 /* Queue one PIXELS run of w pixels at (x0, y) and count it in the statistics. 0 or -errno.
  * Inline, with setup_emit_pixels_tri()'s one-command case: once per row of every CPU-shaded
  * triangle (~50 instructions a row saved on 3-4 px rows). */
-static inline void
-tri_count_span(struct tri_job *j, int w)
-{
-    j->st->spans++;
-    j->st->cpu_pixels += (uint32_t)w;
-}
-
 static inline int
 tri_emit_span(struct tri_job *j, int y, int x0, int w, const uint8_t *rgb)
 {
     int err = setup_emit_pixels_tri(j->dev, j->t, y, x0, w, rgb);
 
     if (err == 0) {
-        tri_count_span(j, w);
+        j->st->spans++;
+        j->st->cpu_pixels += (uint32_t)w;
     }
     return err;
 }
