@@ -126,11 +126,7 @@ duff_rows(const struct duff_plane *pl, const int32_t n0[3], int w, struct duff_o
         struct duff_run u;
         int ok;
 
-        u.n2 = norm2_mulh_q30(n);
-        /* 2 n.dn + |dn|^2 (n.dn 2^32 by mulh: in range once n2 < 2, checked next) */
-        u.d1 = (int32_t)((uint32_t)((dot_mulh(n, pl->dn16) + 1) >> 1) + (uint32_t)pl->q2);
-        ok = pl->big && len > 1 ? 0 : duff_chunk_ok(&u, pl->d2, len);
-
+        ok = duff_chunk_start(pl, n, len, &u);
         if (ok == 0) {
             struct shade_span_in sub = {len, {n[0], n[1], n[2]}, {pl->dn[0], pl->dn[1], pl->dn[2]}};
             uint8_t rgb[3 * DUFF_CHUNK];
@@ -139,8 +135,6 @@ duff_rows(const struct duff_plane *pl, const int32_t n0[3], int w, struct duff_o
             duff_out_bytes(out, p, rgb, len);
             r = 0;
         } else {
-            u.nl = dot_mulh(n, pl->env->lt->l) * 4; /* Q.28 to Q2.30 */
-            u.nh = dot_mulh(n, pl->env->lt->h) * 4;
             if (r == 0) {
                 /* a fresh seed takes one step here: the loop may take only one a pixel */
                 r = duff_newton((uint32_t)u.n2, duff_seed((uint32_t)u.n2));

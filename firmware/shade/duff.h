@@ -172,6 +172,24 @@ duff_chunk_ok(const struct duff_run *u, int32_t d2, int len)
 }
 
 
+/* The chunk of len pixels from normal n: its scalars in *u (all but r) and duff_chunk_ok's
+ * verdict (0: the chunk is span_phong's, and only n2 and d1 are set). */
+static inline __attribute__((always_inline)) int
+duff_chunk_start(const struct duff_plane *pl, const int32_t n[3], int len, struct duff_run *u)
+{
+    int ok;
+
+    u->n2 = norm2_mulh_q30(n);
+    /* 2 n.dn + |dn|^2 (n.dn 2^32 by mulh: in range once n2 < 2, checked next) */
+    u->d1 = (int32_t)((uint32_t)((dot_mulh(n, pl->dn16) + 1) >> 1) + (uint32_t)pl->q2);
+    ok = pl->big && len > 1 ? 0 : duff_chunk_ok(u, pl->d2, len);
+    if (ok != 0) {
+        u->nl = dot_mulh(n, pl->env->lt->l) * 4; /* Q.28 to Q2.30 */
+        u->nh = dot_mulh(n, pl->env->lt->h) * 4;
+    }
+    return ok;
+}
+
 /* One run of w pixels from n0 into out (any w, any normals: chunks, fallbacks). */
 void duff_run(const struct duff_plane *pl, const int32_t n0[3], int w, struct duff_out out);
 

@@ -15,19 +15,12 @@ static inline __attribute__((always_inline)) void
 duff_row_words(const struct duff_plane *pl, const int32_t n0[3], int w, uint32_t *words)
 {
     struct duff_run u;
-    int ok = 0;
+    int ok = w > 1 && w <= DUFF_CHUNK ? duff_chunk_start(pl, n0, w, &u) : 0;
 
-    if (w > 1 && w <= DUFF_CHUNK && !pl->big) {
-        u.n2 = norm2_mulh_q30(n0);
-        u.d1 = (int32_t)((uint32_t)((dot_mulh(n0, pl->dn16) + 1) >> 1) + (uint32_t)pl->q2);
-        ok = duff_chunk_ok(&u, pl->d2, w);
-    }
     if (ok == 0) {
         duff_run(pl, n0, w, (struct duff_out){NULL, words});
         return;
     }
-    u.nl = dot_mulh(n0, pl->env->lt->l) * 4;
-    u.nh = dot_mulh(n0, pl->env->lt->h) * 4;
     u.r = duff_newton((uint32_t)u.n2, duff_seed((uint32_t)u.n2));
     duff_chunk_to(pl, &u, ok == DUFF_TWO_STEPS, w, 1, NULL, words);
 }
