@@ -387,7 +387,7 @@ struct pe {
  * 2048 px; the limit is a backstop. Pool: vertices of one input triangle. */
 #define PLAN_DEPTH_MAX 32
 #define PLAN_ZIP_MAX   1024 /* split points on one side of a zipped triangle */
-#define PLAN_STACK     (3 * PLAN_DEPTH_MAX + 2 + 2 * PLAN_ZIP_MAX)
+#define PLAN_STACK     (3 * PLAN_DEPTH_MAX + 2 + 2 * PLAN_ZIP_MAX) /* a zipped one's triangles */
 #define PLAN_POOL      4096
 #define PLAN_HASH      8192 /* midpoint cache, power of two, > PLAN_POOL */
 
@@ -1297,7 +1297,8 @@ side_points(struct plan_run *r, int a, int b, int depth, uint16_t *ch, uint32_t 
  * passing side (e.g. the bench's `large`: vertical strips). The triangles are pushed at depth
  * d; every one goes through the usual tests (an interior side that fails is split, the same
  * way from both triangles that share it). (b, v1, v2) has the orientation of the triangle.
- * Returns the new stack depth, or -1 (nothing pushed) when the stack has no room.
+ * Returns the new stack depth (only the input triangle is zipped, on an empty stack: the
+ * < 2 PLAN_ZIP_MAX triangles and the depth-first subdivision of each fit PLAN_STACK).
  */
 static int
 zipper(struct plan_run *r, struct plan_tri *stk, int sp, int b, int v1, int v2, int d)
@@ -1309,9 +1310,6 @@ zipper(struct plan_run *r, struct plan_tri *stk, int sp, int b, int v1, int v2, 
     int i = 0;
     int k = 0;
 
-    if (sp + n1 + n2 + 3 * PLAN_DEPTH_MAX + 2 > PLAN_STACK) {
-        return -1;
-    }
     sp = push(stk, sp, b, c1[0], c2[0], d);
     while (i < n1 - 1 || k < n2 - 1) {
         if (k == n2 - 1 || (i < n1 - 1 && t1[i + 1] <= t2[k + 1])) {
@@ -1453,13 +1451,10 @@ plan_draw(struct tri_job *j)
         if (zip) {
             /* two sides fail, the third passes: b = their shared vertex */
             int kb = mask == 3 ? 1 : (mask == 6 ? 2 : 0);
-            int zs = zipper(r, stk, sp, v[kb], v[(kb + 1) % 3], v[(kb + 2) % 3], t.depth + 1);
 
-            if (zs >= 0) {
-                j->st->method = SHADE_ADAPTIVE;
-                sp = zs;
-                continue;
-            }
+            j->st->method = SHADE_ADAPTIVE;
+            sp = zipper(r, stk, sp, v[kb], v[(kb + 1) % 3], v[(kb + 2) % 3], t.depth + 1);
+            continue;
         }
         for (k = 0; k < 3; k++) {
             if (mask & (1u << k)) {

@@ -323,6 +323,33 @@ test_fan(double n)
     check_mesh(name, &s, v, (const int(*)[3])tri, 12, (const int(*)[2])out, 12);
 }
 
+/* The triangles (two a quad) and outline edges of a grid of cols x rows quads whose vertex
+ * (i, j) is v[j * (cols + 1) + i]; returns the triangle count, *nout the edge count. */
+static int
+grid_mesh(int cols, int rows, int (*tri)[3], int (*out)[2], int *nout)
+{
+    int i, j, t = 0, o = 0;
+
+    for (j = 0; j < rows; j++) {
+        for (i = 0; i < cols; i++) {
+            int a = j * (cols + 1) + i, b = a + 1, c = a + cols + 1, d = c + 1;
+
+            tri[t][0] = a, tri[t][1] = c, tri[t][2] = b, t++;
+            tri[t][0] = b, tri[t][1] = c, tri[t][2] = d, t++;
+        }
+    }
+    for (i = 0; i < cols; i++) {
+        out[o][0] = i, out[o][1] = i + 1, o++;
+        out[o][0] = rows * (cols + 1) + i, out[o][1] = rows * (cols + 1) + i + 1, o++;
+    }
+    for (j = 0; j < rows; j++) {
+        out[o][0] = j * (cols + 1), out[o][1] = (j + 1) * (cols + 1), o++;
+        out[o][0] = j * (cols + 1) + cols, out[o][1] = (j + 1) * (cols + 1) + cols, o++;
+    }
+    *nout = o;
+    return t;
+}
+
 /* A sphere cap: a 6 x 6 grid of quads (72 triangles) with the sphere's normals, the light's
  * terminator and the highlight both on it. */
 static void
@@ -334,7 +361,7 @@ test_sphere(double n)
     int tri[2 * G * G][3], out[4 * G][2];
     double l[3] = {-1, -1, -2.5};
     char name[32];
-    int i, j, t = 0, o = 0;
+    int i, j, t, o;
 
     scene_init(&s, n, l);
     for (j = 0; j <= G; j++) {
@@ -350,20 +377,7 @@ test_sphere(double n)
             set_normal(p, nn);
         }
     }
-    for (j = 0; j < G; j++) {
-        for (i = 0; i < G; i++) {
-            int a = j * (G + 1) + i, b = a + 1, c = a + G + 1, d = c + 1;
-
-            tri[t][0] = a, tri[t][1] = c, tri[t][2] = b, t++;
-            tri[t][0] = b, tri[t][1] = c, tri[t][2] = d, t++;
-        }
-    }
-    for (i = 0; i < G; i++) {
-        out[o][0] = i, out[o][1] = i + 1, o++;
-        out[o][0] = G * (G + 1) + i, out[o][1] = G * (G + 1) + i + 1, o++;
-        out[o][0] = i * (G + 1), out[o][1] = (i + 1) * (G + 1), o++;
-        out[o][0] = i * (G + 1) + G, out[o][1] = (i + 1) * (G + 1) + G, o++;
-    }
+    t = grid_mesh(G, G, tri, out, &o);
     snprintf(name, sizeof(name), "sphere n=%g", n);
     check_mesh(name, &s, v, (const int(*)[3])tri, t, (const int(*)[2])out, o);
 }
@@ -391,7 +405,7 @@ test_band(double n)
     int tri[2 * C * ROWS][3], out[2 * (C + ROWS)][2];
     double l[3] = {-0.3, -0.5, -1};
     char name[32];
-    int i, j, t = 0, o = 0, most = 0;
+    int i, j, t, o, most = 0;
     long cpu = 0;
 
     scene_init(&s, n, l);
@@ -407,22 +421,7 @@ test_band(double n)
             set_normal(p, nn);
         }
     }
-    for (j = 0; j < ROWS; j++) {
-        for (i = 0; i < C; i++) {
-            int a = j * (C + 1) + i, b = a + 1, c = a + C + 1, d = c + 1;
-
-            tri[t][0] = a, tri[t][1] = c, tri[t][2] = b, t++;
-            tri[t][0] = b, tri[t][1] = c, tri[t][2] = d, t++;
-        }
-    }
-    for (i = 0; i < C; i++) {
-        out[o][0] = i, out[o][1] = i + 1, o++;
-        out[o][0] = ROWS * (C + 1) + i, out[o][1] = ROWS * (C + 1) + i + 1, o++;
-    }
-    for (j = 0; j < ROWS; j++) {
-        out[o][0] = j * (C + 1), out[o][1] = (j + 1) * (C + 1), o++;
-        out[o][0] = j * (C + 1) + C, out[o][1] = (j + 1) * (C + 1) + C, o++;
-    }
+    t = grid_mesh(C, ROWS, tri, out, &o);
     snprintf(name, sizeof(name), "band n=%g", n);
     check_mesh(name, &s, v, (const int(*)[3])tri, t, (const int(*)[2])out, o);
     for (i = 0; i < t; i++) {
