@@ -320,9 +320,7 @@ edge_point(struct tri_job *j, int ia, int ib, const uint8_t rgb_a[3], const uint
         return;
     }
     out->ok = 1;
-    split_xy(va, vb, t, out->xy);
-    out->z = (va->z >> 8) +
-             (uint32_t)(((int64_t)((int32_t)(vb->z >> 8) - (int32_t)(va->z >> 8)) * t) >> 30);
+    split_xy(va, vb, t, out->xy); /* out->z: the caller's depth_at, on the chosen point */
 }
 
 static void
@@ -489,6 +487,21 @@ lerp_z(const uint32_t vz[3], int64_t d, const int64_t w[2])
     int64_t dz = ((int64_t)vz[1] - vz[0]) * w[0] + ((int64_t)vz[2] - vz[0]) * w[1];
 
     return vz[0] + (uint32_t)(dz / d);
+}
+
+/*
+ * Depth (24 bit) of the triangle's own plane at the Q12.4 point xy. A split point is a lattice
+ * point off the exact edge point (split_xy), and the pixels near it belong to this triangle's
+ * surface: the lerp of the edge's depths at t is off that plane by up to ~1/32 px of depth,
+ * enough to win the z test against a face that meets this one at a crease.
+ */
+static uint32_t
+depth_at(int32_t vxy[3][2], const uint32_t vz[3], const int32_t xy[2])
+{
+    int64_t d;
+    int64_t w[2];
+
+    return bary(vxy, &d, xy[0], xy[1], w) ? lerp_z(vz, d, w) : vz[0];
 }
 
 /* A pixel centre offered as the fan's centre (peak_pixel). */
@@ -798,6 +811,7 @@ highlight_draw(struct tri_job *j)
     }
     for (k = 0; k < 3; k++) {
         edge_point(j, k, (k + 1) % 3, vrgb[k], vrgb[(k + 1) % 3], &e[k]);
+        e[k].z = e[k].ok ? depth_at(vxy, vz, e[k].xy) : 0;
         if (e[k].ok && (best < 0 || max3(e[k].rgb) > max3(e[best].rgb))) {
             best = k;
         }
@@ -830,10 +844,7 @@ highlight_draw(struct tri_job *j)
             /* no centre inside near it: the peak point itself at H (the peak normal) */
             q.xy[0] = at[0];
             q.xy[1] = at[1];
-            q.z = 0;
-            for (k = 0; k < 3; k++) {
-                q.z += (uint32_t)(((int64_t)vz[k] * lam[k]) >> 30);
-            }
+            q.z = depth_at(vxy, vz, q.xy);
             lit_u8(j, j->env.lt->h, q.rgb);
             q.ok = ring_star(&ring, q.xy, tri_det(vxy) > 0 ? 1 : -1);
         }

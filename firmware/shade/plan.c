@@ -358,7 +358,8 @@ plan_threshold(const int32_t *tab, uint64_t psi2, int slack)
 
 struct pv {
     int32_t x, y;   /* Q12.16: split points exact (12 halvings of Q12.4 fit) */
-    uint32_t z;     /* Q0.32 */
+    uint32_t z;     /* Q0.32 at the exact (x, y): what midpoints and centroids average */
+    uint32_t zq;    /* Q0.32 at the rounded Q12.4 position: the device's depth of the vertex */
     int32_t ns[3];  /* unnormalized lerp normal */
     int32_t nu[3];  /* unit, Q2.30 */
     int32_t len;    /* |ns| (ns units): the lerp's skew between unequal lengths */
@@ -832,8 +833,11 @@ need_planes(struct plan_run *r)
 
 /*
  * A split point p at its exact Q12.16 position with the lerp z and ns there: the rounded
- * position's offset (Q.16 px) moves z along the depth plane (Q24.7 per px = Q0.32 / 2) and
- * gives the normal correction dns (planes Q1.30 per px, ns Q1.28); then light it.
+ * position's offset (Q.16 px) moves z along the depth plane (Q24.7 per px = Q0.32 / 2) to the
+ * device's depth zq and gives the normal correction dns (planes Q1.30 per px, ns Q1.28); then
+ * light it. z and ns stay those of the exact position, so a split point of split points is
+ * still the lerp at its own exact position: averaging rounded depths instead put the crease of
+ * two meeting faces off by ~1/32 px of depth a level, enough to win the z test there.
  */
 static void
 place(struct plan_run *r, struct pv *p, uint64_t zlerp)
@@ -844,7 +848,8 @@ place(struct plan_run *r, struct pv *p, uint64_t zlerp)
     int32_t dns[3];
     int c;
 
-    p->z = (uint32_t)(z < 0 ? 0 : (z > (int64_t)UINT32_MAX ? (int64_t)UINT32_MAX : z));
+    p->z = (uint32_t)zlerp;
+    p->zq = (uint32_t)(z < 0 ? 0 : (z > (int64_t)UINT32_MAX ? (int64_t)UINT32_MAX : z));
     need_planes(r);
     for (c = 0; c < 3; c++) {
         dns[c] = (int32_t)((r->npl[c].dx * ox + r->npl[c].dy * oy) >> 18);
@@ -911,7 +916,7 @@ to_sv(const struct pv *p, struct setup_vertex *sv)
 {
     sv->x = to_q4(p->x);
     sv->y = to_q4(p->y);
-    sv->z = p->z >> 8;
+    sv->z = p->zq >> 8;
     sv->r = sv->g = sv->b = 0;
 }
 
@@ -1387,6 +1392,7 @@ plan_draw(struct tri_job *j)
         p->x = j->v[k].x * (1 << 12);
         p->y = j->v[k].y * (1 << 12);
         p->z = j->v[k].z;
+        p->zq = p->z;
         p->on = (uint8_t)(1u << k | 1u << (k + 2) % 3);
         for (c = 0; c < 3; c++) {
             p->ns[c] = (int32_t)j->v[k].n[c] * (1 << PLAN_NS_SHIFT);
