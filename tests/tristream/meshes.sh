@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# tests/tristream/meshes.sh - every file of Debian's assimp-testmodels that tristream loads, rendered
+# through the firmware's own code (`render --model`) with phong and with adaptive (the default):
+# wherever phong is within 1 level of the double-precision reference, adaptive must be too.
+#
+# Phong is the exact per-pixel baseline; a mesh where it is off by more than a level (coplanar
+# faces fighting in the depth test) says nothing about adaptive's approximation, so it is listed,
+# not judged. A file that does not load (images, material files, formats assimp refuses) is
+# counted. So that the test cannot pass by loading nothing, it also requires that at least
+# MESHES_MIN files load and are judged (288 of 595 files were judged when this was written,
+# in ~10 s on 2 cores).
+# Found by it: OBJ/regr01.obj, where adaptive painted a face across a crease (max err 79.7).
+. "$(dirname "$0")/lib.sh"
+
+MESHES_MIN=${MESHES_MIN:-250}
+JOBS=${JOBS:-2}
+
+# one file -> "phong_rc phong_err adaptive_rc adaptive_err path" in $WORK/r/<index>
+render_one() {
+    local i=$1 f=$2 prc arc pe ae
+    timeout 300 "$TS" render "$f" --model --shading phong --json >"$WORK/r/$i.p" 2>/dev/null
+    prc=$?
+    pe=$(grep -o '"max_err":{[^}]*"all":[0-9.]*' "$WORK/r/$i.p" | sed 's/.*"all"://')
+    if [ "$prc" = 0 ]; then
+        timeout 300 "$TS" render "$f" --model --shading adaptive --json >"$WORK/r/$i.a" 2>/dev/null
+        arc=$?
+        ae=$(grep -o '"max_err":{[^}]*"all":[0-9.]*' "$WORK/r/$i.a" | sed 's/.*"all"://')
+    fi
+    echo "$prc ${pe:--} ${arc:--} ${ae:--} $f" >"$WORK/r/$i"
+}
+export -f render_one
+export TS WORK
+
+mkdir -p "$WORK/r"
+find "$MODELS" -type f | LC_ALL=C sort | awk '{print NR " " $0}' >"$WORK/files"
+while read -r i f; do printf '%s\0%s\0' "$i" "$f"; done <"$WORK/files" |
+    xargs -0 -n2 -P"$JOBS" bash -c 'render_one "$0" "$1"'
+
+judged=0
+skipped=0
+notloaded=0
+while read -r i f; do
+    read -r prc pe arc ae _ <"$WORK/r/$i"
+    name=${f#"$MODELS"/}
+    if [ "$prc" != 0 ]; then
+        notloaded=$((notloaded + 1))
+        [ "$prc" = 3 ] || report 1 "$name: phong exit $prc (3 is 'does not load'; anything else is a failure)"
+        continue
+    fi
+    if awk -v e="$pe" 'BEGIN { exit !(e > 1) }'; then
+        skipped=$((skipped + 1))
+        echo "# $name: phong itself is $pe levels off: not judged"
+        continue
+    fi
+    judged=$((judged + 1))
+    ok=1
+    [ "$arc" = 0 ] && awk -v e="$ae" 'BEGIN { exit !(e <= 1) }' && ok=0
+    report $ok "$name: adaptive within 1 level where phong is (phong $pe, adaptive $ae, exit $arc)"
+done <"$WORK/files"
+echo "# $judged judged, $skipped with phong over 1 level, $notloaded do not load"
+check "at least $MESHES_MIN meshes loaded and judged ($judged)" test "$judged" -ge "$MESHES_MIN"
+finish
