@@ -36,7 +36,6 @@ BOARD_DEFS = -DBOARD_NAME='"$(BOARD)"' -DBOARD_CLOCK_HZ=$(BOARD_CLOCK_HZ)u \
              -DBOARD_RAST_BASE=$(BOARD_RAST_BASE)u -DBOARD_UART_BASE=$(BOARD_UART_BASE)u \
              -DBOARD_UART_CLK=$(BOARD_UART_CLK)u -DBOARD_UART_IRQ=$(BOARD_UART_IRQ)u \
              -DBOARD_PLIC_BASE=$(BOARD_PLIC_BASE)u -DBOARD_FINISHER_BASE=$(BOARD_FINISHER_BASE)u \
-             -DCONFIG_RAST_BACKEND_MODEL=$(CONFIG_RAST_BACKEND_MODEL) \
              -DCONFIG_TRAP_EMU=$(CONFIG_TRAP_EMU)
 TGT_CPPFLAGS = -I. $(BOARD_DEFS)
 TGT_CFLAGS   = $(ARCH) --specs=picolibc.specs -std=gnu11 -O2 -g -ffunction-sections -fdata-sections -fno-common $(WARN)
@@ -63,13 +62,14 @@ DEPS_PKGS    := make gcc libc6-dev gcc-riscv64-unknown-elf picolibc-riscv64-unkn
 # The firmware image; defined before the fragments because their rules name it.
 FIRMWARE_ELF := $(BUILD)/firmware.elf
 
-FRAGMENTS := $(sort $(wildcard hal/*.mk firmware/*.mk firmware/*/*.mk tests/*/*.mk host-tools/*/*.mk))
+FRAGMENTS := $(sort $(wildcard hal/*.mk model/*.mk firmware/*.mk firmware/*/*.mk tests/*/*.mk \
+                              host-tools/*/*.mk))
 include $(FRAGMENTS)
 
-ifeq ($(CONFIG_RAST_BACKEND_MODEL),1)
-  IMAGE_MODEL_SRC := $(MODEL_SRC)
-endif
-firmware_SRC := $(FW_SRC) $(IMAGE_MODEL_SRC) $(BOARD_RT_SRC) $(HAL_SRC)
+# The board's own runtime (its board.mk's BOARD_SRC: board_init, and on qemu-virt the model) is
+# part of every image, as the board's hardware is there whatever the image uses.
+BOARD_RT_SRC += $(BOARD_SRC)
+firmware_SRC := $(FW_SRC) $(BOARD_RT_SRC) $(HAL_SRC)
 
 .DEFAULT_GOAL := all
 .PHONY: all deps test test-host test-target check-nofloat run demo demo-boot clean distclean help \

@@ -17,10 +17,6 @@
 #include "hal/mmio.h"
 #include "hal/timer.h"
 
-#if defined(CONFIG_RAST_BACKEND_MODEL) && CONFIG_RAST_BACKEND_MODEL
-int rast_model_backend_attach(void); /* tests/model/rast_emu.c, linked into qemu-virt images */
-#endif
-
 static uint32_t
 rd(const struct rast_dev *dev, uint32_t off)
 {
@@ -93,11 +89,6 @@ rast_probe(struct rast_dev *dev, uintptr_t base)
 {
     uint32_t ver;
 
-#if defined(CONFIG_RAST_BACKEND_MODEL) && CONFIG_RAST_BACKEND_MODEL
-    if (rast_model_backend_attach() != 0) {
-        return -ENODEV;
-    }
-#endif
     *dev = (struct rast_dev){.base = base, .timeout_instr = RAST_DEFAULT_TIMEOUT};
     if (rd(dev, RAST_ID) != RAST_ID_RESET) {
         return -ENODEV;

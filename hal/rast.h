@@ -4,9 +4,9 @@
  *
  * Owns the command ring (free space, wrap by NOP padding, doorbell after a fence), fences,
  * bounded waits and error reporting. Knows nothing about shading: firmware/setup fills the
- * commands. The same source runs on a board, on qemu-virt (trap-and-emulate, the model from
- * tests/model attached by rast_probe() when CONFIG_RAST_BACKEND_MODEL=1) and on the host
- * (-DHAL_MMIO_MODEL, the model behind hal_model_read32/write32).
+ * commands. The same source runs on a board, on qemu-virt (trap-and-emulate: the board's init,
+ * boards/qemu-virt/board.c, attaches the model of model/ before main) and on the host
+ * (-DHAL_MMIO_MODEL, the model behind hal_model_read32/write32). It never calls the model.
  *
  * Every wait is bounded by dev->timeout_instr retired instructions (timer_instret64).
  * Errors are negative errno values:
@@ -58,10 +58,7 @@ struct rast_error {
     uint32_t offset;  /* ERR_OFFSET: its ring word offset */
 };
 
-/*
- * Checks ID and VERSION at base, soft-resets the device, and attaches the model first when the
- * board emulates it (CONFIG_RAST_BACKEND_MODEL). 0, -ENODEV or -EPROTO.
- */
+/* Checks ID and VERSION at base and soft-resets the device. 0, -ENODEV or -EPROTO. */
 int rast_probe(struct rast_dev *dev, uintptr_t base) HAL_MUST_CHECK;
 
 /*

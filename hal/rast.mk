@@ -1,17 +1,7 @@
-# hal/rast.mk: the rasterizer's driver, DMA pool, model, setup and register-map generator.
-#
-# Host programs that want the rasterizer (e.g. `tristream render --model`) link
-#   $(RAST_HOST_SRC) hal/mmio.c hal/host/timer_host.c   with   $(RAST_HOST_CFLAGS)
-# (see tests/model/README.md).
+# hal/rast.mk: the rasterizer's driver, DMA pool, setup and register-map generator. The model
+# that stands in for the device on qemu-virt and on the host is model/ (model/model.mk).
 HAL_SRC   += hal/rast.c hal/dma.c
 FW_SRC    += firmware/setup/setup.c
-MODEL_SRC += tests/model/rast_model.c tests/model/rast_draw.c tests/model/rast_tri.c \
-             tests/model/rast_emu.c
-
-RAST_MODEL_CORE  := tests/model/rast_model.c tests/model/rast_draw.c tests/model/rast_tri.c
-RAST_HOST_SRC    := hal/rast.c hal/dma.c firmware/setup/setup.c $(RAST_MODEL_CORE) \
-                    tests/model/rast_host.c
-RAST_HOST_CFLAGS := -DHAL_MMIO_MODEL
 
 # The register map generator (hal/rast_regs.def -> hal/gen/rast_regs.h, README table).
 HOST_PROGS += regmap

@@ -1,6 +1,6 @@
 /*
  * hal/rast_cmd.h: the rasterizer's command stream, the contract between firmware/setup (which
- * writes commands), hal/rast.c (which owns the ring) and tests/model (which executes them).
+ * writes commands), hal/rast.c (which owns the ring) and model/ (which executes them).
  *
  * Commands live in a ring of 32-bit little-endian words in RAM that the device fetches (like a
  * DMA command processor). RING_HEAD/RING_TAIL are word offsets into the ring. A command never

@@ -11,8 +11,9 @@ BOARD_UART_CLK      := 50000000
 BOARD_UART_IRQ      := 1
 BOARD_PLIC_BASE     := 0x0c000000
 BOARD_FINISHER_BASE := 0
-CONFIG_RAST_BACKEND_MODEL := 0
 CONFIG_TRAP_EMU     := 0
+# The board's own runtime: board_init (nothing to bring up) and _exit (dummyhost has none).
+BOARD_SRC           := boards/fpga-common/board.c
 OPENOCD_CFG         := boards/ulx3s/openocd.cfg
 RUNNER              := tests/jtag/openocd-load boards/ulx3s
 # Bitstreams and SPI flash go through openFPGALoader (`make bitstream`, `make flash-spi`).

@@ -25,7 +25,7 @@
 #include "hal/rast.h"
 #include "hal/timer.h"
 #ifdef HAL_MMIO_MODEL
-#include "tests/model/rast_model.h"
+#include "model/rast_model.h"
 #define FRAME_RAST_BASE RAST_MODEL_HOST_BASE
 #else
 #define FRAME_RAST_BASE BOARD_RAST_BASE

@@ -504,7 +504,7 @@ write_report(const struct bench_rows *rows, const char *path, const struct bench
             "- CPU: retired instructions under QEMU with `-icount shift=0` (deterministic), "
             "%s; emulation of the rasterizer's registers excluded.\n"
             "- QEMU: %s.\n"
-            "- Rasterizer: the C model's cycles (tests/model); frame cycles are overlap-aware "
+            "- Rasterizer: the C model's cycles (model/); frame cycles are overlap-aware "
             "with CPI = %u.\n"
             "- Errors: 8-bit levels against the double reference (host-tools/ref), max over "
             "R, G, B and the covered pixels; PSNR from the RMSE over all channels.\n",

@@ -2,7 +2,7 @@
  * host-tools/ref/ref.c - the double-precision reference renderer (see ref.h for the rules).
  *
  * Coverage is decided on the exact Q12.4 integers (int64 edge functions); only the weights,
- * depth and shading use double. Nothing here is shared with firmware/ or tests/model/.
+ * depth and shading use double. Nothing here is shared with firmware/ or model/.
  */
 #include "host-tools/ref/ref.h"
 

@@ -3,7 +3,7 @@
  * from the one hand-written register map, hal/rast_regs.def (included below as an X-macro list).
  *
  *   regmap header    > hal/gen/rast_regs.h     (checked in; `make test` diffs it)
- *   regmap markdown  > the table between the REGMAP markers in tests/model/README.md
+ *   regmap markdown  > the table between the REGMAP markers in model/README.md
  *
  * Names follow the house style: RAST_<REG> is the offset, RAST_<REG>_<FIELD> the field's mask,
  * RAST_<REG>_<FIELD>_SHIFT its position, RAST_<REG>_<FIELD>_<VALUE> a named field value

@@ -4,7 +4,7 @@
  *
  * Renders the scene blob that QEMU's loader put at BENCH_BLOB_ADDR (host-tools/bench/blob.h)
  * once per run (method, BRDF, n, traversal mode) with the real kernels (firmware/shade), setup
- * (firmware/setup), driver (hal/rast) and the rasterizer model (tests/model, reached by
+ * (firmware/setup), driver (hal/rast) and the rasterizer model (model/, reached by
  * trap-and-emulate), and writes the framebuffers and counters to the results file through
  * semihosting. Each run renders the frame twice, identically: the first pass measures the
  * frame with nothing else in it (cpu_instr, frame_cycles, PERF counters), the second measures

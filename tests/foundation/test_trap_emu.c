@@ -2,7 +2,7 @@
  * tests/foundation/test_trap_emu.c: trap-and-emulate on qemu-virt, instruction by instruction.
  *
  * A small test device at 0x0a000000 (a 16-byte register file plus counters of the accesses it
- * saw) is attached; every load and store width, sign, the 32-bit and compressed encodings
+ * saw) is attached in place of the board's rasterizer model; every load and store width, sign, the 32-bit and compressed encodings
  * (including the sp-relative ones, with sp pointing at the device), rd = x0, the fault report of
  * an unclaimed address, and the exact instruction accounting are checked.
  */
@@ -263,6 +263,9 @@ test_accounting(void)
 int
 main(void)
 {
+    /* The board's init (boards/qemu-virt/board.c) attached the rasterizer model here. */
+    CHECK(emu_attach(&testdev_desc) != 0, "0x0a000000 is already the board's rasterizer model");
+    emu_detach_all();
     CHECK(emu_attach(&testdev_desc) == 0, "attach the test device");
     test_widths_and_signs();
     test_compressed();

@@ -26,7 +26,7 @@ target_of() {
     case $1 in
         link_rx|host_replies) echo firmware/link/ ;;
         dev_cmds) echo firmware/app/ firmware/link/ ;;
-        model_ring) echo tests/model/ ;;
+        model_ring) echo model/ ;;
         trifile) echo host-tools/tristream/trifile.c ;;
         mesh) echo host-tools/tristream/mesh.c ;;
         *) echo . ;;

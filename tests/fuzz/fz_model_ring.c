@@ -1,7 +1,7 @@
 /*
  * tests/fuzz/fz_model_ring.c - harness "model_ring": the rasterizer's command stream is
  * untrusted too. A ring of arbitrary 32-bit words (and arbitrary register writes and
- * doorbells) runs on the C model of the rasterizer (tests/model), whose ring, framebuffer and
+ * doorbells) runs on the C model of the rasterizer (model/), whose ring, framebuffer and
  * z buffer are three separate heap blocks at fake bus addresses, each between poisoned canary
  * guards. The model reaches memory only through its map callback, which grants a block only
  * when the whole range lies inside it.
@@ -24,7 +24,7 @@
 #include "hal/gen/rast_regs.h"
 #include "hal/rast_cmd.h"
 #include "tests/fuzz/fuzz.h"
-#include "tests/model/rast_model.h"
+#include "model/rast_model.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define FZ_ASAN 1

@@ -20,7 +20,7 @@
 #include "firmware/setup/setup.h"
 #include "hal/rast.h"
 #include "hal/rast_cmd.h"
-#include "tests/model/rast_model.h"
+#include "model/rast_model.h"
 
 struct buf {
     uint8_t b[8192];

@@ -16,11 +16,6 @@ OPENFPGALOADER  ?= openFPGALoader
 OPENFPGALOADER_CABLE ?= -b $(OPENFPGALOADER_BOARD)
 DEPS_PKGS       += openocd openfpgaloader
 
-# picolibc's dummyhost oslib (the FPGA boards') has no _exit; the boards share one.
-ifeq ($(BOARD_OSLIB),dummyhost)
-  BOARD_RT_SRC += boards/fpga-common/exit.c
-endif
-
 .PHONY: flash flash-spi bitstream bitstream-spi
 flash: $(FLASH_ELF)
 	$(Q)CROSS=$(CROSS) OPENOCD_ADAPTER=$(OPENOCD_ADAPTER) tests/jtag/openocd-load $(BOARD_DIR) $<

@@ -10,7 +10,7 @@ test_rast_coverage_CFLAGS := $(RAST_TEST_HOST_CFLAGS)
 test_rast_coverage_LDLIBS := -lm
 test_rast_modes_SRC       := tests/raster/test_modes.c $(RAST_TEST_HOST_SRC)
 test_rast_modes_CFLAGS    := $(RAST_TEST_HOST_CFLAGS)
-test_rast_driver_SRC      := tests/raster/test_driver.c $(filter-out tests/model/rast_host.c,$(RAST_TEST_HOST_SRC))
+test_rast_driver_SRC      := tests/raster/test_driver.c $(filter-out model/rast_host.c,$(RAST_TEST_HOST_SRC))
 test_rast_driver_CFLAGS   := $(RAST_TEST_HOST_CFLAGS)
 test_rast_regs_SRC        := tests/raster/test_regs.c $(RAST_TEST_HOST_SRC)
 test_rast_regs_CFLAGS     := $(RAST_TEST_HOST_CFLAGS)
@@ -24,8 +24,8 @@ HOST_PROGS += rast_scene_host
 rast_scene_host_SRC    := tests/raster/scene_main.c $(RAST_TEST_HOST_SRC)
 rast_scene_host_CFLAGS := $(RAST_HOST_CFLAGS)
 
-RAST_TEST_TGT_SRC := tests/raster/rtest.c firmware/setup/setup.c firmware/link/crc32c.c \
-                     $(if $(filter 1,$(CONFIG_RAST_BACKEND_MODEL)),$(MODEL_SRC))
+# The device (on qemu-virt the model) comes with the board's runtime (BOARD_SRC).
+RAST_TEST_TGT_SRC := tests/raster/rtest.c firmware/setup/setup.c firmware/link/crc32c.c
 TARGET_TESTS += test_rast_target
 test_rast_target_SRC := tests/raster/test_target.c $(RAST_TEST_TGT_SRC)
 

@@ -10,7 +10,7 @@
 #include "firmware/link/crc32c.h"
 #include "hal/dma.h"
 #include "hal/gen/rast_regs.h"
-#include "tests/model/rast_model.h"
+#include "model/rast_model.h"
 
 uintptr_t
 rtest_base(void)

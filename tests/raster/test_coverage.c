@@ -10,7 +10,7 @@
 #include <string.h>
 
 #include "hal/gen/rast_regs.h"
-#include "tests/model/rast_model.h"
+#include "model/rast_model.h"
 #include "tests/raster/rtest.h"
 #include "tests/target/check.h"
 

@@ -3,7 +3,7 @@
  * of fences and BUSY against a test-controlled clock, ring wrap and back-pressure, and a
  * hostile-command run that must never hang nor write outside the framebuffer.
  *
- * This test provides its own MMIO seam (instead of tests/model/rast_host.c) so that it can fake
+ * This test provides its own MMIO seam (instead of model/rast_host.c) so that it can fake
  * a missing device or another VERSION.
  */
 #include <errno.h>
@@ -14,7 +14,7 @@
 #include "hal/dma.h"
 #include "hal/gen/rast_regs.h"
 #include "hal/mmio.h"
-#include "tests/model/rast_model.h"
+#include "model/rast_model.h"
 #include "tests/raster/rtest.h"
 #include "tests/target/check.h"
 

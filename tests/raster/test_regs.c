@@ -10,7 +10,7 @@
 #include "hal/gen/rast_regs.h"
 #include "hal/mmio.h"
 #include "hal/rast_cmd.h"
-#include "tests/model/rast_model.h"
+#include "model/rast_model.h"
 #include "tests/target/check.h"
 
 enum { RO, RW, W1C, WO };

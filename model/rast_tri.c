@@ -1,5 +1,5 @@
 /*
- * tests/model/rast_tri.c: the model's TRI command: validation (guard band), clipping, and the
+ * model/rast_tri.c: the model's TRI command: validation (guard band), clipping, and the
  * three traversal modes with their cycle costs.
  *
  *   serial   one unit walks each row's covered run, 1 px/clk.
@@ -23,7 +23,7 @@
 #include "hal/bits.h"
 #include "hal/gen/rast_regs.h"
 #include "hal/rast_cmd.h"
-#include "tests/model/rast_draw.h"
+#include "model/rast_draw.h"
 
 #define GUARD_PX   2048
 #define GUARD_AB   (1 << 21)

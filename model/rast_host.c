@@ -1,12 +1,12 @@
 /*
- * tests/model/rast_host.c: the host side of the MMIO seam (-DHAL_MMIO_MODEL): one rasterizer
+ * model/rast_host.c: the host side of the MMIO seam (-DHAL_MMIO_MODEL): one rasterizer
  * model at RAST_MODEL_HOST_BASE behind hal_model_read32/write32. Any other address reads 0 and
  * ignores writes. rast_host_model is initialized on first access (or by rast_model_init()).
  */
 #include <stdint.h>
 
 #include "hal/mmio.h"
-#include "tests/model/rast_model.h"
+#include "model/rast_model.h"
 
 struct rast_model rast_host_model;
 static int ready;

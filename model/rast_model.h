@@ -1,7 +1,8 @@
 /*
- * tests/model/rast_model.h: the bit-exact C model of the rasterizer peripheral, with its cycle
- * model. Integer only: on qemu-virt it is linked into the firmware image and reached by
- * trap-and-emulate; on the host it sits behind hal_model_read32/write32 (rast_host.c).
+ * model/rast_model.h: the bit-exact C model of the rasterizer peripheral, with its cycle
+ * model. Integer only: on qemu-virt it is linked into every image, attached by the board's init
+ * (boards/qemu-virt/board.c) and reached by trap-and-emulate; on the host it sits behind
+ * hal_model_read32/write32 (rast_host.c). No driver calls it.
  *
  * The model is register-level: rast_model_read/write take a register offset. It fetches
  * commands from the ring and writes the framebuffer through a bus-address translation
@@ -15,8 +16,8 @@
  * RING_HEAD, FENCE and IRQ_STATUS.IDLE/FENCE follow those times; errors, framebuffer contents
  * and PERF counters are visible at once.
  */
-#ifndef TESTS_MODEL_RAST_MODEL_H
-#define TESTS_MODEL_RAST_MODEL_H
+#ifndef MODEL_RAST_MODEL_H
+#define MODEL_RAST_MODEL_H
 
 #include <stdint.h>
 
@@ -68,11 +69,8 @@ void rast_model_set_clock(struct rast_model *m, uint64_t (*clock)(void *ctx), vo
 uint32_t rast_model_read(struct rast_model *m, uint32_t off);
 void rast_model_write(struct rast_model *m, uint32_t off, uint32_t val);
 
-/* qemu-virt: attaches one static model at BOARD_RAST_BASE (idempotent). 0 or -errno. */
-int rast_model_backend_attach(void);
-
 /* Host: the model behind hal_model_read32/write32 at RAST_MODEL_HOST_BASE (rast_host.c). */
 #define RAST_MODEL_HOST_BASE 0x0a000000u
 extern struct rast_model rast_host_model;
 
-#endif /* TESTS_MODEL_RAST_MODEL_H */
+#endif /* MODEL_RAST_MODEL_H */

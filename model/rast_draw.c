@@ -1,9 +1,9 @@
 /*
- * tests/model/rast_draw.c: the model's pixel pipeline: framebuffer and z-buffer mapping and
+ * model/rast_draw.c: the model's pixel pipeline: framebuffer and z-buffer mapping and
  * checks, the clip rectangle (scissor within the framebuffer), the z test (LESS) and the
  * conversion of interpolated values to the framebuffer format.
  */
-#include "tests/model/rast_draw.h"
+#include "model/rast_draw.h"
 
 #include <stddef.h>
 

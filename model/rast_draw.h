@@ -1,13 +1,13 @@
 /*
- * tests/model/rast_draw.h: internal interface between the model's command processor
+ * model/rast_draw.h: internal interface between the model's command processor
  * (rast_model.c) and its pixel pipeline and traversal units (rast_draw.c, rast_tri.c).
  */
-#ifndef TESTS_MODEL_RAST_DRAW_H
-#define TESTS_MODEL_RAST_DRAW_H
+#ifndef MODEL_RAST_DRAW_H
+#define MODEL_RAST_DRAW_H
 
 #include <stdint.h>
 
-#include "tests/model/rast_model.h"
+#include "model/rast_model.h"
 
 /* The pixel pipeline of one draw command: clip, z test, format conversion, counters. */
 struct rast_draw {
@@ -49,4 +49,4 @@ void rast_draw_rgb(struct rast_draw *d, int x, int y, uint32_t rgb);
 /* Executes a TRI (words[RAST_TRI_WORDS]); returns its cycles or -error code. */
 int64_t rast_tri_exec(struct rast_model *m, struct rast_draw *d, const uint32_t *w);
 
-#endif /* TESTS_MODEL_RAST_DRAW_H */
+#endif /* MODEL_RAST_DRAW_H */

@@ -1,9 +1,9 @@
 /*
- * tests/model/rast_model.c: the model's register file (built from hal/rast_regs.def), its
+ * model/rast_model.c: the model's register file (built from hal/rast_regs.def), its
  * command processor (ring fetch, validation, errors) and its timing (modelled completion times).
  * Triangles are in rast_tri.c, the pixel pipeline in rast_draw.c.
  */
-#include "tests/model/rast_model.h"
+#include "model/rast_model.h"
 
 #include <stddef.h>
 #include <string.h>
@@ -13,7 +13,7 @@
 #include "hal/gen/rast_regs.h"
 #include "hal/rast_cmd.h"
 #include "hal/timer.h"
-#include "tests/model/rast_draw.h"
+#include "model/rast_draw.h"
 
 /* The register table, straight from the one description. */
 enum { ACC_RO, ACC_RW, ACC_W1C, ACC_WO };
