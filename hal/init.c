@@ -4,6 +4,7 @@
  * tests and the firmware share it.
  */
 #include "hal/board.h"
+#include "hal/irq.h"
 #include "hal/trap.h"
 #include "hal/uart.h"
 

@@ -1,34 +1,28 @@
 /*
- * hal/trap.c: trap dispatch (interrupts through the PLIC, access faults to trap-and-emulate,
- * everything else to the fault report) and the board exit.
+ * hal/trap.c: trap dispatch (external interrupts to hal/irq.c, access faults to trap-and-emulate,
+ * everything else to the fault report), the fault report itself, and the board exit.
  */
 #include "hal/trap.h"
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "hal/bits.h"
+#include "hal/irq.h"
 #include "hal/mmio.h"
+#include "hal/trap_emu.h"
+#include "hal/uart.h"
 
 #define MCAUSE_IRQ       BIT(31)
 #define IRQ_M_EXTERNAL   11u
-#define MSTATUS_MIE      BIT(3)
-#define MIE_MEIE         BIT(11)
-
-/* PLIC layout (RISC-V PLIC spec; context 0 = hart 0 M-mode). */
-#define PLIC_PRIORITY(src) (BOARD_PLIC_BASE + 4u * (src))
-#define PLIC_ENABLE0       (BOARD_PLIC_BASE + 0x2000u)
-#define PLIC_THRESHOLD0    (BOARD_PLIC_BASE + 0x200000u)
-#define PLIC_CLAIM0        (BOARD_PLIC_BASE + 0x200004u)
 
 /* SiFive test finisher (qemu-virt): 0x3333 | code << 16 exits QEMU with that code. */
 #define FINISHER_FAIL    0x3333u
 
-#define IRQ_SOURCES      32u
-
 extern char __trap_stack_top[];
 void trap_entry(void);
 
-static trap_irq_handler irq_handlers[IRQ_SOURCES];
+static trap_fault_hook fault_hook;
 
 void
 trap_init(void)
@@ -38,54 +32,32 @@ trap_init(void)
 }
 
 void
-trap_set_irq_handler(uint32_t source, trap_irq_handler handler)
+trap_set_fault_hook(trap_fault_hook hook)
 {
-    if (source == 0 || source >= IRQ_SOURCES) {
+    fault_hook = hook;
+}
+
+/* The hook may skip the faulting instruction; otherwise the fault is printed and ends the program. */
+static void
+report_fault(uint32_t mcause)
+{
+    struct trap_fault f;
+    char line[96];
+    int n;
+
+    __asm__ volatile("csrr %0, mepc" : "=r"(f.mepc));
+    __asm__ volatile("csrr %0, mtval" : "=r"(f.mtval));
+    f.mcause = mcause;
+    if (fault_hook && fault_hook(&f)) {
+        uint32_t len = ((*(const volatile uint16_t *)f.mepc & 3u) == 3u) ? 4u : 2u;
+
+        __asm__ volatile("csrw mepc, %0" ::"r"(f.mepc + len));
         return;
     }
-    irq_handlers[source] = handler;
-    if (BOARD_PLIC_BASE != 0) {
-        mmio_write32(PLIC_PRIORITY(source), handler ? 1u : 0u);
-        uint32_t en = mmio_read32(PLIC_ENABLE0);
-        en = handler ? (en | BIT(source)) : (en & ~BIT(source));
-        mmio_write32(PLIC_ENABLE0, en);
-        mmio_write32(PLIC_THRESHOLD0, 0);
-        __asm__ volatile("csrs mie, %0" ::"r"(MIE_MEIE));
-    }
-}
-
-uint32_t
-irq_disable(void)
-{
-    uint32_t old;
-
-    __asm__ volatile("csrrc %0, mstatus, %1" : "=r"(old) : "r"(MSTATUS_MIE) : "memory");
-    return old & MSTATUS_MIE;
-}
-
-void
-irq_restore(uint32_t state)
-{
-    if (state & MSTATUS_MIE) {
-        __asm__ volatile("csrs mstatus, %0" ::"r"(MSTATUS_MIE) : "memory");
-    }
-}
-
-static void
-external_irq(void)
-{
-    /* Claim until the PLIC has nothing pending, so no edge is lost between sources. */
-    for (unsigned guard = 0; guard < IRQ_SOURCES; guard++) {
-        uint32_t src = mmio_read32(PLIC_CLAIM0);
-
-        if (src == 0) {
-            break;
-        }
-        if (src < IRQ_SOURCES && irq_handlers[src]) {
-            irq_handlers[src]();
-        }
-        mmio_write32(PLIC_CLAIM0, src);
-    }
+    n = snprintf(line, sizeof(line), "\nFAULT mcause=%lu mepc=0x%08lx mtval=0x%08lx\n",
+                 (unsigned long)f.mcause, (unsigned long)f.mepc, (unsigned long)f.mtval);
+    uart_write_polled(line, (size_t)n);
+    board_exit(0x7f);
 }
 
 int
@@ -95,15 +67,15 @@ trap_handle(struct trap_frame *frame)
 
     __asm__ volatile("csrr %0, mcause" : "=r"(mcause));
     if (mcause & MCAUSE_IRQ) {
-        if ((mcause & ~MCAUSE_IRQ) == IRQ_M_EXTERNAL && BOARD_PLIC_BASE != 0) {
-            external_irq();
+        if ((mcause & ~MCAUSE_IRQ) == IRQ_M_EXTERNAL) {
+            irq_dispatch();
         }
         return 0;
     }
     if (emu_handle(frame, mcause)) {
         return 1;
     }
-    emu_report_fault(frame, mcause);
+    report_fault(mcause);
     return 0;
 }
 

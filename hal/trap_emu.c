@@ -3,15 +3,13 @@
  *
  * Handles the RV32I loads/stores (LB LH LW LBU LHU SB SH SW) and the RV32C forms (C.LW C.SW
  * C.LWSP C.SWSP). The address comes from mtval (QEMU sets it to the faulting address on access
- * faults), so the base register is not needed. rd = x0 discards the value.
+ * faults), so the base register is not needed. rd = x0 discards the value. Depends on nothing
+ * above it: hal/trap.c calls emu_handle() and reports what it declines as a fault.
  */
 #include "hal/trap_emu.h"
 
 #include <errno.h>
-#include <stdio.h>
-
-#include "hal/trap.h"
-#include "hal/uart.h"
+#include <stddef.h>
 
 #define MCAUSE_LOAD_ACCESS  5u
 #define MCAUSE_STORE_ACCESS 7u
@@ -26,7 +24,6 @@
 
 static const struct emu_device *devices[EMU_MAX_DEVICES];
 static uint64_t overhead_instret;
-static emu_fault_hook fault_hook;
 
 int
 emu_attach(const struct emu_device *dev)
@@ -62,12 +59,6 @@ uint64_t
 emu_overhead_instret(void)
 {
     return overhead_instret;
-}
-
-void
-emu_set_fault_hook(emu_fault_hook hook)
-{
-    fault_hook = hook;
 }
 
 void
@@ -201,27 +192,4 @@ emu_handle(struct trap_frame *frame, uint32_t mcause)
     mepc += a.len;
     __asm__ volatile("csrw mepc, %0" ::"r"(mepc));
     return 1;
-}
-
-void
-emu_report_fault(const struct trap_frame *frame, uint32_t mcause)
-{
-    struct emu_fault f;
-    char line[96];
-    int n;
-
-    (void)frame;
-    __asm__ volatile("csrr %0, mepc" : "=r"(f.mepc));
-    __asm__ volatile("csrr %0, mtval" : "=r"(f.mtval));
-    f.mcause = mcause;
-    if (fault_hook && fault_hook(&f)) {
-        uint32_t len = ((*(const volatile uint16_t *)f.mepc & 3u) == 3u) ? 4u : 2u;
-
-        __asm__ volatile("csrw mepc, %0" ::"r"(f.mepc + len));
-        return;
-    }
-    n = snprintf(line, sizeof(line), "\nFAULT mcause=%lu mepc=0x%08lx mtval=0x%08lx\n",
-                 (unsigned long)f.mcause, (unsigned long)f.mepc, (unsigned long)f.mtval);
-    uart_write_polled(line, (size_t)n);
-    board_exit(0x7f);
 }

@@ -13,6 +13,8 @@
 
 #include <stdint.h>
 
+#include "hal/trap_frame.h"
+
 struct emu_device {
     uintptr_t base;
     uint32_t size;
@@ -20,13 +22,6 @@ struct emu_device {
     /* off is relative to base; bytes is 1, 2 or 4; the result is zero-extended. */
     uint32_t (*read)(void *ctx, uint32_t off, unsigned bytes);
     void (*write)(void *ctx, uint32_t off, unsigned bytes, uint32_t val);
-};
-
-/* What the handler saw when nothing claimed an access (or the instruction was not a load/store). */
-struct emu_fault {
-    uint32_t mcause;
-    uint32_t mepc;
-    uint32_t mtval;
 };
 
 #define EMU_MAX_DEVICES 4
@@ -41,11 +36,13 @@ void emu_detach_all(void);
 uint64_t emu_overhead_instret(void);
 
 /*
- * Called on an unclaimed access or any other synchronous exception. Return nonzero to skip the
- * faulting instruction and resume (tests); by default the handler prints the fault and ends the
- * program with exit code 0x7f (qemu-virt) or halts (boards).
+ * Called by hal/trap.c with the trap's mcause: emulates a load or store (mcause 5 or 7) that an
+ * attached device claims, advances mepc and returns 1; returns 0 for anything else (always 0
+ * on boards without CONFIG_TRAP_EMU), which the caller then reports as a fault.
  */
-typedef int (*emu_fault_hook)(const struct emu_fault *fault);
-void emu_set_fault_hook(emu_fault_hook hook);
+int emu_handle(struct trap_frame *frame, uint32_t mcause);
+
+/* Called by hal/trap_entry.S after an emulated access: adds the trap's instructions. */
+void emu_account(uint32_t instret);
 
 #endif /* HAL_TRAP_EMU_H */

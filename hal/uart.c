@@ -7,7 +7,7 @@
 
 #include "hal/mmio.h"
 #include "hal/timer.h"
-#include "hal/trap.h"
+#include "hal/irq.h"
 
 /* Register offsets (byte registers, stride 1) and bits, from the 16550 data sheet. */
 #define UART_RBR  0u /* read: receive buffer     */
@@ -102,7 +102,7 @@ uart_init(uint32_t baud)
     rx_head = rx_tail = 0;
     rx_overflows = rx_errors = 0;
     tx_drops = 0;
-    trap_set_irq_handler(BOARD_UART_IRQ, uart_isr);
+    irq_set_handler(BOARD_UART_IRQ, uart_isr);
     reg_write(UART_IER, IER_RDA);
     return 0;
 }

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "hal/timer.h"
+#include "hal/trap.h"
 #include "hal/trap_emu.h"
 #include "tests/target/check.h"
 
@@ -58,11 +59,11 @@ static const struct emu_device testdev_desc = {
     .base = DEV_BASE, .size = DEV_SIZE, .ctx = &dev, .read = dev_read, .write = dev_write,
 };
 
-static struct emu_fault last_fault;
+static struct trap_fault last_fault;
 static volatile unsigned faults;
 
 static int
-record_fault(const struct emu_fault *f)
+record_fault(const struct trap_fault *f)
 {
     last_fault = *f;
     faults++;
@@ -197,7 +198,7 @@ test_unclaimed_fault(void)
     volatile uint32_t *hole = (volatile uint32_t *)(DEV_BASE + 0x10000u);
     uint32_t v;
 
-    emu_set_fault_hook(record_fault);
+    trap_set_fault_hook(record_fault);
     faults = 0;
     v = *hole;
     (void)v;
@@ -214,7 +215,7 @@ test_unclaimed_fault(void)
     __asm__ volatile("" ::: "memory");
     CHECK(faults == 3 && last_fault.mtval == DEV_BASE + DEV_SIZE,
           "the word just past the device's end faults (faults %u)", faults);
-    emu_set_fault_hook(NULL);
+    trap_set_fault_hook(NULL);
 }
 
 static void
