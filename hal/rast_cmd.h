@@ -14,7 +14,8 @@
  *
  * Coordinates and formats (the fill rule, shared with firmware/setup/setup.h):
  *   - Screen space, x right, y down, origin at the framebuffer's top-left corner. Pixel (i, j)
- *     has its centre at (i + 0.5, j + 0.5). Vertices are Q12.4 (int16: 1/16 px, +-2048 px).
+ *     has its centre at (i + 0.5, j + 0.5). Vertices are Q12.4 (RAST_VERTEX_FRAC: 1/16 px), int16
+ *     in [RAST_VERTEX_MIN, RAST_VERTEX_MAX] (+-2048 px).
  *   - Edge function of edge k, in units of (1/16 px)^2, evaluated at pixel centres:
  *         E_k(i, j) = C_k + A_k * (i - x0) + B_k * (j - y0)
  *     where (x0, y0) is the bbox origin and C_k the unbiased value there (int64). A pixel is
@@ -31,8 +32,8 @@
  *     (depth in bits 23:0, stride FB_WIDTH * 4). ZTEST passes when new < stored (LESS);
  *     ZWRITE stores the new depth of every pixel that passes.
  *   - Clipping: pixels outside SCISSOR and outside the framebuffer are never written. Guard
- *     band: bbox coordinates must lie in [-2048, 2048], |A|, |B| <= 2^21 and |C| < 2^40,
- *     else the TRI is rejected with error GUARD_BAND.
+ *     band: bbox coordinates must lie in [-RAST_GUARD_PX, RAST_GUARD_PX], |A|, |B| <=
+ *     RAST_GUARD_AB and |C| < RAST_GUARD_C, else the TRI is rejected with error GUARD_BAND.
  */
 #ifndef HAL_RAST_CMD_H
 #define HAL_RAST_CMD_H
@@ -78,6 +79,19 @@ enum rast_attr { RAST_ATTR_R = 0, RAST_ATTR_G, RAST_ATTR_B, RAST_ATTR_Z, RAST_AT
 #define RAST_COLOR_FRAC 16 /* R, G, B are Q8.16 */
 #define RAST_Z_FRAC     7  /* Z is Q24.7 */
 #define RAST_Z_MAX      0xffffffu
+
+/*
+ * The fixed-point contract in numbers, named once: the model (model/rast_tri.c) rejects a TRI
+ * outside the guard band with GUARD_BAND; firmware/setup/setup.c derives its vertex range check
+ * and its 32-bit fast path from these and proves with _Static_asserts that every TRI it writes is
+ * inside the band (its overflow budget).
+ */
+#define RAST_VERTEX_FRAC 4                  /* vertex x, y are Q12.4: 1/16 px */
+#define RAST_VERTEX_MIN  INT16_MIN          /* vertex x, y in subpixels: int16 */
+#define RAST_VERTEX_MAX  INT16_MAX
+#define RAST_GUARD_PX    2048               /* bbox x0, x1, y0, y1 in [-GUARD_PX, GUARD_PX] */
+#define RAST_GUARD_AB    (1 << 21)          /* |A_k|, |B_k| <= RAST_GUARD_AB */
+#define RAST_GUARD_C     ((int64_t)1 << 40) /* |C_k| < RAST_GUARD_C */
 
 /*
  * TRI, RAST_TRI_WORDS words:

@@ -25,10 +25,6 @@
 #include "hal/rast_cmd.h"
 #include "model/rast_draw.h"
 
-#define GUARD_PX   2048
-#define GUARD_AB   (1 << 21)
-#define GUARD_C    ((int64_t)1 << 40)
-
 /* The parent triangle as decoded from the command. */
 struct tri {
     int32_t a[3], b[3];
@@ -220,7 +216,9 @@ replay_valid(const struct tri *t, const struct unit *clip)
     int32_t px[3] = {2 * t->vx[0], 2 * t->vx[1], 2 * t->vx[2]};
     int32_t py[3] = {2 * t->vy[0], 2 * t->vy[1], 2 * t->vy[2]};
     struct unit full;
-    struct unit huge = {.x0 = -GUARD_PX, .y0 = -GUARD_PX, .x1 = GUARD_PX, .y1 = GUARD_PX};
+    struct unit huge = {
+        .x0 = -RAST_GUARD_PX, .y0 = -RAST_GUARD_PX, .x1 = RAST_GUARD_PX, .y1 = RAST_GUARD_PX,
+    };
 
     if (((ux | uy | wx | wy) & 31) != 0 || ((t->vx[0] | t->vy[0]) & 7) != 0) {
         return 0;
@@ -308,6 +306,13 @@ replay(struct rast_draw *d, const struct tri *t, const struct unit *u, uint32_t 
     return cycles;
 }
 
+/* A bbox coordinate inside the guard band (hal/rast_cmd.h). */
+static int
+in_guard_px(int v)
+{
+    return v >= -RAST_GUARD_PX && v <= RAST_GUARD_PX;
+}
+
 static int
 decode(struct tri *t, const uint32_t *w)
 {
@@ -317,8 +322,8 @@ decode(struct tri *t, const uint32_t *w)
     t->bx1 = RAST_HI16(w[RAST_TRI_BBOX_X]);
     t->by0 = RAST_LO16(w[RAST_TRI_BBOX_Y]);
     t->by1 = RAST_HI16(w[RAST_TRI_BBOX_Y]);
-    if (t->bx0 < -GUARD_PX || t->bx1 > GUARD_PX || t->by0 < -GUARD_PX || t->by1 > GUARD_PX ||
-        t->bx1 < -GUARD_PX || t->bx0 > GUARD_PX || t->by1 < -GUARD_PX || t->by0 > GUARD_PX) {
+    if (!in_guard_px(t->bx0) || !in_guard_px(t->bx1) || !in_guard_px(t->by0) ||
+        !in_guard_px(t->by1)) {
         return -(int)RAST_STATUS_ERROR_GUARD_BAND;
     }
     for (int k = 0; k < 3; k++) {
@@ -328,8 +333,8 @@ decode(struct tri *t, const uint32_t *w)
         t->b[k] = (int32_t)e[1];
         t->c[k] = (int64_t)(((uint64_t)e[3] << 32) | e[2]);
         t->bias[k] = (flags & RAST_DRAW_TL(k)) ? 0 : -1;
-        if (t->a[k] > GUARD_AB || t->a[k] < -GUARD_AB || t->b[k] > GUARD_AB ||
-            t->b[k] < -GUARD_AB || t->c[k] >= GUARD_C || t->c[k] <= -GUARD_C) {
+        if (t->a[k] > RAST_GUARD_AB || t->a[k] < -RAST_GUARD_AB || t->b[k] > RAST_GUARD_AB ||
+            t->b[k] < -RAST_GUARD_AB || t->c[k] >= RAST_GUARD_C || t->c[k] <= -RAST_GUARD_C) {
             return -(int)RAST_STATUS_ERROR_GUARD_BAND;
         }
         t->vx[k] = RAST_LO16(w[RAST_TRI_VERT + k]);

@@ -2,7 +2,8 @@
  * firmware/setup/setup.c: triangle setup (edge functions, top-left rule, bbox, one reciprocal
  * of twice the area, plane gradients) and the TRI/PIXELS writers. See setup.h for the formats.
  *
- * Overflow budget (vertices Q12.4 in int16, so coordinate differences < 2^16 subpixels):
+ * Overflow budget (vertices Q12.4 in int16, so coordinate differences < 2^16 subpixels; the
+ * _Static_asserts under COORD_SPAN and SMALL_EXTENT below check it against hal/rast_cmd.h):
  *   D, edge constants   |d|x|d| < 2^33: int64 (int32 when the extent is < 2^15 subpixels)
  *   A = -16 dy, B = 16 dx             < 2^21: int32
  *   colour numerators  255 * 2^16 * 2  < 2^25: int32;  general/z numerators < 2^42: int64
@@ -24,6 +25,36 @@
 #include "hal/rast.h"
 
 #define RAST_Z_HALF (1u << (RAST_Z_FRAC - 1)) /* half an LSB of Q24.7: truncation rounds */
+
+/*
+ * The limits setup works within, derived from the rasterizer's contract (hal/rast_cmd.h), and the
+ * overflow budget above proven at compile time (llvmpipe's MAX_FIXED_LENGTH32 pattern).
+ *
+ * COORD_SPAN: the largest difference of two vertex coordinates, subpixels. Range check of a
+ * vertex: (uint32_t)(x - RAST_VERTEX_MIN) <= COORD_SPAN, six of them as one compare of their OR,
+ * which is exact because COORD_SPAN + 1 is a power of two.
+ */
+#define COORD_SPAN ((uint32_t)(RAST_VERTEX_MAX - RAST_VERTEX_MIN))
+_Static_assert((COORD_SPAN & (COORD_SPAN + 1u)) == 0, "the OR'd range check needs 2^k - 1");
+/* The bbox of any accepted triangle, (v + 7) >> 4 .. ((v - 8) >> 4) + 1 pixels, is in the band. */
+_Static_assert((RAST_VERTEX_MIN >> RAST_VERTEX_FRAC) >= -RAST_GUARD_PX &&
+                   (RAST_VERTEX_MAX >> RAST_VERTEX_FRAC) + 1 <= RAST_GUARD_PX,
+               "setup's bbox coordinates stay inside the guard band");
+/* A = -16 dy, B = 16 dx: within the band for every difference of accepted vertices. */
+_Static_assert(((int64_t)COORD_SPAN << RAST_VERTEX_FRAC) <= RAST_GUARD_AB,
+               "edge slopes stay inside the guard band");
+/* C = dx (cy - y0) - dy (cx - x0), the bbox origin's centre inside the vertices' extent. */
+_Static_assert(2 * (int64_t)COORD_SPAN * COORD_SPAN < RAST_GUARD_C,
+               "edge constants stay inside the guard band");
+/*
+ * SMALL_EXTENT: below this extent (subpixels) in x and in y, D and the edge constants, each a
+ * difference of two products of coordinate differences, fit int32: half of int32's bits for each
+ * factor, less the sign (MAX_FIXED_LENGTH32). 2^15 subpixels = 2048 px: every triangle of a
+ * normal screen.
+ */
+#define SMALL_EXTENT (1 << (32 / 2 - 1))
+_Static_assert(2 * (int64_t)(SMALL_EXTENT - 1) * (SMALL_EXTENT - 1) <= INT32_MAX,
+               "D and C of a small triangle fit int32");
 
 /* floor(m * u / 2^32) for signed m, unsigned u: one mulhsu on rv32 */
 static inline int32_t
@@ -145,10 +176,10 @@ triangle(struct setup_tri *t, const struct setup_vertex v[3], const struct setup
     if (cfg->mode > RAST_MODE_SIERP || (cfg->zflags & ~(RAST_DRAW_ZTEST | RAST_DRAW_ZWRITE))) {
         return -EINVAL;
     }
-    /* every coordinate in [-32768, 32767]: one unsigned compare of the OR of the offsets */
-    if (((uint32_t)(v[0].x + 32768) | (uint32_t)(v[0].y + 32768) | (uint32_t)(v[1].x + 32768) |
-         (uint32_t)(v[1].y + 32768) | (uint32_t)(v[2].x + 32768) | (uint32_t)(v[2].y + 32768)) >
-        0xffffu) {
+    /* every coordinate in [RAST_VERTEX_MIN, RAST_VERTEX_MAX]: one compare (see COORD_SPAN) */
+    if (((uint32_t)(v[0].x - RAST_VERTEX_MIN) | (uint32_t)(v[0].y - RAST_VERTEX_MIN) |
+         (uint32_t)(v[1].x - RAST_VERTEX_MIN) | (uint32_t)(v[1].y - RAST_VERTEX_MIN) |
+         (uint32_t)(v[2].x - RAST_VERTEX_MIN) | (uint32_t)(v[2].y - RAST_VERTEX_MIN)) > COORD_SPAN) {
         return -ERANGE;
     }
     /* Pixel i is a candidate iff its centre 16 i + 8 lies in [min, max]. */
@@ -160,12 +191,8 @@ triangle(struct setup_tri *t, const struct setup_vertex v[3], const struct setup
     ymin = v[2].y < ymin ? v[2].y : ymin;
     ymax = v[0].y > v[1].y ? v[0].y : v[1].y;
     ymax = v[2].y > ymax ? v[2].y : ymax;
-    /*
-     * Small triangles (extent < 2^15 subpixels = 2048 px: all of them on a normal screen)
-     * have every product below 2^30: D and the edge constants (from a bbox origin inside the
-     * extent) fit int32 there.
-     */
-    small = xmax - xmin < 32768 && ymax - ymin < 32768;
+    /* D and the edge constants (from a bbox origin inside the extent) fit int32: SMALL_EXTENT */
+    small = xmax - xmin < SMALL_EXTENT && ymax - ymin < SMALL_EXTENT;
     if (small) {
         d = (p1->x - p0->x) * (p2->y - p0->y) - (p2->x - p0->x) * (p1->y - p0->y);
     } else {

@@ -44,7 +44,7 @@ struct rast_dev;
 
 /* A screen-space vertex. */
 struct setup_vertex {
-    int32_t x, y;      /* Q12.4 px; must be in [-32768, 32767] (else -ERANGE) */
+    int32_t x, y;      /* Q12.4 px; in [RAST_VERTEX_MIN, RAST_VERTEX_MAX] (else -ERANGE) */
     uint32_t z;        /* depth, 24-bit (0 nearest .. 0xffffff farthest) */
     uint8_t r, g, b;   /* vertex colour, Gouraud-interpolated by TRI */
 };
