@@ -13,7 +13,7 @@ BOARD_PLIC_BASE     := 0x0c000000
 BOARD_FINISHER_BASE := 0
 CONFIG_TRAP_EMU     := 0
 # The board's own runtime: board_init (nothing to bring up) and _exit (dummyhost has none).
-BOARD_SRC           := boards/fpga-common/board.c
+BOARD_SRC           := boards/fpga-common/board.c boards/fpga-common/exit.c
 OPENOCD_CFG         := boards/arty-a7/openocd.cfg
 RUNNER              := tests/jtag/openocd-load boards/arty-a7
 # Bitstreams and SPI flash go through openFPGALoader (`make bitstream`, `make flash-spi`).
