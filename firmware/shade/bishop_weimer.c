@@ -12,7 +12,7 @@
  * instead (stats say so). MEASURED (tests/shade/test_tri.c, spread 0.15 rad, 40 px): 1.04 / 1.24
  * / 2.79 levels max abs error at n = 10 / 100 / 1000 (grows with spread and n, METHODS 12).
  */
-#include "firmware/shade/tri.h"
+#include "firmware/shade/methods.h"
 
 #include <stddef.h>
 

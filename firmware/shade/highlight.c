@@ -33,9 +33,10 @@
  * plain split: 9 and 26; Gouraud 102 and 125); bench H14 0.46, H15 0.46 (was 1.54, 2.56);
  * tests/shade/test_tri.c: max abs error 11 / 21 / 65 levels at n = 10 / 100 / 1000.
  */
-#include "firmware/shade/tri.h"
+#include "firmware/shade/methods.h"
 
 #include "firmware/fixed/fxmath.h"
+#include "firmware/shade/cone.h"
 
 struct edge_pt {
     int ok;
@@ -821,7 +822,7 @@ highlight_draw(struct tri_job *j)
      * the brightest edge point when that is above every vertex (under a brighter vertex the fan
      * would only steepen Gouraud's fall-off from it), or at a vertex (vertex_top). The search
      * only where Gouraud is steep enough to lose visibly (steep_from). */
-    inside = plan_peak_barycentric(j->nu, j->env.lt->h, lam);
+    inside = cone_peak_barycentric(j->nu, j->env.lt->h, lam);
     if (!inside && best >= 0 && max3(e[best].rgb) > vmax) {
         search = steep_from(j, e[best].xy, max3(e[best].rgb), vxy, vrgb) ? best : -1;
     } else if (!inside) {

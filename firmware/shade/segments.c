@@ -11,6 +11,7 @@
 #include "firmware/shade/span.h"
 
 #include "firmware/fixed/fxmath.h"
+#include "firmware/shade/cone.h"
 
 static int
 log2_floor64(uint64_t v)
@@ -202,4 +203,22 @@ span_segments_fixed(struct shade_env *env, const struct shade_span_in *s, int m_
         dcur = dnxt;
     }
     span_put(rgb + 3 * (w - 1), cur);
+}
+
+int
+span_segments_tri_m(const struct shade_env *env, const int32_t nu[3][3], const q2_30_t dn[3])
+{
+    q2_30_t r2 = 0;
+    int k;
+
+    if (cone_highlight_tests(nu, env->lt->h, env->m->cap_lambda) != 0) {
+        r2 = Q30_ONE;
+    } else {
+        for (k = 0; k < 3; k++) {
+            q2_30_t nh = q30_dot3(nu[k], env->lt->h);
+
+            r2 = nh > 0 && q30_mul(nh, nh) > r2 ? q30_mul(nh, nh) : r2;
+        }
+    }
+    return span_segments_m(env, dn, r2);
 }

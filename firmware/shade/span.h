@@ -125,6 +125,10 @@ void span_segments(struct shade_env *env, const struct shade_span_in *s, uint8_t
  * 25 % margin for |N| < 1 inside the triangle) and a bound R^2 (Q2.30) of N.H over the
  * triangle (1 when the highlight touches it). Saves the per-span bound (~6000 instructions). */
 int span_segments_m(const struct shade_env *env, const q2_30_t dn[3], q2_30_t r2);
+/* span_segments_m() for a whole triangle of unit vertex normals nu (Q2.30) whose normal plane
+ * has the x increment dn: R = 1 if the highlight cap touches the triangle (cone.h), else the
+ * vertices' largest N.H. */
+int span_segments_tri_m(const struct shade_env *env, const int32_t nu[3][3], const q2_30_t dn[3]);
 void span_segments_fixed(struct shade_env *env, const struct shade_span_in *s, int m_fixed,
                          uint8_t *rgb);
 

@@ -1,8 +1,6 @@
 # tests/shade/shade.mk: accuracy tests of firmware/fixed and firmware/shade against double math
 # (host), end to end through the rasterizer model (host), and the rv32 build under QEMU.
-SHADE_TEST_KERNEL_SRC := $(filter-out firmware/shade/tri.c firmware/shade/highlight.c \
-                           firmware/shade/plan.c firmware/shade/bishop_weimer.c \
-                           firmware/shade/duff_tri.c,$(SHADE_SRC))
+SHADE_TEST_KERNEL_SRC := $(SHADE_KERNEL_SRC)
 
 HOST_TESTS += test_shade_fixed test_shade_brdf test_shade_span test_shade_tri
 test_shade_fixed_SRC    := tests/shade/test_fixed.c firmware/fixed/fxmath.c firmware/fixed/tables.c

@@ -1,10 +1,12 @@
 /*
- * firmware/shade/tri.h - internal interfaces between the triangle driver (tri.c) and the
- * per-triangle methods: highlight splitting (highlight.c), the adaptive plan (plan.c) and
- * Bishop-Weimer (bishop_weimer.c). Not part of the public API (shade.h).
+ * firmware/shade/tri_job.h - one triangle being shaded (struct tri_job) and what the methods
+ * share to draw it: its unit vertex normals, its set-up with the planes of its normals or
+ * colours, a TRI of lit vertex colours, a PIXELS run. The methods' context, as llvmpipe's
+ * lp_setup_context.h is its stages': every method includes this, no method another's
+ * internals. Not part of the public API (shade.h).
  */
-#ifndef FIRMWARE_SHADE_TRI_H
-#define FIRMWARE_SHADE_TRI_H
+#ifndef FIRMWARE_SHADE_TRI_JOB_H
+#define FIRMWARE_SHADE_TRI_JOB_H
 
 #include <stdint.h>
 
@@ -54,6 +56,17 @@ tri_unit_normals(struct tri_job *j)
     }
 }
 
+/* Q8.16 intensities -> 8-bit colour, saturated. */
+static inline void
+tri_to_u8(const q8_16_t v[3], uint8_t out[3])
+{
+    int c;
+
+    for (c = 0; c < 3; c++) {
+        out[c] = (uint8_t)q8_16_to_u8_sat(v[c]);
+    }
+}
+
 /* Queue one PIXELS run of w pixels at (x0, y) and count it in the statistics. 0 or -errno.
  * Inline, with setup_emit_pixels_tri()'s one-command case: once per row of every CPU-shaded
  * triangle (~50 instructions a row saved on 3-4 px rows). */
@@ -69,31 +82,4 @@ tri_emit_span(struct tri_job *j, int y, int x0, int w, const uint8_t *rgb)
     return err;
 }
 
-/* Highlight-preserving Gouraud (METHODS 4): split at the edge maxima t1..t3, TRIs. */
-int highlight_draw(struct tri_job *j);
-
-/* Bishop-Weimer (2nd-order Taylor of N.L/|N| and N.H/|N| about the centroid), PIXELS.
- * Returns 0, -errno, or BW_FALLBACK (nothing queued) when the normal spread is too large for
- * the expansion; the caller then uses phong. */
-#define BW_FALLBACK 1
-int bishop_weimer_draw(struct tri_job *j);
-
-/* The adaptive method (METHODS 11, plan.c): Gouraud pieces that meet the bound, subdivision,
- * per pixel where it stops. Sets j->st (method: gouraud, adaptive = subdivided, phong). */
-int plan_draw(struct tri_job *j);
-
-/*
- * Highlight tests of METHODS 11 with cap cos^2(gamma0) = (1 - cap_lambda)^2 (Q2.30):
- * bit 0: a vertex is inside the cap; bit 1: an edge arc reaches it; bit 2: H lies inside the
- * spherical triangle of the vertex normals. 0: no highlight anywhere on the triangle.
- */
-#define PLAN_HL_VERTEX 1u
-#define PLAN_HL_EDGE   2u
-#define PLAN_HL_INSIDE 4u
-/* When H lies strictly inside the spherical triangle nu (METHODS 11 (c)), the barycentric
- * weights (Q2.30, sum 1) of the point whose lerp normal is parallel to H: returns 1; else 0. */
-int plan_peak_barycentric(const int32_t nu[3][3], const int32_t h[3], int32_t lam[3]);
-
-unsigned plan_highlight_tests(const int32_t nu[3][3], const int32_t h[3], q2_30_t cap_lambda);
-
-#endif /* FIRMWARE_SHADE_TRI_H */
+#endif /* FIRMWARE_SHADE_TRI_JOB_H */
