@@ -57,7 +57,7 @@ span_duff_prepare(struct duff_plane *pl, struct shade_env *env, const int32_t dn
     pl->env = env;
     shade_tail_load(&pl->tail, env);
     if ((dn[0] | dn[1] | dn[2]) == 0) {
-        /* runs of single pixels (few_pixels), or a normal that does not change along x */
+        /* runs of single pixels (plan_few_pixels), or a normal that does not change along x */
         for (c = 0; c < 3; c++) {
             pl->dn[c] = pl->dn16[c] = 0;
         }

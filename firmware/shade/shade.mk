@@ -9,6 +9,8 @@ SHADE_KERNEL_SRC := firmware/fixed/fxmath.c firmware/fixed/tables.c \
                     firmware/shade/bisection.c firmware/shade/cone.c
 SHADE_TRI_SRC := firmware/shade/tri_job.c firmware/shade/spans.c \
                  firmware/shade/duff_tri.c firmware/shade/bishop_weimer.c \
-                 firmware/shade/highlight.c firmware/shade/plan.c firmware/shade/tri.c
+                 firmware/shade/highlight.c firmware/shade/plan_table.c firmware/shade/plan_pass.c firmware/shade/plan_few.c \
+                 firmware/shade/plan_split.c firmware/shade/plan.c \
+                 firmware/shade/tri.c
 SHADE_SRC := $(SHADE_KERNEL_SRC) $(SHADE_TRI_SRC)
 FW_SRC += $(SHADE_SRC)
