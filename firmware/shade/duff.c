@@ -15,8 +15,7 @@
  * The three scalars restart (mulh dot products at the chunk's first normal, within 3 ulp of
  * 2^-28) every DUFF_CHUNK pixels: rounded Q2.30 increments drift by j/2 ulp and the quadratic's
  * second difference by j^2/4 ulp, <= 2^-20 at 64 px (a lambda error <= 0.12 level at n = 1000
- * in the worst case; measured on test_span's random spans: 0.533 levels against 0.517 with
- * 32-px chunks, for 3.5 fewer instructions a pixel).
+ * in the worst case; test_span's random spans: <= 0.533 levels).
  * A chunk whose |N|^2 could reach 1/16 or change faster than that (normals near opposite, or a
  * few pixels with a huge spread) is left to span_phong.
  */

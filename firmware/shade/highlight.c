@@ -30,7 +30,7 @@
  *
  * MEASURED (tests/shade/test_highlight.c, 150 random pairs with the peak on or within 0.004 rad
  * of the shared edge, 15-60 px): per-triangle peak loss <= 1.0 level at n = 100 and 1000 (the
- * plain split: 9 and 26; Gouraud 102 and 125); bench H14 0.46, H15 0.46 (was 1.54, 2.56);
+ * plain split: 9 and 26; Gouraud 102 and 125); bench H14 0.46, H15 0.46;
  * tests/shade/test_tri.c: max abs error 11 / 21 / 65 levels at n = 10 / 100 / 1000.
  */
 #include "firmware/shade/methods.h"

@@ -220,17 +220,15 @@ subdivide(struct plan_run *r)
 }
 
 /*
- * A small input triangle's verdict before any normalization, from its Q1.14 normals when all
- * three are unit within 2^-12 (plan_unit_q14): lower bounds for what plan_tri_pass tests, the chords'
+ * A small input triangle's verdict before any normalization, from its Q1.14 normals when all three
+ * are unit within 2^-12 (plan_unit_q14): lower bounds for what plan_tri_pass tests, the chords'
  * squares less 2^-10 for psi^2 (|u - n| <= 2^-12 per normal), the enclosing-circle psi^2 from
  * those, and R >= the largest vertex N.H less 2^-12. If R^2 exceeds the table's threshold even
  * there, plan_tri_pass fails, and a triangle this small goes per pixel: without the unit normals,
  * lighting and edge data (~1.5-2 k instructions). Under 2 PLAN_PIECE_MIN px that is what
  * plan_cheaper_per_pixel would choose anyway (>= 2 pieces); up to PLAN_QUICK_AREA it is a policy,
- * tuned on make bench (sums at n = 10 / 100 / 1000 against 24 px: 36 px -1.7 / -1.5 / -1.6 %,
- * 64 px -3.1 / -2.4 / -2.7 %, 128 px -4.3 / -2.7 / -2.7 %; sphere-fine at n = 1000 +3 %; with
- * span_duff's cheaper pixels, 512 px would save 0.1-0.3 % more, but then test_plan's watertight
- * spheres are never subdivided, and the crack test would test nothing).
+ * tuned on make bench (README.md); it must stay below test_plan's watertight spheres' triangles, or
+ * they would never be subdivided and the crack test would test nothing.
  */
 #ifndef PLAN_QUICK_AREA
 #define PLAN_QUICK_AREA 128 /* px */

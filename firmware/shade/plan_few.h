@@ -14,9 +14,8 @@
 #include "firmware/shade/tri_job.h"
 
 #ifndef PLAN_FEW_PIXELS
-#define PLAN_FEW_PIXELS 18 /* triangles of <= 18 pixel centres: each pixel exactly (was 4 when
-                            * few_pixels set up normal planes and lit vertices first, 12 before
-                            * span_duff; 24 measures the same: PLAN_SMALL_BOX binds) */
+#define PLAN_FEW_PIXELS 18 /* triangles of <= 18 pixel centres: each pixel exactly (tuned on
+                            * make bench, README.md; more changes little: PLAN_SMALL_BOX binds) */
 #endif
 #define PLAN_SMALL_BOX 32 /* bbox pixels counted one by one (<= 32: offsets i + 8 j fit 8 bits) */
 

@@ -184,8 +184,7 @@ plan_pv_light(struct tri_job *j, struct pv *p, int have_unit, const int32_t *dns
  * threshold admits the triangle's R^2 (pessimistic: R is the triangle's largest N.H, so most
  * pieces need fewer; zip: the triangle will be zipped, ~2 psi / psi_ok strips); against per
  * pixel at ~150 instructions a pixel plus ~1500 a triangle.
- * PLAN_PIECE_COST and PLAN_PIECE_MIN are tuned on make bench for that pessimism (a piece costs
- * ~3000-4000 instructions; 1800 and 18 px cost 0.3-2 % more over the scenes, 36 px 2-4 %).
+ * PLAN_PIECE_COST and PLAN_PIECE_MIN are tuned on make bench for that pessimism (README.md).
  */
 #ifndef PLAN_PIECE_COST
 #define PLAN_PIECE_COST 1000

@@ -14,8 +14,8 @@
  * direction: long thin triangles, cylinders) is zipped instead: both failing sides get their
  * split points by the same edge rule (so its neighbours' match), and triangles between the two
  * chains run parallel to the passing side (zipper; halving would keep the triangle's shape in
- * every piece, thousands on the bench's `large`; zipping below the input triangle measured
- * 0.4 % worse). Depth <= PLAN_DEPTH_MAX, explicit stack, static vertex pool; what cannot be split
+ * every piece, thousands on the bench's `large`; only the input triangle is zipped, README.md
+ * says why). Depth <= PLAN_DEPTH_MAX, explicit stack, static vertex pool; what cannot be split
  * further goes per pixel over its own coverage (span_duff_tri: exact per-pixel Phong, Duff's
  * reformulation; reported as SHADE_PHONG), normals from the triangle's planes.
  */

@@ -275,19 +275,17 @@ span_arc_piece(const struct arc_bound *b, int p0, int lmax, int32_t xh)
     return len;
 }
 
-/* Slerp's piece length without the powers of two (span_arc_piece halves, so its pieces are
- * 1/2 to 1 of the longest that fits, and usually costs two tries): one evaluation of the bound
- * at the guess *g. It grows like len^2 at a nearly constant f and slope, so the length where it
- * would be met is len sqrt(rhs / lhs). When the guess fits it is taken, and that length is the
- * next piece's guess (measured on the bench's large: a margin of 15/16 or 13/16 costs more in
- * shorter pieces than it saves). When it does not, the shorter length L' = floor(len sqrt(rhs /
- * lhs)) is taken without another evaluation: f's maximum over [tau_a, tau_b] and the slope's
- * bound at N.H <= xh + sg dth + dth^2/2 (dth the turn) bound those of any shorter piece from
- * the same start, so the guess's deviation times slope scaled by (L' / len)^2 <= the budget is
- * the bound for L' (the ratio is rounded down: rhs truncated, lhs rounded up, floor isqrt),
- * and at least 1/16 shorter than the guess (as when the shorter length was evaluated again:
- * without it the bench's large reaches 0.7529 levels at n = 100, with it 0.7493, at the same
- * cost). lmax <= the series' range (DTAU_MAX_Q16) and <= 256. */
+/* Slerp's piece length without the powers of two (span_arc_piece halves, so its pieces are 1/2 to 1
+ * of the longest that fits, and usually costs two tries): one evaluation of the bound at the guess
+ * *g. It grows like len^2 at a nearly constant f and slope, so the length where it would be met is
+ * len sqrt(rhs / lhs). When the guess fits it is taken, and that length is the next piece's guess
+ * (with no margin: README.md). When it does not, the shorter length L' = floor(len sqrt(rhs / lhs))
+ * is taken without another evaluation: f's maximum over [tau_a, tau_b] and the slope's bound at N.H
+ * <= xh + sg dth + dth^2/2 (dth the turn) bound those of any shorter piece from the same start, so
+ * the guess's deviation times slope scaled by (L' / len)^2 <= the budget is the bound for L' (the
+ * ratio is rounded down: rhs truncated, lhs rounded up, floor isqrt), and at least 1/16 shorter
+ * than the guess (as when the shorter length was evaluated again; README.md). lmax <= the series'
+ * range (DTAU_MAX_Q16) and <= 256. */
 static int
 slerp_piece_len(const struct arc_bound *b, int p0, int lmax, int32_t xh, int *g)
 {

@@ -1,7 +1,7 @@
 /*
  * firmware/shade/span.h - the per-span kernels: one row of covered pixels in, 8-bit RGB out.
  *
- * The triangle driver (tri.c) walks the rasterizer's exact coverage (firmware/setup) and calls
+ * The CPU span loop (spans.c) walks the rasterizer's exact coverage (firmware/setup) and calls
  * one of these per span; tests and the bench call them directly. Inputs are the screen-space
  * linearly interpolated normal (not unit) at the first pixel centre and its per-pixel
  * increment, both Q2.30 (setup's plane of Q1.14 normals scaled by 2^16), so the normal at pixel
@@ -32,7 +32,7 @@ struct shade_span_in {
 /*
  * Gouraud span (METHODS 1): I = i0 + j * di per channel, Q8.16, wrapping adds, output rounded
  * half up and clamped (the rasterizer's convention: S carries the half LSB, so pass the plane
- * value + 0x8000, see tri.c). Bit-identical to the rasterizer's TRI for the same planes
+ * value + 0x8000, see spans.c). Bit-identical to the rasterizer's TRI for the same planes
  * (test_shade_tri). 25 instructions per pixel.
  */
 void span_gouraud(const q8_16_t i0[3], const q8_16_t di[3], int w, uint8_t *rgb);
@@ -98,7 +98,7 @@ int span_duff_tri(const struct duff_plane *pl, const struct setup_plane *np,
  * two end normals; the piece length meets span_arc_piece()'s bound (the uniform-angle vs
  * renormalized-lerp deviation times the material's steepest slope <= 0.7 delta; one evaluation
  * per piece, not a power of two), so the result follows the reference, not only exact slerp.
- * w <= 4: every pixel exact. Takes whole spans (tri.c, plan.c): a cut span costs a bound
+ * w <= 4: every pixel exact. Takes whole spans (spans.c): a cut span costs a bound
  * set-up, an exact first end and a cut piece. Measured numbers: firmware/shade/README.md
  * (tests/shade/test_slerp.c, test_target.c).
  */

@@ -47,7 +47,7 @@ shade_material_prepare(struct shade_material *m, const struct shade_material_par
     }
     memset(m, 0, sizeof(*m));
     /* field by field: the caller's padding byte after rgb stays zero here, so a memcmp of two
-     * prepared materials' p (plan.c's table cache) compares only values */
+     * prepared materials' p (plan_table.h's cache) compares only values */
     memcpy(m->p.rgb, p->rgb, sizeof(m->p.rgb));
     m->p.ka = p->ka;
     m->p.kd = p->kd;
