@@ -1,7 +1,7 @@
 /*
  * firmware/shade/span.h - the per-span kernels: one row of covered pixels in, 8-bit RGB out.
  *
- * The triangle driver (tri.c) walks the rasterizer's exact coverage (firmware/setup) and calls
+ * The CPU span loop (spans.c) walks the rasterizer's exact coverage (firmware/setup) and calls
  * one of these per span; tests and the bench call them directly. Inputs are the screen-space
  * linearly interpolated normal (not unit) at the first pixel centre and its per-pixel
  * increment, both Q2.30 (setup's plane of Q1.14 normals scaled by 2^16), so the normal at pixel
@@ -32,7 +32,7 @@ struct shade_span_in {
 /*
  * Gouraud span (METHODS 1): I = i0 + j * di per channel, Q8.16, wrapping adds, output rounded
  * half up and clamped (the rasterizer's convention: S carries the half LSB, so pass the plane
- * value + 0x8000, see tri.c). Bit-identical to the rasterizer's TRI for the same planes
+ * value + 0x8000, see spans.c). Bit-identical to the rasterizer's TRI for the same planes
  * (test_shade_tri). 25 instructions per pixel.
  */
 void span_gouraud(const q8_16_t i0[3], const q8_16_t di[3], int w, uint8_t *rgb);
@@ -98,7 +98,7 @@ int span_duff_tri(const struct duff_plane *pl, const struct setup_plane *np,
  * two end normals; the piece length meets span_arc_piece()'s bound (the uniform-angle vs
  * renormalized-lerp deviation times the material's steepest slope <= 0.7 delta; one evaluation
  * per piece, not a power of two), so the result follows the reference, not only exact slerp.
- * w <= 4: every pixel exact. Takes whole spans (tri.c, plan.c): a cut span costs a bound
+ * w <= 4: every pixel exact. Takes whole spans (spans.c): a cut span costs a bound
  * set-up, an exact first end and a cut piece. Measured numbers: firmware/shade/README.md
  * (tests/shade/test_slerp.c, test_target.c).
  */
@@ -125,6 +125,10 @@ void span_segments(struct shade_env *env, const struct shade_span_in *s, uint8_t
  * 25 % margin for |N| < 1 inside the triangle) and a bound R^2 (Q2.30) of N.H over the
  * triangle (1 when the highlight touches it). Saves the per-span bound (~6000 instructions). */
 int span_segments_m(const struct shade_env *env, const q2_30_t dn[3], q2_30_t r2);
+/* span_segments_m() for a whole triangle of unit vertex normals nu (Q2.30) whose normal plane
+ * has the x increment dn: R = 1 if the highlight cap touches the triangle (cone.h), else the
+ * vertices' largest N.H. */
+int span_segments_tri_m(const struct shade_env *env, const int32_t nu[3][3], const q2_30_t dn[3]);
 void span_segments_fixed(struct shade_env *env, const struct shade_span_in *s, int m_fixed,
                          uint8_t *rgb);
 
