@@ -3,3 +3,12 @@
 LINK_SRC := firmware/link/crc32c.c firmware/link/cobs.c firmware/link/wire.c \
             firmware/link/msg.c firmware/link/link.c
 FW_SRC += $(LINK_SRC)
+
+# The payload layout generator (firmware/link/msg_layout.def -> firmware/link/gen/msg_layout.h
+# and the tables of PROTOCOL.md section 12; tests/link/msgs-check.sh fails when they are stale).
+HOST_PROGS += msgmap
+msgmap_SRC := host-tools/msgmap/msgmap.c
+
+.PHONY: msgs
+msgs: $(HOSTBUILD)/msgmap
+	HOSTBUILD=$(HOSTBUILD) tests/link/msgs-check.sh --update

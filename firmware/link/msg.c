@@ -2,7 +2,9 @@
  * firmware/link/msg.c - encoders and bounds-checked decoders of every TRILINK payload.
  *
  * Every decoder checks the exact length (or, for TLV payloads, each TLV against what is left)
- * before it reads; every encoder checks the capacity before it writes.
+ * before it reads; every encoder checks the capacity before it writes. Every offset and size is
+ * a MSG_<LAYOUT>_* name of firmware/link/gen/msg_layout.h (from msg_layout.def); the normals of
+ * a LIT record are 9 i16, vertex-major (2 * (3 * vertex + axis)).
  */
 #include "firmware/link/msg.h"
 
@@ -61,10 +63,10 @@ msg_announce_put(uint8_t *p, size_t cap, const struct msg_announce *m)
     if (n < 0) {
         return n;
     }
-    p[0] = m->proto_min;
-    p[1] = m->proto_max;
-    wire_put16(p + 2, m->board);
-    wire_put32(p + 4, m->boot_id);
+    p[MSG_ANNOUNCE_PROTO_MIN] = m->proto_min;
+    p[MSG_ANNOUNCE_PROTO_MAX] = m->proto_max;
+    wire_put16(p + MSG_ANNOUNCE_BOARD, m->board);
+    wire_put32(p + MSG_ANNOUNCE_BOOT_ID, m->boot_id);
     return n;
 }
 
@@ -75,25 +77,27 @@ msg_announce_get(const uint8_t *p, size_t len, struct msg_announce *m)
     if (len < MSG_ANNOUNCE_SIZE) {
         return -EBADMSG;
     }
-    m->proto_min = p[0];
-    m->proto_max = p[1];
-    m->board = wire_get16(p + 2);
-    m->boot_id = wire_get32(p + 4);
+    m->proto_min = p[MSG_ANNOUNCE_PROTO_MIN];
+    m->proto_max = p[MSG_ANNOUNCE_PROTO_MAX];
+    m->board = wire_get16(p + MSG_ANNOUNCE_BOARD);
+    m->boot_id = wire_get32(p + MSG_ANNOUNCE_BOOT_ID);
     return 0;
 }
 
 int
 msg_hello_put(uint8_t *p, size_t cap, const struct msg_hello *m)
 {
-    size_t len = 4;
+    uint8_t v[MSG_TLV_RX_SLOTS_SIZE];
+    size_t len = MSG_HELLO_SIZE;
 
     if (cap < len) {
         return -EMSGSIZE;
     }
-    wire_put16(p, m->nonce);
-    p[2] = m->proto_min;
-    p[3] = m->proto_max;
-    if (m->rx_slots != 0 && tlv_put(p, cap, &len, MSG_TLV_RX_SLOTS, &m->rx_slots, 1) < 0) {
+    wire_put16(p + MSG_HELLO_NONCE, m->nonce);
+    p[MSG_HELLO_PROTO_MIN] = m->proto_min;
+    p[MSG_HELLO_PROTO_MAX] = m->proto_max;
+    v[MSG_TLV_RX_SLOTS_RX_SLOTS] = m->rx_slots;
+    if (m->rx_slots != 0 && tlv_put(p, cap, &len, MSG_TLV_RX_SLOTS, v, MSG_TLV_RX_SLOTS_SIZE) < 0) {
         return -EMSGSIZE;
     }
     return (int)len;
@@ -102,85 +106,94 @@ msg_hello_put(uint8_t *p, size_t cap, const struct msg_hello *m)
 int
 msg_hello_get(const uint8_t *p, size_t len, struct msg_hello *m)
 {
-    size_t off = 4;
+    size_t off = MSG_HELLO_SIZE;
     uint8_t type, n;
     const uint8_t *val;
     int r;
 
-    if (len < 4) {
+    if (len < MSG_HELLO_SIZE) {
         return -EBADMSG;
     }
-    m->nonce = wire_get16(p);
-    m->proto_min = p[2];
-    m->proto_max = p[3];
+    m->nonce = wire_get16(p + MSG_HELLO_NONCE);
+    m->proto_min = p[MSG_HELLO_PROTO_MIN];
+    m->proto_max = p[MSG_HELLO_PROTO_MAX];
     m->rx_slots = 0;
     while ((r = tlv_next(p, len, &off, &type, &val, &n)) > 0) {
-        if (type == MSG_TLV_RX_SLOTS && n >= 1) {
-            m->rx_slots = val[0];
+        if (type == MSG_TLV_RX_SLOTS && n >= MSG_TLV_RX_SLOTS_SIZE) {
+            m->rx_slots = val[MSG_TLV_RX_SLOTS_RX_SLOTS];
         }
     }
     return r;
 }
 
+_Static_assert(MSG_TLV_PROTO_SIZE <= MSG_TLV_LIMITS_SIZE && MSG_TLV_BOARD_SIZE <= MSG_TLV_LIMITS_SIZE &&
+                   MSG_TLV_BOOT_ID_SIZE <= MSG_TLV_LIMITS_SIZE &&
+                   MSG_TLV_MAX_FRAME_SIZE <= MSG_TLV_LIMITS_SIZE &&
+                   MSG_TLV_RX_SLOTS_SIZE <= MSG_TLV_LIMITS_SIZE &&
+                   MSG_TLV_FEATURES_SIZE <= MSG_TLV_LIMITS_SIZE &&
+                   MSG_TLV_RAST_SIZE <= MSG_TLV_LIMITS_SIZE,
+               "LIMITS is the largest capability TLV value");
+
 int
 msg_hello_ack_put(uint8_t *p, size_t cap, const struct msg_hello_ack *m)
 {
-    uint8_t v[12];
-    size_t len = 10, fw_n;
+    uint8_t v[MSG_TLV_LIMITS_SIZE]; /* the largest capability value (asserted below) */
+    size_t len = MSG_HELLO_ACK_SIZE, fw_n;
 
     if (cap < len) {
         return -EMSGSIZE;
     }
-    wire_put16(p, m->nonce);
-    p[2] = m->major;
-    p[3] = m->minor;
-    p[4] = m->session;
-    p[5] = 0;
-    wire_put32(p + 6, m->boot_id);
+    wire_put16(p + MSG_HELLO_ACK_NONCE, m->nonce);
+    p[MSG_HELLO_ACK_MAJOR] = m->major;
+    p[MSG_HELLO_ACK_MINOR] = m->minor;
+    p[MSG_HELLO_ACK_SESSION] = m->session;
+    p[MSG_HELLO_ACK_RSVD] = 0;
+    wire_put32(p + MSG_HELLO_ACK_BOOT_ID, m->boot_id);
 
-    v[0] = m->major;
-    v[1] = m->minor;
-    if (tlv_put(p, cap, &len, MSG_TLV_PROTO, v, 2) < 0) {
+    v[MSG_TLV_PROTO_MAJOR] = m->major;
+    v[MSG_TLV_PROTO_MINOR] = m->minor;
+    if (tlv_put(p, cap, &len, MSG_TLV_PROTO, v, MSG_TLV_PROTO_SIZE) < 0) {
         return -EMSGSIZE;
     }
-    wire_put16(v, m->board_vendor);
-    wire_put16(v + 2, m->board_id);
-    v[4] = m->board_rev;
-    if (tlv_put(p, cap, &len, MSG_TLV_BOARD, v, 5) < 0) {
+    wire_put16(v + MSG_TLV_BOARD_VENDOR, m->board_vendor);
+    wire_put16(v + MSG_TLV_BOARD_BOARD, m->board_id);
+    v[MSG_TLV_BOARD_REV] = m->board_rev;
+    if (tlv_put(p, cap, &len, MSG_TLV_BOARD, v, MSG_TLV_BOARD_SIZE) < 0) {
         return -EMSGSIZE;
     }
     fw_n = strnlen(m->fw_id, MSG_FW_ID_MAX);
     if (tlv_put(p, cap, &len, MSG_TLV_FW, (const uint8_t *)m->fw_id, fw_n) < 0) {
         return -EMSGSIZE;
     }
-    wire_put32(v, m->boot_id);
-    if (tlv_put(p, cap, &len, MSG_TLV_BOOT_ID, v, 4) < 0) {
+    wire_put32(v + MSG_TLV_BOOT_ID_BOOT_ID, m->boot_id);
+    if (tlv_put(p, cap, &len, MSG_TLV_BOOT_ID, v, MSG_TLV_BOOT_ID_SIZE) < 0) {
         return -EMSGSIZE;
     }
-    wire_put16(v, m->max_frame);
-    if (tlv_put(p, cap, &len, MSG_TLV_MAX_FRAME, v, 2) < 0) {
+    wire_put16(v + MSG_TLV_MAX_FRAME_MAX_FRAME, m->max_frame);
+    if (tlv_put(p, cap, &len, MSG_TLV_MAX_FRAME, v, MSG_TLV_MAX_FRAME_SIZE) < 0) {
         return -EMSGSIZE;
     }
-    if (tlv_put(p, cap, &len, MSG_TLV_RX_SLOTS, &m->rx_slots, 1) < 0) {
+    v[MSG_TLV_RX_SLOTS_RX_SLOTS] = m->rx_slots;
+    if (tlv_put(p, cap, &len, MSG_TLV_RX_SLOTS, v, MSG_TLV_RX_SLOTS_SIZE) < 0) {
         return -EMSGSIZE;
     }
-    wire_put32(v, m->features);
-    if (tlv_put(p, cap, &len, MSG_TLV_FEATURES, v, 4) < 0) {
+    wire_put32(v + MSG_TLV_FEATURES_FEATURES, m->features);
+    if (tlv_put(p, cap, &len, MSG_TLV_FEATURES, v, MSG_TLV_FEATURES_SIZE) < 0) {
         return -EMSGSIZE;
     }
-    wire_put32(v, m->max_tris);
-    v[4] = m->n_materials;
-    v[5] = m->n_lights;
-    wire_put16(v + 6, m->fb_w);
-    wire_put16(v + 8, m->fb_h);
-    v[10] = m->fb_format;
-    v[11] = m->fb_bpp;
-    if (tlv_put(p, cap, &len, MSG_TLV_LIMITS, v, 12) < 0) {
+    wire_put32(v + MSG_TLV_LIMITS_MAX_TRIS, m->max_tris);
+    v[MSG_TLV_LIMITS_N_MATERIALS] = m->n_materials;
+    v[MSG_TLV_LIMITS_N_LIGHTS] = m->n_lights;
+    wire_put16(v + MSG_TLV_LIMITS_FB_W, m->fb_w);
+    wire_put16(v + MSG_TLV_LIMITS_FB_H, m->fb_h);
+    v[MSG_TLV_LIMITS_FB_FORMAT] = m->fb_format;
+    v[MSG_TLV_LIMITS_FB_BPP] = m->fb_bpp;
+    if (tlv_put(p, cap, &len, MSG_TLV_LIMITS, v, MSG_TLV_LIMITS_SIZE) < 0) {
         return -EMSGSIZE;
     }
-    wire_put32(v, m->rast_id);
-    wire_put32(v + 4, m->rast_version);
-    if (tlv_put(p, cap, &len, MSG_TLV_RAST, v, 8) < 0) {
+    wire_put32(v + MSG_TLV_RAST_ID, m->rast_id);
+    wire_put32(v + MSG_TLV_RAST_VERSION, m->rast_version);
+    if (tlv_put(p, cap, &len, MSG_TLV_RAST, v, MSG_TLV_RAST_SIZE) < 0) {
         return -EMSGSIZE;
     }
     return (int)len;
@@ -189,63 +202,63 @@ msg_hello_ack_put(uint8_t *p, size_t cap, const struct msg_hello_ack *m)
 int
 msg_hello_ack_get(const uint8_t *p, size_t len, struct msg_hello_ack *m)
 {
-    size_t off = 10;
+    size_t off = MSG_HELLO_ACK_SIZE;
     uint8_t type, n;
     const uint8_t *v;
     int r;
 
-    if (len < 10) {
+    if (len < MSG_HELLO_ACK_SIZE) {
         return -EBADMSG;
     }
     memset(m, 0, sizeof(*m));
-    m->nonce = wire_get16(p);
-    m->major = p[2];
-    m->minor = p[3];
-    m->session = p[4];
-    m->boot_id = wire_get32(p + 6);
+    m->nonce = wire_get16(p + MSG_HELLO_ACK_NONCE);
+    m->major = p[MSG_HELLO_ACK_MAJOR];
+    m->minor = p[MSG_HELLO_ACK_MINOR];
+    m->session = p[MSG_HELLO_ACK_SESSION];
+    m->boot_id = wire_get32(p + MSG_HELLO_ACK_BOOT_ID);
     /* A TLV shorter than the layout we know is ignored (as unknown); longer is fine. */
     while ((r = tlv_next(p, len, &off, &type, &v, &n)) > 0) {
         switch (type) {
         case MSG_TLV_BOARD:
-            if (n >= 5) {
-                m->board_vendor = wire_get16(v);
-                m->board_id = wire_get16(v + 2);
-                m->board_rev = v[4];
+            if (n >= MSG_TLV_BOARD_SIZE) {
+                m->board_vendor = wire_get16(v + MSG_TLV_BOARD_VENDOR);
+                m->board_id = wire_get16(v + MSG_TLV_BOARD_BOARD);
+                m->board_rev = v[MSG_TLV_BOARD_REV];
             }
             break;
         case MSG_TLV_FW:
             memcpy(m->fw_id, v, n < MSG_FW_ID_MAX ? n : MSG_FW_ID_MAX);
             break;
         case MSG_TLV_MAX_FRAME:
-            if (n >= 2) {
-                m->max_frame = wire_get16(v);
+            if (n >= MSG_TLV_MAX_FRAME_SIZE) {
+                m->max_frame = wire_get16(v + MSG_TLV_MAX_FRAME_MAX_FRAME);
             }
             break;
         case MSG_TLV_RX_SLOTS:
-            if (n >= 1) {
-                m->rx_slots = v[0];
+            if (n >= MSG_TLV_RX_SLOTS_SIZE) {
+                m->rx_slots = v[MSG_TLV_RX_SLOTS_RX_SLOTS];
             }
             break;
         case MSG_TLV_FEATURES:
-            if (n >= 4) {
-                m->features = wire_get32(v);
+            if (n >= MSG_TLV_FEATURES_SIZE) {
+                m->features = wire_get32(v + MSG_TLV_FEATURES_FEATURES);
             }
             break;
         case MSG_TLV_LIMITS:
-            if (n >= 12) {
-                m->max_tris = wire_get32(v);
-                m->n_materials = v[4];
-                m->n_lights = v[5];
-                m->fb_w = wire_get16(v + 6);
-                m->fb_h = wire_get16(v + 8);
-                m->fb_format = v[10];
-                m->fb_bpp = v[11];
+            if (n >= MSG_TLV_LIMITS_SIZE) {
+                m->max_tris = wire_get32(v + MSG_TLV_LIMITS_MAX_TRIS);
+                m->n_materials = v[MSG_TLV_LIMITS_N_MATERIALS];
+                m->n_lights = v[MSG_TLV_LIMITS_N_LIGHTS];
+                m->fb_w = wire_get16(v + MSG_TLV_LIMITS_FB_W);
+                m->fb_h = wire_get16(v + MSG_TLV_LIMITS_FB_H);
+                m->fb_format = v[MSG_TLV_LIMITS_FB_FORMAT];
+                m->fb_bpp = v[MSG_TLV_LIMITS_FB_BPP];
             }
             break;
         case MSG_TLV_RAST:
-            if (n >= 8) {
-                m->rast_id = wire_get32(v);
-                m->rast_version = wire_get32(v + 4);
+            if (n >= MSG_TLV_RAST_SIZE) {
+                m->rast_id = wire_get32(v + MSG_TLV_RAST_ID);
+                m->rast_version = wire_get32(v + MSG_TLV_RAST_VERSION);
             }
             break;
         default:
@@ -263,11 +276,11 @@ msg_ping_put(uint8_t *p, size_t cap, const struct msg_ping *m)
     if (n < 0) {
         return n;
     }
-    wire_put32(p, m->token);
-    wire_put32(p + 4, m->boot_id);
-    wire_put16(p + 8, m->ack);
-    p[10] = m->credit;
-    p[11] = 0;
+    wire_put32(p + MSG_PING_TOKEN, m->token);
+    wire_put32(p + MSG_PING_BOOT_ID, m->boot_id);
+    wire_put16(p + MSG_PING_ACK, m->ack);
+    p[MSG_PING_CREDIT] = m->credit;
+    p[MSG_PING_RSVD] = 0;
     return n;
 }
 
@@ -277,10 +290,10 @@ msg_ping_get(const uint8_t *p, size_t len, struct msg_ping *m)
     if (len < MSG_PING_SIZE) {
         return -EBADMSG;
     }
-    m->token = wire_get32(p);
-    m->boot_id = wire_get32(p + 4);
-    m->ack = wire_get16(p + 8);
-    m->credit = p[10];
+    m->token = wire_get32(p + MSG_PING_TOKEN);
+    m->boot_id = wire_get32(p + MSG_PING_BOOT_ID);
+    m->ack = wire_get16(p + MSG_PING_ACK);
+    m->credit = p[MSG_PING_CREDIT];
     return 0;
 }
 
@@ -296,8 +309,8 @@ msg_ack_put(uint8_t *p, size_t cap, const struct msg_ack *m)
     if (n < 0) {
         return n;
     }
-    wire_put32(p, m->sack);
-    p[4] = m->rx_errors;
+    wire_put32(p + MSG_ACK_SACK_BITMAP, m->sack);
+    p[MSG_ACK_SACK_RX_ERRORS] = m->rx_errors;
     return n;
 }
 
@@ -314,8 +327,8 @@ msg_ack_get(const uint8_t *p, size_t len, struct msg_ack *m)
         return -EBADMSG;
     }
     m->has_sack = 1;
-    m->sack = wire_get32(p);
-    m->rx_errors = p[4];
+    m->sack = wire_get32(p + MSG_ACK_SACK_BITMAP);
+    m->rx_errors = p[MSG_ACK_SACK_RX_ERRORS];
     return 0;
 }
 
@@ -327,11 +340,11 @@ msg_error_put(uint8_t *p, size_t cap, const struct msg_error *m)
     if (n < 0) {
         return n;
     }
-    wire_put16(p, m->code);
-    p[2] = m->ref_type;
-    p[3] = 0;
-    wire_put16(p + 4, m->ref_seq);
-    wire_put32(p + 6, m->detail);
+    wire_put16(p + MSG_ERROR_CODE, m->code);
+    p[MSG_ERROR_REF_TYPE] = m->ref_type;
+    p[MSG_ERROR_RSVD] = 0;
+    wire_put16(p + MSG_ERROR_REF_SEQ, m->ref_seq);
+    wire_put32(p + MSG_ERROR_DETAIL, m->detail);
     return n;
 }
 
@@ -341,10 +354,10 @@ msg_error_get(const uint8_t *p, size_t len, struct msg_error *m)
     if (len < MSG_ERROR_SIZE) {
         return -EBADMSG;
     }
-    m->code = wire_get16(p);
-    m->ref_type = p[2];
-    m->ref_seq = wire_get16(p + 4);
-    m->detail = wire_get32(p + 6);
+    m->code = wire_get16(p + MSG_ERROR_CODE);
+    m->ref_type = p[MSG_ERROR_REF_TYPE];
+    m->ref_seq = wire_get16(p + MSG_ERROR_REF_SEQ);
+    m->detail = wire_get32(p + MSG_ERROR_DETAIL);
     return 0;
 }
 
@@ -358,9 +371,9 @@ msg_begin_frame_put(uint8_t *p, size_t cap, const struct msg_begin_frame *m)
     if (n < 0) {
         return n;
     }
-    wire_put32(p, m->frame_id);
-    p[4] = m->flags;
-    p[5] = p[6] = p[7] = 0;
+    wire_put32(p + MSG_BEGIN_FRAME_FRAME_ID, m->frame_id);
+    p[MSG_BEGIN_FRAME_FLAGS] = m->flags;
+    memset(p + MSG_BEGIN_FRAME_RSVD, 0, MSG_BEGIN_FRAME_SIZE - MSG_BEGIN_FRAME_RSVD);
     return n;
 }
 
@@ -370,8 +383,8 @@ msg_begin_frame_get(const uint8_t *p, size_t len, struct msg_begin_frame *m)
     if (len != MSG_BEGIN_FRAME_SIZE) {
         return -EBADMSG;
     }
-    m->frame_id = wire_get32(p);
-    m->flags = p[4];
+    m->frame_id = wire_get32(p + MSG_BEGIN_FRAME_FRAME_ID);
+    m->flags = p[MSG_BEGIN_FRAME_FLAGS];
     return 0;
 }
 
@@ -383,9 +396,9 @@ msg_end_frame_put(uint8_t *p, size_t cap, const struct msg_end_frame *m)
     if (n < 0) {
         return n;
     }
-    wire_put32(p, m->frame_id);
-    wire_put32(p + 4, m->tri_count);
-    wire_put32(p + 8, m->stream_crc);
+    wire_put32(p + MSG_END_FRAME_FRAME_ID, m->frame_id);
+    wire_put32(p + MSG_END_FRAME_TRI_COUNT, m->tri_count);
+    wire_put32(p + MSG_END_FRAME_STREAM_CRC, m->stream_crc);
     return n;
 }
 
@@ -395,9 +408,9 @@ msg_end_frame_get(const uint8_t *p, size_t len, struct msg_end_frame *m)
     if (len != MSG_END_FRAME_SIZE) {
         return -EBADMSG;
     }
-    m->frame_id = wire_get32(p);
-    m->tri_count = wire_get32(p + 4);
-    m->stream_crc = wire_get32(p + 8);
+    m->frame_id = wire_get32(p + MSG_END_FRAME_FRAME_ID);
+    m->tri_count = wire_get32(p + MSG_END_FRAME_TRI_COUNT);
+    m->stream_crc = wire_get32(p + MSG_END_FRAME_STREAM_CRC);
     return 0;
 }
 
@@ -409,20 +422,20 @@ msg_frame_result_put(uint8_t *p, size_t cap, const struct msg_frame_result *m)
     if (n < 0) {
         return n;
     }
-    wire_put32(p, m->frame_id);
-    wire_put16(p + 4, m->status);
-    wire_put16(p + 6, m->rast_status);
-    wire_put32(p + 8, m->tri_count);
-    wire_put32(p + 12, m->tris_drawn);
-    wire_put32(p + 16, m->stream_crc);
-    wire_put32(p + 20, m->fb_crc);
-    wire_put64(p + 24, m->cpu_instr);
-    wire_put64(p + 32, m->link_instr);
-    wire_put64(p + 40, m->rast_cycles);
-    wire_put32(p + 48, m->rast_pixels);
-    wire_put16(p + 52, m->fb_w);
-    wire_put16(p + 54, m->fb_h);
-    wire_put32(p + 56, m->rejected);
+    wire_put32(p + MSG_FRAME_RESULT_FRAME_ID, m->frame_id);
+    wire_put16(p + MSG_FRAME_RESULT_STATUS, m->status);
+    wire_put16(p + MSG_FRAME_RESULT_RAST_STATUS, m->rast_status);
+    wire_put32(p + MSG_FRAME_RESULT_TRI_COUNT, m->tri_count);
+    wire_put32(p + MSG_FRAME_RESULT_TRIS_DRAWN, m->tris_drawn);
+    wire_put32(p + MSG_FRAME_RESULT_STREAM_CRC, m->stream_crc);
+    wire_put32(p + MSG_FRAME_RESULT_FB_CRC, m->fb_crc);
+    wire_put64(p + MSG_FRAME_RESULT_CPU_INSTR, m->cpu_instr);
+    wire_put64(p + MSG_FRAME_RESULT_LINK_INSTR, m->link_instr);
+    wire_put64(p + MSG_FRAME_RESULT_RAST_CYCLES, m->rast_cycles);
+    wire_put32(p + MSG_FRAME_RESULT_RAST_PIXELS, m->rast_pixels);
+    wire_put16(p + MSG_FRAME_RESULT_FB_W, m->fb_w);
+    wire_put16(p + MSG_FRAME_RESULT_FB_H, m->fb_h);
+    wire_put32(p + MSG_FRAME_RESULT_REJECTED, m->rejected);
     return n;
 }
 
@@ -432,20 +445,20 @@ msg_frame_result_get(const uint8_t *p, size_t len, struct msg_frame_result *m)
     if (len < MSG_FRAME_RESULT_SIZE) {
         return -EBADMSG;
     }
-    m->frame_id = wire_get32(p);
-    m->status = wire_get16(p + 4);
-    m->rast_status = wire_get16(p + 6);
-    m->tri_count = wire_get32(p + 8);
-    m->tris_drawn = wire_get32(p + 12);
-    m->stream_crc = wire_get32(p + 16);
-    m->fb_crc = wire_get32(p + 20);
-    m->cpu_instr = wire_get64(p + 24);
-    m->link_instr = wire_get64(p + 32);
-    m->rast_cycles = wire_get64(p + 40);
-    m->rast_pixels = wire_get32(p + 48);
-    m->fb_w = wire_get16(p + 52);
-    m->fb_h = wire_get16(p + 54);
-    m->rejected = wire_get32(p + 56);
+    m->frame_id = wire_get32(p + MSG_FRAME_RESULT_FRAME_ID);
+    m->status = wire_get16(p + MSG_FRAME_RESULT_STATUS);
+    m->rast_status = wire_get16(p + MSG_FRAME_RESULT_RAST_STATUS);
+    m->tri_count = wire_get32(p + MSG_FRAME_RESULT_TRI_COUNT);
+    m->tris_drawn = wire_get32(p + MSG_FRAME_RESULT_TRIS_DRAWN);
+    m->stream_crc = wire_get32(p + MSG_FRAME_RESULT_STREAM_CRC);
+    m->fb_crc = wire_get32(p + MSG_FRAME_RESULT_FB_CRC);
+    m->cpu_instr = wire_get64(p + MSG_FRAME_RESULT_CPU_INSTR);
+    m->link_instr = wire_get64(p + MSG_FRAME_RESULT_LINK_INSTR);
+    m->rast_cycles = wire_get64(p + MSG_FRAME_RESULT_RAST_CYCLES);
+    m->rast_pixels = wire_get32(p + MSG_FRAME_RESULT_RAST_PIXELS);
+    m->fb_w = wire_get16(p + MSG_FRAME_RESULT_FB_W);
+    m->fb_h = wire_get16(p + MSG_FRAME_RESULT_FB_H);
+    m->rejected = wire_get32(p + MSG_FRAME_RESULT_REJECTED);
     return 0;
 }
 
@@ -457,9 +470,9 @@ msg_readback_req_put(uint8_t *p, size_t cap, const struct msg_readback_req *m)
     if (n < 0) {
         return n;
     }
-    wire_put32(p, m->frame_id);
-    wire_put32(p + 4, m->offset);
-    wire_put32(p + 8, m->length);
+    wire_put32(p + MSG_READBACK_REQ_FRAME_ID, m->frame_id);
+    wire_put32(p + MSG_READBACK_REQ_OFFSET, m->offset);
+    wire_put32(p + MSG_READBACK_REQ_LENGTH, m->length);
     return n;
 }
 
@@ -469,9 +482,9 @@ msg_readback_req_get(const uint8_t *p, size_t len, struct msg_readback_req *m)
     if (len != MSG_READBACK_REQ_SIZE) {
         return -EBADMSG;
     }
-    m->frame_id = wire_get32(p);
-    m->offset = wire_get32(p + 4);
-    m->length = wire_get32(p + 8);
+    m->frame_id = wire_get32(p + MSG_READBACK_REQ_FRAME_ID);
+    m->offset = wire_get32(p + MSG_READBACK_REQ_OFFSET);
+    m->length = wire_get32(p + MSG_READBACK_REQ_LENGTH);
     return 0;
 }
 
@@ -483,7 +496,7 @@ msg_readback_data_put(uint8_t *p, size_t cap, uint32_t offset, const uint8_t *da
     if (len < 0) {
         return len;
     }
-    wire_put32(p, offset);
+    wire_put32(p + MSG_READBACK_HDR_OFFSET, offset);
     memcpy(p + MSG_READBACK_HDR, data, n);
     return len;
 }
@@ -494,7 +507,7 @@ msg_readback_data_get(const uint8_t *p, size_t len, struct msg_readback_data *m)
     if (len < MSG_READBACK_HDR || len > LINK_MAX_PAYLOAD) {
         return -EBADMSG;
     }
-    m->offset = wire_get32(p);
+    m->offset = wire_get32(p + MSG_READBACK_HDR_OFFSET);
     m->n = (uint16_t)(len - MSG_READBACK_HDR);
     m->data = p + MSG_READBACK_HDR;
     return 0;
@@ -507,52 +520,58 @@ state_size(uint8_t type)
 {
     switch (type) {
     case MSG_ST_LIGHT:
-        return 7;
+        return MSG_ST_LIGHT_SIZE;
     case MSG_ST_MATERIAL:
-        return 12;
+        return MSG_ST_MATERIAL_SIZE;
     case MSG_ST_VIEWPORT:
-        return 4;
+        return MSG_ST_VIEWPORT_SIZE;
     case MSG_ST_SHADING:
-        return 2;
+        return MSG_ST_SHADING_SIZE;
     case MSG_ST_CLEAR:
-        return 8;
+        return MSG_ST_CLEAR_SIZE;
     default:
         return 0;
     }
 }
 
+/* The value buffer of msg_state_append holds the largest state item. */
+#define MSG_ST_MAX_SIZE MSG_ST_MATERIAL_SIZE
+_Static_assert(MSG_ST_LIGHT_SIZE <= MSG_ST_MAX_SIZE && MSG_ST_VIEWPORT_SIZE <= MSG_ST_MAX_SIZE &&
+                   MSG_ST_SHADING_SIZE <= MSG_ST_MAX_SIZE && MSG_ST_CLEAR_SIZE <= MSG_ST_MAX_SIZE,
+               "MSG_ST_MAX_SIZE is the largest state item");
+
 int
 msg_state_append(uint8_t *p, size_t cap, size_t *len, const struct msg_state_item *it)
 {
-    uint8_t v[12] = {0};
+    uint8_t v[MSG_ST_MAX_SIZE] = {0};
     size_t n = state_size(it->type);
 
     switch (it->type) {
     case MSG_ST_LIGHT:
-        v[0] = it->u.light.index;
+        v[MSG_ST_LIGHT_INDEX] = it->u.light.index;
         for (int i = 0; i < 3; i++) {
-            wire_put16(v + 1 + 2 * i, (uint16_t)it->u.light.dir[i]);
+            wire_put16(v + MSG_ST_LIGHT_DIR + 2 * i, (uint16_t)it->u.light.dir[i]);
         }
         break;
     case MSG_ST_MATERIAL:
-        v[0] = it->u.material.index;
-        memcpy(v + 1, it->u.material.rgb, 3);
-        wire_put16(v + 4, it->u.material.ka);
-        wire_put16(v + 6, it->u.material.kd);
-        wire_put16(v + 8, it->u.material.ks);
-        wire_put16(v + 10, it->u.material.shininess);
+        v[MSG_ST_MATERIAL_INDEX] = it->u.material.index;
+        memcpy(v + MSG_ST_MATERIAL_RGB, it->u.material.rgb, 3);
+        wire_put16(v + MSG_ST_MATERIAL_KA, it->u.material.ka);
+        wire_put16(v + MSG_ST_MATERIAL_KD, it->u.material.kd);
+        wire_put16(v + MSG_ST_MATERIAL_KS, it->u.material.ks);
+        wire_put16(v + MSG_ST_MATERIAL_SHININESS, it->u.material.shininess);
         break;
     case MSG_ST_VIEWPORT:
-        wire_put16(v, it->u.viewport.w);
-        wire_put16(v + 2, it->u.viewport.h);
+        wire_put16(v + MSG_ST_VIEWPORT_WIDTH, it->u.viewport.w);
+        wire_put16(v + MSG_ST_VIEWPORT_HEIGHT, it->u.viewport.h);
         break;
     case MSG_ST_SHADING:
-        v[0] = it->u.shading.method;
-        v[1] = it->u.shading.brdf;
+        v[MSG_ST_SHADING_METHOD] = it->u.shading.method;
+        v[MSG_ST_SHADING_BRDF] = it->u.shading.brdf;
         break;
     case MSG_ST_CLEAR:
-        memcpy(v, it->u.clear.rgb, 3);
-        wire_put32(v + 4, it->u.clear.depth);
+        memcpy(v + MSG_ST_CLEAR_RGB, it->u.clear.rgb, 3);
+        wire_put32(v + MSG_ST_CLEAR_DEPTH, it->u.clear.depth);
         break;
     default:
         return -EINVAL;
@@ -583,30 +602,30 @@ msg_state_next(const uint8_t *p, size_t len, size_t *off, struct msg_state_item 
     }
     switch (type) {
     case MSG_ST_LIGHT:
-        it->u.light.index = v[0];
+        it->u.light.index = v[MSG_ST_LIGHT_INDEX];
         for (int i = 0; i < 3; i++) {
-            it->u.light.dir[i] = (int16_t)wire_get16(v + 1 + 2 * i);
+            it->u.light.dir[i] = (int16_t)wire_get16(v + MSG_ST_LIGHT_DIR + 2 * i);
         }
         break;
     case MSG_ST_MATERIAL:
-        it->u.material.index = v[0];
-        memcpy(it->u.material.rgb, v + 1, 3);
-        it->u.material.ka = wire_get16(v + 4);
-        it->u.material.kd = wire_get16(v + 6);
-        it->u.material.ks = wire_get16(v + 8);
-        it->u.material.shininess = wire_get16(v + 10);
+        it->u.material.index = v[MSG_ST_MATERIAL_INDEX];
+        memcpy(it->u.material.rgb, v + MSG_ST_MATERIAL_RGB, 3);
+        it->u.material.ka = wire_get16(v + MSG_ST_MATERIAL_KA);
+        it->u.material.kd = wire_get16(v + MSG_ST_MATERIAL_KD);
+        it->u.material.ks = wire_get16(v + MSG_ST_MATERIAL_KS);
+        it->u.material.shininess = wire_get16(v + MSG_ST_MATERIAL_SHININESS);
         break;
     case MSG_ST_VIEWPORT:
-        it->u.viewport.w = wire_get16(v);
-        it->u.viewport.h = wire_get16(v + 2);
+        it->u.viewport.w = wire_get16(v + MSG_ST_VIEWPORT_WIDTH);
+        it->u.viewport.h = wire_get16(v + MSG_ST_VIEWPORT_HEIGHT);
         break;
     case MSG_ST_SHADING:
-        it->u.shading.method = v[0];
-        it->u.shading.brdf = v[1];
+        it->u.shading.method = v[MSG_ST_SHADING_METHOD];
+        it->u.shading.brdf = v[MSG_ST_SHADING_BRDF];
         break;
     default: /* MSG_ST_CLEAR */
-        memcpy(it->u.clear.rgb, v, 3);
-        it->u.clear.depth = wire_get32(v + 4);
+        memcpy(it->u.clear.rgb, v + MSG_ST_CLEAR_RGB, 3);
+        it->u.clear.depth = wire_get32(v + MSG_ST_CLEAR_DEPTH);
         break;
     }
     return 1;
@@ -630,7 +649,7 @@ msg_tri_size(uint8_t format)
 int
 msg_tri_batch_hdr_put(uint8_t *p, size_t cap, const struct msg_tri_batch *m)
 {
-    int n = need(cap, MSG_TRI_BATCH_HDR);
+    int n = need(cap, MSG_TRI_BATCH_HDR_SIZE);
 
     if (n < 0) {
         return n;
@@ -638,10 +657,20 @@ msg_tri_batch_hdr_put(uint8_t *p, size_t cap, const struct msg_tri_batch *m)
     if (m->count == 0 || m->count > 15 || m->format > 15) {
         return -EINVAL;
     }
-    p[0] = (uint8_t)(m->frame_id & MSG_TRI_BATCH_ID_MASK);
-    wire_put16(p + 1, (uint16_t)(m->first_index & MSG_TRI_BATCH_INDEX_MASK));
-    p[3] = (uint8_t)(m->count | (m->format << 4));
+    p[MSG_TRI_BATCH_HDR_FRAME_ID] = (uint8_t)(m->frame_id & MSG_TRI_BATCH_ID_MASK);
+    wire_put16(p + MSG_TRI_BATCH_HDR_FIRST_INDEX,
+               (uint16_t)(m->first_index & MSG_TRI_BATCH_INDEX_MASK));
+    p[MSG_TRI_BATCH_HDR_COUNT_FORMAT] = (uint8_t)(m->count | (m->format << 4));
     return n;
+}
+
+/* Vertex k's position in a record of the format. */
+static size_t
+tri_pos_off(uint8_t format, int k)
+{
+    return format == MSG_TRI_FMT_LIT
+               ? MSG_TRI_LIT_POS + (size_t)k * MSG_TRI_POS_SIZE
+               : MSG_TRI_RGB_V + (size_t)k * MSG_TRI_RGB_VERTEX_SIZE + MSG_TRI_RGB_VERTEX_POS;
 }
 
 int
@@ -653,22 +682,24 @@ msg_tri_put(uint8_t *p, size_t cap, const struct msg_tri *t)
         return -EINVAL;
     }
     for (int i = 0; i < 3; i++) {
-        uint8_t *q = (t->format == MSG_TRI_FMT_LIT) ? p + 8 * i : p + 12 * i;
+        uint8_t *q = p + tri_pos_off(t->format, i);
 
-        wire_put16(q, (uint16_t)t->v[i].x);
-        wire_put16(q + 2, (uint16_t)t->v[i].y);
-        wire_put32(q + 4, t->v[i].z);
+        wire_put16(q + MSG_TRI_POS_X, (uint16_t)t->v[i].x);
+        wire_put16(q + MSG_TRI_POS_Y, (uint16_t)t->v[i].y);
+        wire_put32(q + MSG_TRI_POS_Z, t->v[i].z);
         if (t->format == MSG_TRI_FMT_RGB) {
-            memcpy(q + 8, t->v[i].rgb, 3);
-            q[11] = 0;
+            uint8_t *rv = p + MSG_TRI_RGB_V + (size_t)i * MSG_TRI_RGB_VERTEX_SIZE;
+
+            memcpy(rv + MSG_TRI_RGB_VERTEX_RGB, t->v[i].rgb, 3);
+            rv[MSG_TRI_RGB_VERTEX_RSVD] = 0;
         } else {
             for (int k = 0; k < 3; k++) {
-                wire_put16(p + 24 + 6 * i + 2 * k, (uint16_t)t->v[i].n[k]);
+                wire_put16(p + MSG_TRI_LIT_NORMAL + 2 * (3 * i + k), (uint16_t)t->v[i].n[k]);
             }
         }
     }
     if (t->format == MSG_TRI_FMT_LIT) {
-        wire_put16(p + 42, t->material);
+        wire_put16(p + MSG_TRI_LIT_MATERIAL, t->material);
     }
     return (int)n;
 }
@@ -678,18 +709,18 @@ msg_tri_batch_get(const uint8_t *p, size_t len, struct msg_tri_batch *m)
 {
     size_t sz;
 
-    if (len < MSG_TRI_BATCH_HDR) {
+    if (len < MSG_TRI_BATCH_HDR_SIZE) {
         return -EBADMSG;
     }
-    m->frame_id = p[0];
-    m->first_index = wire_get16(p + 1);
-    m->count = p[3] & 0x0Fu;
-    m->format = p[3] >> 4;
+    m->frame_id = p[MSG_TRI_BATCH_HDR_FRAME_ID];
+    m->first_index = wire_get16(p + MSG_TRI_BATCH_HDR_FIRST_INDEX);
+    m->count = p[MSG_TRI_BATCH_HDR_COUNT_FORMAT] & 0x0Fu;
+    m->format = p[MSG_TRI_BATCH_HDR_COUNT_FORMAT] >> 4;
     sz = msg_tri_size(m->format);
-    if (sz == 0 || m->count == 0 || len != MSG_TRI_BATCH_HDR + (size_t)m->count * sz) {
+    if (sz == 0 || m->count == 0 || len != MSG_TRI_BATCH_HDR_SIZE + (size_t)m->count * sz) {
         return -EBADMSG;
     }
-    m->records = p + MSG_TRI_BATCH_HDR;
+    m->records = p + MSG_TRI_BATCH_HDR_SIZE;
     return 0;
 }
 
@@ -702,21 +733,23 @@ msg_tri_get(const struct msg_tri_batch *m, unsigned i, struct msg_tri *t)
     memset(t, 0, sizeof(*t));
     t->format = m->format;
     for (int k = 0; k < 3; k++) {
-        const uint8_t *q = (m->format == MSG_TRI_FMT_LIT) ? p + 8 * k : p + 12 * k;
+        const uint8_t *q = p + tri_pos_off(m->format, k);
 
-        t->v[k].x = (int16_t)wire_get16(q);
-        t->v[k].y = (int16_t)wire_get16(q + 2);
-        t->v[k].z = wire_get32(q + 4);
+        t->v[k].x = (int16_t)wire_get16(q + MSG_TRI_POS_X);
+        t->v[k].y = (int16_t)wire_get16(q + MSG_TRI_POS_Y);
+        t->v[k].z = wire_get32(q + MSG_TRI_POS_Z);
         if (m->format == MSG_TRI_FMT_RGB) {
-            memcpy(t->v[k].rgb, q + 8, 3);
+            memcpy(t->v[k].rgb, p + MSG_TRI_RGB_V + (size_t)k * MSG_TRI_RGB_VERTEX_SIZE +
+                                    MSG_TRI_RGB_VERTEX_RGB,
+                   3);
         } else {
             for (int c = 0; c < 3; c++) {
-                t->v[k].n[c] = (int16_t)wire_get16(p + 24 + 6 * k + 2 * c);
+                t->v[k].n[c] = (int16_t)wire_get16(p + MSG_TRI_LIT_NORMAL + 2 * (3 * k + c));
             }
         }
     }
     if (m->format == MSG_TRI_FMT_LIT) {
-        t->material = wire_get16(p + 42);
+        t->material = wire_get16(p + MSG_TRI_LIT_MATERIAL);
     }
 }
 
@@ -725,10 +758,10 @@ msg_tri_get(const struct msg_tri_batch *m, unsigned i, struct msg_tri *t)
 int
 msg_status_append(uint8_t *p, size_t cap, size_t *len, uint8_t id, uint32_t value)
 {
-    uint8_t v[4];
+    uint8_t v[MSG_TLV_COUNTER_SIZE];
 
-    wire_put32(v, value);
-    if (tlv_put(p, cap, len, id, v, 4) < 0) {
+    wire_put32(v + MSG_TLV_COUNTER_VALUE, value);
+    if (tlv_put(p, cap, len, id, v, MSG_TLV_COUNTER_SIZE) < 0) {
         return -EMSGSIZE;
     }
     return (int)*len;
@@ -742,9 +775,9 @@ msg_status_next(const uint8_t *p, size_t len, size_t *off, uint8_t *id, uint32_t
     int r;
 
     while ((r = tlv_next(p, len, off, &type, &v, &n)) > 0) {
-        if (n == 4) {
+        if (n == MSG_TLV_COUNTER_SIZE) {
             *id = type;
-            *value = wire_get32(v);
+            *value = wire_get32(v + MSG_TLV_COUNTER_VALUE);
             return 1;
         }
     }

@@ -2,10 +2,12 @@
  * firmware/link/msg.h - TRILINK v1 payloads: structs in host form and their encoders and
  * bounds-checked decoders.
  *
- * Owns the byte layout of every payload (the header is in wire.h). Encoders return the payload
+ * The byte layouts (offsets, sizes) are written once, in firmware/link/msg_layout.def, and come
+ * from there as firmware/link/gen/msg_layout.h (MSG_<LAYOUT>_SIZE, MSG_<LAYOUT>_<FIELD>) and as
+ * the tables of PROTOCOL.md section 12; the header is in wire.h. Encoders return the payload
  * length written (<= LINK_MAX_PAYLOAD) or -EMSGSIZE; decoders return 0 or -EBADMSG and never
  * read past len. All integers are little-endian. Integer only, no allocation: the same code
- * runs in the firmware, the host tool and the tests. Layout tables: firmware/link/PROTOCOL.md.
+ * runs in the firmware, the host tool and the tests.
  */
 #ifndef FIRMWARE_LINK_MSG_H
 #define FIRMWARE_LINK_MSG_H
@@ -13,21 +15,21 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "firmware/link/gen/msg_layout.h"
 #include "firmware/link/wire.h"
 
 /* ---- handshake ---------------------------------------------------------------------- */
 
-/* ANNOUNCE (fw->host, 8 B): proto_min u8, proto_max u8, board u16, boot_id u32. */
+/* ANNOUNCE (fw->host, layout ANNOUNCE). */
 struct msg_announce {
     uint8_t proto_min;
     uint8_t proto_max;
     uint16_t board;
     uint32_t boot_id;
 };
-#define MSG_ANNOUNCE_SIZE 8u
 
-/* HELLO (host->fw): nonce u16, proto_min u8, proto_max u8, then TLVs (type u8, len u8, value).
- * Host TLV: MSG_TLV_RX_SLOTS (u8, how many frames the host holds beyond its ack). */
+/* HELLO (host->fw, layout HELLO), then TLVs (type u8, len u8, value). Host TLV:
+ * MSG_TLV_RX_SLOTS (how many frames the host holds beyond its ack). */
 struct msg_hello {
     uint16_t nonce;
     uint8_t proto_min;
@@ -35,18 +37,19 @@ struct msg_hello {
     uint8_t rx_slots; /* 0 if the TLV was absent */
 };
 
-/* Capability TLV types (HELLO and HELLO_ACK). Unknown TLVs are skipped. */
+/* Capability TLV types (HELLO and HELLO_ACK); the value of type MSG_TLV_X has layout TLV_X,
+ * except FW: the firmware id, up to MSG_FW_ID_MAX bytes of text (git describe). Unknown TLVs
+ * are skipped. */
 enum msg_tlv {
-    MSG_TLV_PROTO = 1,     /* major u8, minor u8                                          */
-    MSG_TLV_BOARD = 2,     /* vendor u16, board u16, rev u8                               */
-    MSG_TLV_FW = 3,        /* firmware id: up to 16 bytes of text (git describe)          */
-    MSG_TLV_BOOT_ID = 4,   /* u32                                                         */
-    MSG_TLV_MAX_FRAME = 5, /* u16                                                         */
-    MSG_TLV_RX_SLOTS = 6,  /* u8                                                          */
-    MSG_TLV_FEATURES = 7,  /* u32, MSG_FEAT_*                                             */
-    MSG_TLV_LIMITS = 8,    /* max_tris u32, n_materials u8, n_lights u8, fb_w u16, fb_h u16,
-                              fb_format u8, fb_bpp u8 (bytes per pixel)                   */
-    MSG_TLV_RAST = 9       /* rasterizer ID u32, VERSION u32 as read at boot              */
+    MSG_TLV_PROTO = 1,
+    MSG_TLV_BOARD = 2,
+    MSG_TLV_FW = 3,
+    MSG_TLV_BOOT_ID = 4,
+    MSG_TLV_MAX_FRAME = 5,
+    MSG_TLV_RX_SLOTS = 6,
+    MSG_TLV_FEATURES = 7, /* MSG_FEAT_* */
+    MSG_TLV_LIMITS = 8,
+    MSG_TLV_RAST = 9
 };
 
 #define MSG_FEAT_READBACK 0x01u
@@ -55,8 +58,7 @@ enum msg_tlv {
 
 #define MSG_FW_ID_MAX 16u
 
-/* HELLO_ACK (fw->host): nonce u16, major u8, minor u8, session u8, rsvd u8, boot_id u32,
- * then capability TLVs. */
+/* HELLO_ACK (fw->host, layout HELLO_ACK), then capability TLVs. */
 struct msg_hello_ack {
     uint16_t nonce;
     uint8_t major;
@@ -77,48 +79,42 @@ struct msg_hello_ack {
     uint32_t rast_id, rast_version;
 };
 
-/* RESET: reason u8. */
-#define MSG_RESET_SIZE 1u
+/* RESET: layout RESET. */
 
-/* PING / PONG (12 B): token u32, boot_id u32, ack u16, credit u8, rsvd u8. */
+/* PING / PONG: layout PING. */
 struct msg_ping {
     uint32_t token;
     uint32_t boot_id;
     uint16_t ack;
     uint8_t credit;
 };
-#define MSG_PING_SIZE 12u
 
-/* ACK: empty, or a 5-byte SACK block: bitmap u32 (bit i set = seq ack+1+i is held by the
- * receiver), rx_errors u8 (damaged frames dropped since the last ACK, saturating). */
+/* ACK: empty, or a SACK block (layout ACK_SACK). */
 struct msg_ack {
     uint8_t has_sack;
     uint32_t sack;
     uint8_t rx_errors;
 };
-#define MSG_ACK_SACK_SIZE 5u
 
-/* ERROR (10 B): code u16, ref_type u8, rsvd u8, ref_seq u16, detail u32 (boot_id for
- * BAD_SESSION, an index or value otherwise). */
+/* ERROR: layout ERROR. */
 struct msg_error {
     uint16_t code;
     uint8_t ref_type;
     uint16_t ref_seq;
     uint32_t detail;
 };
-#define MSG_ERROR_SIZE 10u
 
 /* ---- application ---------------------------------------------------------------------- */
 
 /* SET_STATE: a sequence of state TLVs (type u8, len u8, value), each ABSOLUTE (replaying a
- * SET_STATE is harmless). Value layouts: */
+ * SET_STATE is harmless). The value of type MSG_ST_X has layout ST_X, and its len must be
+ * MSG_ST_X_SIZE. */
 enum msg_state {
-    MSG_ST_LIGHT = 1,    /* 7 B: index u8, Lx, Ly, Lz int16 Q1.14 (unit vector toward the light) */
-    MSG_ST_MATERIAL = 2, /* 12 B: index u8, r, g, b u8, ka, kd, ks u16 UQ1.15 (1.0 = 32768),
-                            shininess u16 (1..1000), rsvd u8                                  */
-    MSG_ST_VIEWPORT = 3, /* 4 B: width u16, height u16 (pixels)                                */
-    MSG_ST_SHADING = 4,  /* 2 B: method u8 (MSG_SHADE_*), brdf u8 (MSG_BRDF_*)                 */
-    MSG_ST_CLEAR = 5     /* 8 B: r, g, b u8, rsvd u8, depth u32 (Q0.32)                        */
+    MSG_ST_LIGHT = 1,
+    MSG_ST_MATERIAL = 2,
+    MSG_ST_VIEWPORT = 3,
+    MSG_ST_SHADING = 4,
+    MSG_ST_CLEAR = 5
 };
 
 /* Method ids on the wire (names as DESIGN's --shading); never renumbered. */
@@ -183,26 +179,23 @@ struct msg_state_item {
     } u;
 };
 
-/* BEGIN_FRAME (8 B): frame_id u32, flags u8 (MSG_BEGIN_*), rsvd u8 x3. Resets that frame on
- * the device (replay after a reset starts here). */
+/* BEGIN_FRAME (layout BEGIN_FRAME; flags MSG_BEGIN_*). Resets that frame on the device (replay
+ * after a reset starts here). */
 #define MSG_BEGIN_CLEAR_COLOR 0x01u
 #define MSG_BEGIN_CLEAR_DEPTH 0x02u
 struct msg_begin_frame {
     uint32_t frame_id;
     uint8_t flags;
 };
-#define MSG_BEGIN_FRAME_SIZE 8u
 
 /* Triangle records (PROTOCOL.md "Triangle records"). Vertex positions: x, y int16 Q12.4
  * pixels (y down, pixel (i,j) centred at (i+0.5, j+0.5)), z u32 Q0.32 depth in [0,1), smaller
  * is nearer. Two formats, chosen per TRI_BATCH:
- *   MSG_TRI_FMT_LIT (44 B): 3 x (x i16, y i16, z u32), 3 x (nx, ny, nz i16 Q1.14), material u16
- *   MSG_TRI_FMT_RGB (36 B): 3 x (x i16, y i16, z u32, r u8, g u8, b u8, rsvd u8 = 0)
- *     (the `tri` records of the .tri format, rendered with --shading vertex) */
+ *   MSG_TRI_FMT_LIT: layout TRI_LIT (MSG_TRI_LIT_SIZE bytes)
+ *   MSG_TRI_FMT_RGB: layout TRI_RGB (the `tri` records of the .tri format, rendered with
+ *                    --shading vertex) */
 #define MSG_TRI_FMT_LIT 0u
 #define MSG_TRI_FMT_RGB 1u
-#define MSG_TRI_LIT_SIZE 44u
-#define MSG_TRI_RGB_SIZE 36u
 
 struct msg_tri {
     uint8_t format; /* MSG_TRI_FMT_* */
@@ -215,15 +208,15 @@ struct msg_tri {
     uint16_t material; /* LIT only */
 };
 
-/* TRI_BATCH (4-byte header, then count records): frame_id u8 (the low 8 bits of the frame
- * id), first_index u16 (the low 16 bits of the index of the first record in the frame),
- * count (bits 3:0, 1..15) | format (bits 7:4). Payload length must equal 4 + count * record
- * size. The header is short because at a BER of 1e-3 the best batch is one triangle and
+/* TRI_BATCH (header: layout TRI_BATCH_HDR, then count records): frame_id is the low 8 bits of
+ * the frame id, first_index the low 16 bits of the index of the first record in the frame,
+ * count (bits 3:0, 1..15) | format (bits 7:4). Payload length must equal MSG_TRI_BATCH_HDR +
+ * count * record size. The header is short because at a BER of 1e-3 the best batch is one triangle and
  * every byte costs throughput; the truncated id and index still catch a batch of another
  * frame or a gap/duplicate, and END_FRAME's count and CRC-32C catch everything else.
  * Encode: frame_id and first_index hold the full values (only the low bits travel). Decode:
  * they hold the low bits; compare with MSG_TRI_BATCH_ID_MASK / MSG_TRI_BATCH_INDEX_MASK. */
-#define MSG_TRI_BATCH_HDR 4u
+#define MSG_TRI_BATCH_HDR MSG_TRI_BATCH_HDR_SIZE
 #define MSG_TRI_BATCH_ID_MASK 0xFFu
 #define MSG_TRI_BATCH_INDEX_MASK 0xFFFFu
 #define MSG_TRI_BATCH_MAX_LIT ((LINK_MAX_PAYLOAD - MSG_TRI_BATCH_HDR) / MSG_TRI_LIT_SIZE) /* 5 */
@@ -237,14 +230,13 @@ struct msg_tri_batch {
     const uint8_t *records; /* decode: points into the payload; count * size bytes */
 };
 
-/* END_FRAME (12 B): frame_id u32, tri_count u32, stream_crc u32 = CRC-32C over the record
- * bytes of every TRI_BATCH of the frame, in index order (as they appear on the wire). */
+/* END_FRAME (layout END_FRAME): stream_crc = CRC-32C over the record bytes of every TRI_BATCH
+ * of the frame, in index order (as they appear on the wire). */
 struct msg_end_frame {
     uint32_t frame_id;
     uint32_t tri_count;
     uint32_t stream_crc;
 };
-#define MSG_END_FRAME_SIZE 12u
 
 /* FRAME_RESULT status. */
 enum msg_frame_status {
@@ -255,13 +247,9 @@ enum msg_frame_status {
     MSG_FR_REJECTED = 4    /* some commands of the frame were rejected (ERROR sent)     */
 };
 
-/* FRAME_RESULT (60 B): frame_id u32, status u16, rast_status u16, tri_count u32 (consumed),
- * tris_drawn u32, stream_crc u32, fb_crc u32 (CRC-32C of the framebuffer bytes, rows top to
- * bottom, width * bpp bytes per row), cpu_instr u64 (instructions the frame's rendering
+/* FRAME_RESULT (layout FRAME_RESULT). cpu_instr counts the instructions the frame's rendering
  * retired: begin, every triangle's setup and shading, the end's fence; link work and idle
- * polling excluded), link_instr u64 (the link's framing and ARQ during the frame),
- * rast_cycles u64 (PERF busy cycles),
- * rast_pixels u32, fb_w u16, fb_h u16, rejected u32. */
+ * polling excluded. */
 struct msg_frame_result {
     uint32_t frame_id;
     uint16_t status;
@@ -277,20 +265,17 @@ struct msg_frame_result {
     uint16_t fb_w, fb_h;
     uint32_t rejected;
 };
-#define MSG_FRAME_RESULT_SIZE 60u
 
-/* READBACK_REQ (12 B): frame_id u32 (0 = whatever is in the framebuffer), offset u32, length
- * u32 (bytes of the framebuffer, as described by LIMITS: fb_w * fb_h * fb_bpp, rows top to
- * bottom). The device answers with READBACK_DATA chunks covering [offset, offset+length). */
+/* READBACK_REQ (layout READBACK_REQ): offset and length in bytes of the framebuffer, as
+ * described by LIMITS: fb_w * fb_h * fb_bpp, rows top to bottom. The device answers with READBACK_DATA chunks covering [offset, offset+length). */
 struct msg_readback_req {
     uint32_t frame_id;
     uint32_t offset;
     uint32_t length;
 };
-#define MSG_READBACK_REQ_SIZE 12u
 
-/* READBACK_DATA: offset u32, then up to MSG_READBACK_CHUNK bytes. */
-#define MSG_READBACK_HDR   4u
+/* READBACK_DATA: header (layout READBACK_HDR), then up to MSG_READBACK_CHUNK bytes. */
+#define MSG_READBACK_HDR   MSG_READBACK_HDR_SIZE
 #define MSG_READBACK_CHUNK (LINK_MAX_PAYLOAD - MSG_READBACK_HDR) /* 234 */
 struct msg_readback_data {
     uint32_t offset;
@@ -298,7 +283,7 @@ struct msg_readback_data {
     const uint8_t *data; /* decode: points into the payload */
 };
 
-/* STATUS_REQ: empty. STATUS: counter TLVs (id u8, len u8 = 4, value u32); ids are
+/* STATUS_REQ: empty. STATUS: counter TLVs (id u8, len u8, value: layout TLV_COUNTER); ids are
  * enum link_ctr, plus MSG_STATUS_* below for the application/UART. */
 #define MSG_STATUS_UART_OVERFLOW 0x80u
 #define MSG_STATUS_UPTIME_MS     0x81u
@@ -322,7 +307,7 @@ int msg_readback_req_put(uint8_t *p, size_t cap, const struct msg_readback_req *
  * -EMSGSIZE when it does not fit (start with *len = 0). */
 int msg_state_append(uint8_t *p, size_t cap, size_t *len, const struct msg_state_item *it);
 
-/* TRI_BATCH: write the 10-byte header then append records with msg_tri_put. */
+/* TRI_BATCH: write the header then append records with msg_tri_put. */
 int msg_tri_batch_hdr_put(uint8_t *p, size_t cap, const struct msg_tri_batch *m);
 /* Record size for a format, or 0 if unknown. */
 size_t msg_tri_size(uint8_t format);
@@ -349,7 +334,8 @@ int msg_frame_result_get(const uint8_t *p, size_t len, struct msg_frame_result *
 int msg_readback_req_get(const uint8_t *p, size_t len, struct msg_readback_req *m);
 int msg_readback_data_get(const uint8_t *p, size_t len, struct msg_readback_data *m);
 
-/* TRI_BATCH: checks len == 10 + count * size(format) and format known; records points into p. */
+/* TRI_BATCH: checks len == MSG_TRI_BATCH_HDR + count * size(format) and format known; records
+ * points into p. */
 int msg_tri_batch_get(const uint8_t *p, size_t len, struct msg_tri_batch *m);
 /* Decode record i of a decoded batch (i < m->count). */
 void msg_tri_get(const struct msg_tri_batch *m, unsigned i, struct msg_tri *t);

@@ -9,6 +9,10 @@ HOST_TESTS += test_link_framing
 test_link_framing_SRC    := tests/link/test_framing.c tests/target/check.c $(LINK_SRC)
 test_link_framing_CFLAGS := $(HOST_SAN)
 
+# The payload offsets header and PROTOCOL.md's payload tables match firmware/link/msg_layout.def.
+SCRIPT_TESTS     += tests/link/msgs-check.sh
+SCRIPT_TEST_DEPS += $(HOSTBUILD)/msgmap
+
 HOST_TESTS += test_link_endpoint
 test_link_endpoint_SRC    := tests/link/test_endpoint.c tests/link/frame_sim.c $(APP_SRC) \
                              $(LINK_SRC) tests/target/check.c
