@@ -58,7 +58,7 @@ HOST_TESTS   :=
 SCRIPT_TESTS :=
 SCRIPT_TEST_DEPS :=
 DEPS_PKGS    := make gcc libc6-dev gcc-riscv64-unknown-elf picolibc-riscv64-unknown-elf \
-                qemu-system-misc openocd libcmocka-dev
+                qemu-system-misc openocd
 
 # The firmware image; defined before the fragments because their rules name it.
 FIRMWARE_ELF := $(BUILD)/firmware.elf

@@ -2,11 +2,11 @@
 # tests/run-tests.sh KIND:PATH...: runs every test program and sums their checks.
 #
 # KIND is host (run directly), target (tests/run-qemu) or script (bash). A program's checks are
-# read from its closing line "N passed, N failed" or from cmocka's summary; a program that
-# prints neither counts as one check, passed when its exit code is 0. A program whose exit code
-# is non-zero but reports no failure counts one failure more. Prints one line per program, the
-# output of failing programs, and closes with the total "N passed, N failed"; exits 1 on any
-# failure. TEST_FILTER=regex runs only matching paths.
+# read from its closing line "N passed, N failed" (tests/target/check.h prints it; scripts print
+# their own); a program that prints none counts as one check, passed when its exit code is 0. A
+# program whose exit code is non-zero but reports no failure counts one failure more. Prints one
+# line per program, the output of failing programs, and closes with the total "N passed, N
+# failed"; exits 1 on any failure. TEST_FILTER=regex runs only matching paths.
 set -u
 total_pass=0
 total_fail=0
@@ -30,9 +30,6 @@ for entry in "$@"; do
     if [ -n "$line" ]; then
         p=$(echo "$line" | sed -E 's/^([A-Za-z-]+: )?([0-9]+) passed, ([0-9]+) failed.*/\2/')
         f=$(echo "$line" | sed -E 's/^([A-Za-z-]+: )?([0-9]+) passed, ([0-9]+) failed.*/\3/')
-    elif grep -aq '^\[==========\]' "$log"; then
-        p=$(grep -aE '^\[  PASSED  \] [0-9]+ test' "$log" | awk '{s+=$4} END {print s+0}')
-        f=$(grep -aE '^\[  FAILED  \] [0-9]+ test' "$log" | awk '{s+=$4} END {print s+0}')
     else
         if [ $rc -eq 0 ]; then p=1; f=0; else p=0; f=1; fi
     fi

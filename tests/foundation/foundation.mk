@@ -7,9 +7,9 @@ uart_echo_SRC     := tests/foundation/uart_echo.c
 fault_report_SRC  := tests/foundation/fault_report.c
 
 HOST_TESTS += test_hal_host
-test_hal_host_SRC    := tests/foundation/test_hal_host.c hal/mmio.c hal/host/timer_host.c
+test_hal_host_SRC    := tests/foundation/test_hal_host.c tests/target/check.c hal/mmio.c \
+                        hal/host/timer_host.c
 test_hal_host_CFLAGS := -DHAL_MMIO_MODEL $(HOST_SAN)
-test_hal_host_LDLIBS := -lcmocka
 
 SCRIPT_TESTS += tests/foundation/check-nofloat.sh tests/foundation/test-scripts.sh
 SCRIPT_TEST_DEPS += $(BUILD)/tests/test_instret.elf $(BUILD)/tests/uart_echo.elf \

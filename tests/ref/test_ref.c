@@ -7,32 +7,21 @@
  * formulations agree exactly on the top-left rule (METHODS.md §0), so any disagreement is a bug
  * in one of them. Shading is checked against closed forms computed here, not by the library.
  */
-#include <setjmp.h>
-#include <stdarg.h>
-#include <stddef.h>
-#include <stdint.h>
-
-#include <cmocka.h>
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "host-tools/ref/ref.h"
+#include "tests/target/check.h"
+#include "tests/target/rng.h"
 
 /* ---- helpers ---- */
 
-static uint32_t rng_state;
-
-static uint32_t
-rng(void)
-{
-    /* xorshift32: fixed seed, so every run draws the same triangles. */
-    rng_state ^= rng_state << 13;
-    rng_state ^= rng_state >> 17;
-    rng_state ^= rng_state << 5;
-    return rng_state;
-}
+/* Random triangles and meshes: fixed seeds, so every run draws the same ones. */
+static struct rng rng;
 
 /* Brute-force coverage by the perturbation formulation (see the file comment). With Q12.4
  * coordinates |d| < 2^18, shifting by (2^-20, 2^-40) changes E by less than 1 and breaks
@@ -117,40 +106,51 @@ count_mask(const struct ref_image *img)
     return n;
 }
 
-/* Render one triangle and compare its coverage with the brute force on every pixel. */
-static void
-check_coverage_one(const struct ref_tri *t, int w, int h)
+/* Render one triangle and compare its coverage with the brute force on every pixel: 1 when the
+ * render succeeds, ref_tri_coverage equals the rendered count and every pixel of the render and
+ * of ref_covers agrees with the brute force; else 0, after printing the first disagreement. */
+static int
+coverage_agrees(const struct ref_tri *t, int w, int h)
 {
     struct ref_scene sc;
     struct ref_image img;
     int32_t x[3], y[3];
-    int i, j;
+    int i, j, ok = 1;
 
     scene_init(&sc, w, h, t, 1, NULL, 0);
-    assert_int_equal(ref_render(&sc, &img), 0);
-    assert_int_equal(ref_tri_coverage(t, w, h), count_mask(&img));
+    if (ref_render(&sc, &img) != 0) {
+        printf("  ref_render failed\n");
+        return 0;
+    }
+    if (ref_tri_coverage(t, w, h) != count_mask(&img)) {
+        printf("  ref_tri_coverage %zu, rendered %zu\n", ref_tri_coverage(t, w, h),
+               count_mask(&img));
+        ok = 0;
+    }
     tri_xy(t, x, y);
-    for (j = 0; j < h; j++) {
-        for (i = 0; i < w; i++) {
+    for (j = 0; j < h && ok; j++) {
+        for (i = 0; i < w && ok; i++) {
             int want = brute_covers(x, y, i, j);
 
             if (img.mask[(size_t)j * (size_t)w + (size_t)i] != want ||
                 ref_covers(x, y, i, j) != want) {
-                fail_msg("pixel (%d, %d): brute %d, render %d, ref_covers %d; tri (%d,%d) (%d,%d) "
-                         "(%d,%d)",
-                         i, j, want, img.mask[(size_t)j * (size_t)w + (size_t)i],
-                         ref_covers(x, y, i, j), x[0], y[0], x[1], y[1], x[2], y[2]);
+                printf("  pixel (%d, %d): brute %d, render %d, ref_covers %d; tri (%d,%d) (%d,%d) "
+                       "(%d,%d)\n",
+                       i, j, want, img.mask[(size_t)j * (size_t)w + (size_t)i],
+                       ref_covers(x, y, i, j), x[0], y[0], x[1], y[1], x[2], y[2]);
+                ok = 0;
             }
         }
     }
     ref_image_free(&img);
+    return ok;
 }
 
 /* ---- coverage ---- */
 
 /* METHODS.md H4: the diagonal through 8 pixel centres belongs to exactly one triangle. */
 static void
-test_coverage_h4_shared_diagonal(void **state)
+test_coverage_h4_shared_diagonal(void)
 {
     struct ref_tri t[2];
     struct ref_scene sc;
@@ -158,11 +158,13 @@ test_coverage_h4_shared_diagonal(void **state)
     int32_t x[3], y[3];
     int n0 = 0, n1 = 0, overlap = 0, i, j, k;
 
-    (void)state;
     tri_px(&t[0], 0, 0, 8, 8, 8, 0);
     tri_px(&t[1], 0, 0, 0, 8, 8, 8);
     scene_init(&sc, 16, 16, t, 2, NULL, 0);
-    assert_int_equal(ref_render(&sc, &img), 0);
+    if (!CHECK(ref_render(&sc, &img) == 0,
+               "coverage_h4_shared_diagonal: ref_render(&sc, &img) == 0")) {
+        return;
+    }
     for (k = 0; k < 16 * 16; k++) {
         n0 += img.tri_id[k] == 0;
         n1 += img.tri_id[k] == 1;
@@ -178,64 +180,64 @@ test_coverage_h4_shared_diagonal(void **state)
             overlap += hits > 1;
         }
     }
-    assert_int_equal(n0, 36);
-    assert_int_equal(n1, 28);
-    assert_int_equal(count_mask(&img), 64);
-    assert_int_equal(overlap, 0);
+    CHECK(n0 == 36, "coverage_h4_shared_diagonal: n0 == 36");
+    CHECK(n1 == 28, "coverage_h4_shared_diagonal: n1 == 28");
+    CHECK(count_mask(&img) == 64, "coverage_h4_shared_diagonal: count_mask(&img) == 64");
+    CHECK(overlap == 0, "coverage_h4_shared_diagonal: overlap == 0");
     ref_image_free(&img);
 }
 
 /* Random triangles, with half of the coordinates snapped to pixel centres or pixel corners so
  * that centres on edges and vertices occur often; both windings. */
 static void
-test_coverage_random_vs_brute_force(void **state)
+test_coverage_random_vs_brute_force(void)
 {
     struct ref_tri t;
-    int n;
+    int n, bad = 0;
 
-    (void)state;
-    rng_state = 0x12345678u;
+    rng_init(&rng, "coverage_random_vs_brute_force", 0x12345678u);
     for (n = 0; n < 400; n++) {
         int k;
 
         memset(&t, 0, sizeof(t));
         for (k = 0; k < 3; k++) {
-            int32_t x = (int32_t)(rng() % (40 * 16)) - 4 * 16;
-            int32_t y = (int32_t)(rng() % (36 * 16)) - 4 * 16;
+            int32_t x = (int32_t)rng_below(&rng, 40 * 16) - 4 * 16;
+            int32_t y = (int32_t)rng_below(&rng, 36 * 16) - 4 * 16;
 
-            if (rng() & 1) {
+            if (rng_next(&rng) & 1) {
                 x &= ~7; /* multiples of 1/2 px: centres and corners */
                 y &= ~7;
             }
             t.v[k].x = x;
             t.v[k].y = y;
         }
-        check_coverage_one(&t, 32, 28);
+        bad += !coverage_agrees(&t, 32, 28);
     }
+    CHECK(bad == 0, "400 random triangles: render, ref_tri_coverage and ref_covers agree with the "
+                    "brute force on every pixel (%d disagree)", bad);
 }
 
 /* A rectangle cut into a grid of jittered quads, each split into two triangles along a random
  * diagonal: every pixel centre inside is owned by exactly one triangle, none is lost. */
 static void
-test_coverage_mesh_no_holes_no_doubles(void **state)
+test_coverage_mesh_no_holes_no_doubles(void)
 {
     enum { GX = 6, GY = 5, CELL = 10 * 16 };
     int32_t vx[GY + 1][GX + 1], vy[GY + 1][GX + 1];
     struct ref_tri tris[GX * GY * 2];
     int32_t x[3], y[3];
     size_t nt = 0;
-    int i, j, k;
+    int i, j, k, bad = 0;
 
-    (void)state;
-    rng_state = 0xdeadbeefu;
+    rng_init(&rng, "coverage_mesh_no_holes_no_doubles", 0xdeadbeefu);
     for (j = 0; j <= GY; j++) {
         for (i = 0; i <= GX; i++) {
             int inner = i > 0 && i < GX && j > 0 && j < GY;
-            int32_t jx = inner ? (int32_t)(rng() % 97) - 48 : 0;
-            int32_t jy = inner ? (int32_t)(rng() % 97) - 48 : 0;
+            int32_t jx = inner ? (int32_t)rng_below(&rng, 97) - 48 : 0;
+            int32_t jy = inner ? (int32_t)rng_below(&rng, 97) - 48 : 0;
 
-            vx[j][i] = i * CELL + ((rng() & 3) == 0 ? (jx & ~7) : jx);
-            vy[j][i] = j * CELL + ((rng() & 3) == 0 ? (jy & ~7) : jy);
+            vx[j][i] = i * CELL + ((rng_next(&rng) & 3) == 0 ? (jx & ~7) : jx);
+            vy[j][i] = j * CELL + ((rng_next(&rng) & 3) == 0 ? (jy & ~7) : jy);
         }
     }
     for (j = 0; j < GY; j++) {
@@ -243,7 +245,7 @@ test_coverage_mesh_no_holes_no_doubles(void **state)
             int32_t qx[4] = {vx[j][i], vx[j][i + 1], vx[j + 1][i + 1], vx[j + 1][i]};
             int32_t qy[4] = {vy[j][i], vy[j][i + 1], vy[j + 1][i + 1], vy[j + 1][i]};
             static const int split[2][2][3] = {{{0, 1, 2}, {0, 2, 3}}, {{0, 1, 3}, {1, 2, 3}}};
-            int d = (int)(rng() & 1), h;
+            int d = (int)(rng_next(&rng) & 1), h;
 
             for (h = 0; h < 2; h++) {
                 memset(&tris[nt], 0, sizeof(tris[nt]));
@@ -266,37 +268,39 @@ test_coverage_mesh_no_holes_no_doubles(void **state)
                 tri_xy(&tris[k], x, y);
                 hits += ref_covers(x, y, i, j);
             }
-            if (hits != 1) {
-                fail_msg("pixel (%d, %d) covered %d times", i, j, hits);
+            if (hits != 1 && bad++ == 0) {
+                printf("  pixel (%d, %d) covered %d times\n", i, j, hits);
             }
         }
     }
+    CHECK(bad == 0, "mesh of %zu triangles: every pixel centre owned by exactly one (%d are not)",
+          nt, bad);
 }
 
 /* METHODS.md H1: collinear vertices cover nothing and are not an error. */
 static void
-test_coverage_h1_zero_area(void **state)
+test_coverage_h1_zero_area(void)
 {
     struct ref_tri t[2];
     struct ref_scene sc;
     struct ref_image img;
 
-    (void)state;
     tri_px(&t[0], 10, 10, 20, 20, 30, 30);
     tri_px(&t[1], 10.5, 10.5, 10.5, 10.5, 10.5, 10.5);
     scene_init(&sc, 40, 40, t, 2, NULL, 0);
-    assert_int_equal(ref_render(&sc, &img), 0);
-    assert_int_equal(count_mask(&img), 0);
+    if (!CHECK(ref_render(&sc, &img) == 0, "coverage_h1_zero_area: ref_render(&sc, &img) == 0")) {
+        return;
+    }
+    CHECK(count_mask(&img) == 0, "coverage_h1_zero_area: count_mask(&img) == 0");
     ref_image_free(&img);
 }
 
 /* METHODS.md H3: vertices at the Q12.4 limits (+-2047.9375 px) do not overflow. */
 static void
-test_coverage_h3_range_limits(void **state)
+test_coverage_h3_range_limits(void)
 {
     struct ref_tri t;
 
-    (void)state;
     memset(&t, 0, sizeof(t));
     t.v[0].x = -32767;
     t.v[0].y = -32767;
@@ -304,12 +308,14 @@ test_coverage_h3_range_limits(void **state)
     t.v[1].y = -32760;
     t.v[2].x = 40;
     t.v[2].y = 32767;
-    check_coverage_one(&t, 48, 40);
+    CHECK(coverage_agrees(&t, 48, 40),
+          "H3: a triangle at the Q12.4 limits agrees with the brute force");
     t.v[1].x = 32767;
     t.v[1].y = 32767;
     t.v[2].x = -32767;
     t.v[2].y = 32767;
-    check_coverage_one(&t, 48, 40);
+    CHECK(coverage_agrees(&t, 48, 40),
+          "H3: the second triangle at the limits agrees with the brute force");
 }
 
 static size_t
@@ -331,33 +337,34 @@ count_covered(const struct ref_tri *t, int w, int h)
 /* The pixel counts METHODS.md states for H2 (a sliver 2000 px long and 1/16 px thick: 111),
  * H5 (148) and H6 (149), and brute-force agreement on each. */
 static void
-test_coverage_h2_h5_h6_counts(void **state)
+test_coverage_h2_h5_h6_counts(void)
 {
     struct ref_tri t;
 
-    (void)state;
     tri_px(&t, 0, 0, 2000, 1, 1000, 0.5 + 1.0 / 16);
-    check_coverage_one(&t, 2048, 2);
-    assert_int_equal(count_covered(&t, 2048, 2), 111);
+    CHECK(coverage_agrees(&t, 2048, 2), "H2: the sliver agrees with the brute force");
+    CHECK(count_covered(&t, 2048, 2) == 111,
+          "coverage_h2_h5_h6_counts: count_covered(&t, 2048, 2) == 111");
     tri_px(&t, 0, 0, 16, 4, 6, 20);
-    check_coverage_one(&t, 24, 24);
-    assert_int_equal(count_covered(&t, 24, 24), 148);
+    CHECK(coverage_agrees(&t, 24, 24), "H5: agrees with the brute force");
+    CHECK(count_covered(&t, 24, 24) == 148,
+          "coverage_h2_h5_h6_counts: count_covered(&t, 24, 24) == 148");
     tri_px(&t, 0, 0, 15, 3, 7, 21);
-    check_coverage_one(&t, 24, 24);
-    assert_int_equal(count_covered(&t, 24, 24), 149);
+    CHECK(coverage_agrees(&t, 24, 24), "H6: agrees with the brute force");
+    CHECK(count_covered(&t, 24, 24) == 149,
+          "coverage_h2_h5_h6_counts: count_covered(&t, 24, 24) == 149");
 }
 
 /* ---- depth ---- */
 
 static void
-test_depth_nearer_wins_tie_keeps_first(void **state)
+test_depth_nearer_wins_tie_keeps_first(void)
 {
     struct ref_tri t[3];
     struct ref_scene sc;
     struct ref_image img;
-    size_t k;
+    size_t k, bad = 0;
 
-    (void)state;
     /* Three full-screen-ish triangles: far (z 1000), near (z 10), and a tie with near (z 10). */
     tri_px(&t[0], 0, 0, 40, 0, 0, 40);
     tri_px(&t[1], 0, 0, 40, 0, 0, 40);
@@ -368,10 +375,15 @@ test_depth_nearer_wins_tie_keeps_first(void **state)
         t[2].v[k].z = 10;
     }
     scene_init(&sc, 16, 16, t, 3, NULL, 0);
-    assert_int_equal(ref_render(&sc, &img), 0);
-    for (k = 0; k < 16 * 16; k++) {
-        assert_int_equal(img.tri_id[k], 1);
+    if (!CHECK(ref_render(&sc, &img) == 0,
+               "depth_nearer_wins_tie_keeps_first: ref_render(&sc, &img) == 0")) {
+        return;
     }
+    for (k = 0; k < 16 * 16; k++) {
+        bad += img.tri_id[k] != 1;
+    }
+    CHECK(bad == 0, "depth: the near triangle owns all 256 pixels, the tie keeps the first (%zu "
+                    "differ)", bad);
     ref_image_free(&img);
     /* Drawn in the other order the near one still wins: the test is on z, not on order. */
     for (k = 0; k < 3; k++) {
@@ -379,24 +391,29 @@ test_depth_nearer_wins_tie_keeps_first(void **state)
         t[1].v[k].z = 1000;
         t[2].v[k].z = REF_Z_MAX;
     }
-    assert_int_equal(ref_render(&sc, &img), 0);
-    for (k = 0; k < 16 * 16; k++) {
-        assert_int_equal(img.tri_id[k], 0);
+    if (!CHECK(ref_render(&sc, &img) == 0,
+               "depth_nearer_wins_tie_keeps_first: ref_render(&sc, &img) == 0")) {
+        return;
     }
+    bad = 0;
+    for (k = 0; k < 16 * 16; k++) {
+        bad += img.tri_id[k] != 0;
+    }
+    CHECK(bad == 0, "depth: drawn first, the near triangle still owns all 256 pixels (%zu differ)",
+          bad);
     ref_image_free(&img);
 }
 
 /* Depth interpolates linearly: z1 = 2000 - 2000 x / 64 (x in px) pierces the flat z0 = 1000
  * along x = 32 px; pixel centres are never on that line. */
 static void
-test_depth_interpolated(void **state)
+test_depth_interpolated(void)
 {
     struct ref_tri t[2];
     struct ref_scene sc;
     struct ref_image img;
-    int i, j, k, n1 = 0;
+    int i, j, k, n1 = 0, bad = 0;
 
-    (void)state;
     tri_px(&t[0], 0, 0, 64, 0, 0, 64);
     tri_px(&t[1], 0, 0, 64, 0, 0, 64);
     for (k = 0; k < 3; k++) {
@@ -406,7 +423,9 @@ test_depth_interpolated(void **state)
     t[1].v[1].z = 0;
     t[1].v[2].z = 2000;
     scene_init(&sc, 64, 64, t, 2, NULL, 0);
-    assert_int_equal(ref_render(&sc, &img), 0);
+    if (!CHECK(ref_render(&sc, &img) == 0, "depth_interpolated: ref_render(&sc, &img) == 0")) {
+        return;
+    }
     for (j = 0; j < 64; j++) {
         for (i = 0; i < 64; i++) {
             double z1 = 2000.0 - 2000.0 * (i + 0.5) / 64.0;
@@ -414,11 +433,13 @@ test_depth_interpolated(void **state)
             if (!img.mask[j * 64 + i]) {
                 continue;
             }
-            assert_int_equal(img.tri_id[j * 64 + i], z1 < 1000.0 ? 1 : 0);
+            bad += img.tri_id[j * 64 + i] != (z1 < 1000.0 ? 1 : 0);
             n1 += z1 < 1000.0;
         }
     }
-    assert_true(n1 > 100);
+    CHECK(bad == 0, "depth_interpolated: each covered pixel owned by the nearer plane (%d are not)",
+          bad);
+    CHECK(n1 > 100, "depth_interpolated: n1 > 100");
     ref_image_free(&img);
 }
 
@@ -427,7 +448,7 @@ test_depth_interpolated(void **state)
 /* A flat lit triangle with a constant normal (0, 0.6, -0.8), L = V: N.L = N.H = 0.8, n = 2:
  * out = C (0.1 + 0.5 * 0.8) + 255 * 0.25 * 0.64 = C / 2 + 40.8 = 140.8, 90.8, 65.8. */
 static void
-test_shade_flat_closed_form(void **state)
+test_shade_flat_closed_form(void)
 {
     struct ref_tri t;
     struct ref_scene sc;
@@ -435,9 +456,8 @@ test_shade_flat_closed_form(void **state)
     const double want[3] = {140.8, 90.8, 65.8};
     const uint8_t want8[3] = {141, 91, 66};
     size_t p;
-    int k, c, n = 0;
+    int k, c, n = 0, bad_bg = 0, bad_exact = 0, bad8 = 0;
 
-    (void)state;
     tri_px(&t, 1, 1, 30, 3, 5, 28);
     t.lit = 1;
     for (k = 0; k < 3; k++) {
@@ -446,38 +466,47 @@ test_shade_flat_closed_form(void **state)
         t.v[k].n[2] = (int16_t)(-8000 * (k + 1));
     }
     scene_init(&sc, 32, 32, &t, 1, &mat_default, 1);
-    assert_int_equal(ref_render(&sc, &img), 0);
+    if (!CHECK(ref_render(&sc, &img) == 0, "shade_flat_closed_form: ref_render(&sc, &img) == 0")) {
+        return;
+    }
     for (p = 0; p < 32 * 32; p++) {
         if (!img.mask[p]) {
             for (c = 0; c < 3; c++) {
-                assert_int_equal(img.rgb[p * 3 + c], 0); /* background */
+                bad_bg += img.rgb[p * 3 + c] != 0;
             }
             continue;
         }
         n++;
         for (c = 0; c < 3; c++) {
-            assert_true(fabs(img.exact[p * 3 + c] - want[c]) < 1e-9);
-            assert_int_equal(img.rgb[p * 3 + c], want8[c]);
+            bad_exact += !(fabs(img.exact[p * 3 + c] - want[c]) < 1e-9);
+            bad8 += img.rgb[p * 3 + c] != want8[c];
         }
     }
-    assert_true(n > 300);
+    CHECK(bad_bg == 0,
+          "shade_flat: uncovered pixels are background 0 (%d samples are not)", bad_bg);
+    CHECK(bad_exact == 0,
+          "shade_flat: every covered sample within 1e-9 of 140.8, 90.8, 65.8 (%d are "
+                          "not)", bad_exact);
+    CHECK(bad8 == 0, "shade_flat: every covered sample rounds to 141, 91, 66 (%d do not)", bad8);
+    CHECK(n > 300, "shade_flat_closed_form: n > 300");
     ref_image_free(&img);
 }
 
 /* Facing the viewer with L = V: out = C (ka + kd) + 255 ks, clamped at 255. */
 static void
-test_shade_normal_clamps(void **state)
+test_shade_normal_clamps(void)
 {
     const struct ref_material m = {0.5, 0.5, 0.5, 10.0, {255, 0, 10}};
     const double l[3] = {0, 0, -3}, n[3] = {0, 0, -1};
     double out[3];
 
-    (void)state;
-    assert_int_equal(ref_shade_normal(l, &m, n, out), 0);
-    assert_true(out[0] == 255.0);
-    assert_true(fabs(out[1] - 127.5) < 1e-12);
-    assert_true(fabs(out[2] - 137.5) < 1e-12);
-    assert_int_equal(ref_round8(out[1]), 128); /* round half up */
+    CHECK(ref_shade_normal(l, &m, n, out) == 0,
+          "shade_normal_clamps: ref_shade_normal(l, &m, n, out) == 0");
+    CHECK(out[0] == 255.0, "shade_normal_clamps: out[0] == 255.0");
+    CHECK(fabs(out[1] - 127.5) < 1e-12, "shade_normal_clamps: fabs(out[1] - 127.5) < 1e-12");
+    CHECK(fabs(out[2] - 137.5) < 1e-12, "shade_normal_clamps: fabs(out[2] - 137.5) < 1e-12");
+    /* round half up */
+    CHECK(ref_round8(out[1]) == 128, "shade_normal_clamps: ref_round8(out[1]) == 128");
 }
 
 /* Renormalization: normals (3000, 0, -16000) at A = (0,0) and C = (0,64), (-3000, 0, -16000) at
@@ -485,16 +514,15 @@ test_shade_normal_clamps(void **state)
  * N.L = N.H = 16000 / sqrt(((1 - 2x/64) 3000)^2 + 16000^2). With n = 1000 the peak at x = 32 is
  * 255 ks; checked at every covered pixel against this closed form. */
 static void
-test_shade_renormalized_closed_form(void **state)
+test_shade_renormalized_closed_form(void)
 {
     const struct ref_material m = {0.0, 0.4, 0.5, 1000.0, {100, 200, 250}};
     struct ref_tri t;
     struct ref_scene sc;
     struct ref_image img;
-    int i, j, c, n = 0;
+    int i, j, c, n = 0, bad = 0;
     double peak = 0.0;
 
-    (void)state;
     tri_px(&t, 0, 0, 64, 0, 0, 64);
     t.lit = 1;
     t.v[0].n[0] = 3000;
@@ -504,7 +532,10 @@ test_shade_renormalized_closed_form(void **state)
         t.v[i].n[2] = -16000;
     }
     scene_init(&sc, 64, 64, &t, 1, &m, 1);
-    assert_int_equal(ref_render(&sc, &img), 0);
+    if (!CHECK(ref_render(&sc, &img) == 0,
+               "shade_renormalized_closed_form: ref_render(&sc, &img) == 0")) {
+        return;
+    }
     for (j = 0; j < 64; j++) {
         for (i = 0; i < 64; i++) {
             size_t p = (size_t)j * 64 + (size_t)i;
@@ -519,31 +550,32 @@ test_shade_renormalized_closed_form(void **state)
                 double want = m.rgb[c] * m.kd * cosv + 255.0 * m.ks * pow(cosv, m.n);
 
                 want = want > 255.0 ? 255.0 : want;
-                if (fabs(img.exact[p * 3 + c] - want) > 1e-9) {
-                    fail_msg("pixel (%d, %d) channel %d: %.12f, want %.12f", i, j, c,
-                             img.exact[p * 3 + c], want);
+                if (fabs(img.exact[p * 3 + c] - want) > 1e-9 && bad++ == 0) {
+                    printf("  pixel (%d, %d) channel %d: %.12f, want %.12f\n", i, j, c,
+                           img.exact[p * 3 + c], want);
                 }
                 peak = img.exact[p * 3 + c] > peak ? img.exact[p * 3 + c] : peak;
             }
         }
     }
-    assert_true(n > 2000);
+    CHECK(bad == 0, "shade_renormalized: every covered sample within 1e-9 of the closed form (%d "
+                    "are not)", bad);
+    CHECK(n > 2000, "shade_renormalized_closed_form: n > 2000");
     /* Near x = 32 the highlight adds about 255 * 0.5 to the blue channel's 100 levels. */
-    assert_true(peak > 200.0);
+    CHECK(peak > 200.0, "shade_renormalized_closed_form: peak > 200.0");
     ref_image_free(&img);
 }
 
 /* Antiparallel vertex normals (METHODS.md H10): where they cancel, ambient only, never NaN. */
 static void
-test_shade_antiparallel_no_nan(void **state)
+test_shade_antiparallel_no_nan(void)
 {
     const struct ref_material m = {0.2, 0.5, 0.5, 10.0, {100, 100, 100}};
     struct ref_tri t;
     struct ref_scene sc;
     struct ref_image img;
-    size_t p;
+    size_t p, nan = 0, out = 0;
 
-    (void)state;
     /* A = (0, 0) and C = (0, 32) have n = +z, B = (32, 0) has -z: they cancel at x = 16 px. */
     tri_px(&t, 0, 0, 32, 0, 0, 32);
     t.lit = 1;
@@ -551,32 +583,38 @@ test_shade_antiparallel_no_nan(void **state)
     t.v[1].n[2] = -16384;
     t.v[2].n[2] = 16384;
     scene_init(&sc, 32, 32, &t, 1, &m, 1);
-    assert_int_equal(ref_render(&sc, &img), 0);
-    for (p = 0; p < 32 * 32 * 3; p++) {
-        assert_true(isfinite(img.exact[p]));
-        assert_true(img.exact[p] >= 0.0 && img.exact[p] <= 255.0);
+    if (!CHECK(ref_render(&sc, &img) == 0,
+               "shade_antiparallel_no_nan: ref_render(&sc, &img) == 0")) {
+        return;
     }
+    for (p = 0; p < 32 * 32 * 3; p++) {
+        nan += !isfinite(img.exact[p]);
+        out += !(img.exact[p] >= 0.0 && img.exact[p] <= 255.0);
+    }
+    CHECK(nan == 0, "H10: every sample finite where the normals cancel (%zu are not)", nan);
+    CHECK(out == 0, "H10: every sample in [0, 255] (%zu are not)", out);
     ref_image_free(&img);
 }
 
 /* `tri` records: colour = w0 C0 + w1 C1 + w2 C2. With A = (0, 0), B = (64, 0), C = (0, 64) the
  * weights are 1 - x/64 - y/64, x/64, y/64, so the closed form is evaluated here directly. */
 static void
-test_vertex_colours_gouraud(void **state)
+test_vertex_colours_gouraud(void)
 {
     static const uint8_t col[3][3] = {{255, 0, 10}, {0, 255, 20}, {0, 0, 250}};
     struct ref_tri t;
     struct ref_scene sc;
     struct ref_image img;
-    int i, j, c, k;
+    int i, j, c, k, bad_exact = 0, bad8 = 0;
 
-    (void)state;
     tri_px(&t, 0, 0, 64, 0, 0, 64);
     for (k = 0; k < 3; k++) {
         memcpy(t.v[k].rgb, col[k], 3);
     }
     scene_init(&sc, 64, 64, &t, 1, NULL, 0);
-    assert_int_equal(ref_render(&sc, &img), 0);
+    if (!CHECK(ref_render(&sc, &img) == 0, "vertex_colours_gouraud: ref_render(&sc, &img) == 0")) {
+        return;
+    }
     for (j = 0; j < 64; j++) {
         for (i = 0; i < 64; i++) {
             size_t p = (size_t)j * 64 + (size_t)i;
@@ -588,87 +626,88 @@ test_vertex_colours_gouraud(void **state)
             for (c = 0; c < 3; c++) {
                 double want = wa * col[0][c] + wb * col[1][c] + wc * col[2][c];
 
-                assert_true(fabs(img.exact[p * 3 + c] - want) < 1e-9);
-                assert_int_equal(img.rgb[p * 3 + c], (int)floor(want + 0.5));
+                bad_exact += !(fabs(img.exact[p * 3 + c] - want) < 1e-9);
+                bad8 += img.rgb[p * 3 + c] != (int)floor(want + 0.5);
             }
         }
     }
+    CHECK(bad_exact == 0, "vertex colours: every covered sample within 1e-9 of the barycentric "
+                          "blend (%d are not)", bad_exact);
+    CHECK(bad8 == 0, "vertex colours: every covered sample rounds half up (%d do not)", bad8);
     ref_image_free(&img);
 }
 
 /* ---- bad input ---- */
 
 static void
-test_bad_input_rejected(void **state)
+test_bad_input_rejected(void)
 {
     struct ref_tri t;
     struct ref_scene sc;
     struct ref_image img;
     struct ref_material bad = mat_default;
 
-    (void)state;
     tri_px(&t, 0, 0, 8, 0, 0, 8);
     t.lit = 1;
     t.v[0].n[2] = t.v[1].n[2] = t.v[2].n[2] = -16384;
     scene_init(&sc, 16, 16, &t, 1, &mat_default, 1);
-    assert_int_equal(ref_render(&sc, &img), 0);
+    if (!CHECK(ref_render(&sc, &img) == 0, "bad_input_rejected: ref_render(&sc, &img) == 0")) {
+        return;
+    }
     ref_image_free(&img);
 
     t.material = 1; /* only one material */
-    assert_int_equal(ref_render(&sc, &img), -EINVAL);
-    assert_null(img.rgb);
+    CHECK(ref_render(&sc, &img) == -EINVAL, "bad_input_rejected: ref_render(&sc, &img) == -EINVAL");
+    CHECK(img.rgb == NULL, "bad_input_rejected: img.rgb == NULL");
     t.material = 0;
 
     t.v[1].z = REF_Z_MAX + 1;
-    assert_int_equal(ref_render(&sc, &img), -EINVAL);
+    CHECK(ref_render(&sc, &img) == -EINVAL, "bad_input_rejected: ref_render(&sc, &img) == -EINVAL");
     t.v[1].z = 0;
 
     t.v[2].n[2] = 0; /* zero vertex normal */
-    assert_int_equal(ref_render(&sc, &img), -EINVAL);
+    CHECK(ref_render(&sc, &img) == -EINVAL, "bad_input_rejected: ref_render(&sc, &img) == -EINVAL");
     t.v[2].n[2] = -16384;
 
     sc.light[2] = 1.0; /* L = -V: no half vector */
-    assert_int_equal(ref_render(&sc, &img), -EINVAL);
+    CHECK(ref_render(&sc, &img) == -EINVAL, "bad_input_rejected: ref_render(&sc, &img) == -EINVAL");
     sc.light[2] = NAN;
-    assert_int_equal(ref_render(&sc, &img), -EINVAL);
+    CHECK(ref_render(&sc, &img) == -EINVAL, "bad_input_rejected: ref_render(&sc, &img) == -EINVAL");
     sc.light[2] = -1.0;
 
     sc.width = 0;
-    assert_int_equal(ref_render(&sc, &img), -EINVAL);
+    CHECK(ref_render(&sc, &img) == -EINVAL, "bad_input_rejected: ref_render(&sc, &img) == -EINVAL");
     sc.width = REF_MAX_DIM + 1;
-    assert_int_equal(ref_render(&sc, &img), -EINVAL);
+    CHECK(ref_render(&sc, &img) == -EINVAL, "bad_input_rejected: ref_render(&sc, &img) == -EINVAL");
     sc.width = 16;
 
     bad.n = 1001.0;
     sc.materials = &bad;
-    assert_int_equal(ref_render(&sc, &img), -EINVAL);
+    CHECK(ref_render(&sc, &img) == -EINVAL, "bad_input_rejected: ref_render(&sc, &img) == -EINVAL");
     bad.n = 0.5;
-    assert_int_equal(ref_render(&sc, &img), -EINVAL);
+    CHECK(ref_render(&sc, &img) == -EINVAL, "bad_input_rejected: ref_render(&sc, &img) == -EINVAL");
     bad.n = 10.0;
     bad.ks = -0.1;
-    assert_int_equal(ref_render(&sc, &img), -EINVAL);
-    assert_null(img.rgb);
+    CHECK(ref_render(&sc, &img) == -EINVAL, "bad_input_rejected: ref_render(&sc, &img) == -EINVAL");
+    CHECK(img.rgb == NULL, "bad_input_rejected: img.rgb == NULL");
 }
 
 int
 main(void)
 {
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_coverage_h4_shared_diagonal),
-        cmocka_unit_test(test_coverage_random_vs_brute_force),
-        cmocka_unit_test(test_coverage_mesh_no_holes_no_doubles),
-        cmocka_unit_test(test_coverage_h1_zero_area),
-        cmocka_unit_test(test_coverage_h3_range_limits),
-        cmocka_unit_test(test_coverage_h2_h5_h6_counts),
-        cmocka_unit_test(test_depth_nearer_wins_tie_keeps_first),
-        cmocka_unit_test(test_depth_interpolated),
-        cmocka_unit_test(test_shade_flat_closed_form),
-        cmocka_unit_test(test_shade_normal_clamps),
-        cmocka_unit_test(test_shade_renormalized_closed_form),
-        cmocka_unit_test(test_shade_antiparallel_no_nan),
-        cmocka_unit_test(test_vertex_colours_gouraud),
-        cmocka_unit_test(test_bad_input_rejected),
-    };
-
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    test_coverage_h4_shared_diagonal();
+    test_coverage_random_vs_brute_force();
+    test_coverage_mesh_no_holes_no_doubles();
+    test_coverage_h1_zero_area();
+    test_coverage_h3_range_limits();
+    test_coverage_h2_h5_h6_counts();
+    test_depth_nearer_wins_tie_keeps_first();
+    test_depth_interpolated();
+    test_shade_flat_closed_form();
+    test_shade_normal_clamps();
+    test_shade_renormalized_closed_form();
+    test_shade_antiparallel_no_nan();
+    test_vertex_colours_gouraud();
+    test_bad_input_rejected();
+    return check_done();
 }

@@ -8,7 +8,7 @@
 
 static int passed, failed;
 
-void
+int
 check_report(int ok, const char *file, int line, const char *fmt, ...)
 {
     va_list ap;
@@ -27,6 +27,7 @@ check_report(int ok, const char *file, int line, const char *fmt, ...)
     } else {
         printf(" (%s:%d)\n", file, line);
     }
+    return ok;
 }
 
 int
