@@ -62,4 +62,5 @@ SCRIPT_TESTS += tests/jtag/run.sh
 SCRIPT_TEST_DEPS += $(HOSTBUILD)/jtag_model $(BUILD)/tests/jtag_boot.elf
 
 HOST_TESTS += test_jtag_model
-test_jtag_model_SRC := tests/jtag/test_jtag_model.c tests/jtag/tap.c tests/jtag/dm.c
+test_jtag_model_SRC := tests/jtag/test_jtag_model.c tests/jtag/tap.c tests/jtag/dm.c \
+                       tests/target/check.c

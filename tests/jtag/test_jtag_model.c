@@ -9,21 +9,7 @@
 
 #include "tests/jtag/dm.h"
 #include "tests/jtag/tap.h"
-
-static int passed, failed;
-
-#define CHECK(cond, ...)                                                                        \
-    do {                                                                                        \
-        if (cond) {                                                                             \
-            passed++;                                                                           \
-            printf("ok %d - ", passed + failed);                                                \
-        } else {                                                                                \
-            failed++;                                                                           \
-            printf("FAIL %d - (line %d) ", passed + failed, __LINE__);                          \
-        }                                                                                       \
-        printf(__VA_ARGS__);                                                                    \
-        printf("\n");                                                                           \
-    } while (0)
+#include "tests/target/check.h"
 
 #define RAM  0x40000000u
 #define MISA 0x40001100u
@@ -228,6 +214,5 @@ main(void)
 {
     test_dm();
     test_taps();
-    printf("%d passed, %d failed\n", passed, failed);
-    return failed != 0;
+    return check_done();
 }
