@@ -44,6 +44,7 @@
 #include "firmware/link/link.h"
 #include "tests/link/sim_tri.h"
 #include "tests/target/check.h"
+#include "tests/target/rng.h"
 
 #ifndef LINK_WEAK_CHECK
 #define LINK_WEAK_CHECK 0
@@ -78,53 +79,10 @@ struct sim_res {
     uint64_t bad_emit;           /* an endpoint emitted a frame that does not decode */
 };
 
-/* ---- random numbers (tests may use double) ---- */
+/* ---- random numbers: one stream of tests/target/rng.h, seeded per run from cfg->seed (the
+ * regressions below replay recorded seeds of this exact generator) ---- */
 
-static uint64_t rs[4];
-
-static uint64_t
-rotl(uint64_t x, int k)
-{
-    return (x << k) | (x >> (64 - k));
-}
-
-static uint64_t
-rnd64(void)
-{
-    uint64_t r = rotl(rs[1] * 5, 7) * 9, t = rs[1] << 17;
-
-    rs[2] ^= rs[0];
-    rs[3] ^= rs[1];
-    rs[1] ^= rs[2];
-    rs[0] ^= rs[3];
-    rs[2] ^= t;
-    rs[3] = rotl(rs[3], 45);
-    return r;
-}
-
-static void
-rnd_seed(uint64_t s)
-{
-    for (int i = 0; i < 4; i++) {
-        s += 0x9E3779B97F4A7C15ull;
-        uint64_t z = s;
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        rs[i] = z ^ (z >> 31);
-    }
-}
-
-static double
-rnd_unit(void)
-{
-    return (double)(rnd64() >> 11) * (1.0 / 9007199254740992.0);
-}
-
-static uint32_t
-rnd_range(uint32_t a, uint32_t b)
-{
-    return a + (uint32_t)(rnd64() % (uint64_t)(b - a + 1u));
-}
+static struct rng rng;
 
 /* Number of trials before the next event of probability p (geometric), or "never". */
 static double
@@ -133,7 +91,7 @@ geom(double p)
     if (p <= 0) {
         return 1e300;
     }
-    return floor(log(1.0 - rnd_unit()) / log(1.0 - p));
+    return floor(log(1.0 - rng_unit(&rng)) / log(1.0 - p));
 }
 
 /* ---- the line ---- */
@@ -307,16 +265,16 @@ line_put(struct dir *d, uint64_t now, const uint8_t *w, size_t n)
         }
         if (--d->ins_gap < 0) {
             d->ins_gap = geom(cfg->p_insert);
-            c->b[c->n] = (uint8_t)rnd64();
+            c->b[c->n] = (uint8_t)rng_next(&rng);
             c->bad[c->n++] = 0;
         }
         if (--d->burst_gap < 0) {
             d->burst_gap = geom(cfg->p_burst);
-            d->burst_left = rnd_range(1, 16);
+            d->burst_left = (uint32_t)rng_range(&rng, 1, 16);
         }
         if (d->burst_left > 0) {
             d->burst_left--;
-            b = (uint8_t)rnd64();
+            b = (uint8_t)rng_next(&rng);
         }
         d->bit_gap -= 10;
         while (d->bit_gap < 0) {
@@ -324,7 +282,7 @@ line_put(struct dir *d, uint64_t now, const uint8_t *w, size_t n)
 
             if (pos <= 0 || pos >= 9) {
                 bad = 1;
-                b = (uint8_t)rnd64();
+                b = (uint8_t)rng_next(&rng);
             } else {
                 b ^= (uint8_t)(1u << (pos - 1));
             }
@@ -343,18 +301,18 @@ static void
 emit(struct dir *d, uint64_t now, const uint8_t *w, size_t n)
 {
     log_sent(d, w, n);
-    if (rnd_unit() < cfg->p_reorder && !d->have_held) {
+    if (rng_unit(&rng) < cfg->p_reorder && !d->have_held) {
         memcpy(d->held, w, n);
         d->held_n = n;
         d->have_held = 1;
         return;
     }
-    if (rnd_unit() < cfg->p_trunc && n > 2) {
-        line_put(d, now, w, rnd_range(1, (uint32_t)n - 1));
+    if (rng_unit(&rng) < cfg->p_trunc && n > 2) {
+        line_put(d, now, w, (uint32_t)rng_range(&rng, 1, (uint32_t)n - 1));
     } else {
         line_put(d, now, w, n);
     }
-    if (rnd_unit() < cfg->p_dup) {
+    if (rng_unit(&rng) < cfg->p_dup) {
         line_put(d, now, w, n);
     }
     if (d->have_held) {
@@ -401,7 +359,7 @@ dev_boot(uint64_t now)
     struct app_config ac;
 
     memset(&ac, 0, sizeof(ac));
-    ac.boot_id = (uint32_t)rnd64();
+    ac.boot_id = (uint32_t)rng_next(&rng);
     ac.byte_time_ns = (uint32_t)byte_ns;
     ac.rx_slots = cfg->window;
     ac.board = 0x51;
@@ -495,7 +453,7 @@ host_boot(uint64_t now)
     lc.role = LINK_ROLE_HOST;
     lc.rx_slots = 16;
     lc.byte_time_ns = (uint32_t)byte_ns;
-    lc.nonce_seed = (uint16_t)rnd64();
+    lc.nonce_seed = (uint16_t)rng_next(&rng);
     lc.on_frame = hook_host;
     link_init(&host.link, &lc, (uint32_t)(now / 1000));
     host.phase = H_CONNECT;
@@ -698,7 +656,7 @@ run(const struct sim_cfg *c, struct sim_res *r)
     cfg = c;
     res = r;
     memset(r, 0, sizeof(*r));
-    rnd_seed(c->seed);
+    rng_seed(&rng, c->seed);
     byte_ns = 10000000000ull / c->baud;
     memset(&to_dev, 0, sizeof(to_dev));
     memset(&to_host, 0, sizeof(to_host));
@@ -714,9 +672,9 @@ run(const struct sim_cfg *c, struct sim_res *r)
     host_boot(0);
     host.frame_id = 1;
     host.frame_started = 0;
-    next_stall = c->stall_a ? rnd_range(c->stall_a, c->stall_b) : UINT64_MAX;
-    next_rdev = c->rdev_a ? rnd_range(c->rdev_a, c->rdev_b) : UINT64_MAX;
-    next_rhost = c->rhost_a ? rnd_range(c->rhost_a, c->rhost_b) : UINT64_MAX;
+    next_stall = c->stall_a ? (uint32_t)rng_range(&rng, c->stall_a, c->stall_b) : UINT64_MAX;
+    next_rdev = c->rdev_a ? (uint32_t)rng_range(&rng, c->rdev_a, c->rdev_b) : UINT64_MAX;
+    next_rhost = c->rhost_a ? (uint32_t)rng_range(&rng, c->rhost_a, c->rhost_b) : UINT64_MAX;
 
     if (getenv("SIM_TRACE") != NULL) {
         double a, b;
@@ -754,8 +712,8 @@ run(const struct sim_cfg *c, struct sim_res *r)
             emitted++;
             if (emitted >= next_stall) {
                 r->stalls++;
-                stall_until = now + (uint64_t)rnd_range(1, 100) * 1000000ull;
-                next_stall = emitted + rnd_range(c->stall_a, c->stall_b);
+                stall_until = now + (uint64_t)(uint32_t)rng_range(&rng, 1, 100) * 1000000ull;
+                next_stall = emitted + (uint32_t)rng_range(&rng, c->stall_a, c->stall_b);
             }
             if (emitted >= next_rdev) {
                 r->resets_dev++;
@@ -763,15 +721,17 @@ run(const struct sim_cfg *c, struct sim_res *r)
                 dev_boot(now);
                 stall_until = 0;
                 /* a tenth of the resets hit the next handshake or the first frames */
-                next_rdev = emitted + (rnd_unit() < 0.1 ? rnd_range(1, 3)
-                                                        : rnd_range(c->rdev_a, c->rdev_b));
+                next_rdev = emitted + (uint32_t)(rng_unit(&rng) < 0.1
+                                                     ? rng_range(&rng, 1, 3)
+                                                     : rng_range(&rng, c->rdev_a, c->rdev_b));
             }
             if (emitted >= next_rhost) {
                 r->resets_host++;
                 reset_at = reset_at ? reset_at : now;
                 host_boot(now);
-                next_rhost = emitted + (rnd_unit() < 0.1 ? rnd_range(1, 3)
-                                                         : rnd_range(c->rhost_a, c->rhost_b));
+                next_rhost = emitted + (uint32_t)(rng_unit(&rng) < 0.1
+                                                     ? rng_range(&rng, 1, 3)
+                                                     : rng_range(&rng, c->rhost_a, c->rhost_b));
                 break;
             }
         }
@@ -1079,13 +1039,13 @@ crc_selfcheck(void)
     uint8_t b[LINK_MAX_WIRE];
     unsigned bad = 0;
 
-    rnd_seed(0xC5C);
+    rng_seed(&rng, 0xC5C);
     for (unsigned i = 0; i < 4000; i++) {
         size_t n = i % sizeof(b);
-        uint32_t s0 = (uint32_t)rnd64();
+        uint32_t s0 = (uint32_t)rng_next(&rng);
 
         for (size_t k = 0; k < n; k++) {
-            b[k] = (uint8_t)rnd64();
+            b[k] = (uint8_t)rng_next(&rng);
         }
         bad += crc32c_update(s0, b, n) != crc32c_update_bitwise(s0, b, n);
     }

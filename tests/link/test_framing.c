@@ -15,17 +15,10 @@
 #include "firmware/link/msg.h"
 #include "firmware/link/wire.h"
 #include "tests/target/check.h"
+#include "tests/target/rng.h"
 
-static uint64_t rng = 0x243F6A8885A308D3ull;
-
-static uint32_t
-rnd(void)
-{
-    rng ^= rng << 13;
-    rng ^= rng >> 7;
-    rng ^= rng << 17;
-    return (uint32_t)(rng >> 11);
-}
+/* The random buffers and packets (seeded in main). */
+static struct rng rng;
 
 /* ---- CRC-32C ---- */
 
@@ -51,10 +44,10 @@ test_crc(void)
     }
     CHECK((st ^ CRC32C_XOROUT) == CRC32C_CHECK, "byte-at-a-time check value");
     for (int k = 0; k < 1000000; k++) {
-        size_t n = rnd() % 48;
+        size_t n = rng_u32(&rng) % 48;
 
         for (size_t i = 0; i < n; i++) {
-            buf[i] = (uint8_t)rnd();
+            buf[i] = (uint8_t)rng_u32(&rng);
         }
         if (crc32c_update(CRC32C_INIT, buf, n) != crc32c_update_bitwise(CRC32C_INIT, buf, n)) {
             agree = 0;
@@ -141,7 +134,9 @@ test_cobs_vectors(void)
             int m, d;
 
             for (size_t i = 0; i < n; i++) {
-                in[i] = pattern == 0 ? 0 : pattern == 1 ? (uint8_t)(i % 255 + 1) : (uint8_t)rnd();
+                in[i] = pattern == 0   ? 0
+                        : pattern == 1 ? (uint8_t)(i % 255 + 1)
+                                       : (uint8_t)rng_u32(&rng);
             }
             m = cobs_encode(in, n, out, sizeof(out));
             d = m > 0 ? cobs_decode(out, (size_t)m, dec, sizeof(dec)) : -1;
@@ -160,12 +155,12 @@ test_cobs_properties(void)
     int bad = 0;
 
     for (int k = 0; k < 100000; k++) {
-        size_t n = rnd() % 520;
+        size_t n = rng_u32(&rng) % 520;
         int m, d;
-        unsigned density = rnd() % 4; /* vary the share of zeros */
+        unsigned density = rng_u32(&rng) % 4; /* vary the share of zeros */
 
         for (size_t i = 0; i < n; i++) {
-            in[i] = (rnd() % 4 < density) ? 0 : (uint8_t)rnd();
+            in[i] = (rng_u32(&rng) % 4 < density) ? 0 : (uint8_t)rng_u32(&rng);
         }
         m = cobs_encode(in, n, out, sizeof(out));
         size_t bound = n + (n == 0 ? 1 : (n + 253) / 254);
@@ -595,6 +590,7 @@ test_short_buffers(void)
 int
 main(void)
 {
+    rng_init(&rng, "test_link_framing", 0x243F6A8885A308D3ull);
     test_crc();
     test_cobs_vectors();
     test_cobs_properties();

@@ -5,13 +5,14 @@ SHADE_TEST_KERNEL_SRC := $(filter-out firmware/shade/tri.c firmware/shade/highli
                            firmware/shade/duff_tri.c,$(SHADE_SRC))
 
 HOST_TESTS += test_shade_fixed test_shade_brdf test_shade_span test_shade_tri
-test_shade_fixed_SRC    := tests/shade/test_fixed.c firmware/fixed/fxmath.c firmware/fixed/tables.c
+test_shade_fixed_SRC    := tests/shade/test_fixed.c tests/target/check.c firmware/fixed/fxmath.c \
+                           firmware/fixed/tables.c
 test_shade_fixed_CFLAGS := $(HOST_SAN)
 test_shade_fixed_LDLIBS := -lm
-test_shade_brdf_SRC     := tests/shade/test_brdf.c $(SHADE_TEST_KERNEL_SRC)
+test_shade_brdf_SRC     := tests/shade/test_brdf.c tests/target/check.c $(SHADE_TEST_KERNEL_SRC)
 test_shade_brdf_CFLAGS  := $(HOST_SAN)
 test_shade_brdf_LDLIBS  := -lm
-test_shade_span_SRC     := tests/shade/test_span.c $(SHADE_TEST_KERNEL_SRC)
+test_shade_span_SRC     := tests/shade/test_span.c tests/target/check.c $(SHADE_TEST_KERNEL_SRC)
 test_shade_span_CFLAGS  := $(HOST_SAN)
 test_shade_span_LDLIBS  := -lm
 test_shade_tri_SRC      := tests/shade/test_tri.c $(SHADE_SRC) $(RAST_TEST_HOST_SRC)

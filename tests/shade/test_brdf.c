@@ -9,7 +9,7 @@
 
 #include "firmware/shade/brdf.h"
 #include "firmware/shade/span.h"
-#include "tests/shade/tcheck.h"
+#include "tests/target/check.h"
 
 #define NN 6
 static const double ns[NN] = {1, 1.5, 2, 10, 100, 1000};
@@ -78,8 +78,8 @@ test_h12(void)
         span_phong(&env, &s, rgb);                   /* the Q1.15 datapath of the baseline */
         worst_phong = fmax(worst_phong, fabs(rgb[0] - ref) - 0.5);
     }
-    TCHECK(worst <= 0.05, "test_brdf_h12_lambda_form_n1000 max err %.4f <= 0.05 level", worst);
-    TCHECK(worst_phong <= 0.1, "test_brdf_h12_phong_q1_15_lambda_n1000 err %.3f <= 0.1 level "
+    CHECK(worst <= 0.05, "test_brdf_h12_lambda_form_n1000 max err %.4f <= 0.05 level", worst);
+    CHECK(worst_phong <= 0.1, "test_brdf_h12_phong_q1_15_lambda_n1000 err %.3f <= 0.1 level "
            "(beyond the 0.5 output rounding)", worst_phong);
 }
 
@@ -102,7 +102,7 @@ main(void)
             double bnd = bound[b][k];
 
             if (shade_material_prepare(&m, &p) != 0) {
-                TCHECK(0, "prepare n=%g", ns[k]);
+                CHECK(0, "prepare n=%g", ns[k]);
                 continue;
             }
             e = max_err(&m, (enum shade_brdf)b, ns[k]);
@@ -113,12 +113,12 @@ main(void)
             if (b == SHADE_BRDF_POLY3 && ns[k] < 2) {
                 bnd = 37.0; /* the universal cubic is not meant for n < 2 (METHODS 7) */
             }
-            TCHECK(e <= bnd, "test_brdf_%s_n%g max abs err %.4f %% <= %.4g %%", shade_brdf_name(b),
+            CHECK(e <= bnd, "test_brdf_%s_n%g max abs err %.4f %% <= %.4g %%", shade_brdf_name(b),
                    ns[k], e, bnd);
             /* H20: N = H (lambda = 0) must give the peak, never a wrapped-to-black entry */
-            TCHECK(brdf_spec(&m, (enum shade_brdf)b, 0) >= Q30_ONE - 64,
+            CHECK(brdf_spec(&m, (enum shade_brdf)b, 0) >= Q30_ONE - 64,
                    "test_brdf_%s_n%g_peak_at_lambda0_h20", shade_brdf_name(b), ns[k]);
         }
     }
-    return tcheck_done();
+    return check_done();
 }

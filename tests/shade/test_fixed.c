@@ -9,7 +9,8 @@
 
 #include "firmware/fixed/fxmath.h"
 #include "firmware/fixed/tables.h"
-#include "tests/shade/tcheck.h"
+#include "tests/shade/shade_rng.h"
+#include "tests/target/check.h"
 
 static void
 test_tables(void)
@@ -32,7 +33,7 @@ test_tables(void)
         bad +=
             fx_cos_lut[i] != (int32_t)llround(ldexp(1, 30) * cos(i * M_PI / 2 / FX_COS_LUT_SIZE));
     }
-    TCHECK(bad == 0, "test_fixed_tables_match_their_formulas (%d mismatches)", bad);
+    CHECK(bad == 0, "test_fixed_tables_match_their_formulas (%d mismatches)", bad);
 }
 
 /* fx_sqrt_q60_up: an upper bound within 2^-12 + 3 (run last: the other tests keep their random
@@ -44,14 +45,14 @@ test_sqrt_up(void)
     int i;
 
     for (i = 0; i < 200000; i++) {
-        uint64_t x = tcheck_rand64() >> (tcheck_rand64() % 64);
+        uint64_t x = shade_rand64() >> (shade_rand64() % 64);
         uint64_t v = fx_sqrt_q60_up(x);
         uint64_t r = fx_isqrt64(x);
 
         bad += !((unsigned __int128)v * v >= x && v <= r + (r >> 12) + 3);
     }
     bad += fx_sqrt_q60_up(0) != 0;
-    TCHECK(bad == 0, "test_fixed_sqrt_q60_up_is_a_tight_upper_bound (%d wrong of 200k)", bad);
+    CHECK(bad == 0, "test_fixed_sqrt_q60_up_is_a_tight_upper_bound (%d wrong of 200k)", bad);
 }
 
 static void
@@ -61,7 +62,7 @@ test_isqrt(void)
     int i;
 
     for (i = 0; i < 200000; i++) {
-        uint64_t x = tcheck_rand64() >> (tcheck_rand64() % 64);
+        uint64_t x = shade_rand64() >> (shade_rand64() % 64);
         uint32_t r32 = fx_isqrt32((uint32_t)x);
         uint64_t r = fx_isqrt64(x);
 
@@ -71,7 +72,7 @@ test_isqrt(void)
     }
     bad += fx_isqrt64(~0ull) != 0xffffffffu;
     bad += fx_isqrt32(0) != 0 || fx_isqrt32(0xffffffffu) != 0xffffu;
-    TCHECK(bad == 0, "test_fixed_isqrt_is_exact_floor (%d wrong of 400k)", bad);
+    CHECK(bad == 0, "test_fixed_isqrt_is_exact_floor (%d wrong of 400k)", bad);
 
 }
 
@@ -82,7 +83,7 @@ test_rsqrt(void)
     int i;
 
     for (i = 0; i < 100000; i++) {
-        uint64_t x = (tcheck_rand64() >> (tcheck_rand64() % 63)) | 1;
+        uint64_t x = (shade_rand64() >> (shade_rand64() % 63)) | 1;
 
         if (i & 1) {
             x >>= 32;
@@ -103,9 +104,9 @@ test_rsqrt(void)
         }
         worst1 = fmax(worst1, e1);
     }
-    TCHECK(worst2 < ldexp(1, -29), "test_fixed_rsqrt_2newton_rel_err %.3g < 2^-29", worst2);
-    TCHECK(worst1 < ldexp(1, -15), "test_fixed_rsqrt_1newton_rel_err %.3g < 2^-15", worst1);
-    TCHECK(worst32 < ldexp(1, -15), "test_fixed_rsqrt32_rel_err %.3g < 2^-15", worst32);
+    CHECK(worst2 < ldexp(1, -29), "test_fixed_rsqrt_2newton_rel_err %.3g < 2^-29", worst2);
+    CHECK(worst1 < ldexp(1, -15), "test_fixed_rsqrt_1newton_rel_err %.3g < 2^-15", worst1);
+    CHECK(worst32 < ldexp(1, -15), "test_fixed_rsqrt32_rel_err %.3g < 2^-15", worst32);
 }
 
 static double
@@ -131,12 +132,12 @@ test_normalize(void)
     int i;
 
     for (i = 0; i < 100000; i++) {
-        int sh = (int)(tcheck_rand64() % 20);
+        int sh = (int)(shade_rand64() % 20);
         int32_t v[3];
         int j;
 
         for (j = 0; j < 3; j++) {
-            v[j] = (int32_t)((int64_t)(tcheck_rand64() >> 33) - (1ll << 30)) >> sh;
+            v[j] = (int32_t)((int64_t)(shade_rand64() >> 33) - (1ll << 30)) >> sh;
         }
         if (v[0] == 0 && v[1] == 0 && v[2] == 0) {
             continue;
@@ -145,16 +146,16 @@ test_normalize(void)
     }
     /* H16: Q1.14 normals with |N|^2 slightly below 1 (r > 1.0): the 32-bit Newton overflows. */
     for (i = 0; i < 20000; i++) {
-        double a = tcheck_uniform(0, 2 * M_PI), b = tcheck_uniform(-1, 1), s = 1 - ldexp(1, -13);
+        double a = shade_uniform(0, 2 * M_PI), b = shade_uniform(-1, 1), s = 1 - ldexp(1, -13);
         int32_t v[3] = {(int32_t)(16384 * s * sqrt(1 - b * b) * cos(a)),
                         (int32_t)(16384 * s * sqrt(1 - b * b) * sin(a)), (int32_t)(16384 * s * b)};
 
         worst_h16 = fmax(worst_h16, normalize_err(v));
     }
-    TCHECK(worst <= 2.0, "test_fixed_normalize_within_2ulp_q30 (worst %.2f ulp)", worst);
-    TCHECK(worst_h16 <= 2.0, "test_fixed_normalize_h16_short_q1_14_normals (worst %.2f ulp)",
+    CHECK(worst <= 2.0, "test_fixed_normalize_within_2ulp_q30 (worst %.2f ulp)", worst);
+    CHECK(worst_h16 <= 2.0, "test_fixed_normalize_h16_short_q1_14_normals (worst %.2f ulp)",
            worst_h16);
-    TCHECK(fx_normalize3(z, o) == -1 && o[0] == 0, "test_fixed_normalize_zero_vector_is_refused");
+    CHECK(fx_normalize3(z, o) == -1 && o[0] == 0, "test_fixed_normalize_zero_vector_is_refused");
 }
 
 static void
@@ -166,7 +167,7 @@ test_pow(void)
     int j;
 
     for (j = 0; j < 20000; j++) {
-        q2_30_t x = (q2_30_t)(tcheck_rand64() % (1u << 30)) + 1;
+        q2_30_t x = (q2_30_t)(shade_rand64() % (1u << 30)) + 1;
         double e = fabs(fx_neglog2_q30(x) / 134217728.0 + log2(x / 1073741824.0));
 
         worst_log = fmax(worst_log, e);
@@ -177,7 +178,7 @@ test_pow(void)
 
         for (j = 0; j < 4000; j++) {
             /* Dense near x = 1, where the lobe of large n lives. */
-            double lam = j < 2000 ? tcheck_uniform(0, 12.0 / nd) : tcheck_uniform(0, 1);
+            double lam = j < 2000 ? shade_uniform(0, 12.0 / nd) : shade_uniform(0, 1);
             q2_30_t x = (q2_30_t)llround((1 - fmin(lam, 1)) * 1073741824.0);
             double ref = pow(x / 1073741824.0, nd);
             double got = fx_pow_q30(x, n) / 1073741824.0;
@@ -185,9 +186,9 @@ test_pow(void)
             worst = fmax(worst, fabs(got - ref));
         }
     }
-    TCHECK(worst_log < ldexp(1, -24), "test_fixed_neglog2_abs_err %.3g < 2^-24", worst_log);
-    TCHECK(worst <= 2e-6, "test_fixed_pow_abs_err_n_1_to_1000 %.3g <= 2e-6 (0.0005 level)", worst);
-    TCHECK(fx_pow_q30(Q30_ONE, Q16_C(1000.0)) == Q30_ONE && fx_pow_q30(0, Q16_C(1.5)) == 0,
+    CHECK(worst_log < ldexp(1, -24), "test_fixed_neglog2_abs_err %.3g < 2^-24", worst_log);
+    CHECK(worst <= 2e-6, "test_fixed_pow_abs_err_n_1_to_1000 %.3g <= 2e-6 (0.0005 level)", worst);
+    CHECK(fx_pow_q30(Q30_ONE, Q16_C(1000.0)) == Q30_ONE && fx_pow_q30(0, Q16_C(1.5)) == 0,
            "test_fixed_pow_endpoints");
 }
 
@@ -198,13 +199,13 @@ test_cordic(void)
     int i;
 
     for (i = 0; i < 50000; i++) {
-        double t = tcheck_uniform(-M_PI, M_PI), r = ldexp(1, (int)(tcheck_rand64() % 30) + 1);
+        double t = shade_uniform(-M_PI, M_PI), r = ldexp(1, (int)(shade_rand64() % 30) + 1);
         int32_t y = (int32_t)(r * sin(t)), x = (int32_t)(r * cos(t));
         double ref = atan2((double)y, (double)x);
         angle_t a = fx_atan2(y, x);
         double got = (int32_t)a * (2 * M_PI / 4294967296.0);
         q2_30_t s, c;
-        angle_t b = (angle_t)tcheck_rand64();
+        angle_t b = (angle_t)shade_rand64();
         double bt = b * (2 * M_PI / 4294967296.0);
 
         if (x == 0 && y == 0) {
@@ -215,9 +216,9 @@ test_cordic(void)
         worst_s = fmax(worst_s, fabs(s - sin(bt) * 1073741824.0));
         worst_s = fmax(worst_s, fabs(c - cos(bt) * 1073741824.0));
     }
-    TCHECK(worst_a <= 1e-7 + 64 * 2 * M_PI / 4294967296.0,
+    CHECK(worst_a <= 1e-7 + 64 * 2 * M_PI / 4294967296.0,
            "test_fixed_atan2_err %.3g rad (incl. input rounding)", worst_a);
-    TCHECK(worst_s <= 2.0, "test_fixed_sincos_within_2ulp_q30 (worst %.2f)", worst_s);
+    CHECK(worst_s <= 2.0, "test_fixed_sincos_within_2ulp_q30 (worst %.2f)", worst_s);
 }
 
 int
@@ -230,5 +231,5 @@ main(void)
     test_pow();
     test_cordic();
     test_sqrt_up();
-    return tcheck_done();
+    return check_done();
 }

@@ -17,7 +17,8 @@
 #include "hal/rast.h"
 #include "tests/raster/rtest.h"
 #include "tests/shade/refmodel.h"
-#include "tests/shade/tcheck.h"
+#include "tests/shade/shade_rng.h"
+#include "tests/target/check.h"
 
 #define FW       160
 #define FH       120
@@ -347,7 +348,7 @@ static void
 random_pair(struct scene *s, double eps)
 {
     const double *h = s->ref.h;
-    double u[3] = {tcheck_uniform(-1, 1), tcheck_uniform(-1, 1), tcheck_uniform(-1, 1)}, w[3];
+    double u[3] = {shade_uniform(-1, 1), shade_uniform(-1, 1), shade_uniform(-1, 1)}, w[3];
     double na[3], nb[3], nc[3], nd[3], hu = 0;
     double ax, ay, ang, len, px, py, side_c, side_d, tc, td;
     int k;
@@ -360,18 +361,18 @@ random_pair(struct scene *s, double eps)
     }
     refmodel_unit(u);
     cross(h, u, w);
-    arc_normal(h, u, w, -tcheck_uniform(0.03, 0.2), eps, na);
-    arc_normal(h, u, w, tcheck_uniform(0.03, 0.2), eps, nb);
-    arc_normal(h, u, w, tcheck_uniform(-0.2, 0.2), tcheck_uniform(-0.2, 0.2), nc);
-    arc_normal(h, u, w, tcheck_uniform(-0.2, 0.2), tcheck_uniform(-0.2, 0.2), nd);
-    len = tcheck_uniform(15, 60);
-    ang = tcheck_uniform(0, 2 * M_PI);
-    ax = FW / 2 - len / 2 * cos(ang) + tcheck_uniform(-10, 10);
-    ay = FH / 2 - len / 2 * sin(ang) + tcheck_uniform(-10, 10);
-    side_c = tcheck_uniform(8, 35);
-    side_d = tcheck_uniform(8, 35);
-    tc = tcheck_uniform(0.1, 0.9);
-    td = tcheck_uniform(0.1, 0.9);
+    arc_normal(h, u, w, -shade_uniform(0.03, 0.2), eps, na);
+    arc_normal(h, u, w, shade_uniform(0.03, 0.2), eps, nb);
+    arc_normal(h, u, w, shade_uniform(-0.2, 0.2), shade_uniform(-0.2, 0.2), nc);
+    arc_normal(h, u, w, shade_uniform(-0.2, 0.2), shade_uniform(-0.2, 0.2), nd);
+    len = shade_uniform(15, 60);
+    ang = shade_uniform(0, 2 * M_PI);
+    ax = FW / 2 - len / 2 * cos(ang) + shade_uniform(-10, 10);
+    ay = FH / 2 - len / 2 * sin(ang) + shade_uniform(-10, 10);
+    side_c = shade_uniform(8, 35);
+    side_d = shade_uniform(8, 35);
+    tc = shade_uniform(0.1, 0.9);
+    td = shade_uniform(0.1, 0.9);
     px = -sin(ang);
     py = cos(ang);
     {
@@ -407,12 +408,12 @@ test_pairs(void)
         for (t = 0; t < pairs; t++) {
             static struct scene s;
             struct result r, g;
-            double l[3] = {tcheck_uniform(-0.6, 0.6), tcheck_uniform(-0.6, 0.6), -1};
+            double l[3] = {shade_uniform(-0.6, 0.6), shade_uniform(-0.6, 0.6), -1};
             int f;
 
             refmodel_unit(l);
             scene_init(&s, test_rgb, 0.1, 0.5, 0.5, ns[ni], l);
-            random_pair(&s, t % 3 == 0 ? 0 : tcheck_uniform(-0.004, 0.004));
+            random_pair(&s, t % 3 == 0 ? 0 : shade_uniform(-0.004, 0.004));
             if (measure(&s, SHADE_HIGHLIGHT, &r) != 0 || measure(&s, SHADE_GOURAUD, &g) != 0) {
                 fails++;
                 continue;
@@ -437,11 +438,11 @@ test_pairs(void)
         /* bounds: the goal of issue 4 (<= 2 levels at n = 1000; the claim here is 1.0, the
          * output rounding 0.5 plus Q1.14 normals and 8-bit vertex colours); the control: plain
          * Gouraud loses far more on the same pairs */
-        TCHECK(fails == 0 && worst <= 1.0 && worst_g > 5 * 1.0,
+        CHECK(fails == 0 && worst <= 1.0 && worst_g > 5 * 1.0,
                "test_highlight_edge_peak_pairs_n%g peak loss %.2f <= 1.0 levels over %d pairs "
                "(gouraud %.2f; %u pieces)",
                ns[ni], worst, pairs, worst_g, pieces);
-        TCHECK(fails == 0 && bad_cov == 0 && far == 0,
+        CHECK(fails == 0 && bad_cov == 0 && far == 0,
                "test_highlight_edge_peak_pairs_n%g_coverage no crack, no pixel written twice "
                "(%d pairs off; %d px moved across the outline within 1/32 px); per triangle %d "
                "px changed hands, %d farther than 1/32 px from an edge",
@@ -449,7 +450,7 @@ test_pairs(void)
         /* seam error (no claim of the method: Gouraud's own seams are 20-60 levels here): not
          * more than seam_slack[ni] above plain Gouraud's on the same pair, the worst seen plus
          * margin (the split-only highlight of 9f7258d: 13.9 and 36.7 levels) */
-        TCHECK(fails == 0 && seam_excess <= seam_slack[ni],
+        CHECK(fails == 0 && seam_excess <= seam_slack[ni],
                "test_highlight_edge_peak_pairs_n%g_seam max %.2f (gouraud %.2f), worst excess "
                "over gouraud %.2f <= %.0f",
                ns[ni], seam, seam_g, seam_excess, seam_slack[ni]);
@@ -472,10 +473,10 @@ test_mesh(void)
         for (i = 0; i < 7; i++) {
             double n[3];
 
-            grid_p[j][i][0] = 6 + i * 24 + tcheck_uniform(-5, 5);
-            grid_p[j][i][1] = 6 + j * 27 + tcheck_uniform(-5, 5);
+            grid_p[j][i][0] = 6 + i * 24 + shade_uniform(-5, 5);
+            grid_p[j][i][1] = 6 + j * 27 + shade_uniform(-5, 5);
             for (k = 0; k < 3; k++) {
-                n[k] = s.ref.h[k] + tcheck_uniform(-0.12, 0.12);
+                n[k] = s.ref.h[k] + shade_uniform(-0.12, 0.12);
             }
             refmodel_unit(n);
             memcpy(grid_n[j][i], n, sizeof(n));
@@ -501,12 +502,12 @@ test_mesh(void)
         }
     }
     if (measure(&s, SHADE_HIGHLIGHT, &r) != 0 || measure(&s, SHADE_GOURAUD, &g) != 0) {
-        TCHECK(0, "test_highlight_mesh draws");
+        CHECK(0, "test_highlight_mesh draws");
         return;
     }
     /* peak loss per triangle <= 2 levels (issue 4's goal): triangles whose brightest vertex is
      * on the flank of the lobe keep plain Gouraud (1.6 levels here, like gouraud itself) */
-    TCHECK(r.cracks == 0 && r.overdraw == 0 && r.peak_loss <= 2.0 && r.seam <= g.seam + 1.0,
+    CHECK(r.cracks == 0 && r.overdraw == 0 && r.peak_loss <= 2.0 && r.seam <= g.seam + 1.0,
            "test_highlight_mesh_48_tris n1000: %d cracks (%d holes, %d extra on the outline), "
            "%d written twice; peak loss %.2f <= 2.0 (gouraud %.2f); seam %.2f <= gouraud %.2f "
            "+ 1; %u pieces",
@@ -571,7 +572,7 @@ test_h14_h15(void)
         if (measure(&s, SHADE_HIGHLIGHT, &r) != 0 || measure(&s, SHADE_GOURAUD, &g) != 0) {
             r.peak_loss = 999;
         }
-        TCHECK(r.peak_loss <= 1.0 && r.holes == 0 && r.extra == 0 && r.overdraw == 0 &&
+        CHECK(r.peak_loss <= 1.0 && r.holes == 0 && r.extra == 0 && r.overdraw == 0 &&
                    r.seam <= g.seam + seam_slack[ni],
                "test_highlight_h15_n%g peak loss %.2f <= 1.0 (gouraud %.2f), %d holes %d extra "
                "%d twice, seam %.2f (gouraud %.2f), %u pieces",
@@ -594,7 +595,7 @@ test_h14_h15(void)
         if (measure(&s, SHADE_HIGHLIGHT, &r) != 0) {
             r.peak_loss = 999;
         }
-        TCHECK(r.peak_loss <= 1.0 && r.holes == 0 && r.extra == 0 && r.overdraw == 0,
+        CHECK(r.peak_loss <= 1.0 && r.holes == 0 && r.extra == 0 && r.overdraw == 0,
                "test_highlight_h14_n%g peak loss %.2f <= 1.0, %d holes %d extra %d twice, %u "
                "pieces",
                ns[ni], r.peak_loss, r.holes, r.extra, r.overdraw, r.pieces);
@@ -605,11 +606,11 @@ int
 main(void)
 {
     if (rtest_open(&R, FW, FH, 1u << 16) != 0) {
-        TCHECK(0, "rtest_open");
-        return tcheck_done();
+        CHECK(0, "rtest_open");
+        return check_done();
     }
     test_pairs();
     test_mesh();
     test_h14_h15();
-    return tcheck_done();
+    return check_done();
 }

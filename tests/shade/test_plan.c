@@ -18,7 +18,8 @@
 #include "hal/rast.h"
 #include "tests/raster/rtest.h"
 #include "tests/shade/refmodel.h"
-#include "tests/shade/tcheck.h"
+#include "tests/shade/shade_rng.h"
+#include "tests/target/check.h"
 
 #define W     192
 #define H     144
@@ -176,7 +177,7 @@ measure(const struct scene *s, const struct shade_vertex v[3], long written,
 static double
 urand(double lo, double hi)
 {
-    return tcheck_uniform(lo, hi);
+    return shade_uniform(lo, hi);
 }
 
 /* Random triangles up to 120 px with normals spread up to 0.8 rad around H (highlights on
@@ -209,7 +210,7 @@ test_random_bound(void)
 
                 v[k].x = (int32_t)llround((cx + urand(-size / 2, size / 2)) * 16);
                 v[k].y = (int32_t)llround((cy + urand(-size / 2, size / 2)) * 16);
-                v[k].z = (uint32_t)(tcheck_rand64() >> 40) << 8;
+                v[k].z = (uint32_t)(shade_rand64() >> 40) << 8;
                 set_normal(&v[k], nn);
             }
             measure(&s, v, draw_alone(&s, v), &r);
@@ -220,7 +221,7 @@ test_random_bound(void)
             cpu += (long)s.ctx.last.cpu_pixels;
             px += r.drawn;
         }
-        TCHECK(worst <= PIECE_BOUND && overdraw <= OVERDRAW_MAX * px && cov_far == 0,
+        CHECK(worst <= PIECE_BOUND && overdraw <= OVERDRAW_MAX * px && cov_far == 0,
                "plan_random_bound n=%g: max err %.3f <= %.3f levels, pixels written twice by "
                "pieces of one triangle %ld <= %.0f %% of %ld, "
                "coverage differences beyond 1/16 px %ld == 0 (%ld pieces, %.1f %% per pixel)",
@@ -278,7 +279,7 @@ check_mesh(const char *name, struct scene *s, const struct shade_vertex *v, cons
         }
         bad += d > 1.0 / 16;
     }
-    TCHECK(split > 0 && twice == 0 && inner <= OVERDRAW_MAX * drawn && bad == 0 &&
+    CHECK(split > 0 && twice == 0 && inner <= OVERDRAW_MAX * drawn && bad == 0 &&
                worst <= PIECE_BOUND,
            "plan_watertight %s: %d triangles, %ld subdivided (> 0), pixels of two triangles %ld "
            "== 0, written twice inside one %ld <= %.0f %% of %ld, "
@@ -432,7 +433,7 @@ test_band(double n)
         cpu += (long)s.ctx.last.cpu_pixels;
     }
     if (n <= 10) {
-        TCHECK(most <= BAND_PIECES_MAX && cpu == 0,
+        CHECK(most <= BAND_PIECES_MAX && cpu == 0,
                "plan_band n=%g: at most %d pieces a triangle <= %d (strips between its failing "
                "sides' split points), %ld px per pixel == 0",
                n, most, BAND_PIECES_MAX, cpu);
@@ -459,7 +460,7 @@ hard_case(const char *name, double n, const double (*nn)[3], int want_method, in
         set_normal(&v[k], nn[k]);
     }
     measure(&s, v, draw_alone(&s, v), &r);
-    TCHECK((want_method < 0 || s.ctx.last.method == want_method) &&
+    CHECK((want_method < 0 || s.ctx.last.method == want_method) &&
                (!want_split || s.ctx.last.pieces > 1) && r.err <= PIECE_BOUND &&
                r.peak_loss <= max_loss && r.written - r.drawn <= OVERDRAW_MAX * r.drawn &&
                r.cov_far == 0,
@@ -576,7 +577,7 @@ test_few_pixels(void)
 
                 v[k].x = (int32_t)llround((cx + urand(-size / 2, size / 2)) * 16);
                 v[k].y = (int32_t)llround((cy + urand(-size / 2, size / 2)) * 16);
-                v[k].z = (uint32_t)(tcheck_rand64() >> 40) << 8;
+                v[k].z = (uint32_t)(shade_rand64() >> 40) << 8;
                 set_normal(&v[k], nn);
             }
             if (t % 40 == 0) {
@@ -598,7 +599,7 @@ test_few_pixels(void)
             px += r.drawn;
             drawn += r.drawn > 0;
         }
-        TCHECK(worst <= FEW_BOUND && other <= PIECE_BOUND && cov == 0 && overdraw == 0 &&
+        CHECK(worst <= FEW_BOUND && other <= PIECE_BOUND && cov == 0 && overdraw == 0 &&
                    overdraw_other <= OVERDRAW_MAX * px_other && few * 10 >= drawn * 7,
                "plan_few_pixels n=%g: max err %.3f <= %.2f levels each pixel exactly (the others "
                "%.3f <= %.3f), coverage differences %ld == 0, overdraw %ld == 0 (the others %ld "
@@ -656,7 +657,7 @@ test_ring_paths(void)
         err = err == 0 ? rast_finish(&R.dev) : err;
         crc[m] = err != 0 ? (uint32_t)m : rtest_crc(R.fb, (size_t)W * H * 4);
     }
-    TCHECK(crc[0] == crc[1] && cpu[0] == cpu[1] && cpu[0] > 1000,
+    CHECK(crc[0] == crc[1] && cpu[0] == cpu[1] && cpu[0] > 1000,
            "plan_ring_paths: a 64 k-word and a 256-word ring give the same frame (crc %08x, "
            "%08x) and the same %ld px per pixel (> 1000)",
            (unsigned)crc[0], (unsigned)crc[1], cpu[0]);
@@ -666,8 +667,8 @@ int
 main(void)
 {
     if (rtest_open(&R, W, H, 1u << 16) != 0) {
-        TCHECK(0, "rtest_open");
-        return tcheck_done();
+        CHECK(0, "rtest_open");
+        return check_done();
     }
     test_random_bound();
     test_few_pixels();
@@ -680,5 +681,5 @@ main(void)
     test_band(1000);
     test_hard_cases();
     test_ring_paths();
-    return tcheck_done();
+    return check_done();
 }

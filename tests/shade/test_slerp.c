@@ -10,7 +10,7 @@
 
 #include "firmware/shade/span.h"
 #include "tests/shade/refmodel.h"
-#include "tests/shade/tcheck.h"
+#include "tests/target/check.h"
 
 static uint8_t px[3 * SHADE_SPAN_MAX];
 
@@ -147,7 +147,7 @@ test_long_spans(void)
                     }
                 }
             }
-            TCHECK(worst <= 1.0,
+            CHECK(worst <= 1.0,
                    "test_slerp_h08_%s_n%g: 2048/4096 px, psi 0.1..3.1, max err %.3f <= 1.0 "
                    "levels vs renormalized lerp (exact evaluations %.2f %%)",
                    kern[k].name, ns[i], worst, 100.0 * evals / pixels);
@@ -185,7 +185,7 @@ test_terminator(void)
                 worst = fmax(worst, worst_vs_nlerp(&r, &s, px));
             }
         }
-        TCHECK(worst <= 1.0,
+        CHECK(worst <= 1.0,
                "test_slerp_h17_%s_terminator: N.L +0.8 .. -0.2, 60/257/1024 px, n = 10/100/1000, "
                "max err %.3f <= 1.0 levels",
                kern[k].name, worst);
@@ -242,7 +242,7 @@ test_recurrence(void)
                 }
             }
         }
-        TCHECK(worst <= 0.55,
+        CHECK(worst <= 0.55,
                "test_slerp_recurrence_w%d: psi %g..%g, n = 10/100/1000, restart every 256 px, "
                "max err vs exact slerp %.3f <= 0.55 levels (0.5 output rounding + 0.05)",
                ws[a], psis[a][0], psis[a][3], worst);
@@ -255,5 +255,5 @@ main(void)
     test_long_spans();
     test_terminator();
     test_recurrence();
-    return tcheck_done();
+    return check_done();
 }

@@ -10,7 +10,8 @@
 
 #include "firmware/shade/span.h"
 #include "tests/shade/refmodel.h"
-#include "tests/shade/tcheck.h"
+#include "tests/shade/shade_rng.h"
+#include "tests/target/check.h"
 
 typedef void (*span_fn)(struct shade_env *, const struct shade_span_in *, uint8_t *);
 
@@ -46,7 +47,7 @@ scene_make(struct scene *sc, double n, const double ldir[3])
 static void
 rand_unit(double v[3])
 {
-    double z = tcheck_uniform(-1, 1), a = tcheck_uniform(0, 2 * M_PI), r = sqrt(1 - z * z);
+    double z = shade_uniform(-1, 1), a = shade_uniform(0, 2 * M_PI), r = sqrt(1 - z * z);
 
     v[0] = r * cos(a);
     v[1] = r * sin(a);
@@ -146,7 +147,7 @@ test_random(void)
                 struct shade_env env;
                 struct shade_span_in s;
                 double l[3], p[3], q[3], hv[3];
-                int w = 1 + (int)(tcheck_rand64() % 300);
+                int w = 1 + (int)(shade_rand64() % 300);
 
                 rand_unit(l);
                 l[2] = -fabs(l[2]) - 0.3;
@@ -154,8 +155,8 @@ test_random(void)
                 for (int c = 0; c < 3; c++) {
                     hv[c] = sc.lt.h[c] / 1073741824.0;
                 }
-                rotate_away(hv, tcheck_uniform(0, 0.3), p);
-                rotate_away(p, tcheck_uniform(0, 0.5), q);
+                rotate_away(hv, shade_uniform(0, 0.3), p);
+                rotate_away(p, shade_uniform(0, 0.5), q);
                 span_make(&s, p, q, w);
                 env = (struct shade_env){&sc.m, SHADE_BRDF_TABLE, &sc.lt, 1 << 15, 0};
                 kernels[k].fn(&env, &s, out_rgb);
@@ -163,7 +164,7 @@ test_random(void)
                 evals += env.exact_evals;
                 px += (unsigned long)w;
             }
-            TCHECK(worst <= bound[k][i],
+            CHECK(worst <= bound[k][i],
                    "test_span_%s_random_n%g max err %.3f <= %.2f levels "
                    "(exact evals %.1f %%)",
                    kernels[k].name, ns[i], worst, bound[k][i], 100.0 * evals / px);
@@ -197,7 +198,7 @@ test_long(void)
                 for (int c = 0; c < 3; c++) {
                     hv[c] = sc.lt.h[c] / 1073741824.0;
                 }
-                rotate_away(hv, psis[b] / 2 * tcheck_uniform(0.2, 1), p);
+                rotate_away(hv, psis[b] / 2 * shade_uniform(0.2, 1), p);
                 rotate_away(p, psis[b], q);
                 span_make(&s, p, q, ws[a]);
                 env = (struct shade_env){&sc.m, SHADE_BRDF_EXACT, &sc.lt, 1 << 15, 0};
@@ -215,11 +216,11 @@ test_long(void)
             }
         }
         /* bytes against exact values: 0.5 is the output rounding, the rest the recurrence */
-        TCHECK(worst <= 1.0,
+        CHECK(worst <= 1.0,
                "test_span_slerp_long_w%d max err vs the reference %.3f "
                "<= 1.0 levels (0.5 output rounding + 0.5)",
                ws[a], worst);
-        TCHECK(worst_seam <= 0.51, "test_span_slerp_w%d_last_pixel_exact (seam %.3f <= 0.51)",
+        CHECK(worst_seam <= 0.51, "test_span_slerp_w%d_last_pixel_exact (seam %.3f <= 0.51)",
                ws[a], worst_seam);
     }
 }
@@ -253,7 +254,7 @@ test_hard(void)
             kernels[k].fn(&env, &s, out_rgb);
             worst = fmax(worst, err_vs_ref(&sc, &s, out_rgb));
         }
-        TCHECK(worst <= 1.0, "test_span_%s_h9_parallel_normals max err %.3f <= 1.0 levels (n=1000)",
+        CHECK(worst <= 1.0, "test_span_%s_h9_parallel_normals max err %.3f <= 1.0 levels (n=1000)",
                kernels[k].name, worst);
         for (i = 0; i < 2; i++) {
             struct scene sc;
@@ -271,7 +272,7 @@ test_hard(void)
             /* finite output and nothing written past the span (no division by |N| ~ 0) */
             ok_anti &= out_rgb[3 * 101] == 0xa5;
         }
-        TCHECK(ok_anti, "test_span_%s_h10_antiparallel_no_overrun", kernels[k].name);
+        CHECK(ok_anti, "test_span_%s_h10_antiparallel_no_overrun", kernels[k].name);
         {
             double w_worst = 0;
             int w;
@@ -293,7 +294,7 @@ test_hard(void)
                 w_worst = fmax(w_worst, err_vs_ref(&sc, &s, out_rgb));
                 w_worst = out_rgb[3 * w] == 0xa5 ? w_worst : 999;
             }
-            TCHECK(w_worst <= 0.6, "test_span_%s_h7_short_spans_w1_to_3 err %.3f <= 0.6",
+            CHECK(w_worst <= 0.6, "test_span_%s_h7_short_spans_w1_to_3 err %.3f <= 0.6",
                    kernels[k].name, w_worst);
         }
     }
@@ -318,7 +319,7 @@ test_terminator(void)
     span_make(&s, p, q, 257);
     env = (struct shade_env){&sc.m, SHADE_BRDF_TABLE, &sc.lt, 1 << 15, 0};
     span_segments(&env, &s, out_rgb);
-    TCHECK(err_vs_ref(&sc, &s, out_rgb) <= 1.0, "test_span_segments_h18_terminator err %.3f <= 1.0",
+    CHECK(err_vs_ref(&sc, &s, out_rgb) <= 1.0, "test_span_segments_h18_terminator err %.3f <= 1.0",
            err_vs_ref(&sc, &s, out_rgb));
 }
 
@@ -329,5 +330,5 @@ main(void)
     test_long();
     test_hard();
     test_terminator();
-    return tcheck_done();
+    return check_done();
 }

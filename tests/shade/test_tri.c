@@ -16,7 +16,8 @@
 #include "hal/rast.h"
 #include "tests/raster/rtest.h"
 #include "tests/shade/refmodel.h"
-#include "tests/shade/tcheck.h"
+#include "tests/shade/shade_rng.h"
+#include "tests/target/check.h"
 
 #define FW       160
 #define FH       120
@@ -58,26 +59,26 @@ case_init(struct case_ *c, double n, const double l[3], enum shade_method meth)
 static void
 random_tri(struct shade_vertex v[3], const struct case_ *c, double size, double spread)
 {
-    double cx = tcheck_uniform(size / 2, FW - size / 2),
-           cy = tcheck_uniform(size / 2, FH - size / 2);
-    double base[3] = {c->ref.h[0] + tcheck_uniform(-0.1, 0.1),
-                      c->ref.h[1] + tcheck_uniform(-0.1, 0.1), c->ref.h[2]};
+    double cx = shade_uniform(size / 2, FW - size / 2),
+           cy = shade_uniform(size / 2, FH - size / 2);
+    double base[3] = {c->ref.h[0] + shade_uniform(-0.1, 0.1),
+                      c->ref.h[1] + shade_uniform(-0.1, 0.1), c->ref.h[2]};
     int k, q;
 
     refmodel_unit(base);
     for (k = 0; k < 3; k++) {
         double nn[3];
 
-        v[k].x = (int32_t)llround((cx + tcheck_uniform(-size / 2, size / 2)) * 16);
-        v[k].y = (int32_t)llround((cy + tcheck_uniform(-size / 2, size / 2)) * 16);
-        v[k].z = (uint32_t)(tcheck_rand64() >> 40) << 8;
+        v[k].x = (int32_t)llround((cx + shade_uniform(-size / 2, size / 2)) * 16);
+        v[k].y = (int32_t)llround((cy + shade_uniform(-size / 2, size / 2)) * 16);
+        v[k].z = (uint32_t)(shade_rand64() >> 40) << 8;
         for (q = 0; q < 3; q++) {
-            nn[q] = base[q] + tcheck_uniform(-spread, spread);
+            nn[q] = base[q] + shade_uniform(-spread, spread);
         }
         refmodel_unit(nn);
         for (q = 0; q < 3; q++) {
             v[k].n[q] = (int16_t)llround(nn[q] * 16384);
-            v[k].rgb[q] = (uint8_t)(tcheck_rand64() >> 56);
+            v[k].rgb[q] = (uint8_t)(shade_rand64() >> 56);
         }
     }
 }
@@ -197,7 +198,7 @@ test_methods(void)
                 evals += c.ctx.total.exact_evals;
                 cpu += c.ctx.total.cpu_pixels;
             }
-            TCHECK(bad_cov == 0 && worst <= cases[ci].bound[ni],
+            CHECK(bad_cov == 0 && worst <= cases[ci].bound[ni],
                    "test_tri_%s_n%g max err %.2f <= %.1f levels, peak loss %.2f, exact evals %lu, "
                    "cpu px %lu (coverage errors %d)",
                    shade_method_name(cases[ci].m), ns[ni], worst, cases[ci].bound[ni], worst_peak,
@@ -237,10 +238,10 @@ test_peak_loss(void)
             worst_peak = fmax(worst_peak, peak);
         }
         if (ms[mi] == SHADE_GOURAUD) {
-            TCHECK(worst_peak > 100, "test_tri_gouraud_loses_the_n1000_peak (%.1f > 100 levels)",
+            CHECK(worst_peak > 100, "test_tri_gouraud_loses_the_n1000_peak (%.1f > 100 levels)",
                    worst_peak);
         } else {
-            TCHECK(worst_peak <= 2.0, "test_tri_%s_keeps_the_n1000_peak (loss %.2f <= 2 levels)",
+            CHECK(worst_peak <= 2.0, "test_tri_%s_keeps_the_n1000_peak (loss %.2f <= 2 levels)",
                    shade_method_name(ms[mi]), worst_peak);
         }
     }
@@ -267,7 +268,7 @@ test_gouraud_sw_identical(void)
     c.ctx.method = SHADE_GOURAUD_SW;
     draw(&c, v, 20);
     crc_sw = rtest_crc(R.fb, FW * FH * 4);
-    TCHECK(crc_hw == crc_sw && c.ctx.total.cpu_pixels > 0,
+    CHECK(crc_hw == crc_sw && c.ctx.total.cpu_pixels > 0,
            "test_tri_gouraud_sw_equals_gouraud_bit_for_bit (crc %08x / %08x)", crc_hw, crc_sw);
     /* vertex: exactly the rasterizer's Gouraud of the raw vertex colours */
     c.ctx.method = SHADE_VERTEX;
@@ -296,7 +297,7 @@ test_gouraud_sw_identical(void)
         }
         crc_hw = err < 0 ? 0 : rtest_crc(R.fb, FW * FH * 4);
     }
-    TCHECK(crc_hw == crc_sw, "test_tri_vertex_is_gouraud_of_vertex_colours (crc %08x / %08x)",
+    CHECK(crc_hw == crc_sw, "test_tri_vertex_is_gouraud_of_vertex_colours (crc %08x / %08x)",
            crc_hw, crc_sw);
     /* flat: one colour over the whole triangle */
     c.ctx.method = SHADE_FLAT;
@@ -312,7 +313,7 @@ test_gouraud_sw_identical(void)
                 n++;
             }
         }
-        TCHECK(same && n > 0 && c.ctx.last.exact_evals == 1,
+        CHECK(same && n > 0 && c.ctx.last.exact_evals == 1,
                "test_tri_flat_one_colour_one_evaluation (%d px)", n);
     }
 }
@@ -377,7 +378,7 @@ test_highlight_shared_edge(void)
     }
     /* each triangle has two na-nb edges, each split at its middle: 3 pieces each, or 5 when
      * its brightest pixel next to the split becomes a fan centre (highlight.c) */
-    TCHECK(pieces >= 6 && pieces <= 10 && holes == 0 && extra == 0,
+    CHECK(pieces >= 6 && pieces <= 10 && holes == 0 && extra == 0,
            "test_tri_highlight_h15_shared_edge_split_identically (%u pieces, %d holes, %d extra)",
            pieces, holes, extra);
     /* H14: a vertex normal equal to H: t = 0 on its edges, and the other two normals lie on one
@@ -393,7 +394,7 @@ test_highlight_shared_edge(void)
     v[2].n[2] = (int16_t)llround(-cos(0.16) * 16384);
     (void)rtest_clear(&R, SENTINEL);
     (void)shade_triangle(&c.ctx, &c.m, v, &R.dev, &R.cfg);
-    TCHECK(c.ctx.last.pieces == 1 && c.ctx.last.method == SHADE_HIGHLIGHT,
+    CHECK(c.ctx.last.pieces == 1 && c.ctx.last.method == SHADE_HIGHLIGHT,
            "test_tri_highlight_h14_vertex_at_h_no_split (%u pieces)", c.ctx.last.pieces);
 }
 
@@ -409,10 +410,10 @@ test_edges_and_names(void)
     int m, ok = 1;
 
     case_init(&c, 10, l, SHADE_PHONG);
-    TCHECK(shade_triangle(&c.ctx, &c.m, v, &R.dev, &R.cfg) == 0 && c.ctx.last.culled,
+    CHECK(shade_triangle(&c.ctx, &c.m, v, &R.dev, &R.cfg) == 0 && c.ctx.last.culled,
            "test_tri_h1_collinear_is_culled");
     c.ctx.method = (enum shade_method)99;
-    TCHECK(shade_triangle(&c.ctx, &c.m, v, &R.dev, &R.cfg) == -EINVAL,
+    CHECK(shade_triangle(&c.ctx, &c.m, v, &R.dev, &R.cfg) == -EINVAL,
            "test_tri_bad_method_einval");
     for (m = 0; m < SHADE_METHOD_COUNT; m++) {
         ok &= shade_method_from_name(shade_method_name(m)) == m;
@@ -424,7 +425,7 @@ test_edges_and_names(void)
         shade_method_from_name("Phong") == -EINVAL && shade_method_name(SHADE_METHOD_COUNT) == NULL;
     ok &= strcmp(shade_method_name(SHADE_GOURAUD_SW), "gouraud-sw") == 0 &&
           strcmp(shade_brdf_name(SHADE_BRDF_SCHLICK_MOD), "schlick-mod") == 0;
-    TCHECK(ok, "test_tri_names_round_trip");
+    CHECK(ok, "test_tri_names_round_trip");
 }
 
 /* H2 / H19: the sliver (0, 0), (2000, 1), (1000, 0.5 + 1/16) with vertex intensities 0, 255, 0:
@@ -449,7 +450,7 @@ test_adaptive_terminator(void)
         case_init(&c, 1000, l, SHADE_ADAPTIVE); /* n = 1000: the highlight (45 deg) is away */
         random_tri(t, &c, 30, 0);
         for (k = 0; k < 3; k++) {
-            double nn[3] = {tcheck_uniform(-0.06, 0.06), tcheck_uniform(-0.06, 0.06), -1};
+            double nn[3] = {shade_uniform(-0.06, 0.06), shade_uniform(-0.06, 0.06), -1};
 
             refmodel_unit(nn);
             for (q = 0; q < 3; q++) {
@@ -464,7 +465,7 @@ test_adaptive_terminator(void)
         pl = tri_error(&c, t, &pl, 0);
         worst = fmax(worst, pl < 0 ? 1e9 : pl);
     }
-    TCHECK(worst <= 1.0,
+    CHECK(worst <= 1.0,
            "test_tri_adaptive_terminator max err %.2f <= 1.0 levels (gouraud on %d of 40, the "
            "one-sided ones; the plan without the terminator test: 3.00)",
            worst, gouraud);
@@ -491,7 +492,7 @@ test_hard_cases(void)
         memcpy(v[2].n, away, sizeof(away));
     }
     if (rtest_open(&wide, 2048, 4, 1u << 14) != 0) {
-        TCHECK(0, "rtest_open 2048x4");
+        CHECK(0, "rtest_open 2048x4");
         return;
     }
     for (m = 0; m < 2; m++) {
@@ -525,7 +526,7 @@ test_hard_cases(void)
             }
         }
     }
-    TCHECK(crc[0] == crc[1] && bad == 0 && px > 100,
+    CHECK(crc[0] == crc[1] && bad == 0 && px > 100,
            "test_tri_h2_h19_sliver_gouraud_sw_equals_gouraud (%d px, %d coverage mismatches)", px,
            bad);
     (void)rtest_open(&R, FW, FH, 1u << 16);
@@ -542,7 +543,7 @@ test_hard_cases(void)
         t[1].n[1] = 0;
         t[1].n[2] = 0;
         (void)draw(&c, t, 1);
-        TCHECK(c.ctx.last.method == SHADE_PHONG, "test_tri_h11_spread_over_90_deg_uses_phong (%s)",
+        CHECK(c.ctx.last.method == SHADE_PHONG, "test_tri_h11_spread_over_90_deg_uses_phong (%s)",
                shade_method_name(c.ctx.last.method));
     }
     /* H17 */
@@ -568,7 +569,7 @@ test_hard_cases(void)
                 ok &= q == SENTINEL || q == ((23u << 16) | (20u << 8) | 16u);
             }
         }
-        TCHECK(ok, "test_tri_h17_facing_away_gives_ambient_only_every_method");
+        CHECK(ok, "test_tri_h17_facing_away_gives_ambient_only_every_method");
     }
 }
 
@@ -576,8 +577,8 @@ int
 main(void)
 {
     if (rtest_open(&R, FW, FH, 1u << 16) != 0) {
-        TCHECK(0, "rtest_open");
-        return tcheck_done();
+        CHECK(0, "rtest_open");
+        return check_done();
     }
     test_edges_and_names();
     test_gouraud_sw_identical();
@@ -586,5 +587,5 @@ main(void)
     test_peak_loss();
     test_hard_cases();
     test_adaptive_terminator();
-    return tcheck_done();
+    return check_done();
 }

@@ -9,7 +9,7 @@
  * line then shows the seed in use, and the same TEST_SEED repeats the run. rng_seed sets a
  * stream quietly (derived streams, and programs such as the link simulator that take --seed and
  * replay recorded seeds: tests/link/sim.c's regressions depend on this exact sequence).
- * Integer only, except rng_unit (host tests).
+ * Integer only, except rng_unit and rng_uniform (host tests).
  */
 #ifndef TESTS_TARGET_RNG_H
 #define TESTS_TARGET_RNG_H
@@ -84,6 +84,13 @@ static inline double
 rng_unit(struct rng *r)
 {
     return (double)(rng_next(r) >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* Uniform double in [lo, hi). Host tests only. */
+static inline double
+rng_uniform(struct rng *r, double lo, double hi)
+{
+    return lo + (hi - lo) * rng_unit(r);
 }
 
 /* Seeds a test's stream from its fixed seed (plus TEST_SEED when set), prints the seed used and
