@@ -8,27 +8,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* xorshift64* (Vigna): small, fast, and good enough to place faults. */
-static uint64_t
-rnd(struct fault_chan *c)
-{
-    c->rng ^= c->rng >> 12;
-    c->rng ^= c->rng << 25;
-    c->rng ^= c->rng >> 27;
-    return c->rng * 0x2545F4914F6CDD1DULL;
-}
-
-/* Uniform in [0, 1). */
-static double
-unit(struct fault_chan *c)
-{
-    return (double)(rnd(c) >> 11) * (1.0 / 9007199254740992.0);
-}
-
 static int
 chance(struct fault_chan *c, double p)
 {
-    return p > 0.0 && unit(c) < p;
+    return p > 0.0 && rng_unit(&c->rng) < p;
 }
 
 /* Bits before the next flip: geometric with success probability ber (inversion method). */
@@ -43,7 +26,7 @@ gap(struct fault_chan *c)
     if (c->cfg.ber >= 1.0) {
         return 0;
     }
-    u = 1.0 - unit(c); /* (0, 1] */
+    u = 1.0 - rng_unit(&c->rng); /* (0, 1] */
     g = floor(log(u) / log1p(-c->cfg.ber));
     return g >= 1.8e19 ? UINT64_MAX : (uint64_t)g;
 }
@@ -59,14 +42,8 @@ fault_init(struct fault_chan *c, const struct fault_cfg *cfg, uint64_t seed, uns
     if (c->cfg.stall_ms < 1) {
         c->cfg.stall_ms = 1;
     }
-    /* splitmix64 of (seed, dir): distinct, never-zero xorshift states. */
-    c->rng = seed + 0x9E3779B97F4A7C15ULL * (dir + 1u);
-    c->rng = (c->rng ^ (c->rng >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    c->rng = (c->rng ^ (c->rng >> 27)) * 0x94D049BB133111EBULL;
-    c->rng ^= c->rng >> 31;
-    if (c->rng == 0) {
-        c->rng = 1;
-    }
+    /* One stream per (seed, dir): distinct for every seed below 2^63. */
+    rng_seed(&c->rng, seed * 2u + (dir & 1u));
     c->next_flip = gap(c);
 }
 
@@ -97,17 +74,17 @@ fault_apply(struct fault_chan *c, const uint8_t *in, size_t n, uint8_t *out)
             c->next_flip = gap(c);
         }
         if (c->burst_left == 0 && chance(c, c->cfg.burst)) {
-            c->burst_left = 1u + (unsigned)(rnd(c) % c->cfg.burst_max);
+            c->burst_left = 1u + (unsigned)(rng_next(&c->rng) % c->cfg.burst_max);
             c->st.bursts++;
         }
         if (c->burst_left > 0) {
-            b = (uint8_t)rnd(c);
+            b = (uint8_t)rng_next(&c->rng);
             c->burst_left--;
             c->st.burst_bytes++;
         }
         out[o++] = b;
         if (chance(c, c->cfg.insert)) {
-            out[o++] = (uint8_t)rnd(c);
+            out[o++] = (uint8_t)rng_next(&c->rng);
             c->st.inserts++;
         }
     }
@@ -122,7 +99,7 @@ fault_stall(struct fault_chan *c)
         return 0;
     }
     c->st.stalls++;
-    return 1u + (unsigned)(rnd(c) % c->cfg.stall_ms);
+    return 1u + (unsigned)(rng_next(&c->rng) % c->cfg.stall_ms);
 }
 
 int

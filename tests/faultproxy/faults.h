@@ -7,14 +7,16 @@
  * 1e-9); a burst (probability burst) that replaces this byte and the next 0..burst_max-1 with
  * random bytes; an insertion (probability insert) of one random byte after it. Stalls are
  * decided per chunk: with probability stall, the direction holds its bytes for
- * U[1, stall_ms] ms. Everything comes from one xorshift64* stream seeded per direction, so a
- * seed reproduces the same faults on the same byte stream.
+ * U[1, stall_ms] ms. Everything comes from one stream of tests/target/rng.h seeded per
+ * direction, so a seed reproduces the same faults on the same byte stream.
  */
 #ifndef TESTS_FAULTPROXY_FAULTS_H
 #define TESTS_FAULTPROXY_FAULTS_H
 
 #include <stddef.h>
 #include <stdint.h>
+
+#include "tests/target/rng.h"
 
 struct fault_cfg {
     double ber;         /* bit error rate                                   */
@@ -32,7 +34,7 @@ struct fault_stats {
 
 struct fault_chan {
     struct fault_cfg cfg;
-    uint64_t rng;
+    struct rng rng;
     uint64_t next_flip;  /* bits to pass before the next flipped bit */
     unsigned burst_left; /* bytes of the current burst still to replace */
     struct fault_stats st;

@@ -10,17 +10,20 @@
 
 #include "tests/faultproxy/faults.h"
 #include "tests/target/check.h"
+#include "tests/target/rng.h"
 
 
 #define N (1u << 20)
 static uint8_t in[N], out[FAULT_OUT_MAX(N)], out2[FAULT_OUT_MAX(N)];
 
 static void
-fill(uint64_t s)
+fill(uint64_t seed)
 {
+    struct rng r;
+
+    rng_seed(&r, seed);
     for (size_t i = 0; i < N; i++) {
-        s = s * 6364136223846793005ULL + 1442695040888963407ULL;
-        in[i] = (uint8_t)(s >> 56);
+        in[i] = (uint8_t)(rng_next(&r) >> 56);
     }
 }
 

@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "tests/target/check.h"
+#include "tests/target/rng.h"
 
 
 #define UP_N   (256u * 1024u)
@@ -224,13 +225,16 @@ int
 main(void)
 {
     struct result r;
-    uint64_t s = 99, d;
+    struct rng rnd;
+    uint64_t d;
 
+    rng_seed(&rnd, 99);
     for (size_t i = 0; i < UP_N; i++) {
-        s = s * 6364136223846793005ULL + 1442695040888963407ULL;
-        up_tx[i] = (uint8_t)(s >> 56);
+        uint64_t x = rng_next(&rnd);
+
+        up_tx[i] = (uint8_t)(x >> 56);
         if (i < DOWN_N) {
-            down_tx[i] = (uint8_t)(s >> 48);
+            down_tx[i] = (uint8_t)(x >> 48);
         }
     }
     signal(SIGPIPE, SIG_IGN);

@@ -4,11 +4,11 @@
  * so every seed (0 included) gives a full-period stream and nearby seeds unrelated streams.
  *
  * Tests draw from fixed seeds, so every run tests the same inputs and a failure reproduces.
- * rng_init names a test's stream and prints its seed ("# rng NAME: seed 0x..."); with TEST_SEED=S
- * in the environment (host tests) it adds S to the seed, to explore other inputs: the printed
- * line then shows the seed in use, and the same TEST_SEED repeats the run. rng_seed sets a
- * stream quietly (derived streams, and programs such as the link simulator that take --seed and
- * replay recorded seeds: tests/link/sim.c's regressions depend on this exact sequence).
+ * rng_init names a test's stream and prints its seed ("# rng NAME: seed 0x..."); with
+ * TEST_SEED=S in the environment (host tests) it adds S to the seed (rng_test_seed), to explore
+ * other inputs: the printed line then shows the seed in use, and the same TEST_SEED repeats the
+ * run. rng_seed sets a stream quietly (derived streams, and programs that take --seed and replay
+ * recorded seeds: tests/link/sim.c's regressions depend on this exact sequence).
  * Integer only, except rng_unit and rng_uniform (host tests).
  */
 #ifndef TESTS_TARGET_RNG_H
@@ -93,21 +93,26 @@ rng_uniform(struct rng *r, double lo, double hi)
     return lo + (hi - lo) * rng_unit(r);
 }
 
-/* Seeds a test's stream from its fixed seed (plus TEST_SEED when set), prints the seed used and
- * returns it. */
+/* A test's fixed seed plus TEST_SEED from the environment when that is set. */
 static inline uint64_t
-rng_init(struct rng *r, const char *name, uint64_t seed)
+rng_test_seed(uint64_t seed)
 {
     const char *env = getenv("TEST_SEED");
 
-    if (env != NULL && *env != '\0') {
-        seed += strtoull(env, NULL, 0);
-    }
-    rng_seed(r, seed);
+    return env != NULL && *env != '\0' ? seed + strtoull(env, NULL, 0) : seed;
+}
+
+/* Seeds a test's stream from rng_test_seed(seed), prints the seed used and returns it. */
+static inline uint64_t
+rng_init(struct rng *r, const char *name, uint64_t seed)
+{
+    uint64_t used = rng_test_seed(seed);
+
+    rng_seed(r, used);
     /* Two 32-bit halves: the target's integer-only printf need not know long long. */
-    printf("# rng %s: seed 0x%08x%08x%s\n", name, (unsigned)(seed >> 32), (unsigned)seed,
-           env != NULL && *env != '\0' ? " (TEST_SEED added)" : "");
-    return seed;
+    printf("# rng %s: seed 0x%08x%08x%s\n", name, (unsigned)(used >> 32), (unsigned)used,
+           used != seed ? " (TEST_SEED added)" : "");
+    return used;
 }
 
 #endif /* TESTS_TARGET_RNG_H */

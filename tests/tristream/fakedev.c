@@ -22,17 +22,12 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/socket.h>
-#include <time.h>
 #include <unistd.h>
 
-static unsigned long rng = 12345;
+#include "tests/target/rng.h"
 
-static unsigned
-rnd(void)
-{
-    rng = rng * 6364136223846793005ul + 1442695040888963407ul;
-    return (unsigned)(rng >> 33);
-}
+/* The random bytes: a fixed seed (TEST_SEED adds to it), printed on stderr, so a run repeats. */
+static struct rng rng;
 
 static int
 listen_any(void)
@@ -87,10 +82,10 @@ misbehave(int fd, int garbage)
             return;
         }
         if (garbage) {
-            size_t i, n = 1 + rnd() % sizeof(buf);
+            size_t i, n = 1 + rng_u32(&rng) % sizeof(buf);
 
             for (i = 0; i < n; i++) {
-                buf[i] = (uint8_t)rnd();
+                buf[i] = (uint8_t)rng_u32(&rng);
             }
             if (write(fd, buf, n) < 0 && errno != EAGAIN) {
                 return;
@@ -114,10 +109,10 @@ relay(int from, int to, unsigned every, unsigned *count)
             return -1;
         }
         if (++*count % every == 0) {
-            unsigned k, m = 1 + rnd() % sizeof(junk);
+            unsigned k, m = 1 + rng_u32(&rng) % sizeof(junk);
 
             for (k = 0; k < m; k++) {
-                junk[k] = (uint8_t)rnd();
+                junk[k] = (uint8_t)rng_u32(&rng);
             }
             if (write(to, junk, m) != (ssize_t)m) {
                 return -1;
@@ -157,7 +152,12 @@ main(int argc, char **argv)
 
     signal(SIGPIPE, SIG_IGN);
     alarm(secs ? (unsigned)atoi(secs) : 60u);
-    rng ^= (unsigned long)time(NULL);
+    {
+        uint64_t seed = rng_test_seed(12345);
+
+        rng_seed(&rng, seed);
+        fprintf(stderr, "fakedev: random bytes from seed %llu\n", (unsigned long long)seed);
+    }
     if (argc == 3 && strcmp(argv[1], "tcp") == 0) {
         int lfd = listen_any();
 
