@@ -3,11 +3,12 @@
  * fixed state, so every run tests the same inputs.
  *
  * Not yet tests/target/rng.h (the generator of the other tests) because these tests' error
- * bounds were measured on this stream and do not hold on others: with tests/target/rng.h and
- * four seeds, test_shade_fixed failed 0-2 of its 14 checks (normalize and sincos 2.02-2.08 ulp
- * against 2) and test_shade_tri 2-3 of its 39 (bishop-weimer n100 max err 3.6-76 against 2.5
- * levels, gouraud n100 81-88 against 70, highlight n1000 peak loss 3.5 against 2). Moving them
- * over needs those bounds re-derived first (issue 18, item 7).
+ * bounds were measured on this stream and do not hold on others: on four streams of
+ * tests/target/rng.h, test_shade_fixed failed 0-2 of its 14 checks (normalize, H16 normalize
+ * and sincos 2.02-2.08 ulp against 2) and test_shade_tri 2-3 of its 39 (gouraud n100 max err
+ * 80-88 against 70 levels on all four; bishop-weimer n100 3.6, 4.3 and 76 against 2.5, n1000
+ * 5.5 against 4; highlight n1000 peak loss 3.5 against 2). Moving them over needs those bounds
+ * re-derived first (issue 18, item 7).
  */
 #ifndef TESTS_SHADE_SHADE_RNG_H
 #define TESTS_SHADE_SHADE_RNG_H
