@@ -17,6 +17,8 @@ FUZZ_LINK_SRC := $(sort $(wildcard firmware/link/*.c))
 FUZZ_COMMON   := tests/fuzz/lib_util.c
 
 FUZZ_SCRIPT   := tests/fuzz/lib_script.c tests/fuzz/lib_msg.c
+# The plain driver that replays a harness's corpus and regressions (with the check convention).
+FUZZ_REPLAY_SRC := tests/fuzz/replay.c tests/target/check.c
 
 FUZZ_HARNESSES := link_rx dev_cmds host_replies model_ring trifile mesh
 
@@ -53,14 +55,14 @@ $(HOSTBUILD)/fuzz/fz_$(1): $$(fz_$(1)_SRC) | $(DEPS_STAMP)
 	    $$(fz_$(1)_LDLIBS) -o $$@
 -include $(HOSTBUILD)/fuzz/fz_$(1).d
 
-$(HOSTBUILD)/fuzz/cov_$(1): $$(fz_$(1)_SRC) tests/fuzz/replay.c | $(DEPS_STAMP)
+$(HOSTBUILD)/fuzz/cov_$(1): $$(fz_$(1)_SRC) $(FUZZ_REPLAY_SRC) | $(DEPS_STAMP)
 	$$(call say,COVCC,$$@)
 	$(Q)mkdir -p $$(@D)
-	$(Q)$(FUZZ_CC) $(FUZZ_COV_CFLAGS) $$(fz_$(1)_CFLAGS) $$(fz_$(1)_SRC) tests/fuzz/replay.c \
+	$(Q)$(FUZZ_CC) $(FUZZ_COV_CFLAGS) $$(fz_$(1)_CFLAGS) $$(fz_$(1)_SRC) $(FUZZ_REPLAY_SRC) \
 	    $$(fz_$(1)_LDLIBS) -o $$@
 
 HOST_TESTS += fuzz_replay_$(1)
-fuzz_replay_$(1)_SRC    := $$(fz_$(1)_SRC) tests/fuzz/replay.c
+fuzz_replay_$(1)_SRC    := $$(fz_$(1)_SRC) $(FUZZ_REPLAY_SRC)
 fuzz_replay_$(1)_CFLAGS := $(HOST_SAN) $$(fz_$(1)_CFLAGS) \
     -DFUZZ_REPLAY_DIRS='"tests/fuzz/corpus/$(1) tests/fuzz/regress/$(1)"'
 fuzz_replay_$(1)_LDLIBS := $$(fz_$(1)_LDLIBS)

@@ -5,8 +5,9 @@
  * with gcc's ASan/UBSan, without libFuzzer.
  *
  * Usage: replay [DIR|FILE]...   (default: the directories compiled in as FUZZ_REPLAY_DIRS)
- * Prints "ok <file>" per input; a harness invariant, a crash or a sanitizer report aborts the
- * program, and the runner counts that as a failure (the last "run" line names the input).
+ * Prints one check line per input (tests/target/check.h): reaching it is the check, since a
+ * harness invariant, a crash or a sanitizer report aborts the program, and the runner counts
+ * that as a failure (the last "run" line names the input).
  * A missing directory or no input at all is a failure too: a replay that replays nothing
  * proves nothing.
  */
@@ -18,6 +19,7 @@
 #include <sys/stat.h>
 
 #include "tests/fuzz/fuzz.h"
+#include "tests/target/check.h"
 
 #ifndef FUZZ_REPLAY_DIRS
 #define FUZZ_REPLAY_DIRS ""
@@ -25,7 +27,7 @@
 
 __attribute__((weak)) int LLVMFuzzerInitialize(int *argc, char ***argv);
 
-static unsigned passed, failed;
+static unsigned replayed;
 
 static int
 cmp_names(const void *a, const void *b)
@@ -42,8 +44,7 @@ run_file(const char *path)
 
     if (f == NULL || fseek(f, 0, SEEK_END) != 0 || (n = ftell(f)) < 0 ||
         fseek(f, 0, SEEK_SET) != 0) {
-        printf("FAIL cannot read %s: %s\n", path, strerror(errno));
-        failed++;
+        CHECK(0, "cannot read %s: %s", path, strerror(errno));
         if (f != NULL) {
             fclose(f);
         }
@@ -52,8 +53,7 @@ run_file(const char *path)
     /* Exactly n bytes, so ASan sees a read past the input as an overflow. */
     buf = malloc(n > 0 ? (size_t)n : 1);
     if (buf == NULL || fread(buf, 1, (size_t)n, f) != (size_t)n) {
-        printf("FAIL cannot read %s\n", path);
-        failed++;
+        CHECK(0, "cannot read %s", path);
         free(buf);
         fclose(f);
         return;
@@ -63,8 +63,8 @@ run_file(const char *path)
     fflush(stdout);
     LLVMFuzzerTestOneInput(buf, (size_t)n);
     free(buf);
-    printf("ok %s\n", path);
-    passed++;
+    CHECK(1, "%s", path);
+    replayed++;
 }
 
 static void
@@ -77,8 +77,7 @@ run_path(const char *path)
     size_t n = 0, cap = 0;
 
     if (stat(path, &st) != 0) {
-        printf("FAIL %s: %s\n", path, strerror(errno));
-        failed++;
+        CHECK(0, "%s: %s", path, strerror(errno));
         return;
     }
     if (!S_ISDIR(st.st_mode)) {
@@ -87,8 +86,7 @@ run_path(const char *path)
     }
     d = opendir(path);
     if (d == NULL) {
-        printf("FAIL %s: %s\n", path, strerror(errno));
-        failed++;
+        CHECK(0, "%s: %s", path, strerror(errno));
         return;
     }
     while ((e = readdir(d)) != NULL) {
@@ -137,10 +135,8 @@ main(int argc, char **argv)
             run_path(tok);
         }
     }
-    if (passed == 0) {
-        printf("FAIL no input was replayed\n");
-        failed++;
+    if (replayed == 0) {
+        CHECK(0, "no input was replayed");
     }
-    printf("%u passed, %u failed\n", passed, failed);
-    return failed != 0;
+    return check_done();
 }
