@@ -94,10 +94,22 @@ rx_clear(struct link *l)
 }
 
 /* Give the decoder a fresh landing buffer (one is always free: see the slot invariant in
- * PROTOCOL.md "Flow control"). */
+ * PROTOCOL.md "Flow control"). Called once per accepted reliable frame, so it also keeps the
+ * SLOTS_HWM counter: the most receive slots ever held at once (reordered or delivered and not
+ * yet released), which tells whether the advertised window was ever used up. */
 static void
 new_landing(struct link *l)
 {
+    uint32_t held = 0;
+
+    /* Every buffer not free holds a message now, the landing one included: it was just
+     * accepted and is about to be reordered or delivered. */
+    for (unsigned i = 0; i <= window(l); i++) {
+        held += l->owner[i] != OWN_FREE;
+    }
+    if (held > l->stats.c[LINK_C_SLOTS_HWM]) {
+        l->stats.c[LINK_C_SLOTS_HWM] = held;
+    }
     for (unsigned i = 0; i <= window(l); i++) {
         if (l->owner[i] == OWN_FREE) {
             l->owner[i] = OWN_LANDING;

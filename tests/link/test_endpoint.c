@@ -526,9 +526,18 @@ test_arq(void)
     CHECK(q == 8 && link_send_space(&host) == 0 &&
               link_send(&host, LINK_T_SET_STATE, "", 0) == -EAGAIN,
           "window full: %u queued (credit 8), then -EAGAIN", q);
+    CHECK(dctr(LINK_C_SLOTS_HWM) == 0, "SLOTS_HWM is 0 before any message arrived");
+    collect_side(0);
+    deliver_all(); /* all 8 land in the device's slots before its handler runs */
+    CHECK(dctr(LINK_C_SLOTS_HWM) == 8, "SLOTS_HWM counts the 8 slots held at once (%u)",
+          dctr(LINK_C_SLOTS_HWM));
     run_ms(10);
     CHECK(link_tx_idle(&host) && dev.link.rx_ack == host.tx_next,
           "all 8 delivered and acked (ack %u)", dev.link.rx_ack);
+    host_send_states(1);
+    run_ms(10);
+    CHECK(dctr(LINK_C_SLOTS_HWM) == 8, "SLOTS_HWM is a high-water mark: one more message "
+          "later leaves it at 8 (%u)", dctr(LINK_C_SLOTS_HWM));
     /* lost data: drop one frame of a burst; SACK + fast retransmit repair it in order */
     start = dev.link.rx_ack;
     host_send_states(6);
