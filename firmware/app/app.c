@@ -80,16 +80,19 @@ on_set_state(struct app *a, const struct link_msg *m)
     uint32_t index = 0;
     int r;
 
+    a->state_refused = 0;
     while ((r = msg_state_next(m->payload, m->len, &off, &it)) > 0) {
         int code = scene_apply(&a->scene, &it, a->caps.fb_w, a->caps.fb_h);
 
         if (code != 0) {
             reject(a, m, (uint16_t)code, index);
+            a->state_refused = 1;
         }
         index++;
     }
     if (r < 0) {
         reject(a, m, LINK_E_BAD_PAYLOAD, index);
+        a->state_refused = 1;
     }
 }
 
@@ -109,7 +112,11 @@ on_begin(struct app *a, const struct link_msg *m)
     a->tri_count = 0;
     a->stream_crc = CRC32C_INIT;
     a->frame_rejects = 0;
-    if (frame_begin(&a->scene, b.flags) < 0) {
+    a->frame_refused = a->state_refused;
+    if (a->frame_refused) {
+        reject(a, m, LINK_E_BAD_STATE, b.frame_id);
+        a->frame_rejects++;
+    } else if (frame_begin(&a->scene, b.flags) < 0) {
         reject(a, m, LINK_E_BUSY, b.frame_id);
         a->frame_rejects++;
     }
@@ -143,7 +150,7 @@ on_tri_batch(struct app *a, const struct link_msg *m)
         msg_tri_get(&b, i, &t);
         a->stream_crc = crc32c_update(a->stream_crc, b.records + i * sz, sz);
         a->tri_count++;
-        code = frame_draw(&a->scene, &t);
+        code = a->frame_refused ? 0 : frame_draw(&a->scene, &t);
         if (code != 0) {
             a->frame_rejects++;
             reject(a, m, (uint16_t)code, a->tri_count - 1u);
@@ -172,7 +179,8 @@ on_end(struct app *a, const struct link_msg *m)
         r.frame_id = e.frame_id;
         r.status = MSG_FR_REJECTED;
     } else {
-        int err = frame_end(&r);
+        /* A refused frame drew nothing: no fence to wait for, no framebuffer to describe. */
+        int err = a->frame_refused ? 0 : frame_end(&r);
 
         a->frame_open = 0;
         r.frame_id = e.frame_id;

@@ -39,8 +39,13 @@ struct app {
     struct scene scene;
     struct msg_hello_ack caps;
     uint32_t (*uart_overflows)(void);
+    /* The last SET_STATE had a refused item (e.g. a viewport larger than the framebuffer):
+     * frames are refused, not rendered with the state the host did not ask for, until a
+     * SET_STATE is accepted whole. */
+    uint8_t state_refused;
     /* the open frame: what arrived, for END_FRAME's end-to-end check */
     uint8_t frame_open;
+    uint8_t frame_refused;  /* begun while state_refused: nothing is drawn */
     uint32_t frame_id;
     uint32_t tri_count;     /* records received (drawn or rejected), in index order */
     uint32_t stream_crc;    /* CRC-32C state over those records' wire bytes */

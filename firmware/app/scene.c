@@ -32,12 +32,17 @@ scene_init(struct scene *s)
 }
 
 int
+scene_light_usable(const int16_t dir[3])
+{
+    return dir[0] != 0 || dir[1] != 0 || dir[2] < 0;
+}
+
+int
 scene_apply(struct scene *s, const struct msg_state_item *it, uint16_t max_w, uint16_t max_h)
 {
     switch (it->type) {
     case MSG_ST_LIGHT:
-        if (it->u.light.index >= MSG_MAX_LIGHTS ||
-            (it->u.light.dir[0] == 0 && it->u.light.dir[1] == 0 && it->u.light.dir[2] == 0)) {
+        if (it->u.light.index >= MSG_MAX_LIGHTS || !scene_light_usable(it->u.light.dir)) {
             return LINK_E_BAD_STATE;
         }
         s->light[it->u.light.index] = it->u.light;

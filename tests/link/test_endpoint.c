@@ -814,6 +814,48 @@ test_app(void)
         CHECK(crc32c(readback, 16) == last_result.fb_crc,
               "READBACK bytes hash to FRAME_RESULT's fb_crc");
     }
+    /* A refused SET_STATE item: the frames that follow are refused, not rendered with the
+     * state the host did not ask for (a viewport beyond the framebuffer used to render at
+     * the old size; a light straight behind the scene used to fail every frame as
+     * RAST_ERROR), until a SET_STATE is accepted whole. */
+    {
+        struct msg_state_item vp = {.type = MSG_ST_VIEWPORT};
+        struct msg_state_item li = {.type = MSG_ST_LIGHT};
+        size_t len;
+
+        vp.u.viewport.w = (uint16_t)(dev.caps.fb_w + 1u);
+        vp.u.viewport.h = dev.caps.fb_h;
+        li.u.light.dir[2] = 16384; /* (0, 0, +1): H = L + V = 0 */
+        for (int k = 0; k < 2; k++) {
+            uint32_t rej = dev.rejects;
+            int refused;
+
+            now += 2000000; /* a full ERROR token bucket */
+            len = 0;
+            msg_state_append(p, sizeof(p), &len, k == 0 ? &vp : &li);
+            (void)link_send(&host, LINK_T_SET_STATE, p, len);
+            run_ms(1);
+            refused = dev_replied(LINK_T_ERROR, LINK_E_BAD_STATE, NULL);
+            run_ms(3);
+            send_frame(20u + (uint32_t)k, 2, 0);
+            CHECK(refused && dev.rejects == rej + 2 && last_result.frame_id == 20u + (uint32_t)k &&
+                      last_result.status == MSG_FR_REJECTED && last_result.tris_drawn == 0 &&
+                      last_result.tri_count == 2,
+                  "SET_STATE %s: ERROR(BAD_STATE), then BEGIN_FRAME refused and the frame "
+                  "answered REJECTED with nothing drawn (status %u, %u drawn)",
+                  k == 0 ? "viewport one pixel wider than LIMITS fb_w" : "light (0, 0, +1)",
+                  last_result.status, last_result.tris_drawn);
+        }
+        vp.u.viewport.w = dev.caps.fb_w;
+        len = 0;
+        msg_state_append(p, sizeof(p), &len, &vp);
+        (void)link_send(&host, LINK_T_SET_STATE, p, len);
+        run_ms(3);
+        send_frame(22, 2, 0);
+        CHECK(last_result.frame_id == 22 &&
+                  last_result.status == MSG_FR_OK && last_result.tris_drawn == 2,
+              "a SET_STATE accepted whole makes frames render again");
+    }
     /* STATUS */
     got_status = 0;
     (void)link_send(&host, LINK_T_STATUS_REQ, "", 0);
