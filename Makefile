@@ -77,15 +77,32 @@ firmware_SRC := $(FW_SRC) $(IMAGE_MODEL_SRC) $(BOARD_RT_SRC) $(HAL_SRC)
 
 all: $(BUILD)/firmware.elf $(BUILD)/firmware.bin size
 
+# Every .PHONY target of the Makefile and the fragments is listed here, except the internal
+# ones that tests/foundation/test-scripts.sh names (it checks the list).
 help:
 	@echo "make [BOARD=$(BOARD)] [O=build] [V=1] TARGET"
 	@echo "  all            firmware ELF, binary, map and size report for BOARD"
-	@echo "  demo           boot the firmware in QEMU and run the main job"
+	@echo "  size           the firmware's size report"
+	@echo "  demo           boot the firmware in QEMU, stream a mesh with tristream, write $(O)/demo/frame.png"
+	@echo "  demo-boot      boot the firmware in QEMU and show it answering on its UART"
 	@echo "  test           every host, target and script test; closes with 'N passed, N failed'"
-	@echo "  run            boot the firmware in QEMU (QEMU_SERIAL=tcp:127.0.0.1:PORT for a TCP UART)"
+	@echo "  test-host      the host tests only;  test-target: the QEMU target tests only"
+	@echo "  check-nofloat  no float/double in the firmware and target test images"
+	@echo "  run            boot the firmware in QEMU; its UART speaks the binary TRILINK link, so"
+	@echo "                 use QEMU_SERIAL=tcp:127.0.0.1:PORT and tristream --port tcp:127.0.0.1:PORT"
+	@echo "  bench          the shading bench under QEMU: $(O)/bench/results.csv, report.md (1-3 min)"
+	@echo "  bench-quick    a short bench run into $(O)/bench-quick;  bench-readme: copy its summary"
+	@echo "  fuzz           run every fuzz harness (FUZZ_SECONDS each), keeping new inputs"
+	@echo "  fuzz-cov       coverage of the fuzzed code;  fuzz-seeds: rewrite the link seeds"
+	@echo "  soak-link      the link simulator's matrix at 10^7 frames per cell (nightly)"
+	@echo "  link-cov       coverage report of firmware/link from its tests"
+	@echo "  regs           regenerate hal/gen/rast_regs.h from the register map"
 	@echo "  flash          load, verify and start the firmware on a board through OpenOCD"
+	@echo "  flash-spi      write firmware.bin to the board's SPI flash (persistent)"
+	@echo "  bitstream      configure the FPGA with BITSTREAM=soc.bit (volatile)"
+	@echo "  bitstream-spi  write BITSTREAM=soc.bit to the board's SPI flash"
 	@echo "  deps           install the Debian packages the build needs"
-	@echo "  clean          remove $(BUILD) and $(HOSTBUILD)"
+	@echo "  clean          remove $(BUILD) and $(HOSTBUILD);  distclean: remove $(O)"
 	@echo "known boards: $(notdir $(patsubst %/board.mk,%,$(wildcard boards/*/board.mk)))"
 
 # --- Debian packages ---------------------------------------------------------------------------
@@ -160,8 +177,16 @@ check-nofloat: $(ALL_TARGET_ELFS)
 	$(Q)$(TEST_ENV) tests/foundation/check-nofloat.sh $(ALL_TARGET_ELFS)
 
 # --- running -----------------------------------------------------------------------------------
+# On stdio the firmware's link (binary COBS frames: ANNOUNCE every 500 ms) goes to the
+# terminal, so `run` says so and how to reach it with the host tool instead.
 QEMU_SERIAL ?= stdio
 run: $(BUILD)/firmware.elf
+	$(Q)if [ "$(QEMU_SERIAL)" = stdio ]; then \
+	    echo "make run: the firmware's UART speaks TRILINK, a binary protocol: what follows on"; \
+	    echo "  this terminal is its frames (Ctrl-C quits). To talk to it, run"; \
+	    echo "    make run QEMU_SERIAL=tcp:127.0.0.1:4444"; \
+	    echo "  and in another terminal: build/host/tristream info --port tcp:127.0.0.1:4444"; \
+	fi >&2
 	$(Q)QEMU=$(QEMU) QEMU_SERIAL=$(QEMU_SERIAL) $(RUNNER) $< $(QEMU_ARGS)
 
 # The main job belongs to the host tool's fragment (it sets DEMO_DEFINED); until it exists,

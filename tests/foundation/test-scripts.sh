@@ -5,6 +5,7 @@
 # - the UART answers input that arrives through the RX interrupt;
 # - an unclaimed access prints mcause/mepc/mtval and exits with 0x7f;
 # - `make BOARD=nonsense` stops with one line naming the known boards;
+# - `make help` lists every public target; `make run` on stdio prints its banner;
 # - the test runner itself fails on a failing program (so `make test` can fail).
 set -u
 cd "$(dirname "$0")/../.."
@@ -31,6 +32,21 @@ check $? "the fault report names mcause, mepc and mtval"
 out=$(MAKEFLAGS= make --no-print-directory BOARD=nonsense 2>&1); rc=$?
 [ $rc -ne 0 ] && [ "$(echo "$out" | wc -l)" -eq 1 ] && echo "$out" | grep -q "Unknown BOARD 'nonsense'.*qemu-virt"
 check $? "make BOARD=nonsense: one line naming the known boards, non-zero exit"
+
+# `make help` names every .PHONY target of the Makefile and the fragments, but these internal
+# ones (and itself); `make run` on stdio says the UART is binary and how to reach it over TCP.
+internal="help fuzz-bins bench-check-ready"
+help=$(MAKEFLAGS= make --no-print-directory help 2>&1)
+missing=
+for t in $(MAKEFLAGS= make -qp help 2>/dev/null | sed -n 's/^\.PHONY: //p'); do
+    case " $internal " in *" $t "*) continue ;; esac
+    echo "$help" | grep -qE "^  (.*;  )?$t( |:)" || missing="$missing $t"
+done
+[ -z "$missing" ]; check $? "make help names every public target (missing:${missing:- none})"
+out=$(MAKEFLAGS= timeout 5 make --no-print-directory O="${O:-build}" BOARD=qemu-virt run \
+      </dev/null 2>&1 >/dev/null)
+echo "$out" | grep -q "QEMU_SERIAL=tcp:127.0.0.1:"
+check $? "make run on stdio prints a banner pointing at QEMU_SERIAL=tcp:..."
 
 tmp=$(mktemp -d)
 printf 'echo "3 passed, 1 failed"; exit 1\n' >"$tmp/bad.sh"
