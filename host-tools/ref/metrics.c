@@ -288,14 +288,15 @@ ref_diff_image(const struct ref_image *ref, const uint8_t *img, int width, int h
     return 0;
 }
 
-/* printf of a double that may be infinite or NaN, in a form the CSV/JSON readers accept. */
+/* printf of a double that may be infinite or NaN, in a form the CSV/JSON readers accept.
+ * JSON has no infinity: there both are null (a perfect match's PSNR, metrics.h). */
 static void
 put_num(FILE *f, double v, int json)
 {
     if (isnan(v)) {
         fputs(json ? "null" : "nan", f);
     } else if (isinf(v)) {
-        fputs(json ? (v > 0 ? "\"inf\"" : "\"-inf\"") : (v > 0 ? "inf" : "-inf"), f);
+        fputs(json ? "null" : (v > 0 ? "inf" : "-inf"), f);
     } else {
         fprintf(f, "%.4f", v);
     }

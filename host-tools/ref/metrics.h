@@ -85,7 +85,8 @@ void ref_metrics_fprint(FILE *f, const struct ref_metrics *m);
  * (the [3] entries; psnr "inf" when infinite; no leading or trailing comma). */
 void ref_metrics_fprint_csv(FILE *f, const struct ref_metrics *m);
 
-/* JSON object with every field (no newline). */
+/* JSON object with every field (no newline). JSON has no infinity or NaN: an infinite PSNR
+ * (rmse 0, a perfect match) and any NaN are written as null. */
 void ref_metrics_fprint_json(FILE *f, const struct ref_metrics *m);
 
 #endif /* HOST_TOOLS_REF_METRICS_H */

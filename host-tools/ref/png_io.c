@@ -2,46 +2,85 @@
  * host-tools/ref/png_io.c - RGB8 PNG read and write through libpng (see png_io.h).
  *
  * libpng reports errors by longjmp; every allocation that must survive a longjmp is made
- * before setjmp or recorded in a volatile pointer so the error path frees it.
+ * before setjmp or recorded in a volatile pointer so the error path frees it. A failed write
+ * removes only a file it created itself (tests/tristream/run.sh: device nodes, symlinks).
  */
 #include "host-tools/ref/png_io.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <png.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
-int
-ref_png_write(const char *path, const uint8_t *rgb, int width, int height)
+/* libpng's output through stdio, keeping the errno of a failed write (its own write
+ * function reports only "Write Error"). */
+struct png_out {
+    FILE *f;
+    int err;
+};
+
+static void
+png_out_write(png_structp png, png_bytep data, size_t n)
+{
+    struct png_out *o = png_get_io_ptr(png);
+
+    if (fwrite(data, 1, n, o->f) != n) {
+        o->err = errno != 0 ? errno : EIO;
+        png_error(png, "write failed");
+    }
+}
+
+static void
+png_out_flush(png_structp png)
+{
+    struct png_out *o = png_get_io_ptr(png);
+
+    if (fflush(o->f) != 0) {
+        o->err = errno != 0 ? errno : EIO;
+        png_error(png, "flush failed");
+    }
+}
+
+/* libpng's errors come back as return codes (the caller reports them once); its default
+ * handler would also print "libpng error: ..." on stderr. */
+static void
+png_out_error(png_structp png, png_const_charp msg)
+{
+    (void)msg;
+    png_longjmp(png, 1);
+}
+
+static void
+png_out_warning(png_structp png, png_const_charp msg)
+{
+    (void)png;
+    (void)msg;
+}
+
+/* Encodes the image into F. Returns 0, -ENOMEM, the -errno of a failed write, or -EIO. */
+static int
+png_encode(FILE *f, const uint8_t *rgb, int width, int height)
 {
     png_structp png;
     png_infop info;
-    FILE *f;
-    int j, err;
+    struct png_out out = {f, 0};
+    int j;
 
-    if (path == NULL || rgb == NULL || width < 1 || height < 1 || width > 0x7fffffff / 3) {
-        return -EINVAL;
-    }
-    f = fopen(path, "wb");
-    if (f == NULL) {
-        return -errno;
-    }
-    png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, png_out_error, png_out_warning);
     info = png != NULL ? png_create_info_struct(png) : NULL;
     if (info == NULL) {
         png_destroy_write_struct(&png, NULL);
-        fclose(f);
-        remove(path);
         return -ENOMEM;
     }
     if (setjmp(png_jmpbuf(png))) {
         png_destroy_write_struct(&png, &info);
-        fclose(f);
-        remove(path);
-        return -EIO;
+        return out.err != 0 ? -out.err : -EIO;
     }
-    png_init_io(png, f);
+    png_set_write_fn(png, &out, png_out_write, png_out_flush);
     png_set_IHDR(png, info, (png_uint_32)width, (png_uint_32)height, 8, PNG_COLOR_TYPE_RGB,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);
@@ -51,11 +90,75 @@ ref_png_write(const char *path, const uint8_t *rgb, int width, int height)
     }
     png_write_end(png, NULL);
     png_destroy_write_struct(&png, &info);
-    err = fclose(f) != 0 ? -errno : 0;
-    if (err != 0) {
-        remove(path);
+    return 0;
+}
+
+/*
+ * A path that did not exist is created (O_EXCL tells that this call made it); one that exists
+ * is truncated in place, whatever it is (a regular file, a device node, a symlink to
+ * /proc/self/fd/1, a FIFO). Only a file this call created is removed when the write fails.
+ */
+int
+ref_png_write(const char *path, const uint8_t *rgb, int width, int height)
+{
+    FILE *f;
+    int err, fd, created = 1;
+
+    if (path == NULL || rgb == NULL || width < 1 || height < 1 || width > 0x7fffffff / 3) {
+        return -EINVAL;
+    }
+    fd = open(path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && errno == EEXIST) {
+        created = 0;
+        fd = open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666); /* a dangling symlink */
+    }
+    if (fd < 0) {
+        return -errno;
+    }
+    f = fdopen(fd, "wb");
+    if (f == NULL) {
+        err = -errno;
+        close(fd);
+    } else {
+        err = png_encode(f, rgb, width, height);
+        if (err == 0 && fflush(f) != 0) {
+            err = -errno;
+        }
+        if (fclose(f) != 0 && err == 0) {
+            err = -errno;
+        }
+    }
+    if (err != 0 && created) {
+        unlink(path);
     }
     return err;
+}
+
+int
+ref_png_probe(const char *path)
+{
+    struct stat st;
+    int fd;
+
+    if (path == NULL || path[0] == '\0') {
+        return -EINVAL;
+    }
+    fd = open(path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) {
+        close(fd);
+        unlink(path); /* made here a moment ago: nobody else's file */
+        return 0;
+    }
+    if (errno != EEXIST) {
+        return -errno;
+    }
+    if (stat(path, &st) != 0) {
+        return errno == ENOENT ? 0 : -errno; /* a dangling symlink: the write creates it */
+    }
+    if (S_ISDIR(st.st_mode)) {
+        return -EISDIR;
+    }
+    return access(path, W_OK) == 0 ? 0 : -errno;
 }
 
 int

@@ -12,8 +12,14 @@
 
 /* Write width * height RGB8 pixels (row-major, top row first) to path.
  * Return 0, -EINVAL (size), -errno of the failed open/write, or -EIO (libpng error).
- * A failed write removes the partial file. */
+ * A failed write removes the partial file only if this call created it; an existing path
+ * (a regular file, a device node, a symlink, a FIFO) is written in place and never removed. */
 int ref_png_write(const char *path, const uint8_t *rgb, int width, int height);
+
+/* Whether path can be written, before the work that produces the image: 0, or -errno
+ * (-ENOENT: no such directory, -EACCES, -EROFS, -EISDIR, ...). Creates nothing that stays:
+ * a path that did not exist is created and removed at once. */
+int ref_png_probe(const char *path);
 
 /* Read path into a malloc'd RGB8 buffer (*rgb, free() it) and its size.
  * Sides above max_dim are refused with -EFBIG (no allocation from an untrusted size).

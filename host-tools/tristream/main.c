@@ -13,6 +13,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "firmware/app/frame.h"
+#include "firmware/app/scene.h"
 #include "firmware/shade/shade.h"
 #include "host-tools/ref/metrics.h"
 #include "host-tools/ref/png_io.h"
@@ -23,8 +25,10 @@
 #include "host-tools/tristream/port.h"
 #include "host-tools/tristream/ports.h"
 #include "host-tools/tristream/progress.h"
+#include "host-tools/tristream/quant.h"
 #include "host-tools/tristream/session.h"
 #include "host-tools/tristream/stream.h"
+#include "host-tools/tristream/text.h"
 #include "host-tools/tristream/tool.h"
 #include "host-tools/tristream/trifile.h"
 #include "host-tools/tristream/view.h"
@@ -32,6 +36,7 @@
 struct opts {
     const char *scene, *port, *out, *ref, *diff, *firmware, *runner;
     int model, json, verbose, size_given;
+    uint32_t given; /* GIVEN(OPT_*) of every option on the command line */
     int method, brdf;
     double max_err;
     unsigned timeout_s, window;
@@ -66,7 +71,8 @@ static const char usage_render[] =
     "  --ref REF.png        also write the host reference image (render)\n"
     "  --diff DIFF.png      also write |frame - reference| x 8 (render)\n"
     "  --max-err E          exit 7 if the max error against the reference exceeds E levels\n"
-    "  --json               one JSON summary on stdout instead of the text summary\n"
+    "  --json               one JSON summary on stdout instead of the text summary (an\n"
+    "                       infinite PSNR, a perfect match, is null)\n"
     "device:\n"
     "  --port PORT          tcp:HOST:PORT, serial:DEVICE[@BAUD] or qemu\n"
     "  --model              no device: firmware kernels + rasterizer model on the host\n"
@@ -81,20 +87,25 @@ static const char usage_render[] =
     "                       segments bisection slerp adaptive (default adaptive)\n"
     "  --brdf B             exact table cosk schlick schlick-mod poly2 poly3 lyon (default table)\n"
     "  --light LX,LY,LZ     direction toward the light, screen axes x right, y down, z away\n"
-    "                       from the viewer; normalized (default -1,-1,-2)\n"
+    "                       from the viewer; normalized (default -1,-1,-2); not straight\n"
+    "                       behind the scene ((0,0,+z) once rounded to the wire's Q1.14)\n"
     "  --material KA,KD,KS,N  coefficients in [0, 2], shininess in [1, 1000]\n"
     "                       (default 0.1,0.7,0.5,32)\n"
     "  --color R,G,B        material colour 0-255 (default 200,150,90)\n"
     "view (meshes and shapes; .tri files are already in screen space):\n"
-    "  --width W --height H framebuffer size (default 320x240, or the .tri `size` line)\n"
+    "  --width W --height H framebuffer size (default 320x240, or the .tri `size` line);\n"
+    "                       render: at most the device's framebuffer, which the handshake\n"
+    "                       reports (640x480 on every board and --model; see `info`),\n"
+    "                       checked before streaming; ref: at most 1536x1536\n"
     "  --fov DEG            vertical field of view (default 40)\n"
     "  --rotate RX,RY,RZ    model rotation in degrees about x, then y, then z (default 0,0,0)\n"
     "  --eye X,Y,Z --target X,Y,Z --up X,Y,Z   look-at camera (default: fit the mesh,\n"
-    "                       looking along -z at its centre, up +y)\n"
+    "                       looking along -z at its centre, up +y; UP not zero)\n"
     "  --no-cull            keep back faces\n";
 
 static const char usage_info[] =
-    "usage: tristream info --port PORT [--json] [--timeout S] [--firmware ELF] [-v]\n"
+    "usage: tristream info --port PORT [--json] [--timeout S] [--firmware ELF] [--runner SCRIPT]\n"
+    "                      [--window N] [-v]\n"
     "  handshake with the device and print its capabilities and link counters\n";
 
 static const char usage_ports[] =
@@ -108,6 +119,8 @@ enum {
     OPT_TARGET, OPT_UP, OPT_NOCULL, OPT_FIRMWARE, OPT_RUNNER, OPT_TIMEOUT, OPT_MAXERR, OPT_WINDOW,
     OPT_HELP
 };
+#define GIVEN(opt) (1u << ((opt) - OPT_PORT))
+_Static_assert(OPT_HELP - OPT_PORT < 32, "struct opts.given holds one bit per option");
 
 static const struct option longopts[] = {
     {"port", required_argument, 0, OPT_PORT},     {"model", no_argument, 0, OPT_MODEL},
@@ -245,13 +258,17 @@ parse_opt(struct opts *o, int c, const char *arg)
         rc = parse_list("light", arg, v, 3);
         if (rc == 0) {
             double l = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+            struct msg_light q;
 
-            if (!(l > 0) || (v[0] == 0 && v[1] == 0 && v[2] > 0)) {
-                return tool_error(EXIT_USAGE, "--light %s: need a non-zero direction that is "
-                                  "not straight behind the scene (0,0,+z)", arg);
-            }
             for (i = 0; i < 3; i++) {
-                o->light.dir[i] = v[i] / l;
+                o->light.dir[i] = l > 0 ? v[i] / l : 0.0;
+            }
+            /* The device's rule on the light as the device receives it (Q1.14). */
+            quant_light(&o->light, &q);
+            if (!(l > 0) || !scene_light_usable(q.dir)) {
+                return tool_error(EXIT_USAGE, "--light %s: need a non-zero direction that is "
+                                  "not straight behind the scene (0,0,+z); this one is (%d, %d, "
+                                  "%d) / 16384 on the wire", arg, q.dir[0], q.dir[1], q.dir[2]);
             }
         }
         return rc;
@@ -293,7 +310,11 @@ parse_opt(struct opts *o, int c, const char *arg)
         o->view.have_target = 1;
         return parse_list("target", arg, o->view.target, 3);
     case OPT_UP:
-        return parse_list("up", arg, o->view.up, 3);
+        rc = parse_list("up", arg, o->view.up, 3);
+        if (rc == 0 && o->view.up[0] == 0 && o->view.up[1] == 0 && o->view.up[2] == 0) {
+            rc = tool_error(EXIT_USAGE, "--up %s: the up direction must not be zero", arg);
+        }
+        return rc;
     default:
         return EXIT_USAGE;
     }
@@ -334,12 +355,60 @@ parse_args(int argc, char **argv, struct opts *o)
             return tool_error(EXIT_USAGE, "unknown or incomplete option '%s' (see --help)",
                               argv[optind - 1]);
         }
+        if (c >= OPT_PORT && c < OPT_HELP) {
+            o->given |= GIVEN(c);
+        }
         rc = parse_opt(o, c, optarg);
         if (rc) {
             return rc;
         }
     }
     return 0;
+}
+
+/* Refuses any option given that COMMAND does not use (rather than ignore it silently). */
+static int
+refuse_options(const char *command, const struct opts *o, uint32_t allowed)
+{
+    const struct option *lo;
+
+    for (lo = longopts; lo->name; lo++) {
+        if (lo->val >= OPT_PORT && lo->val < OPT_HELP && (o->given & GIVEN(lo->val)) &&
+            !(allowed & GIVEN(lo->val))) {
+            return tool_error(EXIT_USAGE, "%s: --%s does not apply to this command (see "
+                              "tristream %s --help)", command, lo->name, command);
+        }
+    }
+    return 0;
+}
+
+/* Every output path is checked before the scene is loaded and streamed: a frame that takes
+ * minutes must not be lost to a typo in --out. */
+static int
+check_outputs(const struct opts *o)
+{
+    const char *paths[3] = {o->out, o->ref, o->diff};
+    int i, rc;
+
+    for (i = 0; i < 3; i++) {
+        if (paths[i] && (rc = ref_png_probe(paths[i])) != 0) {
+            return tool_error(EXIT_OUTPUT, "%s: cannot write the PNG: %s", paths[i],
+                              strerror(-rc));
+        }
+    }
+    return 0;
+}
+
+/* The frame must fit the framebuffer the device (or the model) has, known before streaming. */
+static int
+check_frame_size(const struct stream *f, unsigned max_w, unsigned max_h, const char *device)
+{
+    if (max_w == 0 || max_h == 0 || ((unsigned)f->width <= max_w && (unsigned)f->height <= max_h)) {
+        return 0; /* a device without LIMITS says nothing: its FRAME_RESULT is checked */
+    }
+    return tool_error(EXIT_USAGE, "the frame is %dx%d, but %s's framebuffer holds at most %ux%u "
+                      "(--width/--height or the .tri size line; ref renders up to %d)",
+                      f->width, f->height, device, max_w, max_h, SCREEN_MAX_DIM);
 }
 
 static int
@@ -397,7 +466,11 @@ print_summary(const struct opts *o, const struct screen *s, const struct session
     double tps = r->seconds > 0 ? s->ntri / r->seconds : 0.0;
 
     if (o->json) {
-        printf("{\"scene\": \"%s\", \"port\": \"%s\", \"method\": \"%s\", \"brdf\": \"%s\", "
+        fputs("{\"scene\": ", stdout);
+        text_json_string(stdout, o->scene);
+        fputs(", \"port\": ", stdout);
+        text_json_string(stdout, o->model ? "model" : o->port);
+        printf(", \"method\": \"%s\", \"brdf\": \"%s\", "
                "\"width\": %d, \"height\": %d, \"source_triangles\": %zu, \"culled\": %zu, "
                "\"clipped_away\": %zu, \"clip_split\": %zu, \"triangles\": %zu, "
                "\"tris_drawn\": %lu, \"rast_pixels\": %lu, \"cpu_instr\": %llu, "
@@ -406,7 +479,7 @@ print_summary(const struct opts *o, const struct screen *s, const struct session
                "\"readback_seconds\": %.4f, \"tris_per_s\": %.1f, \"retransmissions\": %lu, "
                "\"device_resets\": %lu, \"replays\": %lu, \"mismatches\": %lu, "
                "\"device_errors\": %lu, \"metrics\": ",
-               o->scene, o->model ? "model" : o->port, shade_method_name(o->method),
+               shade_method_name(o->method),
                shade_brdf_name(o->brdf), fr->fb_w, fr->fb_h, s->src_tris, s->culled,
                s->clipped_away, s->clip_split, s->ntri, (unsigned long)fr->tris_drawn,
                (unsigned long)fr->rast_pixels, (unsigned long long)fr->cpu_instr,
@@ -465,6 +538,10 @@ cmd_render(const struct opts *o)
     if (!o->model == !o->port) {
         return tool_error(EXIT_USAGE, "render: give exactly one of --port PORT and --model");
     }
+    rc = check_outputs(o);
+    if (rc) {
+        return rc;
+    }
     rc = load_scene(o, &s);
     if (rc) {
         return rc;
@@ -473,7 +550,14 @@ cmd_render(const struct opts *o)
     memset(&r, 0, sizeof(r));
     memset(&ref, 0, sizeof(ref));
     if (o->model) {
-        rc = devmodel_render(&f, &r);
+        uint16_t max_w, max_h;
+        uint8_t bpp, format;
+
+        frame_limits(&max_w, &max_h, &bpp, &format);
+        rc = check_frame_size(&f, max_w, max_h, "the model");
+        if (rc == 0) {
+            rc = devmodel_render(&f, &r);
+        }
     } else {
         struct port_opts po = {o->firmware, o->runner, o->verbose};
         struct session_opts so = {o->verbose, !o->json && progress_wanted(), o->timeout_s,
@@ -485,7 +569,10 @@ cmd_render(const struct opts *o)
         if (rc == 0) {
             rc = session_open(&ss, &p, &so);
             if (rc == 0) {
-                rc = session_render(&ss, &f, &r);
+                rc = check_frame_size(&f, ss.caps.fb_w, ss.caps.fb_h, "the device");
+                if (rc == 0) {
+                    rc = session_render(&ss, &f, &r);
+                }
                 session_close(&ss);
             }
             port_close(&p);
@@ -544,7 +631,15 @@ cmd_ref(const struct opts *o)
     if (!o->scene || !o->out) {
         return tool_error(EXIT_USAGE, "ref: need SCENE and --out F.png (see --help)");
     }
-    rc = load_scene(o, &s);
+    rc = refuse_options("ref", o, ~(GIVEN(OPT_PORT) | GIVEN(OPT_MODEL) | GIVEN(OPT_REF) |
+                                    GIVEN(OPT_DIFF) | GIVEN(OPT_MAXERR) | GIVEN(OPT_FIRMWARE) |
+                                    GIVEN(OPT_RUNNER) | GIVEN(OPT_TIMEOUT) | GIVEN(OPT_WINDOW)));
+    if (rc == 0) {
+        rc = check_outputs(o);
+    }
+    if (rc == 0) {
+        rc = load_scene(o, &s);
+    }
     if (rc) {
         return rc;
     }
@@ -554,7 +649,17 @@ cmd_ref(const struct opts *o)
         rc = write_png(o->out, ref.rgb, ref.width, ref.height);
         ref_image_free(&ref);
     }
-    if (rc == 0 && !o->json) {
+    if (rc == 0 && o->json) {
+        fputs("{\"scene\": ", stdout);
+        text_json_string(stdout, o->scene);
+        printf(", \"method\": \"%s\", \"brdf\": \"%s\", \"width\": %d, \"height\": %d, "
+               "\"source_triangles\": %zu, \"culled\": %zu, \"clipped_away\": %zu, "
+               "\"clip_split\": %zu, \"triangles\": %zu, \"out\": ",
+               shade_method_name(o->method), shade_brdf_name(o->brdf), f.width, f.height,
+               s.src_tris, s.culled, s.clipped_away, s.clip_split, f.ntri);
+        text_json_string(stdout, o->out);
+        fputs("}\n", stdout);
+    } else if (rc == 0) {
         printf("reference %dx%d of %zu triangles written to %s\n", f.width, f.height, f.ntri,
                o->out);
     }
@@ -575,6 +680,12 @@ cmd_info(const struct opts *o)
     if (!o->port || o->scene) {
         return tool_error(EXIT_USAGE, "info: need --port PORT and no SCENE");
     }
+    rc = refuse_options("info", o, GIVEN(OPT_PORT) | GIVEN(OPT_JSON) | GIVEN(OPT_FIRMWARE) |
+                                       GIVEN(OPT_RUNNER) | GIVEN(OPT_TIMEOUT) |
+                                       GIVEN(OPT_WINDOW));
+    if (rc) {
+        return rc;
+    }
     rc = port_open(o->port, &po, &p);
     if (rc) {
         return rc;
@@ -585,6 +696,20 @@ cmd_info(const struct opts *o)
         session_close(&ss);
     }
     port_close(&p);
+    return rc;
+}
+
+/* The summary on stdout is an output like the PNGs: a failed write (a full disk, a closed
+ * pipe) is exit code 4, not success. */
+static int
+stdout_checked(int rc)
+{
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        int err = errno != 0 ? errno : EIO;
+
+        tool_error(EXIT_OUTPUT, "cannot write the standard output: %s", strerror(err));
+        return rc != 0 ? rc : EXIT_OUTPUT;
+    }
     return rc;
 }
 
@@ -622,13 +747,16 @@ main(int argc, char **argv)
         return rc;
     }
     if (strcmp(cmd, "render") == 0) {
-        return cmd_render(&o);
+        rc = cmd_render(&o);
+    } else if (strcmp(cmd, "ref") == 0) {
+        rc = cmd_ref(&o);
+    } else if (strcmp(cmd, "info") == 0) {
+        rc = cmd_info(&o);
+    } else {
+        rc = refuse_options("ports", &o, GIVEN(OPT_JSON));
+        if (rc == 0) {
+            rc = ports_list(o.json);
+        }
     }
-    if (strcmp(cmd, "ref") == 0) {
-        return cmd_ref(&o);
-    }
-    if (strcmp(cmd, "info") == 0) {
-        return cmd_info(&o);
-    }
-    return ports_list(o.json);
+    return stdout_checked(rc);
 }

@@ -43,18 +43,24 @@ now_ms(void)
     return ts.tv_sec * 1000L + ts.tv_nsec / 1000000L;
 }
 
-/* One connect attempt within timeout_ms: 0, or the errno of the failure. */
+/* One connect attempt within timeout_ms: 0, or the errno of the failure. A name that does
+ * not resolve is not a connection failure: *gai gets getaddrinfo's code (else 0). */
 static int
-tcp_try(const char *host, const char *service, int timeout_ms, int *fdp)
+tcp_try(const char *host, const char *service, int timeout_ms, int *fdp, int *gai)
 {
     struct addrinfo hints, *res, *ai;
     int err = ECONNREFUSED, rc;
 
     memset(&hints, 0, sizeof(hints));
     hints.ai_socktype = SOCK_STREAM;
+    *gai = 0;
     rc = getaddrinfo(host, service, &hints, &res);
     if (rc) {
-        return rc == EAI_SYSTEM ? errno : EHOSTUNREACH;
+        if (rc == EAI_SYSTEM) {
+            return errno;
+        }
+        *gai = rc;
+        return EHOSTUNREACH;
     }
     for (ai = res; ai; ai = ai->ai_next) {
         int fd = socket(ai->ai_family, ai->ai_socktype | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
@@ -96,14 +102,18 @@ open_tcp(const char *arg, struct port *p)
 {
     char host[128];
     const char *colon = strrchr(arg, ':');
-    int err;
+    int err, gai;
 
     if (!colon || colon == arg || colon[1] == '\0' || (size_t)(colon - arg) >= sizeof(host)) {
         return tool_error(EXIT_USAGE, "tcp:%s: expected tcp:HOST:PORT", arg);
     }
     memcpy(host, arg, (size_t)(colon - arg));
     host[colon - arg] = '\0';
-    err = tcp_try(host, colon + 1, PORT_CONNECT_MS, &p->fd);
+    err = tcp_try(host, colon + 1, PORT_CONNECT_MS, &p->fd, &gai);
+    if (gai) {
+        return tool_error(EXIT_LINK, "tcp:%s: cannot resolve host '%s' or port '%s': %s", arg,
+                          host, colon + 1, gai_strerror(gai));
+    }
     if (err) {
         return tool_error(EXIT_LINK, "tcp:%s: cannot connect: %s%s", arg, strerror(err),
                           err == ECONNREFUSED ? " (nothing listening on that port?)" : "");
@@ -238,7 +248,7 @@ open_qemu(const struct port_opts *o, struct port *p)
     char serial[96], service[16];
     struct stat st;
     long deadline;
-    int port, logfd, err = ECONNREFUSED, status;
+    int port, logfd, err = ECONNREFUSED, status, gai;
 
     if (stat(fw, &st) != 0 || !S_ISREG(st.st_mode)) {
         return tool_error(EXIT_LINK, "qemu: firmware %s not found (build it with `make`, or "
@@ -288,7 +298,7 @@ open_qemu(const struct port_opts *o, struct port *p)
             show_qemu_log(p);
             return EXIT_LINK;
         }
-        err = tcp_try("127.0.0.1", service, 500, &p->fd);
+        err = tcp_try("127.0.0.1", service, 500, &p->fd, &gai);
         if (err == 0) {
             p->byte_time_ns = TCP_BYTE_TIME_NS;
             return 0;

@@ -17,6 +17,7 @@
 
 #include "firmware/link/crc32c.h"
 #include "host-tools/tristream/progress.h"
+#include "host-tools/tristream/text.h"
 #include "host-tools/tristream/tool.h"
 
 #define HOST_RX_SLOTS 16u
@@ -47,6 +48,7 @@ struct run {
     size_t *msg_tris;
     size_t nmsg, msg_cap;
     double t_start, t_result;
+    int tris_bar_done;    /* the triangles' progress line was ended (readback drawn next) */
 };
 
 static double
@@ -368,6 +370,7 @@ restart(struct run *run)
     run->rb_got = 0;
     run->nmsg = 0;
     run->t_start = now_s();
+    run->tris_bar_done = 0;
 }
 
 /* Handles one delivered message. Returns 0, -1 to restart the frame, or an EXIT_* code. */
@@ -449,16 +452,38 @@ handle(struct session *ss, struct run *run, const struct link_msg *m)
     return 0; /* STATUS or a late message of an earlier attempt */
 }
 
+/* The triangles' bar while streaming, then (its line ended) the readback's. */
 static void
 draw_progress(struct session *ss, struct run *run, int final)
 {
-    if (ss->o.progress) {
-        double dt = now_s() - run->t_start;
-        size_t acked = acked_tris(ss, run);
+    int readback = run->ph >= PH_RBREQ;
 
-        progress_draw(run->next, acked, run->f->ntri, dt > 0 ? acked / dt : 0.0,
-                      link_get_stats(ss->link)->c[LINK_C_RETX], final);
+    if (!ss->o.progress) {
+        return;
     }
+    if (!readback || !run->tris_bar_done) {
+        double dt = (readback ? run->t_result : now_s()) - run->t_start;
+        size_t acked = readback ? run->f->ntri : acked_tris(ss, run);
+
+        progress_draw(readback ? run->f->ntri : run->next, acked, run->f->ntri,
+                      dt > 0 ? acked / dt : 0.0, link_get_stats(ss->link)->c[LINK_C_RETX],
+                      final || readback);
+        run->tris_bar_done = readback;
+    }
+    if (readback) {
+        double dt = now_s() - run->t_result;
+
+        progress_draw_readback(run->rb_got, run->rb_len, dt > 0 ? run->rb_got / dt : 0.0,
+                               final);
+    }
+}
+
+static const char *
+state_item_name(unsigned type)
+{
+    static const char *names[] = {"?", "light", "material", "viewport", "shading", "clear"};
+
+    return type < sizeof(names) / sizeof(names[0]) ? names[type] : "?";
 }
 
 int
@@ -505,6 +530,16 @@ session_render(struct session *ss, const struct stream *f, struct session_result
             r->errors++;
             vlog(ss, "%s: the device sent ERROR code %lu", ss->port->name,
                  (unsigned long)e->code);
+            /* A refused state item makes the device refuse the frame (PROTOCOL.md section 6):
+             * stop now rather than stream every triangle for nothing. */
+            if (e->ref_type == LINK_T_SET_STATE) {
+                unsigned type = e->detail < (uint32_t)f->nitems ? f->item[e->detail].type : 0;
+
+                rc = tool_error(EXIT_DEVICE, "%s: the device refused scene state item %lu "
+                                "(%s, error code %u); nothing was rendered", ss->port->name,
+                                (unsigned long)e->detail, state_item_name(type), e->code);
+                break;
+            }
         }
         if (link_get_state(ss->link) != LINK_S_UP) {
             ev |= LINK_EV_LOST; /* the session went away without saying why */
@@ -605,17 +640,15 @@ session_info(struct session *ss, FILE *out, int json)
     snprintf(v[7], sizeof(v[7]), "id 0x%08lx version 0x%08lx", (unsigned long)c->rast_id,
              (unsigned long)c->rast_version);
     for (i = 0; i < 8; i++) {
-        /* Values hold no quotes or backslashes except the firmware id, which is printable
-         * text from the device: replace anything JSON would need escaped. */
-        for (char *q = v[i]; *q; q++) {
-            if (*q == '"' || *q == '\\' || (unsigned char)*q < 0x20) {
-                *q = '?';
-            }
-        }
+        /* The firmware id is the device's bytes: escaped for JSON, and for the terminal. */
         if (json) {
-            fprintf(out, "%s\"%s\": \"%s\"", i ? ", " : "{", rows[i].key, v[i]);
+            fprintf(out, "%s\"%s\": ", i ? ", " : "{", rows[i].key);
+            text_json_string(out, v[i]);
         } else {
-            fprintf(out, "%-13s %s\n", rows[i].label, v[i]);
+            char safe[4 * sizeof(v[i])];
+
+            fprintf(out, "%-13s %s\n", rows[i].label,
+                    text_safe(safe, sizeof(safe), v[i], sizeof(v[i])));
         }
     }
     if (json) {

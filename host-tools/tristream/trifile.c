@@ -7,12 +7,16 @@
 #include "host-tools/tristream/trifile.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
+#include <sys/stat.h>
 #include <sys/types.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
+#include "host-tools/tristream/text.h"
 #include "host-tools/tristream/tool.h"
 #include "host-tools/tristream/view.h"
 
@@ -171,6 +175,34 @@ size_line(struct parser *p, char *rest, const struct screen *s, int force_size)
     return 0;
 }
 
+/* Opens PATH for reading if it is a regular file; otherwise says why and returns NULL. A
+ * device (/dev/zero behind a .tri name) would be read without end and a FIFO would block, so
+ * they are refused at once, as the mesh path does. O_NONBLOCK keeps the open itself from
+ * waiting on a FIFO; it means nothing for the regular file that is then read. */
+static FILE *
+open_regular(const char *path)
+{
+    struct stat st;
+    FILE *f;
+    int fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+
+    if (fd < 0) {
+        tool_error(EXIT_INPUT, "%s: %s", path, strerror(errno));
+        return NULL;
+    }
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        tool_error(EXIT_INPUT, "%s: not a regular file", path);
+        close(fd);
+        return NULL;
+    }
+    f = fdopen(fd, "r");
+    if (!f) {
+        tool_error(EXIT_INPUT, "%s: %s", path, strerror(errno));
+        close(fd);
+    }
+    return f;
+}
+
 int
 trifile_match(const char *path)
 {
@@ -190,9 +222,10 @@ trifile_load(const char *path, int width, int height, int force_size, struct scr
     int rc = 0;
 
     screen_init(s, width, height);
-    f = fopen(path, "r");
+    f = open_regular(path);
     if (!f) {
-        return tool_error(EXIT_INPUT, "%s: %s", path, strerror(errno));
+        screen_free(s);
+        return EXIT_INPUT;
     }
     while (rc == 0 && (len = getline(&buf, &cap, f)) >= 0) {
         p.line++;
@@ -217,9 +250,11 @@ trifile_load(const char *path, int width, int height, int force_size, struct scr
         } else if (strcmp(word, "trin") == 0) {
             rc = record(&p, rest, 1, s);
         } else {
+            char safe[48]; /* the file's bytes, escaped: never raw to the terminal */
+
             fprintf(stderr,
-                    "tristream: %s:%lu: unknown record '%.40s' (expected size, tri or trin)\n",
-                    path, p.line, word);
+                    "tristream: %s:%lu: unknown record '%s' (expected size, tri or trin)\n",
+                    path, p.line, text_safe(safe, sizeof(safe), word, 40));
             rc = EXIT_INPUT;
         }
     }

@@ -8,7 +8,7 @@
 TRISTREAM_DIR  := host-tools/tristream
 # The scene path (no link, no device): also what tests/tristream/test_scene links.
 TRISTREAM_SCENE_SRC := $(addprefix $(TRISTREAM_DIR)/,tool.c mesh.c shapes.c screen.c view.c \
-                       trifile.c quant.c)
+                       trifile.c quant.c text.c)
 TRISTREAM_SRC  := $(TRISTREAM_SCENE_SRC) $(addprefix $(TRISTREAM_DIR)/,main.c port.c ports.c \
                   session.c stream.c progress.c fb.c devmodel.c)
 TRISTREAM_LINK_SRC   = $(wildcard firmware/link/*.c)

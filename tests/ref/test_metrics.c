@@ -288,7 +288,8 @@ test_metrics_csv_and_json(void **state)
     rewind(f);
     n = fread(buf, 1, sizeof(buf) - 1, f);
     buf[n] = 0;
-    assert_non_null(strstr(buf, "\"psnr\":{\"r\":\"inf\""));
+    assert_non_null(strstr(buf, "\"psnr\":{\"r\":null")); /* JSON has no infinity */
+    assert_null(strstr(buf, "inf"));
     assert_non_null(strstr(buf, "\"seam_pairs\":4"));
     fclose(f);
     ref_image_free(&ref);

@@ -9,6 +9,12 @@
  *   fakedev proxy PORT EVERY            listen, print the port, forward to 127.0.0.1:PORT and
  *                                       inject a burst of 1-16 random bytes after every EVERY
  *                                       bytes, in both directions
+ *   fakedev tcp device                  listen, print the port, accept once and answer as a
+ *                                       well-behaved device: the firmware's command handler
+ *                                       (firmware/app/app.c) over tests/link/frame_sim.c (a
+ *                                       4x1 framebuffer), with the firmware id taken from
+ *                                       $FAKEDEV_FW_ID as raw bytes (e.g. escape sequences,
+ *                                       bytes 0x7F-0xFF that are not UTF-8)
  * Every mode exits after FAKEDEV_SECONDS (default 60) at the latest; never hangs a test.
  */
 #define _GNU_SOURCE
@@ -24,6 +30,8 @@
 #include <sys/socket.h>
 #include <time.h>
 #include <unistd.h>
+
+#include "firmware/app/app.h"
 
 static unsigned long rng = 12345;
 
@@ -149,6 +157,50 @@ proxy(int lfd, int port, unsigned every)
     }
 }
 
+static uint32_t
+now_us(void)
+{
+    struct timespec ts;
+
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint32_t)((uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u);
+}
+
+/* The device end of the link on fd until the peer goes away. */
+static void
+device(int fd)
+{
+    static struct app a;
+    struct app_config cfg;
+    uint8_t buf[512], out[LINK_MAX_WIRE + 4];
+
+    memset(&cfg, 0, sizeof(cfg));
+    cfg.boot_id = (uint32_t)time(NULL);
+    cfg.rx_slots = 16;
+    cfg.board = 1;
+    cfg.fw_id = getenv("FAKEDEV_FW_ID");
+    app_init(&a, &cfg, now_us());
+    for (;;) {
+        uint32_t wait = app_next_timeout(&a, now_us()) / 1000u;
+        struct pollfd p = {fd, POLLIN, 0};
+        int n;
+
+        if (poll(&p, 1, wait > 50 ? 50 : (int)wait) > 0) {
+            ssize_t got = read(fd, buf, sizeof(buf));
+
+            if (got <= 0) {
+                return;
+            }
+            app_rx(&a, buf, (size_t)got, now_us());
+        }
+        while ((n = app_tx(&a, now_us(), out, sizeof(out))) > 0) {
+            if (write(fd, out, (size_t)n) != n) {
+                return;
+            }
+        }
+    }
+}
+
 int
 main(int argc, char **argv)
 {
@@ -165,6 +217,10 @@ main(int argc, char **argv)
         if (strcmp(argv[2], "close") == 0) {
             close(fd);
             sleep(1);
+            return 0;
+        }
+        if (strcmp(argv[2], "device") == 0) {
+            device(fd);
             return 0;
         }
         misbehave(fd, strcmp(argv[2], "garbage") == 0);
@@ -193,7 +249,7 @@ main(int argc, char **argv)
         proxy(lfd, atoi(argv[2]), (unsigned)atoi(argv[3]) ? (unsigned)atoi(argv[3]) : 1000u);
         return 0;
     }
-    fprintf(stderr, "usage: fakedev tcp silent|garbage|close | pty silent|garbage | "
+    fprintf(stderr, "usage: fakedev tcp silent|garbage|close|device | pty silent|garbage | "
                     "proxy PORT EVERY\n");
     return 2;
 }

@@ -1,11 +1,17 @@
 #!/usr/bin/env bash
 # tests/tristream/run.sh - tristream's command line on bad input, without a device: missing,
 # unsupported, malformed and empty scenes, NaN and huge coordinates, malformed .tri lines,
-# bad options, wrong ports, nothing listening, and fake devices that stay silent, talk
-# garbage or hang up (TCP and pty). Each must give a clear message, the documented exit code
-# (host-tools/tristream/README.md) and finish within its bound.
+# .tri names on devices and FIFOs, escape sequences in scene files, bad options and options a
+# command does not use, lights behind the scene, frames larger than the framebuffer,
+# unwritable outputs (found before any work; a failed write never removes what it did not
+# create; stdout too), wrong ports and host names, nothing listening, fake devices that stay
+# silent, talk garbage or hang up (TCP and pty), and a well-behaved fake device with a hostile
+# firmware id (JSON and terminal hygiene, progress bars). Each must give a clear message, the
+# documented exit code (host-tools/tristream/README.md) and finish within its bound.
 set -u
 . "$(dirname "$0")/lib.sh"
+
+json_ok() { python3 -c 'import json,sys; json.load(open(sys.argv[1], encoding="utf-8"))' "$1" 2>/dev/null; }
 
 # --- scenes --------------------------------------------------------------------------------
 expect_rc 3 "missing mesh file" $TS ref "$WORK/none.obj" --out "$WORK/x.png"
@@ -35,12 +41,63 @@ expect_rc 3 ".tri vertex beyond the guard band" $TS ref "$WORK/far.tri" --out "$
 err_has "  names line 2" "far.tri:2: the second vertex"
 : >"$WORK/empty.tri"
 expect_rc 3 "empty .tri" $TS ref "$WORK/empty.tri" --out "$WORK/x.png"
+# A .tri name on something that is not a regular file: refused at once, as a mesh path is
+# (/dev/zero used to read 2 GB before "no triangles"; a FIFO blocked forever).
+ln -s /dev/zero "$WORK/zero.tri"
+bounded() { # seconds cmd...: runs cmd, sets ELAPSED
+    local t0=$SECONDS; "$@"; ELAPSED=$((SECONDS - t0))
+}
+bounded expect_rc 3 ".tri that is /dev/zero" timeout 20 $TS ref "$WORK/zero.tri" --out "$WORK/x.png"
+err_has "  says not a regular file" "zero.tri: not a regular file"
+check "  at once ($ELAPSED s <= 2 s)" test $ELAPSED -le 2
+mkfifo "$WORK/fifo.tri"
+bounded expect_rc 3 ".tri that is a FIFO" timeout 20 $TS ref "$WORK/fifo.tri" --out "$WORK/x.png"
+check "  at once, not blocked ($ELAPSED s <= 2 s)" test $ELAPSED -le 2
+# Bytes of the file are escaped in messages: no escape sequence reaches the terminal.
+printf 'size 8 8\n\033[2J\033]0;pwned\007\x7f\xff\n' >"$WORK/esc.tri"
+expect_rc 3 ".tri with escape sequences in a record word" $TS ref "$WORK/esc.tri" --out "$WORK/x.png"
+err_has "  the word is shown escaped" "esc.tri:2: unknown record '\\\\x1b\\[2J\\\\x1b\\]0;pwned"
+check "  no control byte or byte >= 0x7F on stderr" \
+    test "$(LC_ALL=C tr -d '\n -~' <"$WORK/err" | wc -c)" -eq 0
 
 # --- the reference and PNG output ------------------------------------------------------------
 expect_rc 0 "ref of a generated torus" $TS ref torus:24 --out "$WORK/t.png" --rotate 60,0,0
 check "  writes a PNG" test "$(head -c 8 "$WORK/t.png" | od -An -tx1 | tr -d ' ')" = 89504e470d0a1a0a
 expect_rc 4 "unwritable output" $TS ref sphere --out /nonexistent-dir/x.png
 err_has "  says cannot write" "cannot write"
+expect_rc 0 "ref --json" $TS ref sphere:8 --out "$WORK/t.png" --json
+check "  prints one JSON object with the scene and the size" \
+    grep -qE '^\{"scene": "sphere:8", .*"width": 320, "height": 240, .*"out": ' "$WORK/out"
+if command -v python3 >/dev/null; then
+    check "  which parses as JSON" json_ok "$WORK/out"
+fi
+expect_rc 2 "ref --port: a render option is refused, not ignored" $TS ref sphere --out "$WORK/t.png" --port qemu
+err_has "  names the option" "ref: --port does not apply"
+expect_rc 2 "ref --model is refused" $TS ref sphere --out "$WORK/t.png" --model
+expect_rc 2 "info --width is refused" $TS info --port tcp:127.0.0.1:1 --width 64
+# Outputs are checked before any work: with nothing listening, an unwritable --out, --ref or
+# --diff is exit 4, not the link's 5 after loading and streaming.
+for o in out ref diff; do
+    expect_rc 4 "unwritable --$o found before connecting" $TS render sphere \
+        --port tcp:127.0.0.1:1 --$o /nonexistent-dir/x.png
+done
+expect_rc 4 "--out a directory, found before connecting" $TS render sphere --port tcp:127.0.0.1:1 --out "$WORK"
+check "  the probe leaves nothing behind" test ! -e "$WORK/probe.png"
+expect_rc 5 "  (a writable --out then fails on the link)" $TS render sphere --port tcp:127.0.0.1:1 \
+    --out "$WORK/probe.png"
+check "  and the probe did not leave the file" test ! -e "$WORK/probe.png"
+# A failed PNG write removes only a file the tool created: never a device node or a symlink.
+ln -s /proc/self/fd/1 "$WORK/stdout.png"
+expect_rc 4 "--out a symlink to stdout, stdout /dev/full" sh -c "$TS ref sphere:8 --out $WORK/stdout.png >/dev/full"
+err_has "  says why" "No space left on device"
+check "  the symlink is still there" test -L "$WORK/stdout.png"
+if mknod "$WORK/full.png" c 1 7 2>/dev/null; then
+    expect_rc 4 "--out a device node (a copy of /dev/full)" $TS ref sphere:8 --out "$WORK/full.png"
+    check "  the node is still there" test -c "$WORK/full.png"
+fi
+expect_rc 4 "a summary that cannot be written is a failure (--json > /dev/full)" \
+    sh -c "$TS render sphere:8 --model --json >/dev/full"
+err_has "  says so" "cannot write the standard output"
 
 # --- render --model: the firmware's code on the host ---------------------------------------------
 printf 'size 96 64\ntri 2 2 0.5 255 0 0 90 4 0.5 0 255 0 10 60 0.5 0 0 255\ntrin 20 10 0.25 -0.3 -0.2 -1 80 20 0.25 0.4 0 -1 40 62 0.25 0 0.5 -1\n' >"$WORK/s.tri"
@@ -51,6 +108,23 @@ expect_rc 0 "the model's error is within 1 level here (--max-err 1)" \
     $TS render "$WORK/s.tri" --model --max-err 1
 expect_rc 7 "an error above --max-err is a mismatch" $TS render "$WORK/s.tri" --model --max-err 0.01
 err_has "  says by how much" "max error .* exceeds --max-err"
+printf 'size 32 32\ntri 0 0 0.5 255 0 0 32 0 0.5 255 0 0 0 32 0.5 255 0 0\n' >"$WORK/flat.tri"
+expect_rc 0 "a perfect match (infinite PSNR) in JSON" $TS render "$WORK/flat.tri" --model --json
+check "  PSNR is null, not the string \"inf\"" grep -q '"psnr":{"r":null,"g":null,"b":null,"all":null}' "$WORK/out"
+if command -v python3 >/dev/null; then
+    check "  the summary parses as JSON" json_ok "$WORK/out"
+fi
+# Frame sizes: the model holds 640x480 like every board; larger is refused before rendering.
+expect_rc 0 "render --model 640x480 (the framebuffer every board holds)" $TS render sphere:16 \
+    --model --width 640 --height 480
+for size in "641 480" "1000 100" "640 481"; do
+    set -- $size
+    expect_rc 2 "render --model --width $1 --height $2 is refused" $TS render sphere:16 --model \
+        --width $1 --height $2
+    err_has "  says the limit" "frame is $1x$2, but the model's framebuffer holds at most 640x480"
+done
+expect_rc 0 "ref renders beyond the device's limit (1000x100)" $TS ref sphere:16 --width 1000 \
+    --height 100 --out "$WORK/wide.png"
 if command -v valgrind >/dev/null; then
     expect_rc 0 "render --model under valgrind (no invalid access, no leak)" \
         valgrind -q --error-exitcode=9 --leak-check=full $TS render sphere:12 --model \
@@ -66,6 +140,14 @@ expect_rc 2 "unknown command" $TS frobnicate
 expect_rc 2 "unknown option" $TS render sphere --model --bogus
 expect_rc 2 "unknown shading method" $TS render sphere --model --shading bogus
 expect_rc 2 "zero light vector" $TS render sphere --model --light 0,0,0
+expect_rc 2 "light straight behind the scene" $TS render sphere --model --light 0,0,1
+expect_rc 2 "light behind the scene once quantized (x = 1e-5)" $TS render sphere --model --light 0.00001,0,1
+err_has "  shows the wire value" "\(0, 0, 16384\) / 16384 on the wire"
+expect_rc 2 "  the reference refuses it too (it used to exit 1)" $TS ref sphere --light 0.00001,0,1 --out "$WORK/x.png"
+expect_rc 0 "a light just off that axis renders (x = 0.001)" $TS render sphere:8 --model --light 0.001,0,1
+expect_rc 2 "--up 0,0,0" $TS render sphere --model --up 0,0,0
+expect_rc 0 "render --help states the device's frame limit" $TS render --help
+check "  (640x480, from the handshake)" grep -q "640x480 on every board" "$WORK/out"
 expect_rc 2 "material out of range" $TS render sphere --model --material 0.1,0.5,0.5,5000
 expect_rc 2 "render without a scene" $TS render --model
 expect_rc 2 "render with both --port and --model" $TS render sphere --model --port qemu
@@ -78,6 +160,8 @@ check "  JSON is an array" grep -q '^\[' "$WORK/out"
 # --- ports and devices that misbehave -----------------------------------------------------------
 expect_rc 5 "nothing listening" $TS render sphere --port tcp:127.0.0.1:1 --out "$WORK/x.png"
 err_has "  says connection refused" "Connection refused"
+expect_rc 5 "a host name that does not resolve" $TS info --port tcp:nohost.invalid:5
+err_has "  says so (not 'No route to host')" "cannot resolve host 'nohost.invalid'"
 expect_rc 5 "serial device that does not exist" $TS info --port serial:/dev/tristream-none
 expect_rc 5 "serial path that is not a tty" $TS info --port serial:/etc/hostname
 expect_rc 5 "qemu with a missing firmware" $TS info --port qemu --firmware "$WORK/none.elf"
@@ -88,9 +172,46 @@ fake() { # kind mode: starts fakedev, sets FAKE (its port or pty) and FAKE_PID
     FAKE_PID=$FAKEDEV_PROC_PID
     read -r -t 5 FAKE <&"${FAKEDEV_PROC[0]}"
 }
-bounded() { # seconds cmd...: runs cmd, sets ELAPSED, fails the bound check if too slow
-    local t0=$SECONDS; "$@"; ELAPSED=$((SECONDS - t0))
-}
+unfake() { kill $FAKE_PID 2>/dev/null; wait $FAKE_PID 2>/dev/null; }
+
+# --- a well-behaved fake device (firmware/app over a 4x1 frame double) -------------------------
+# Its firmware id has an escape sequence, DEL, a byte that is not UTF-8, a valid UTF-8 letter,
+# a quote and a backslash: `info --json` must stay valid JSON in UTF-8, the text must not pass
+# escape sequences to the terminal.
+export FAKEDEV_FW_ID=$(printf 'fw\033[31m\177\377\303\251"\\')
+fake tcp device
+expect_rc 0 "info --json of a device with a hostile firmware id" $TS info --port tcp:127.0.0.1:$FAKE --json
+want=$(printf '"firmware": "fw\\u001b[31m\\u007f\\u00ff\303\251\\"\\\\"')
+check "  the id is escaped ($want)" grep -qF "$want" "$WORK/out"
+check "  the output is valid UTF-8" iconv -f UTF-8 -t UTF-8 "$WORK/out" -o /dev/null
+if command -v python3 >/dev/null; then
+    check "  and valid JSON" json_ok "$WORK/out"
+fi
+unfake
+fake tcp device
+expect_rc 0 "info (text) of the same device" $TS info --port tcp:127.0.0.1:$FAKE
+check "  no control byte reaches the terminal" test "$(LC_ALL=C tr -d '\n -~' <"$WORK/out" | wc -c)" -eq 0
+unfake
+unset FAKEDEV_FW_ID
+fake tcp device
+bounded expect_rc 2 "a frame wider than the device's framebuffer (5x1 on a 4x1 device)" \
+    $TS render sphere:8 --width 5 --height 1 --port tcp:127.0.0.1:$FAKE --out "$WORK/x.png"
+err_has "  refused after the handshake, before streaming" "device's framebuffer holds at most 4x1"
+check "  at once ($ELAPSED s <= 2 s)" test $ELAPSED -le 2
+unfake
+if command -v script >/dev/null; then
+    fake tcp device
+    script -qfec "$TS render sphere:8 --width 4 --height 1 --port tcp:127.0.0.1:$FAKE" /dev/null \
+        >"$WORK/tty" 2>&1
+    report $? "render on a terminal (script(1))"
+    check "  draws the triangles' progress" grep -q "20/20 sent, 20 acked" "$WORK/tty"
+    check "  and the readback's" grep -q "readback 16/16 bytes" "$WORK/tty"
+    unfake
+fi
+fake tcp device
+expect_rc 0 "render not on a terminal" $TS render sphere:8 --width 4 --height 1 --port tcp:127.0.0.1:$FAKE
+check "  draws no progress (stderr empty)" test ! -s "$WORK/err"
+unfake
 for mode in silent garbage close; do
     fake tcp $mode
     bounded expect_rc 5 "device over TCP that is $mode" \

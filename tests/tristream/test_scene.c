@@ -10,6 +10,9 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "firmware/app/scene.h"
+#include "firmware/shade/shade.h"
+#include "host-tools/ref/ref.h"
 #include "host-tools/tristream/mesh.h"
 #include "host-tools/tristream/quant.h"
 #include "host-tools/tristream/screen.h"
@@ -346,6 +349,59 @@ test_quant(void)
           "colours rounded and clamped");
 }
 
+/* The one rule for lights (scene_light_usable: SET_STATE and the host's --light check):
+ * it refuses exactly the zero vector and (0, 0, +z), and every direction it accepts is one the
+ * shading kernels (shade_light_set) and the reference (ref_shade_normal) both accept, so an
+ * accepted light never fails a frame (RAST_ERROR) or the reference (exit 1). Checked on every
+ * Q1.14 direction with |x|, |y| <= 2 and any z, and on 10^5 random ones. */
+static int
+light_case(const int16_t d[3], unsigned long *wrong)
+{
+    static const struct ref_material m = {0.1, 0.7, 0.5, 32, {200, 150, 90}};
+    struct shade_light lt;
+    int32_t d32[3] = {d[0], d[1], d[2]};
+    double l[3] = {d[0] / 16384.0, d[1] / 16384.0, d[2] / 16384.0}, n[3] = {0, 0, -1}, out[3];
+    int usable = scene_light_usable(d);
+    int behind = d[0] == 0 && d[1] == 0 && d[2] >= 0;
+
+    if (usable == behind ||
+        (usable && (shade_light_set(&lt, d32) != 0 || ref_shade_normal(l, &m, n, out) != 0))) {
+        if (*wrong < 3) {
+            fprintf(stderr, "light (%d, %d, %d): usable %d\n", d[0], d[1], d[2], usable);
+        }
+        ++*wrong;
+    }
+    return 1;
+}
+
+static void
+test_light_rule(void)
+{
+    unsigned long tried = 0, wrong = 0;
+    uint32_t r = 12345;
+
+    for (int x = -2; x <= 2; x++) {
+        for (int y = -2; y <= 2; y++) {
+            for (int z = -16384; z <= 16384; z++) {
+                int16_t d[3] = {(int16_t)x, (int16_t)y, (int16_t)z};
+
+                tried += (unsigned long)light_case(d, &wrong);
+            }
+        }
+    }
+    for (int i = 0; i < 100000; i++) {
+        int16_t d[3];
+
+        for (int k = 0; k < 3; k++) {
+            r = r * 1103515245u + 12345u;
+            d[k] = (int16_t)((int32_t)(r >> 16) % 16385);
+        }
+        tried += (unsigned long)light_case(d, &wrong);
+    }
+    CHECK(wrong == 0, "scene_light_usable refuses exactly 0 and (0, 0, +z), and the kernels "
+          "and the reference accept all it accepts: %lu directions, %lu wrong", tried, wrong);
+}
+
 int
 main(void)
 {
@@ -358,6 +414,7 @@ main(void)
     test_view();
     test_trifile();
     test_quant();
+    test_light_rule();
     {
         char cmd[300];
 

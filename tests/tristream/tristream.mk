@@ -2,12 +2,15 @@
 # the command line's bad-input behaviour against misbehaving fake devices (run.sh), and the
 # real link against the firmware in QEMU over TCP, a pty and `--port qemu` (qemu.sh).
 HOST_TESTS += test_tristream_scene
-test_tristream_scene_SRC    = tests/tristream/test_scene.c $(TRISTREAM_SCENE_SRC) tests/target/check.c
+# The light rule (firmware/app/scene.c) is checked against the kernels' and the reference's.
+test_tristream_scene_SRC    = tests/tristream/test_scene.c $(TRISTREAM_SCENE_SRC) tests/target/check.c \
+                              firmware/app/scene.c firmware/shade/state.c firmware/shade/brdf.c \
+                              firmware/fixed/fxmath.c firmware/fixed/tables.c $(REF_SRC)
 test_tristream_scene_CFLAGS = $(HOST_SAN)
-test_tristream_scene_LDLIBS = -lassimp -lm
+test_tristream_scene_LDLIBS = -lassimp $(REF_LDLIBS)
 
 HOST_PROGS += fakedev
-fakedev_SRC := tests/tristream/fakedev.c
+fakedev_SRC := tests/tristream/fakedev.c $(APP_SRC) tests/link/frame_sim.c $(LINK_SRC)
 
 SCRIPT_TESTS     += tests/tristream/run.sh tests/tristream/qemu.sh
 DEPS_PKGS        += valgrind
