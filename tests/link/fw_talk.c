@@ -3,7 +3,10 @@
  * chardev) and checks the device end: ANNOUNCE at boot, the handshake and the rasterizer
  * ID/VERSION the firmware read at boot, STATUS, a rendered frame whose FRAME_RESULT(ok) and
  * read-back framebuffer hash to the CRC that the same frame code (firmware/app/frame.c)
- * computes on the host with the rasterizer model, and a repeated END_FRAME answered alike.
+ * computes on the host with the rasterizer model, and a repeated END_FRAME answered alike;
+ * then the framebuffer limit: a 640x480 frame (what every board holds) renders with the
+ * model's CRC, and a viewport one pixel wider is refused (ERROR BAD_STATE) with the frame
+ * REJECTED rather than rendered at the old size.
  *
  * Usage: fw_talk PORT     (QEMU started with -serial tcp:127.0.0.1:PORT,server=on,wait=on)
  * Every wait is bounded (FW_TALK_TIMEOUT_S, default 60 s in all).
@@ -23,6 +26,7 @@
 #include "firmware/app/scene.h"
 #include "firmware/link/crc32c.h"
 #include "firmware/link/link.h"
+#include "hal/dma.h"
 #include "tests/target/check.h"
 
 #define FB_W 32
@@ -128,6 +132,16 @@ got_result2(void)
     return have_result > 1;
 }
 static int
+got_result3(void)
+{
+    return have_result > 2;
+}
+static int
+got_result4(void)
+{
+    return have_result > 3;
+}
+static int
 got_fb(void)
 {
     return fb_got >= sizeof(fb);
@@ -193,6 +207,7 @@ model_crc(void)
     memset(&r, 0, sizeof(r));
     scene_state(&s);
     scene_tris(t);
+    dma_reset();
     if (frame_init(&id, &ver) < 0 || frame_begin(&s, MSG_BEGIN_CLEAR_COLOR | MSG_BEGIN_CLEAR_DEPTH) < 0) {
         return 0;
     }
@@ -201,6 +216,61 @@ model_crc(void)
     }
     (void)frame_end(&r);
     return r.fb_crc;
+}
+
+/* A cleared w x h frame with no triangles on the host. */
+static uint32_t
+model_clear_crc(uint16_t w, uint16_t h)
+{
+    struct scene s;
+    struct msg_frame_result r;
+    uint32_t id, ver;
+
+    memset(&r, 0, sizeof(r));
+    scene_state(&s);
+    s.width = w;
+    s.height = h;
+    dma_reset();
+    if (frame_init(&id, &ver) < 0 || frame_begin(&s, MSG_BEGIN_CLEAR_COLOR | MSG_BEGIN_CLEAR_DEPTH) < 0) {
+        return 0;
+    }
+    (void)frame_end(&r);
+    return r.fb_crc;
+}
+
+/* SET_STATE(viewport w x h), then an empty frame `id`; returns 1 once arrived() (its
+ * FRAME_RESULT came) and sets *refused if an ERROR(BAD_STATE) came meanwhile. */
+static int
+empty_frame(uint32_t id, uint16_t w, uint16_t h, int (*arrived)(void), int *refused)
+{
+    uint8_t p[LINK_MAX_PAYLOAD];
+    struct msg_state_item it;
+    struct msg_begin_frame b = {id, MSG_BEGIN_CLEAR_COLOR | MSG_BEGIN_CLEAR_DEPTH};
+    struct msg_end_frame e = {id, 0, CRC32C_INIT ^ CRC32C_XOROUT};
+    size_t len = 0;
+    int n, ok;
+
+    memset(&it, 0, sizeof(it));
+    it.type = MSG_ST_VIEWPORT;
+    it.u.viewport.w = w;
+    it.u.viewport.h = h;
+    msg_state_append(p, sizeof(p), &len, &it);
+    (void)link_events(&lk);
+    (void)send_msg(LINK_T_SET_STATE, p, len);
+    n = msg_begin_frame_put(p, sizeof(p), &b);
+    (void)send_msg(LINK_T_BEGIN_FRAME, p, (size_t)n);
+    n = msg_end_frame_put(p, sizeof(p), &e);
+    (void)send_msg(LINK_T_END_FRAME, p, (size_t)n);
+    *refused = 0;
+    ok = 0;
+    while (!ok && ms_now() <= deadline_ms && turn(5) == 0) {
+        /* SET_STATE's ERROR or BEGIN_FRAME's (the later one may hide the first) */
+        if ((link_events(&lk) & LINK_EV_ERROR) && link_last_error(&lk)->code == LINK_E_BAD_STATE) {
+            *refused = 1;
+        }
+        ok = arrived();
+    }
+    return ok;
 }
 
 int
@@ -312,6 +382,24 @@ main(int argc, char **argv)
         ok = until(got_result2);
         CHECK(ok && result.status == MSG_FR_OK && result.fb_crc == want,
               "a repeated END_FRAME gets the same FRAME_RESULT");
+    }
+    /* the framebuffer limit */
+    {
+        const struct msg_hello_ack *c = link_peer_caps(&lk);
+        uint32_t big = model_clear_crc(640, 480);
+        int refused;
+
+        CHECK(c->fb_w >= 640 && c->fb_h >= 480, "the firmware holds at least 640x480 "
+              "(HELLO_ACK LIMITS %ux%u)", c->fb_w, c->fb_h);
+        ok = empty_frame(0x1235, 640, 480, got_result3, &refused);
+        CHECK(ok && !refused && result.status == MSG_FR_OK && result.fb_w == 640 &&
+                  result.fb_h == 480 && result.fb_crc == big && big != 0,
+              "a 640x480 frame renders: %ux%u, fb CRC 0x%08x (model 0x%08x)", result.fb_w,
+              result.fb_h, result.fb_crc, big);
+        ok = empty_frame(0x1236, (uint16_t)(c->fb_w + 1u), c->fb_h, got_result4, &refused);
+        CHECK(ok && refused && result.frame_id == 0x1236 && result.status == MSG_FR_REJECTED,
+              "a viewport of %ux%u: ERROR(BAD_STATE) and FRAME_RESULT(REJECTED) (status %u), "
+              "not a frame at the old size", c->fb_w + 1u, c->fb_h, result.status);
     }
     close(fd);
     return check_done();

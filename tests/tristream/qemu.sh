@@ -4,7 +4,8 @@
 # QEMU_SERIAL=tcp:127.0.0.1:PORT` runs), the serial path over a pty (QEMU -serial pty), a line
 # with garbage bursts injected (fakedev proxy), and a device reset in the middle of a frame
 # (QMP system_reset: the host must replay and lose nothing). Every frame's framebuffer CRC must
-# equal the one `render --model` computes on the host for the same scene.
+# equal the one `render --model` computes on the host for the same scene. Frames larger than
+# the device's framebuffer are refused right after the handshake.
 set -u
 . "$(dirname "$0")/lib.sh"
 BUILD=${BUILD:-build/qemu-virt}
@@ -62,6 +63,18 @@ crc=$(json_field fb_crc "$WORK/out")
 check "  framebuffer CRC equals the model's" test "$crc" = "${MODEL_CRC[sphere:24]}"
 expect_rc 0 "info over the same firmware (second session)" $TS info --port tcp:127.0.0.1:$P --json
 check "  info reports the protocol" grep -q '"proto": "TRILINK 1\.' "$WORK/out"
+check "  and the framebuffer it holds (640x480)" grep -q 'framebuffer 640x480' "$WORK/out"
+# Larger frames are refused after the handshake, before any triangle is streamed (they used
+# to stream the whole frame and then fail with "the device rendered 320x240").
+for size in "641 480" "1000 100"; do
+    set -- $size
+    t0=$SECONDS
+    expect_rc 2 "render --width $1 --height $2 over tcp" $TS render sphere:24 --width $1 \
+        --height $2 --port tcp:127.0.0.1:$P --out "$WORK/big.png" --timeout 30
+    check "  refused at once ($((SECONDS - t0)) s <= 3 s)" test $((SECONDS - t0)) -le 3
+    err_has "  says the device's limit" "frame is $1x$2, but the device's framebuffer holds at most 640x480"
+done
+check "  no frame file was written" test ! -e "$WORK/big.png"
 stop_qemu
 
 # --- serial over a pty -----------------------------------------------------------------------------
