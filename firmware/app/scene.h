@@ -28,15 +28,18 @@ void scene_init(struct scene *s);
 
 /* Whether a light direction (Q1.14, toward the light) can be shaded: not zero, and not
  * straight behind the scene (0, 0, +z), where the half vector H = normalize(L + V), V = (0, 0,
- * -1), is undefined and firmware/shade's shade_light_set refuses it. The one rule for lights:
+ * -1), is undefined (firmware/shade's shade_light_set fails for some such z and rounds its way
+ * to an arbitrary H for others; the reference fails for all). The one rule for lights:
  * SET_STATE refuses what it refuses (BAD_STATE), and the host tool checks its quantized
- * --light with it (tests/tristream/test_scene.c holds it against shade_light_set). */
+ * --light with it (tests/tristream/test_scene.c holds it against shade_light_set and the
+ * reference, ref_shade_normal). */
 int scene_light_usable(const int16_t dir[3]);
 
 /* Apply one SET_STATE item. Returns 0 or a positive LINK_E_* code (the item is then not
  * applied): LINK_E_BAD_STATE for out-of-range values (index >= max, a light that is not
- * scene_light_usable, zero/huge viewport, unknown method), nothing for unknown item types (ignored, returns 0). The viewport is
- * bounded by max_w x max_h (the framebuffer the device has). */
+ * scene_light_usable, zero/huge viewport, unknown method), nothing for unknown item types
+ * (ignored, returns 0). The viewport is bounded by max_w x max_h (the framebuffer the device
+ * has). */
 int scene_apply(struct scene *s, const struct msg_state_item *it, uint16_t max_w,
                 uint16_t max_h);
 

@@ -36,6 +36,7 @@ fz_model_ring_CFLAGS := -DHAL_MMIO_MODEL
 # are read after this one).
 fz_trifile_SRC    := tests/fuzz/fz_trifile.c tests/fuzz/lib_file.c $(FUZZ_COMMON) $(FUZZ_LINK_SRC) \
                      host-tools/tristream/trifile.c host-tools/tristream/screen.c \
+                     host-tools/tristream/text.c \
                      host-tools/tristream/tool.c
 fz_trifile_LDLIBS := -lm
 fz_mesh_SRC       := tests/fuzz/fz_mesh.c tests/fuzz/lib_file.c $(FUZZ_COMMON) $(FUZZ_LINK_SRC) \

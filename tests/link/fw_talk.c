@@ -231,7 +231,8 @@ model_clear_crc(uint16_t w, uint16_t h)
     s.width = w;
     s.height = h;
     dma_reset();
-    if (frame_init(&id, &ver) < 0 || frame_begin(&s, MSG_BEGIN_CLEAR_COLOR | MSG_BEGIN_CLEAR_DEPTH) < 0) {
+    if (frame_init(&id, &ver) < 0 ||
+        frame_begin(&s, MSG_BEGIN_CLEAR_COLOR | MSG_BEGIN_CLEAR_DEPTH) < 0) {
         return 0;
     }
     (void)frame_end(&r);
