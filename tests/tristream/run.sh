@@ -95,6 +95,12 @@ if mknod "$WORK/full.png" c 1 7 2>/dev/null; then
     expect_rc 4 "--out a device node (a copy of /dev/full)" $TS ref sphere:8 --out "$WORK/full.png"
     check "  the node is still there" test -c "$WORK/full.png"
 fi
+# A file the tool created itself is removed when the write fails (here: past RLIMIT_FSIZE,
+# SIGXFSZ ignored so the write returns EFBIG), so no truncated PNG is left behind.
+expect_rc 4 "a PNG write that fails half-way (ulimit -f 2)" \
+    sh -c "trap '' XFSZ; ulimit -f 2; exec $TS ref sphere --out $WORK/partial.png"
+err_has "  says why" "File too large"
+check "  the partial file it created is gone" test ! -e "$WORK/partial.png"
 expect_rc 4 "a summary that cannot be written is a failure (--json > /dev/full)" \
     sh -c "$TS render sphere:8 --model --json >/dev/full"
 err_has "  says so" "cannot write the standard output"
