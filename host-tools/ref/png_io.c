@@ -3,12 +3,14 @@
  *
  * libpng reports errors by longjmp; every allocation that must survive a longjmp is made
  * before setjmp or recorded in a volatile pointer so the error path frees it. A failed write
- * removes only a file it created itself (tests/tristream/run.sh: device nodes, symlinks).
+ * loses nothing: an existing file keeps its bytes, only a file it created itself is removed,
+ * device nodes and symlinks are left alone (open_output; tests/tristream/run.sh).
  */
 #include "host-tools/ref/png_io.h"
 
 #include <errno.h>
 #include <fcntl.h>
+#include <limits.h>
 #include <png.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -48,14 +50,14 @@ png_out_flush(png_structp png)
 /* libpng's errors come back as return codes (the caller reports them once); its default
  * handler would also print "libpng error: ..." on stderr. */
 static void
-png_out_error(png_structp png, png_const_charp msg)
+png_quiet_error(png_structp png, png_const_charp msg)
 {
     (void)msg;
     png_longjmp(png, 1);
 }
 
 static void
-png_out_warning(png_structp png, png_const_charp msg)
+png_quiet_warning(png_structp png, png_const_charp msg)
 {
     (void)png;
     (void)msg;
@@ -70,7 +72,7 @@ png_encode(FILE *f, const uint8_t *rgb, int width, int height)
     struct png_out out = {f, 0};
     int j;
 
-    png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, png_out_error, png_out_warning);
+    png = png_create_write_struct(PNG_LIBPNG_VER_STRING, NULL, png_quiet_error, png_quiet_warning);
     info = png != NULL ? png_create_info_struct(png) : NULL;
     if (info == NULL) {
         png_destroy_write_struct(&png, NULL);
@@ -94,26 +96,60 @@ png_encode(FILE *f, const uint8_t *rgb, int width, int height)
 }
 
 /*
- * A path that did not exist is created (O_EXCL tells that this call made it); one that exists
- * is truncated in place, whatever it is (a regular file, a device node, a symlink to
- * /proc/self/fd/1, a FIFO). Only a file this call created is removed when the write fails.
+ * Where the bytes go, so that a failed write loses nothing:
+ * - an existing regular file (not a symlink, one link): a temporary file next to it, renamed
+ *   over it once complete; a failure leaves the old file as it was;
+ * - a path that does not exist: created (O_EXCL tells that this call made it), removed again
+ *   if the write fails;
+ * - anything else that exists (a device node, a symlink to /proc/self/fd/1, a FIFO, a file
+ *   with several links, or a regular file whose directory takes no temporary file): written
+ *   in place and never removed.
+ * Returns the descriptor or -errno; *tmp is the temporary name ("" when there is none).
  */
+static int
+open_output(const char *path, char *tmp, size_t tmp_cap, int *created)
+{
+    struct stat st;
+    int fd;
+
+    tmp[0] = '\0';
+    *created = 0;
+    if (lstat(path, &st) == 0 && S_ISREG(st.st_mode) && st.st_nlink == 1 &&
+        (size_t)snprintf(tmp, tmp_cap, "%s.XXXXXX", path) < tmp_cap) {
+        fd = mkstemp(tmp);
+        if (fd >= 0 && fchmod(fd, st.st_mode & 07777) == 0) {
+            return fd;
+        }
+        if (fd >= 0) {
+            close(fd);
+            unlink(tmp);
+        }
+    }
+    tmp[0] = '\0';
+    fd = open(path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) {
+        *created = 1;
+        return fd;
+    }
+    if (errno == EEXIST) { /* O_CREAT for a dangling symlink, whose target is then made */
+        fd = open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    }
+    return fd >= 0 ? fd : -errno;
+}
+
 int
 ref_png_write(const char *path, const uint8_t *rgb, int width, int height)
 {
+    char tmp[PATH_MAX + 8];
     FILE *f;
-    int err, fd, created = 1;
+    int err, fd, created;
 
     if (path == NULL || rgb == NULL || width < 1 || height < 1 || width > 0x7fffffff / 3) {
         return -EINVAL;
     }
-    fd = open(path, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 && errno == EEXIST) {
-        created = 0;
-        fd = open(path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666); /* a dangling symlink */
-    }
+    fd = open_output(path, tmp, sizeof(tmp), &created);
     if (fd < 0) {
-        return -errno;
+        return fd;
     }
     f = fdopen(fd, "wb");
     if (f == NULL) {
@@ -128,8 +164,11 @@ ref_png_write(const char *path, const uint8_t *rgb, int width, int height)
             err = -errno;
         }
     }
-    if (err != 0 && created) {
-        unlink(path);
+    if (err == 0 && tmp[0] != '\0' && rename(tmp, path) != 0) {
+        err = -errno;
+    }
+    if (err != 0 && (created || tmp[0] != '\0')) {
+        unlink(tmp[0] != '\0' ? tmp : path);
     }
     return err;
 }
@@ -188,7 +227,7 @@ ref_png_read(const char *path, uint8_t **rgb, int *width, int *height, int max_d
         fclose(f);
         return -EIO;
     }
-    png = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    png = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, png_quiet_error, png_quiet_warning);
     info = png != NULL ? png_create_info_struct(png) : NULL;
     if (info == NULL) {
         png_destroy_read_struct(&png, NULL, NULL);

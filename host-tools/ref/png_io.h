@@ -12,8 +12,10 @@
 
 /* Write width * height RGB8 pixels (row-major, top row first) to path.
  * Return 0, -EINVAL (size), -errno of the failed open/write, or -EIO (libpng error).
- * A failed write removes the partial file only if this call created it; an existing path
- * (a regular file, a device node, a symlink, a FIFO) is written in place and never removed. */
+ * A failed write loses nothing: an existing regular file is replaced only by a complete
+ * image (written beside it, then renamed) and otherwise keeps its bytes; a file this call
+ * created is removed; other paths (a device node, a symlink, a FIFO) are written in place and
+ * never removed. */
 int ref_png_write(const char *path, const uint8_t *rgb, int width, int height);
 
 /* Whether path can be written, before the work that produces the image: 0, or -errno

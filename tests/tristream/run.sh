@@ -101,6 +101,11 @@ expect_rc 4 "a PNG write that fails half-way (ulimit -f 2)" \
     sh -c "trap '' XFSZ; ulimit -f 2; exec $TS ref sphere --out $WORK/partial.png"
 err_has "  says why" "File too large"
 check "  the partial file it created is gone" test ! -e "$WORK/partial.png"
+echo "the previous frame" >"$WORK/old.png"
+expect_rc 4 "the same failure over an existing PNG" \
+    sh -c "trap '' XFSZ; ulimit -f 2; exec $TS ref sphere --out $WORK/old.png"
+check "  keeps the old file's bytes" test "$(cat "$WORK/old.png")" = "the previous frame"
+check "  and leaves no temporary file" test "$(ls "$WORK" | grep -c '^old\.png')" = 1
 expect_rc 4 "a summary that cannot be written is a failure (--json > /dev/full)" \
     sh -c "$TS render sphere:8 --model --json >/dev/full"
 err_has "  says so" "cannot write the standard output"
