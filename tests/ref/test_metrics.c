@@ -315,8 +315,9 @@ test_metrics_csv_and_json(void)
     rewind(f);
     n = fread(buf, 1, sizeof(buf) - 1, f);
     buf[n] = 0;
-    CHECK(strstr(buf, "\"psnr\":{\"r\":\"inf\"") != NULL,
-          "metrics_csv_and_json: the JSON has \"psnr\":{\"r\":\"inf\"");
+    CHECK(strstr(buf, "\"psnr\":{\"r\":null") != NULL,
+          "metrics_csv_and_json: the JSON has \"psnr\":{\"r\":null (JSON has no infinity)");
+    CHECK(strstr(buf, "inf") == NULL, "metrics_csv_and_json: the JSON has no \"inf\"");
     CHECK(strstr(buf, "\"seam_pairs\":4") != NULL,
           "metrics_csv_and_json: the JSON has \"seam_pairs\":4");
     fclose(f);
