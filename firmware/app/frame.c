@@ -308,6 +308,20 @@ frame_link_exit(void)
     fr.link_instr += timer_instret64() - fr.link_at;
 }
 
+#ifdef HAL_MMIO_MODEL
+int
+frame_sync(void)
+{
+    return fr.ready ? rast_finish(&fr.dev) : -ENODEV;
+}
+
+const uint32_t *
+frame_zb(void)
+{
+    return fr.zb;
+}
+#endif
+
 const uint8_t *
 frame_fb(size_t *len)
 {

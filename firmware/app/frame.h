@@ -48,6 +48,18 @@ int frame_end(struct msg_frame_result *res);
 void frame_link_enter(void);
 void frame_link_exit(void);
 
+#ifdef HAL_MMIO_MODEL
+/* Host builds only (the target image does not carry them). Ring the doorbell and wait
+ * (bounded) until the rasterizer has executed every command queued
+ * so far. A frame does not need it (frame_end waits); the host tool's ownership pass
+ * (host-tools/tristream/devmodel.c) calls it after each triangle to see that triangle's
+ * pixels. Returns 0, -ENODEV (no frame_init), -ETIMEDOUT or -EIO. */
+int frame_sync(void);
+
+/* The z buffer of the current viewport: width * height words, rows top to bottom. */
+const uint32_t *frame_zb(void);
+#endif
+
 /* The framebuffer bytes (rows top to bottom, width * bpp bytes each, no padding) of the
  * current viewport; *len = width * height * bpp. */
 const uint8_t *frame_fb(size_t *len);

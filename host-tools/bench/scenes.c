@@ -623,6 +623,9 @@ bench_scene_screen(const struct bench_scene *sc, struct screen *s)
     view_opts_default(&o);
     o.width = sc->width;
     o.height = sc->height;
+    /* The bench's cameras, kept so results stay comparable with earlier runs. */
+    o.fit = VIEW_FIT_SPHERE;
+    o.have_rotate = 1;
     memcpy(o.rotate, sc->rotate, sizeof(o.rotate));
     err = view_project(&m, &o, s);
     mesh_free(&m);

@@ -33,6 +33,7 @@ struct opts {
     const char *scene, *port, *out, *ref, *diff, *firmware, *runner;
     int model, json, verbose, size_given;
     int method, brdf;
+    int keep_normals, send_all, color_given;
     double max_err;
     unsigned timeout_s, window;
     struct view_opts view;
@@ -84,14 +85,21 @@ static const char usage_render[] =
     "                       from the viewer; normalized (default -1,-1,-2)\n"
     "  --material KA,KD,KS,N  coefficients in [0, 2], shininess in [1, 1000]\n"
     "                       (default 0.1,0.7,0.5,32)\n"
-    "  --color R,G,B        material colour 0-255 (default 200,150,90)\n"
+    "  --color R,G,B        material colour 0-255 (default 200,150,90); without it a mesh's\n"
+    "                       own colours are used (materials' diffuse colours, vertex colours\n"
+    "                       averaged per face; at most 16 materials; textures not sampled)\n"
+    "  --keep-normals       keep a mesh's normals even where they point against the winding\n"
+    "                       (default: such meshes get their normals flipped, with a note)\n"
     "view (meshes and shapes; .tri files are already in screen space):\n"
     "  --width W --height H framebuffer size (default 320x240, or the .tri `size` line)\n"
     "  --fov DEG            vertical field of view (default 40)\n"
     "  --rotate RX,RY,RZ    model rotation in degrees about x, then y, then z (default 0,0,0)\n"
     "  --eye X,Y,Z --target X,Y,Z --up X,Y,Z   look-at camera (default: fit the mesh,\n"
     "                       looking along -z at its centre, up +y)\n"
-    "  --no-cull            keep back faces\n";
+    "  --no-cull            keep back faces\n"
+    "  --send-all           also send the triangles that own no pixel of the frame (by\n"
+    "                       default the firmware's code on the host finds and drops them;\n"
+    "                       the frame stays bit-identical)\n";
 
 static const char usage_info[] =
     "usage: tristream info --port PORT [--json] [--timeout S] [--firmware ELF] [-v]\n"
@@ -106,6 +114,7 @@ enum {
     OPT_PORT = 256, OPT_MODEL, OPT_OUT, OPT_REF, OPT_DIFF, OPT_JSON, OPT_SHADING, OPT_BRDF,
     OPT_WIDTH, OPT_HEIGHT, OPT_LIGHT, OPT_MATERIAL, OPT_COLOR, OPT_FOV, OPT_ROTATE, OPT_EYE,
     OPT_TARGET, OPT_UP, OPT_NOCULL, OPT_FIRMWARE, OPT_RUNNER, OPT_TIMEOUT, OPT_MAXERR, OPT_WINDOW,
+    OPT_KEEP_NORMALS, OPT_SEND_ALL,
     OPT_HELP
 };
 
@@ -123,6 +132,8 @@ static const struct option longopts[] = {
     {"runner", required_argument, 0, OPT_RUNNER}, {"timeout", required_argument, 0, OPT_TIMEOUT},
     {"max-err", required_argument, 0, OPT_MAXERR}, {"verbose", no_argument, 0, 'v'},
     {"window", required_argument, 0, OPT_WINDOW},
+    {"keep-normals", no_argument, 0, OPT_KEEP_NORMALS},
+    {"send-all", no_argument, 0, OPT_SEND_ALL},
     {"help", no_argument, 0, OPT_HELP},           {0, 0, 0, 0},
 };
 
@@ -201,6 +212,12 @@ parse_opt(struct opts *o, int c, const char *arg)
     case OPT_NOCULL:
         o->view.cull = 0;
         break;
+    case OPT_KEEP_NORMALS:
+        o->keep_normals = 1;
+        break;
+    case OPT_SEND_ALL:
+        o->send_all = 1;
+        break;
     case OPT_SHADING:
         o->method = shade_method_from_name(arg);
         if (o->method < 0) {
@@ -270,6 +287,7 @@ parse_opt(struct opts *o, int c, const char *arg)
         }
         return rc;
     case OPT_COLOR:
+        o->color_given = 1;
         rc = parse_list("color", arg, v, 3);
         for (i = 0; rc == 0 && i < 3; i++) {
             if (v[i] < 0 || v[i] > 255) {
@@ -285,6 +303,7 @@ parse_opt(struct opts *o, int c, const char *arg)
         }
         return rc;
     case OPT_ROTATE:
+        o->view.have_rotate = 1;
         return parse_list("rotate", arg, o->view.rotate, 3);
     case OPT_EYE:
         o->view.have_eye = 1;
@@ -345,16 +364,18 @@ parse_args(int argc, char **argv, struct opts *o)
 static int
 load_scene(const struct opts *o, struct screen *s)
 {
+    struct mesh_opts mo = {o->keep_normals, o->color_given}; /* --color overrides the file */
     struct mesh m;
     int rc;
 
     if (trifile_match(o->scene)) {
         return trifile_load(o->scene, o->view.width, o->view.height, o->size_given, s);
     }
-    rc = mesh_load(o->scene, &m);
+    rc = mesh_load_opts(o->scene, &mo, &m);
     if (rc) {
         return rc;
     }
+
     rc = view_project(&m, &o->view, s);
     mesh_free(&m);
     return rc;
@@ -388,18 +409,36 @@ render_ref(const struct stream *f, struct ref_image *img)
     return 0;
 }
 
+/* The frame to send: F without the triangles that own no pixel (devmodel_prune) unless
+ * --send-all, or F itself. Returns the stream (KEPT or F). */
+static const struct stream *
+frame_to_send(const struct opts *o, const struct stream *f, struct stream *kept)
+{
+    uint32_t crc;
+
+    if (o->send_all || f->ntri == 0) {
+        return f;
+    }
+    if (devmodel_prune(f, kept, &crc) != 0) {
+        fprintf(stderr, "tristream: sending all %zu triangles\n", f->ntri);
+        return f;
+    }
+    return kept;
+}
+
 static void
-print_summary(const struct opts *o, const struct screen *s, const struct session_result *r,
-              const struct ref_metrics *m)
+print_summary(const struct opts *o, const struct screen *s, const struct stream *tx,
+              size_t hidden, const struct session_result *r, const struct ref_metrics *m)
 {
     const struct msg_frame_result *fr = &r->fr;
     double px = (double)fr->fb_w * fr->fb_h;
-    double tps = r->seconds > 0 ? s->ntri / r->seconds : 0.0;
+    double tps = r->seconds > 0 ? tx->ntri / r->seconds : 0.0;
 
     if (o->json) {
         printf("{\"scene\": \"%s\", \"port\": \"%s\", \"method\": \"%s\", \"brdf\": \"%s\", "
                "\"width\": %d, \"height\": %d, \"source_triangles\": %zu, \"culled\": %zu, "
-               "\"clipped_away\": %zu, \"clip_split\": %zu, \"triangles\": %zu, "
+               "\"clipped_away\": %zu, \"clip_split\": %zu, \"hidden_dropped\": %zu, "
+               "\"triangles\": %zu, "
                "\"tris_drawn\": %lu, \"rast_pixels\": %lu, \"cpu_instr\": %llu, "
                "\"link_instr\": %llu, \"cpu_instr_per_px\": %.3f, \"rast_cycles\": %llu, "
                "\"stream_crc\": \"%08lx\", \"fb_crc\": \"%08lx\", \"seconds\": %.4f, "
@@ -408,7 +447,7 @@ print_summary(const struct opts *o, const struct screen *s, const struct session
                "\"device_errors\": %lu, \"metrics\": ",
                o->scene, o->model ? "model" : o->port, shade_method_name(o->method),
                shade_brdf_name(o->brdf), fr->fb_w, fr->fb_h, s->src_tris, s->culled,
-               s->clipped_away, s->clip_split, s->ntri, (unsigned long)fr->tris_drawn,
+               s->clipped_away, s->clip_split, hidden, tx->ntri, (unsigned long)fr->tris_drawn,
                (unsigned long)fr->rast_pixels, (unsigned long long)fr->cpu_instr,
                (unsigned long long)fr->link_instr, px > 0 ? fr->cpu_instr / px : 0.0,
                (unsigned long long)fr->rast_cycles, (unsigned long)fr->stream_crc,
@@ -420,10 +459,13 @@ print_summary(const struct opts *o, const struct screen *s, const struct session
         printf("}\n");
         return;
     }
-    printf("scene    %s: %zu triangles sent", o->scene, s->ntri);
+    printf("scene    %s: %zu triangles sent", o->scene, tx->ntri);
     if (s->src_tris) {
         printf(" (of %zu: %zu back-facing or empty, %zu clipped away, %zu cut by clipping)",
                s->src_tris, s->culled, s->clipped_away, s->clip_split);
+    }
+    if (hidden) {
+        printf("; %zu more own no pixel of the frame and were not sent (--send-all)", hidden);
     }
     printf("\nframe    %ux%u, %s/%s, %lu triangles drawn, %lu pixels written, fb crc %08lx\n",
            fr->fb_w, fr->fb_h, shade_method_name(o->method), shade_brdf_name(o->brdf),
@@ -452,7 +494,8 @@ static int
 cmd_render(const struct opts *o)
 {
     struct screen s;
-    struct stream f;
+    struct stream f, kept;
+    const struct stream *tx;
     struct session_result r;
     struct ref_image ref;
     struct ref_metrics m;
@@ -470,10 +513,12 @@ cmd_render(const struct opts *o)
         return rc;
     }
     stream_build(&f, &s, &o->light, o->method, o->brdf);
+    memset(&kept, 0, sizeof(kept));
+    tx = frame_to_send(o, &f, &kept);
     memset(&r, 0, sizeof(r));
     memset(&ref, 0, sizeof(ref));
     if (o->model) {
-        rc = devmodel_render(&f, &r);
+        rc = devmodel_render(tx, &r);
     } else {
         struct port_opts po = {o->firmware, o->runner, o->verbose};
         struct session_opts so = {o->verbose, !o->json && progress_wanted(), o->timeout_s,
@@ -485,7 +530,7 @@ cmd_render(const struct opts *o)
         if (rc == 0) {
             rc = session_open(&ss, &p, &so);
             if (rc == 0) {
-                rc = session_render(&ss, &f, &r);
+                rc = session_render(&ss, tx, &r);
                 session_close(&ss);
             }
             port_close(&p);
@@ -519,7 +564,7 @@ cmd_render(const struct opts *o)
         free(d);
     }
     if (rc == 0) {
-        print_summary(o, &s, &r, &m);
+        print_summary(o, &s, tx, f.ntri - tx->ntri, &r, &m);
         if (o->max_err >= 0 && m.max_err[3] > o->max_err) {
             rc = tool_error(EXIT_MISMATCH, "max error %.2f levels exceeds --max-err %.2f",
                             m.max_err[3], o->max_err);
@@ -528,6 +573,7 @@ cmd_render(const struct opts *o)
     free(rgb);
     free(r.fb);
     ref_image_free(&ref);
+    stream_free(&kept);
     stream_free(&f);
     screen_free(&s);
     return rc;

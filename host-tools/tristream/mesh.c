@@ -160,11 +160,123 @@ check_file(const char *path)
     return 0;
 }
 
-static void
-append_ai_mesh(struct mesh *m, const struct aiMesh *am, size_t *vcap, size_t *tcap)
+/* The diffuse colour of material MI of the scene (0-1), or 0 if it has none worth using.
+ * Importers give a file without materials one of their own: named DefaultMaterial (OBJ, STL)
+ * or unnamed with only a diffuse grey or white (OFF, PLY, glTF's default); a file's own
+ * material has a name, or (glTF) a base colour. */
+static int
+material_rgb(const struct aiScene *sc, unsigned mi, double rgb[3])
 {
-    size_t base = m->nvert;
+    const struct aiMaterial *mat;
+    struct aiString name;
+    struct aiColor4D c;
+    int named;
+
+    if (mi >= sc->mNumMaterials) {
+        return 0;
+    }
+    mat = sc->mMaterials[mi];
+    named = aiGetMaterialString(mat, AI_MATKEY_NAME, &name) == aiReturn_SUCCESS &&
+            name.length > 0;
+    if (named && strcmp(name.data, AI_DEFAULT_MATERIAL_NAME) == 0) {
+        return 0;
+    }
+    if (aiGetMaterialColor(mat, AI_MATKEY_BASE_COLOR, &c) != aiReturn_SUCCESS &&
+        (!named || aiGetMaterialColor(mat, AI_MATKEY_COLOR_DIFFUSE, &c) != aiReturn_SUCCESS)) {
+        return 0;
+    }
+    rgb[0] = c.r;
+    rgb[1] = c.g;
+    rgb[2] = c.b;
+    return 1;
+}
+
+/* 0-1 colour channels to 0-255; NaN and out-of-range values are clamped. */
+static void
+to255(double rgb[3])
+{
+    int k;
+
+    for (k = 0; k < 3; k++) {
+        double v = rgb[k] * 255.0;
+
+        rgb[k] = v > 0.0 ? fmin(v, 255.0) : 0.0;
+    }
+}
+
+/* Colour of the triangle T (just appended from AM, whose vertex 0 is mesh vertex BASE).
+ * Returns 1 and sets rgb, or 0. */
+static int
+face_rgb(const struct aiScene *sc, const struct aiMesh *am, const struct mesh *m, size_t base,
+         size_t t, double rgb[3])
+{
+    int k, c;
+
+    if (am->mColors[0]) {
+        memset(rgb, 0, 3 * sizeof(*rgb));
+        for (k = 0; k < 3; k++) {
+            const struct aiColor4D *vc = &am->mColors[0][m->idx[t][k] - base];
+
+            rgb[0] += vc->r / 3.0;
+            rgb[1] += vc->g / 3.0;
+            rgb[2] += vc->b / 3.0;
+        }
+        for (c = 0; c < 3; c++) {
+            if (!isfinite(rgb[c])) {
+                rgb[c] = 0.0;
+            }
+        }
+        to255(rgb);
+        return 1;
+    }
+    if (material_rgb(sc, am->mMaterialIndex, rgb)) {
+        to255(rgb);
+        return 1;
+    }
+    return 0;
+}
+
+/* Vote of the triangles [t0, m->ntri): the area-weighted agreement of the vertex normals with
+ * the geometric normal of the counter-clockwise winding. Negative: most point against it.
+ * Triangles with indices out of range (rejected later by validate) or non-finite data do not
+ * vote; unusable (zero) normals vote nothing either. */
+static double
+winding_vote(const struct mesh *m, size_t t0)
+{
+    double vote = 0.0;
+    size_t t;
+    int k;
+
+    for (t = t0; t < m->ntri; t++) {
+        double fn[3];
+
+        if (m->idx[t][0] >= m->nvert || m->idx[t][1] >= m->nvert ||
+            m->idx[t][2] >= m->nvert) {
+            continue;
+        }
+        face_normal(m, t, fn);
+        for (k = 0; k < 3; k++) {
+            const double *n = m->nrm[m->idx[t][k]];
+            double d = fn[0] * n[0] + fn[1] * n[1] + fn[2] * n[2];
+            double l = len3(n);
+
+            if (isfinite(d) && l > 1e-12) {
+                vote += d / l;
+            }
+        }
+    }
+    return vote;
+}
+
+/* Appends AM (a mesh of SC). Returns 1 if its normals were flipped (o->keep_normals == 0 and
+ * the winding vote says they point inward), else 0. */
+static int
+append_ai_mesh(struct mesh *m, const struct aiScene *sc, const struct aiMesh *am,
+               const struct mesh_opts *o, size_t *vcap, size_t *tcap)
+{
+    size_t base = m->nvert, t0 = m->ntri;
     unsigned i, f;
+    int flipped = 0;
 
     if (m->nvert + am->mNumVertices > *vcap) {
         *vcap = (m->nvert + am->mNumVertices) * 2;
@@ -186,6 +298,8 @@ append_ai_mesh(struct mesh *m, const struct aiMesh *am, size_t *vcap, size_t *tc
     m->nvert += am->mNumVertices;
     for (f = 0; f < am->mNumFaces; f++) {
         const struct aiFace *face = &am->mFaces[f];
+        double rgb[3];
+        int ok = 1;
 
         if (face->mNumIndices != 3) {
             continue; /* points and lines: nothing to shade */
@@ -193,16 +307,52 @@ append_ai_mesh(struct mesh *m, const struct aiMesh *am, size_t *vcap, size_t *tc
         if (m->ntri == *tcap) {
             *tcap = *tcap ? *tcap * 2 : 1024;
             m->idx = tool_realloc_array(m->idx, *tcap, sizeof(*m->idx));
+            m->rgb = tool_realloc_array(m->rgb, *tcap, sizeof(*m->rgb));
+            m->colored = tool_realloc_array(m->colored, *tcap, sizeof(*m->colored));
         }
         for (i = 0; i < 3; i++) {
             /* Out-of-range indices are kept as they are and rejected by validate(). */
             m->idx[m->ntri][i] = (uint32_t)(base + face->mIndices[i]);
             if (face->mIndices[i] >= am->mNumVertices) {
                 m->idx[m->ntri][i] = UINT32_MAX;
+                ok = 0;
             }
+        }
+        m->colored[m->ntri] = ok && face_rgb(sc, am, m, base, m->ntri, rgb);
+        if (m->colored[m->ntri]) {
+            memcpy(m->rgb[m->ntri], rgb, sizeof(rgb));
+        } else {
+            memset(m->rgb[m->ntri], 0, sizeof(rgb));
         }
         m->ntri++;
     }
+    if (am->mNormals && !o->keep_normals && winding_vote(m, t0) < 0.0) {
+        for (i = 0; i < am->mNumVertices; i++) {
+            m->nrm[base + i][0] = -m->nrm[base + i][0];
+            m->nrm[base + i][1] = -m->nrm[base + i][1];
+            m->nrm[base + i][2] = -m->nrm[base + i][2];
+        }
+        flipped = 1;
+    }
+    return flipped;
+}
+
+/* Drops the colour planes when no triangle has a colour or when FORCE (mesh_opts.no_colors),
+ * so the user's colour is used. */
+static void
+drop_colors(struct mesh *m, int force)
+{
+    size_t t;
+
+    for (t = 0; t < m->ntri && !force; t++) {
+        if (m->colored[t]) {
+            return;
+        }
+    }
+    free(m->rgb);
+    free(m->colored);
+    m->rgb = NULL;
+    m->colored = NULL;
 }
 
 /* Current size of our address space, from /proc (0 if unknown). */
@@ -243,7 +393,7 @@ import_bounded(const char *path, unsigned flags)
 }
 
 static int
-load_assimp(const char *path, struct mesh *m)
+load_assimp(const char *path, const struct mesh_opts *o, struct mesh *m)
 {
     const struct aiScene *sc;
     size_t vcap = 0, tcap = 0, total = 0;
@@ -275,22 +425,37 @@ load_assimp(const char *path, struct mesh *m)
                           MESH_MAX_TRIS);
     }
     for (i = 0; i < sc->mNumMeshes; i++) {
-        append_ai_mesh(m, sc->mMeshes[i], &vcap, &tcap);
+        m->flipped_meshes += (size_t)append_ai_mesh(m, sc, sc->mMeshes[i], o, &vcap, &tcap);
+    }
+    if (m->flipped_meshes) {
+        fprintf(stderr,
+                "tristream: %s: the normals of %zu of its %u meshes point against the "
+                "counter-clockwise winding of their faces; following the winding "
+                "(--keep-normals keeps the file's normals)\n",
+                path, m->flipped_meshes, sc->mNumMeshes);
     }
     aiReleaseImport(sc);
+    drop_colors(m, o->no_colors);
     return 0;
 }
 
 int
 mesh_load(const char *spec, struct mesh *m)
 {
+    return mesh_load_opts(spec, NULL, m);
+}
+
+int
+mesh_load_opts(const char *spec, const struct mesh_opts *o, struct mesh *m)
+{
+    static const struct mesh_opts defaults;
     int rc;
 
     memset(m, 0, sizeof(*m));
     if (mesh_is_generated(spec)) {
         rc = shapes_generate(spec, m);
     } else {
-        rc = load_assimp(spec, m);
+        rc = load_assimp(spec, o ? o : &defaults, m);
     }
     if (rc == 0) {
         rc = validate(spec, m);
@@ -313,5 +478,7 @@ mesh_free(struct mesh *m)
     free(m->pos);
     free(m->nrm);
     free(m->idx);
+    free(m->rgb);
+    free(m->colored);
     memset(m, 0, sizeof(*m));
 }

@@ -4,7 +4,9 @@
  *
  * Owns loading and validation only: every position is finite and within MESH_MAX_COORD, every
  * normal is unit length (missing or degenerate normals are replaced by smooth area-weighted
- * vertex normals). The camera, clipping and projection live in view.h.
+ * vertex normals), normals that point against the faces' winding are flipped (see
+ * mesh_opts), and the file's colours are kept per triangle. The camera, clipping and
+ * projection live in view.h.
  */
 #ifndef TRISTREAM_MESH_H
 #define TRISTREAM_MESH_H
@@ -22,6 +24,26 @@ struct mesh {
     double (*pos)[3];
     double (*nrm)[3];   /* unit vertex normals */
     uint32_t (*idx)[3]; /* counter-clockwise seen from the front (assimp's convention) */
+    /* The file's colour of each triangle, 0-255 (NULL when no triangle has one): the mean of
+     * its vertex colours if the file gives them, else its material's diffuse colour. Only
+     * triangles with colored[t] != 0 have one (assimp's DefaultMaterial, given to files
+     * without materials, is no colour). Textures are not sampled. */
+    double (*rgb)[3];
+    uint8_t *colored;
+    /* The rotation the shape is best seen at when the user gives none (degrees about x, y,
+     * z, as view_opts.rotate): a torus is tilted so its hole shows; zero for files. */
+    double view_rotate[3];
+    /* aiMeshes of the file whose normals were flipped to follow the winding (mesh_opts). */
+    size_t flipped_meshes;
+};
+
+struct mesh_opts {
+    /* 0 (default): an aiMesh whose normals mostly point against its faces' geometric normals
+     * (the counter-clockwise winding; area-weighted vote) gets all its normals negated, and
+     * mesh_load says so once on stderr. 1: keep the file's normals as they are. */
+    int keep_normals;
+    /* 1: ignore the file's colours (mesh.rgb stays NULL), as when the user gives a colour. */
+    int no_colors;
 };
 
 /* Loads SPEC into *m: a generated shape (see mesh_is_generated) or a mesh file read through
@@ -29,6 +51,9 @@ struct mesh {
  * lines dropped). Returns 0, or an EXIT_* code after printing the reason (missing file,
  * unsupported or malformed format, no triangles, non-finite or huge coordinates). */
 int mesh_load(const char *spec, struct mesh *m);
+
+/* mesh_load with options (O NULL: the defaults, as mesh_load). */
+int mesh_load_opts(const char *spec, const struct mesh_opts *o, struct mesh *m);
 
 /* Generated shapes: "sphere[:N]" (N segments around, N/2 rings; default 32; 3 <= N <= 2048)
  * and "torus[:N]" (N segments around the ring and N/2 around the tube, tube radius 0.4 of

@@ -31,6 +31,8 @@ struct screen_vertex {
 struct screen_tri {
     enum screen_tri_kind kind;
     uint16_t material;
+    uint8_t colored;  /* LIT: the mesh file gave this face a colour (mesh.h) */
+    double color[3];  /* that colour, 0-255; stream.c turns the colours into materials */
     struct screen_vertex v[3];
 };
 

@@ -24,7 +24,7 @@
 #define PUMP_MAX_FRAMES (2u * LINK_MAX_SLOTS + 8u) /* data, retransmissions, control, acks */
 
 enum phase {
-    PH_STATE,  /* SET_STATE next */
+    PH_STATE,  /* SET_STATE next, from state item `state_next` */
     PH_BEGIN,  /* BEGIN_FRAME next */
     PH_TRIS,   /* TRI_BATCH from tri index `next` */
     PH_END,    /* END_FRAME next */
@@ -39,6 +39,7 @@ struct run {
     struct session_result *r;
     enum phase ph;
     uint32_t frame_id;
+    int state_next;       /* next state item to send */
     size_t next;          /* next triangle to batch */
     size_t rb_got;        /* readback bytes received */
     size_t rb_len;
@@ -274,12 +275,17 @@ feed(struct session *ss, struct run *run)
     uint8_t p[LINK_MAX_PAYLOAD];
     size_t len = 0, count = 0;
     uint8_t type = 0;
-    int n;
+    int n, state_after = 0;
 
     while (link_send_space(ss->link) > 0 && outstanding(ss->link) < ss->o.window) {
         switch (run->ph) {
         case PH_STATE:
-            len = stream_state_payload(run->f, p, sizeof(p));
+            state_after = run->state_next;
+            len = stream_state_payload(run->f, &state_after, p, sizeof(p));
+            if (state_after == run->state_next) {
+                return tool_error(EXIT_INTERNAL, "state item %d does not fit in a message",
+                                  run->state_next);
+            }
             type = LINK_T_SET_STATE;
             break;
         case PH_BEGIN: {
@@ -324,7 +330,10 @@ feed(struct session *ss, struct run *run)
         }
         switch (run->ph) {
         case PH_STATE:
-            run->ph = PH_BEGIN;
+            run->state_next = state_after;
+            if (run->state_next >= run->f->nitems) {
+                run->ph = PH_BEGIN;
+            }
             break;
         case PH_BEGIN:
             run->ph = run->f->ntri ? PH_TRIS : PH_END;
@@ -363,6 +372,7 @@ static void
 restart(struct run *run)
 {
     run->ph = PH_STATE;
+    run->state_next = 0;
     run->frame_id++;
     run->next = 0;
     run->rb_got = 0;

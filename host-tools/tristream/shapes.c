@@ -16,6 +16,9 @@
 
 #define SHAPES_MAX_SEG 2048
 #define TORUS_TUBE 0.4 /* tube radius / ring radius */
+/* The ring lies in the xz plane, so the default camera (along -z) would see it edge-on;
+ * tilted 60 degrees about x it shows its hole (mesh.view_rotate). */
+#define TORUS_VIEW_TILT 60.0
 
 struct shape {
     const char *name;
@@ -97,6 +100,9 @@ shapes_generate(const char *spec, struct mesh *m)
         return tool_error(EXIT_USAGE, "%s: not a generated shape", spec);
     }
     torus = strcmp(s->name, "torus") == 0;
+    if (torus) {
+        m->view_rotate[0] = TORUS_VIEW_TILT;
+    }
     nu = s->default_seg;
     if (spec[strlen(s->name)] == ':') {
         const char *arg = spec + strlen(s->name) + 1;

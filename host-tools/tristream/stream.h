@@ -6,6 +6,11 @@
  * it, replaying it whole after a device reset, and the --model path feeds the same records to
  * the firmware's frame renderer, so both see identical bytes. The reference renderer gets the
  * same records too (stream_ref_scene), which makes its error metrics measure shading only.
+ *
+ * Materials: the light's material (--material, --color) is material 0. When the mesh gave
+ * its faces colours (screen_tri.colored), every lit triangle gets the material of its colour
+ * instead (faces without one: the --color), up to MSG_MAX_MATERIALS materials (palette.h),
+ * all with the light's ka, kd, ks and shininess; the reference renders the same materials.
  */
 #ifndef TRISTREAM_STREAM_H
 #define TRISTREAM_STREAM_H
@@ -17,7 +22,8 @@
 #include "host-tools/ref/ref.h"
 #include "host-tools/tristream/screen.h"
 
-#define STREAM_MAX_ITEMS 6
+/* Viewport, shading, light, clear and the materials. */
+#define STREAM_MAX_ITEMS (4 + MSG_MAX_MATERIALS)
 
 struct stream {
     int width, height;
@@ -28,7 +34,8 @@ struct stream {
     struct msg_state_item item[STREAM_MAX_ITEMS];
     int nitems;
     uint8_t begin_flags;    /* MSG_BEGIN_* */
-    struct ref_material ref_mat;
+    struct ref_material ref_mat[MSG_MAX_MATERIALS];
+    size_t nmat;            /* materials 0 .. nmat-1 are set */
     double ref_light[3];
 };
 
@@ -36,8 +43,14 @@ struct stream {
 void stream_build(struct stream *f, const struct screen *s, const struct screen_light *l,
                   int method, int brdf);
 
-/* The SET_STATE payload (every item). Returns its length. */
-size_t stream_state_payload(const struct stream *f, uint8_t *buf, size_t cap);
+/* A SET_STATE payload: the items from *next on that fit in cap bytes (16 materials do not
+ * fit in one message); *next moves past them. Returns the length (0 when *next is at the end:
+ * every item sent). */
+size_t stream_state_payload(const struct stream *f, int *next, uint8_t *buf, size_t cap);
+
+/* DST: the frame F with only the triangles whose keep[i] is set (in order), the same state
+ * items, and the records' CRC recomputed. */
+void stream_subset(const struct stream *f, const uint8_t *keep, struct stream *dst);
 
 /* TRI_BATCH payload starting at triangle FIRST: as many consecutive records of the same format
  * as fit. Returns the payload length and sets *count. */

@@ -110,12 +110,137 @@ model_point(double m[3][3], const double c[3], const double p[3], double out[3])
     out[2] += c[2];
 }
 
+/* r and u from cam->f and UP (any perpendicular when looking along UP). */
+static int
+basis(struct camera *cam, const double up[3])
+{
+    cross3(cam->f, up, cam->r);
+    if (normalize3(cam->r)) {
+        double alt[3] = {1.0, 0.0, 0.0};
+
+        cross3(cam->f, alt, cam->r);
+        if (normalize3(cam->r)) {
+            return tool_error(EXIT_USAGE, "cannot build a camera basis");
+        }
+    }
+    cross3(cam->r, cam->f, cam->u);
+    return 0;
+}
+
+/* The nearest distance from TARGET along -f at which every vertex projects within tan_h and
+ * tan_v of the axis (the eye stays in front of every vertex). */
+static double
+fit_distance(const struct mesh *mesh, double rot[3][3], const double c[3],
+             const struct camera *cam, const double target[3], double tan_h, double tan_v,
+             double radius)
+{
+    double dist = 0.0;
+    size_t i;
+
+    for (i = 0; i < mesh->nvert; i++) {
+        double p[3], d[3], x, y, z;
+
+        model_point(rot, c, mesh->pos[i], p);
+        d[0] = p[0] - target[0];
+        d[1] = p[1] - target[1];
+        d[2] = p[2] - target[2];
+        x = dot3(d, cam->r);
+        y = dot3(d, cam->u);
+        z = -dot3(d, cam->f); /* toward the eye */
+        dist = fmax(dist, z + fmax(fabs(x) / tan_h, fabs(y) / tan_v));
+        dist = fmax(dist, z + 1e-3 * radius);
+    }
+    return dist;
+}
+
+/* VIEW_FIT_FRAME: moves TARGET sideways so the projected bounds are centred, and sets the
+ * eye at the fit distance. A few rounds: each shift changes the perspective a little. */
+static void
+fit_frame(const struct mesh *mesh, double rot[3][3], const double c[3], struct camera *cam,
+          double target[3], double halfh, double halfv, double radius)
+{
+    double tan_h = tan(halfh) * VIEW_FIT_MARGIN, tan_v = tan(halfv) * VIEW_FIT_MARGIN, dist;
+    int round, k;
+    size_t i;
+
+    for (round = 0;; round++) {
+        double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+
+        dist = fit_distance(mesh, rot, c, cam, target, tan_h, tan_v, radius);
+        if (round == 4) {
+            break;
+        }
+        for (i = 0; i < mesh->nvert; i++) {
+            double p[3], d[3], w, uv[2];
+
+            model_point(rot, c, mesh->pos[i], p);
+            for (k = 0; k < 3; k++) {
+                d[k] = p[k] - (target[k] - dist * cam->f[k]);
+            }
+            w = dot3(d, cam->f);
+            uv[0] = dot3(d, cam->r) / w;
+            uv[1] = dot3(d, cam->u) / w;
+            for (k = 0; k < 2; k++) {
+                lo[k] = fmin(lo[k], uv[k]);
+                hi[k] = fmax(hi[k], uv[k]);
+            }
+        }
+        for (k = 0; k < 3; k++) {
+            target[k] += dist * (0.5 * (lo[0] + hi[0]) * cam->r[k] +
+                                 0.5 * (lo[1] + hi[1]) * cam->u[k]);
+        }
+    }
+    for (k = 0; k < 3; k++) {
+        cam->eye[k] = target[k] - dist * cam->f[k];
+    }
+}
+
+/* Near and far planes around the vertices' view depths (VIEW_FIT_FRAME) or around the
+ * bounding sphere (VIEW_FIT_SPHERE). */
+static int
+depth_range(const struct mesh *mesh, const struct view_opts *o, double rot[3][3],
+            const double c[3], double radius, struct camera *cam)
+{
+    double dmin = INFINITY, dmax = -INFINITY, pad;
+    size_t i;
+
+    if (o->fit == VIEW_FIT_SPHERE) {
+        double d[3] = {c[0] - cam->eye[0], c[1] - cam->eye[1], c[2] - cam->eye[2]};
+        double dc = dot3(d, cam->f);
+
+        /* Written as before the frame fit, so the bench's depths stay bit-identical. */
+        dmin = dc - 1.01 * radius;
+        cam->far = dc + 1.01 * radius;
+    } else {
+        for (i = 0; i < mesh->nvert; i++) {
+            double p[3], d[3];
+
+            model_point(rot, c, mesh->pos[i], p);
+            d[0] = p[0] - cam->eye[0];
+            d[1] = p[1] - cam->eye[1];
+            d[2] = p[2] - cam->eye[2];
+            dmin = fmin(dmin, dot3(d, cam->f));
+            dmax = fmax(dmax, dot3(d, cam->f));
+        }
+        pad = 0.01 * (dmax - dmin) + 1e-6 * radius;
+        dmin -= pad;
+        cam->far = dmax + pad;
+    }
+    if (!(cam->far > 0.0)) {
+        return tool_error(EXIT_INPUT, "the mesh is behind the camera");
+    }
+    /* A near plane closer than far/1e4 would waste the 24-bit depth range. */
+    cam->near = fmax(dmin, cam->far * 1e-4);
+    return 0;
+}
+
 static int
 setup_camera(const struct mesh *mesh, const struct view_opts *o, double rot[3][3],
              const double c[3], struct camera *cam)
 {
-    double radius = 0.0, target[3], up[3], dc, halfv, halfh;
+    double radius = 0.0, target[3], halfv, halfh;
     size_t i;
+    int rc;
 
     for (i = 0; i < mesh->nvert; i++) {
         double p[3], d[3];
@@ -134,32 +259,29 @@ setup_camera(const struct mesh *mesh, const struct view_opts *o, double rot[3][3
     halfh = atan(tan(halfv) * o->width / o->height);
     if (o->have_eye) {
         memcpy(cam->eye, o->eye, sizeof(cam->eye));
+        cam->f[0] = target[0] - cam->eye[0];
+        cam->f[1] = target[1] - cam->eye[1];
+        cam->f[2] = target[2] - cam->eye[2];
+        if (normalize3(cam->f)) {
+            return tool_error(EXIT_USAGE, "the eye and the target coincide");
+        }
     } else {
-        /* Fit: the bounding sphere touches the narrower side of the view frustum. */
+        cam->f[0] = cam->f[1] = 0.0;
+        cam->f[2] = -1.0;
+    }
+    rc = basis(cam, o->up);
+    if (rc) {
+        return rc;
+    }
+    if (!o->have_eye && o->fit == VIEW_FIT_SPHERE) {
+        /* The bounding sphere touches the narrower side of the view frustum. */
         double dist = 1.05 * radius / sin(fmin(halfv, halfh));
 
-        cam->eye[0] = target[0];
-        cam->eye[1] = target[1];
-        cam->eye[2] = target[2] + dist;
+        memcpy(cam->eye, target, sizeof(cam->eye));
+        cam->eye[2] += dist;
+    } else if (!o->have_eye) {
+        fit_frame(mesh, rot, c, cam, target, halfh, halfv, radius);
     }
-    cam->f[0] = target[0] - cam->eye[0];
-    cam->f[1] = target[1] - cam->eye[1];
-    cam->f[2] = target[2] - cam->eye[2];
-    if (normalize3(cam->f)) {
-        return tool_error(EXIT_USAGE, "the eye and the target coincide");
-    }
-    memcpy(up, o->up, sizeof(up));
-    cross3(cam->f, up, cam->r);
-    if (normalize3(cam->r)) {
-        /* Looking along UP: any perpendicular will do. */
-        double alt[3] = {1.0, 0.0, 0.0};
-
-        cross3(cam->f, alt, cam->r);
-        if (normalize3(cam->r)) {
-            return tool_error(EXIT_USAGE, "cannot build a camera basis");
-        }
-    }
-    cross3(cam->r, cam->f, cam->u);
     cam->focal = 0.5 * o->height / tan(halfv);
     cam->cx = 0.5 * o->width;
     cam->cy = 0.5 * o->height;
@@ -167,18 +289,7 @@ setup_camera(const struct mesh *mesh, const struct view_opts *o, double rot[3][3
     cam->gy0 = -VIEW_GUARD;
     cam->gx1 = o->width + VIEW_GUARD;
     cam->gy1 = o->height + VIEW_GUARD;
-    {
-        double d[3] = {c[0] - cam->eye[0], c[1] - cam->eye[1], c[2] - cam->eye[2]};
-
-        dc = dot3(d, cam->f);
-    }
-    cam->far = dc + 1.01 * radius;
-    if (!(cam->far > 0.0)) {
-        return tool_error(EXIT_INPUT, "the mesh is behind the camera");
-    }
-    /* A near plane closer than far/1e4 would waste the 24-bit depth range. */
-    cam->near = fmax(dc - 1.01 * radius, cam->far * 1e-4);
-    return 0;
+    return depth_range(mesh, o, rot, c, radius, cam);
 }
 
 /* Signed distance of V to clip plane K (>= 0 inside). */
@@ -270,7 +381,7 @@ view_project(const struct mesh *mesh, const struct view_opts *o, struct screen *
     int k, rc;
 
     screen_init(s, o->width, o->height);
-    rotation(o->rotate, rot);
+    rotation(o->have_rotate ? o->rotate : mesh->view_rotate, rot);
     for (k = 0; k < 3; k++) {
         lo[k] = hi[k] = mesh->pos[0][k];
     }
@@ -332,6 +443,10 @@ view_project(const struct mesh *mesh, const struct view_opts *o, struct screen *
         }
         memset(&tri, 0, sizeof(tri));
         tri.kind = SCREEN_TRI_LIT;
+        if (mesh->colored && mesh->colored[t]) {
+            tri.colored = 1;
+            memcpy(tri.color, mesh->rgb[t], sizeof(tri.color));
+        }
         project(&cam, &poly[0], &tri.v[0]);
         for (i = 1; i + 1 < (size_t)n; i++) {
             project(&cam, &poly[i], &tri.v[1]);

@@ -4,8 +4,11 @@
  *
  * World space is right-handed and y-up (assimp's convention); front faces are
  * counter-clockwise. The camera looks from EYE at TARGET with UP; by default it looks along -z
- * at the centre of the mesh's bounding box, from the distance where the bounding sphere fills
- * the smaller field of view (fit). Clipping is done in homogeneous space against the near and
+ * at the mesh and fits it to the frame (VIEW_FIT_FRAME: the nearest distance, and a sideways
+ * shift, at which every vertex projects inside VIEW_FIT_MARGIN of the frame, so a long mesh
+ * fills the width; near and far planes from the vertices' depths). VIEW_FIT_SPHERE is the
+ * earlier fit (the bounding sphere touches the narrower side of the frustum, near and far
+ * from the sphere), kept for the bench so its figures stay comparable. Clipping is done in homogeneous space against the near and
  * far planes and the guard band (VIEW_GUARD pixels around the framebuffer), so every projected
  * vertex is finite and inside the Q12.4 range of the wire record.
  */
@@ -18,10 +21,20 @@
 /* Pixels beyond each framebuffer edge that geometry may reach before it is clipped. */
 #define VIEW_GUARD 256
 
+/* The fitted mesh's projection stays within this fraction of the half-width and half-height. */
+#define VIEW_FIT_MARGIN 0.95
+
+enum view_fit {
+    VIEW_FIT_FRAME,  /* default */
+    VIEW_FIT_SPHERE, /* the bench's cameras */
+};
+
 struct view_opts {
     int width, height;
     double fov_deg;   /* vertical field of view, default 40 */
+    int have_rotate;  /* 0: the mesh's own view_rotate (a torus is tilted), 1: rotate */
     double rotate[3]; /* model rotation in degrees about x, then y, then z, about the centre */
+    enum view_fit fit; /* the default camera (no eye given) */
     int have_eye, have_target;
     double eye[3], target[3], up[3];
     int cull;         /* back-face culling, default on */
