@@ -8,10 +8,9 @@
 TRISTREAM_DIR  := host-tools/tristream
 # The scene path (no link, no device): also what tests/tristream/test_scene links.
 TRISTREAM_SCENE_SRC := $(addprefix $(TRISTREAM_DIR)/,tool.c mesh.c shapes.c screen.c view.c \
-                       trifile.c quant.c)
+                       trifile.c quant.c palette.c)
 TRISTREAM_SRC  := $(TRISTREAM_SCENE_SRC) $(addprefix $(TRISTREAM_DIR)/,main.c port.c ports.c \
-                  session.c stream.c progress.c fb.c devmodel.c \
-                  palette.c)
+                  session.c stream.c progress.c fb.c devmodel.c)
 TRISTREAM_LINK_SRC   = $(wildcard firmware/link/*.c)
 TRISTREAM_MODEL_SRC  = $(FRAME_SRC) firmware/app/scene.c $(SHADE_SRC) $(RAST_HOST_SRC) \
                        hal/mmio.c hal/host/timer_host.c

@@ -22,7 +22,19 @@ size 96 64
 tri  2 2 0.5 255 0 0   90 4 0.5 0 255 0   10 60 0.5 0 0 255
 trin 20 10 0.25 -0.3 -0.2 -1   80 20 0.25 0.4 0 -1   40 62 0.25 0 0.5 -1
 TRI
-SCENES=("$WORK/s.tri" "sphere:24")
+# 20 quads of 20 materials: 16 device materials (palette.h), more state than one SET_STATE holds.
+: >"$WORK/m20.mtl"
+{
+    echo "mtllib m20.mtl"
+    for i in $(seq 0 19); do
+        x=$((i % 5)); y=$((i / 5)); b=$((i * 4 + 1))
+        echo "newmtl c$i" >>"$WORK/m20.mtl"
+        echo "Kd 0.$((10 + i * 4)) 0.$(((i * 3) % 10))0 0.$((90 - i * 3))" >>"$WORK/m20.mtl"
+        echo "v $x $y 0"; echo "v $((x + 1)) $y 0"; echo "v $((x + 1)) $((y + 1)) 0"; echo "v $x $((y + 1)) 0"
+        echo "usemtl c$i"; echo "f $b $((b + 1)) $((b + 2)) $((b + 3))"
+    done
+} >"$WORK/m20.obj"
+SCENES=("$WORK/s.tri" "sphere:24" "$WORK/m20.obj")
 # A small framebuffer keeps the readback (about 55 KB/s through QEMU's UART) short.
 SIZE="--width 160 --height 120"
 declare -A MODEL_CRC
@@ -38,6 +50,10 @@ for s in "${SCENES[@]}"; do
     check "  framebuffer CRC $crc equals the host model's ${MODEL_CRC[$s]}" test "$crc" = "${MODEL_CRC[$s]}"
 done
 check "  frame.png written" test -s "$WORK/q.png"
+expect_rc 0 "the 20-material scene's state takes two SET_STATE messages" $TS render "$WORK/m20.obj" \
+    $SIZE --port qemu --firmware "$FW" --json -v -v --timeout 30
+check "  two sent ($(grep -c 'tx type 0x22 seq' "$WORK/err"))" test "$(grep -c 'tx type 0x22 seq' "$WORK/err")" -ge 2
+check "  framebuffer CRC equals the host model's" test "$(json_field fb_crc "$WORK/out")" = "${MODEL_CRC[$WORK/m20.obj]}"
 
 free_port() { # a free local TCP port (bound by fakedev's listener for a moment)
     local p pid; coproc FP { FAKEDEV_SECONDS=1 exec "$FAKEDEV" tcp close; }; pid=$FP_PID
@@ -100,7 +116,8 @@ start_qemu "tcp:127.0.0.1:$P,server=on,wait=off" -qmp "tcp:127.0.0.1:$QP,server=
 wait_listen "$P"
 expect_rc 0 "reference render of sphere:64 --model" $TS render sphere:64 $SIZE --model --json
 want=$(json_field fb_crc "$WORK/out")
-$TS render sphere:64 $SIZE --port tcp:127.0.0.1:$P --json -v --timeout 30 >"$WORK/r.json" 2>"$WORK/r.err" &
+# --send-all: every triangle crosses the link, so the frame is still streaming at the reset.
+$TS render sphere:64 $SIZE --send-all --port tcp:127.0.0.1:$P --json -v --timeout 30 >"$WORK/r.json" 2>"$WORK/r.err" &
 TPID=$!
 for i in $(seq 100); do grep -q "link up" "$WORK/r.err" && break; sleep 0.1; done
 sleep 0.5

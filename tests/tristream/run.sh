@@ -57,6 +57,63 @@ if command -v valgrind >/dev/null; then
         --width 64 --height 48 --out "$WORK/v.png" --ref "$WORK/vr.png" --diff "$WORK/vd.png"
 fi
 
+# --- the file's own data: normals, colours -----------------------------------------------------
+json_field() { sed -nE "s/.*\"$1\": \"?([^\",}]*)\"?.*/\1/p" "$WORK/out"; }
+if [ -f "$MODELS/STL/Spider_binary.stl" ]; then
+    expect_rc 0 "Spider_binary.stl (inverted facet normals)" \
+        $TS render "$MODELS/STL/Spider_binary.stl" --model --json
+    err_has "  says once that the normals are flipped" "point against the counter-clockwise winding"
+    check "  only once" test "$(grep -c 'point against' "$WORK/err")" = 1
+    expect_rc 0 "  --keep-normals" $TS render "$MODELS/STL/Spider_binary.stl" --model --json \
+        --keep-normals --out "$WORK/k.png"
+    check "  keeps them silently" test ! -s "$WORK/err"
+fi
+if [ -f "$MODELS/OBJ/cube_with_vertexcolors.obj" ]; then
+    V="$MODELS/OBJ/cube_with_vertexcolors.obj --rotate 30,40,0"
+    # The reference renders the same materials: within a level or two, not a colour apart.
+    expect_rc 0 "vertex colours reach the device and the reference (--max-err 2)" \
+        $TS render $V --model --json --max-err 2
+    own=$(json_field fb_crc)
+    expect_rc 0 "  --color overrides them" $TS render $V --model --json --color 200,150,90 --max-err 2
+    check "  a different frame ($own vs $(json_field fb_crc))" test "$own" != "$(json_field fb_crc)"
+fi
+if [ -f "$MODELS/OBJ/spider.obj" ]; then
+    expect_rc 0 "spider.obj's 6 materials, device vs reference (--max-err 3)" \
+        $TS render "$MODELS/OBJ/spider.obj" --model --max-err 3
+fi
+
+# --- only the triangles that own a pixel are sent; the frame stays bit-identical ----------------
+# Bench meshes and their cameras, real meshes, and other methods; --send-all sends everything.
+PRUNE_SCENES=("sphere:12" "sphere:64" "torus:48 --rotate 60,0,0" "sphere:160 --width 160 --height 120"
+    "torus:48 --shading phong" "sphere:64 --shading bisection --width 96 --height 72")
+for f in "OFF/Wuson.off --rotate 0,-90,0" "Collada/human.zae" "OBJ/spider.obj --shading highlight" \
+    "OBJ/regr01.obj" "BLEND/4Cubes4Mats_248.blend --rotate 20,30,0"; do
+    [ -f "$MODELS/${f%% *}" ] && PRUNE_SCENES+=("$MODELS/$f")
+done
+for sc in "${PRUNE_SCENES[@]}"; do
+    # shellcheck disable=SC2086
+    expect_rc 0 "${sc#"$MODELS/"} --model, hidden triangles dropped" $TS render $sc --model --json
+    crc=$(json_field fb_crc); sent=$(json_field triangles); hidden=$(json_field hidden_dropped)
+    case $sc in *human.zae) HUMAN_HIDDEN=$hidden ;; esac
+    # shellcheck disable=SC2086
+    expect_rc 0 "  --send-all" $TS render $sc --model --json --send-all
+    check "  same fb crc $crc = $(json_field fb_crc); $sent sent + $hidden dropped = $(json_field triangles)" \
+        test "$crc" = "$(json_field fb_crc)" -a $((sent + hidden)) = "$(json_field triangles)" \
+        -a "$(json_field hidden_dropped)" = 0
+done
+if [ -n "${HUMAN_HIDDEN:-}" ]; then
+    check "  human.zae: most of its 17,9xx front faces dropped ($HUMAN_HIDDEN > 10000)" \
+        test "$HUMAN_HIDDEN" -gt 10000
+fi
+# A triangle behind another everywhere, and one exactly as deep drawn second (the first keeps
+# the pixel on a tie): both dropped, the frame unchanged.
+printf 'size 64 48\ntrin 1 1 0.5 0 0 -1 60 1 0.5 0 0 -1 1 46 0.5 0 0 -1\ntrin 5 5 0.7 0 0 -1 20 5 0.7 0 0 -1 5 20 0.7 0 0 -1\ntrin 3 3 0.5 0 0 -1 30 3 0.5 0 0 -1 3 30 0.5 0 0 -1\n' >"$WORK/hid.tri"
+expect_rc 0 "hidden and tied triangles of a .tri" $TS render "$WORK/hid.tri" --model --json
+crc=$(json_field fb_crc)
+check "  2 of 3 dropped ($(json_field hidden_dropped))" test "$(json_field hidden_dropped)" = 2
+expect_rc 0 "  --send-all" $TS render "$WORK/hid.tri" --model --json --send-all
+check "  same frame" test "$crc" = "$(json_field fb_crc)"
+
 # --- the command line ------------------------------------------------------------------------
 expect_rc 0 "--help" $TS --help
 expect_rc 0 "render --help" $TS render --help

@@ -1,7 +1,9 @@
 /*
  * tests/tristream/test_scene.c - host tests of tristream's scene path: generated shapes, mesh
  * loading and validation through assimp (including assimp-testmodels' invalid/ files), the
- * .tri parser and its error messages, camera fit, culling, clipping and quantization.
+ * .tri parser and its error messages, camera fit, culling, clipping and quantization; the
+ * file's own data: normals against the winding, face colours and their palette, and the
+ * frame-filling camera.
  */
 #include <fcntl.h>
 #include <math.h>
@@ -11,6 +13,7 @@
 #include <unistd.h>
 
 #include "host-tools/tristream/mesh.h"
+#include "host-tools/tristream/palette.h"
 #include "host-tools/tristream/quant.h"
 #include "host-tools/tristream/screen.h"
 #include "host-tools/tristream/tool.h"
@@ -346,6 +349,289 @@ test_quant(void)
           "colours rounded and clamped");
 }
 
+/* Area-weighted agreement of the vertex normals with the CCW winding, in [-1, 1]. */
+static double
+normal_agreement(const struct mesh *m)
+{
+    double agree = 0.0, total = 0.0;
+    size_t t;
+    int k;
+
+    for (t = 0; t < m->ntri; t++) {
+        const double *a = m->pos[m->idx[t][0]], *b = m->pos[m->idx[t][1]];
+        const double *c = m->pos[m->idx[t][2]];
+        double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+        double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                       u[0] * v[1] - u[1] * v[0]};
+
+        for (k = 0; k < 3; k++) {
+            agree += dot3(n, m->nrm[m->idx[t][k]]);
+            total += sqrt(dot3(n, n));
+        }
+    }
+    return total > 0 ? agree / total : 0.0;
+}
+
+static void
+test_inverted_normals(void)
+{
+    /* Two CCW triangles (front +z) whose file normals point to -z, and another mesh (another
+     * material: assimp keeps one mesh per material) whose normals are right: only the first
+     * is flipped. */
+    const char *lib = write_file("inv.mtl", "newmtl a\nKd 1 1 1\nnewmtl b\nKd 1 1 1\n");
+    const char *p = write_file("inv.obj", "mtllib inv.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
+                                          "v 1 1 0\nvn 0 0 -1\nusemtl a\nf 1//1 2//1 3//1\n"
+                                          "f 2//1 4//1 3//1\nv 3 0 0\nv 4 0 0\nv 3 1 0\n"
+                                          "vn 0 0 1\nusemtl b\nf 5//2 6//2 7//2\n");
+    struct mesh_opts keep = {1, 0};
+    struct mesh m;
+    int rc;
+
+    CHECK(lib != NULL, "material library written");
+    capture_begin();
+    rc = mesh_load(p, &m);
+    capture_end();
+    CHECK(rc == 0 && m.flipped_meshes == 1 && normal_agreement(&m) > 0.999,
+          "normals against the winding are flipped in that mesh only (%zu flipped, "
+          "agreement %.3f)", rc == 0 ? m.flipped_meshes : 0, rc == 0 ? normal_agreement(&m) : 0);
+    CHECK(strstr(captured, "1 of its 2 meshes point against") != NULL &&
+              strstr(captured, "--keep-normals") != NULL &&
+              strstr(strstr(captured, "point against") + 1, "point against") == NULL,
+          "said once on stderr: %s", captured);
+    if (rc == 0) {
+        mesh_free(&m);
+    }
+    capture_begin();
+    rc = mesh_load_opts(p, &keep, &m);
+    capture_end();
+    CHECK(rc == 0 && m.flipped_meshes == 0 && m.nrm[0][2] < 0 && captured[0] == '\0',
+          "--keep-normals keeps them, silently");
+    if (rc == 0) {
+        mesh_free(&m);
+    }
+    /* assimp-testmodels' Spider_binary.stl: every facet normal is inverted. */
+    if (access(MODELS "/STL/Spider_binary.stl", R_OK) == 0) {
+        capture_begin();
+        rc = mesh_load_opts(MODELS "/STL/Spider_binary.stl", &keep, &m);
+        capture_end();
+        CHECK(rc == 0 && normal_agreement(&m) < -0.9, "Spider_binary.stl's own normals point "
+              "inward (agreement %.3f)", rc == 0 ? normal_agreement(&m) : 0);
+        if (rc == 0) {
+            mesh_free(&m);
+        }
+        capture_begin();
+        rc = mesh_load(MODELS "/STL/Spider_binary.stl", &m);
+        capture_end();
+        CHECK(rc == 0 && normal_agreement(&m) > 0.9 && strstr(captured, "Spider_binary.stl"),
+              "Spider_binary.stl follows the winding (agreement %.3f), once said: %s",
+              rc == 0 ? normal_agreement(&m) : 0, captured);
+        if (rc == 0) {
+            mesh_free(&m);
+        }
+    }
+    /* A sphere's normals agree: nothing flipped. */
+    rc = mesh_load("sphere:12", &m);
+    CHECK(rc == 0 && m.flipped_meshes == 0 && normal_agreement(&m) > 0.9, "sphere untouched");
+    mesh_free(&m);
+}
+
+static void
+test_colors(void)
+{
+    const char *mtl = write_file("two.mtl", "newmtl red\nKd 1 0 0\nnewmtl teal\nKd 0 0.5 0.5\n");
+    const char *p = write_file("two.obj", "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
+                                          "v 1 1 0\nusemtl red\nf 1 2 3\nusemtl teal\n"
+                                          "f 2 4 3\n");
+    struct mesh_opts nocolor = {0, 1};
+    struct mesh m;
+    size_t t, bad = 0, red = 0, teal = 0;
+    int rc;
+
+    CHECK(mtl != NULL, "material library written");
+    rc = mesh_load(p, &m);
+    for (t = 0; rc == 0 && m.rgb && t < m.ntri; t++) {
+        red += m.colored[t] && m.rgb[t][0] == 255 && m.rgb[t][1] == 0 && m.rgb[t][2] == 0;
+        teal += m.colored[t] && m.rgb[t][0] == 0 && fabs(m.rgb[t][1] - 127.5) < 1e-9 &&
+                fabs(m.rgb[t][2] - 127.5) < 1e-9;
+    }
+    CHECK(rc == 0 && red == 1 && teal == 1, "two materials' diffuse colours, one per face "
+          "(%zu red, %zu teal)", red, teal);
+    if (rc == 0) {
+        mesh_free(&m);
+    }
+    rc = mesh_load_opts(p, &nocolor, &m);
+    CHECK(rc == 0 && m.rgb == NULL && m.colored == NULL, "no_colors (--color) drops them");
+    if (rc == 0) {
+        mesh_free(&m);
+    }
+    /* A file without materials: the importer's default is no colour (the --color is used). */
+    p = write_file("plain.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    rc = mesh_load(p, &m);
+    CHECK(rc == 0 && m.rgb == NULL, "OBJ without materials has no colour");
+    if (rc == 0) {
+        mesh_free(&m);
+    }
+    if (access(MODELS "/OFF/Wuson.off", R_OK) == 0) {
+        rc = mesh_load(MODELS "/OFF/Wuson.off", &m);
+        CHECK(rc == 0 && m.rgb == NULL, "OFF (the importer's unnamed grey) has no colour");
+        if (rc == 0) {
+            mesh_free(&m);
+        }
+    }
+    /* Vertex colours: each face gets the mean of its three, 0-255. */
+    if (access(MODELS "/OBJ/cube_with_vertexcolors.obj", R_OK) == 0) {
+        rc = mesh_load(MODELS "/OBJ/cube_with_vertexcolors.obj", &m);
+        CHECK(rc == 0 && m.rgb != NULL && m.ntri == 12, "cube_with_vertexcolors has colours");
+        /* Face 1 of the file is vertices 1, 7, 5: (0.48627 0.43137 0.47059),
+         * (0.30588 0.03922 0.19608), (0.09412 0.78431 0.09804). */
+        for (t = 0; rc == 0 && m.rgb && t < m.ntri; t++) {
+            bad += !m.colored[t];
+        }
+        CHECK(rc == 0 && m.rgb && bad == 0 &&
+                  fabs(m.rgb[0][0] - 255 * (0.48627 + 0.30588 + 0.09412) / 3) < 1e-3 &&
+                  fabs(m.rgb[0][1] - 255 * (0.43137 + 0.03922 + 0.78431) / 3) < 1e-3 &&
+                  fabs(m.rgb[0][2] - 255 * (0.47059 + 0.19608 + 0.09804) / 3) < 1e-3,
+              "vertex colours averaged per face: (%.2f %.2f %.2f)",
+              rc == 0 && m.rgb ? m.rgb[0][0] : 0, rc == 0 && m.rgb ? m.rgb[0][1] : 0,
+              rc == 0 && m.rgb ? m.rgb[0][2] : 0);
+        if (rc == 0) {
+            mesh_free(&m);
+        }
+    }
+}
+
+static void
+test_palette(void)
+{
+    double rgb[200][3];
+    uint8_t pal[16][3];
+    uint16_t index[200], again[200];
+    size_t n, i, bad = 0, used[16] = {0};
+    double worst = 0.0;
+    int c;
+
+    /* Few colours: each its own entry, exactly (rounded to 8 bits). */
+    for (i = 0; i < 30; i++) {
+        rgb[i][0] = (double)(i % 5) * 60.0;
+        rgb[i][1] = 10.4;
+        rgb[i][2] = (i % 5) == 2 ? 255.0 : 0.0;
+    }
+    n = palette_build((const double (*)[3])rgb, 30, 16, pal, index);
+    for (i = 0; i < 30; i++) {
+        bad += pal[index[i]][0] != (uint8_t)((i % 5) * 60) || pal[index[i]][1] != 10 ||
+               pal[index[i]][2] != ((i % 5) == 2 ? 255 : 0);
+    }
+    CHECK(n == 5 && bad == 0, "5 distinct colours: 5 exact entries (%zu, %zu wrong)", n, bad);
+    /* Many colours: 16 entries, every one used, each colour near its entry, deterministic. */
+    for (i = 0; i < 200; i++) {
+        rgb[i][0] = (double)((i * 37) % 256);
+        rgb[i][1] = (double)((i * 91) % 256);
+        rgb[i][2] = (double)((i * 53) % 256);
+    }
+    n = palette_build((const double (*)[3])rgb, 200, 16, pal, index);
+    for (i = 0; i < 200; i++) {
+        double d = 0.0;
+
+        used[index[i] < 16 ? index[i] : 0]++;
+        bad += index[i] >= n;
+        for (c = 0; c < 3; c++) {
+            d = fmax(d, fabs(rgb[i][c] - pal[index[i]][c]));
+        }
+        worst = fmax(worst, d);
+    }
+    for (i = 0; i < n; i++) {
+        bad += used[i] == 0;
+    }
+    /* 16 boxes over a cube of side 256: each box is at most 256 / 2 wide in some channel; a
+     * colour is within the box's width of its mean in every channel. */
+    CHECK(n == 16 && bad == 0 && worst <= 128, "200 colours: %zu entries, all used, worst "
+          "channel error %.0f (<= 128)", n, worst);
+    palette_build((const double (*)[3])rgb, 200, 16, pal, again);
+    CHECK(memcmp(index, again, sizeof(index)) == 0, "the same colours give the same palette");
+    CHECK(palette_build((const double (*)[3])rgb, 0, 16, pal, index) == 0, "no colours: empty");
+}
+
+/* Projected extent of the scene's vertices: x0, y0, x1, y1. */
+static void
+extent(const struct screen *s, double e[4])
+{
+    size_t i;
+    int k;
+
+    e[0] = e[1] = INFINITY;
+    e[2] = e[3] = -INFINITY;
+    for (i = 0; i < s->ntri; i++) {
+        for (k = 0; k < 3; k++) {
+            e[0] = fmin(e[0], s->tri[i].v[k].x);
+            e[1] = fmin(e[1], s->tri[i].v[k].y);
+            e[2] = fmax(e[2], s->tri[i].v[k].x);
+            e[3] = fmax(e[3], s->tri[i].v[k].y);
+        }
+    }
+}
+
+static void
+test_framing(void)
+{
+    /* A long box, 10 x 1 x 1: the fit makes it fill the width, centred, inside the frame. */
+    const char *p = write_file("long.obj",
+                               "v -5 -0.5 -0.5\nv 5 -0.5 -0.5\nv 5 0.5 -0.5\nv -5 0.5 -0.5\n"
+                               "v -5 -0.5 0.5\nv 5 -0.5 0.5\nv 5 0.5 0.5\nv -5 0.5 0.5\n"
+                               "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 4 8 7 3\nf 1 5 8 4\n"
+                               "f 2 3 7 6\n");
+    struct view_opts o;
+    struct screen s;
+    struct mesh m;
+    double e[4], fit_width = 0.0;
+    int rc;
+
+    rc = mesh_load(p, &m);
+    view_opts_default(&o);
+    rc = rc ? rc : view_project(&m, &o, &s);
+    if (rc == 0) {
+        extent(&s, e);
+        CHECK(e[0] >= 0 && e[2] <= o.width && e[1] >= 0 && e[3] <= o.height,
+              "the long box is inside the frame (%.1f..%.1f x %.1f..%.1f)", e[0], e[2], e[1],
+              e[3]);
+        CHECK(e[2] - e[0] > 0.9 * o.width, "and fills its width: %.1f of %d px", e[2] - e[0],
+              o.width);
+        fit_width = e[2] - e[0];
+        CHECK(fabs(e[0] + e[2] - o.width) < 1 && fabs(e[1] + e[3] - o.height) < 1,
+              "centred (%.2f, %.2f)", 0.5 * (e[0] + e[2]), 0.5 * (e[1] + e[3]));
+        screen_free(&s);
+    }
+    /* The earlier fit (the bench's) leaves it at a fraction of the width. */
+    o.fit = VIEW_FIT_SPHERE;
+    rc = rc ? rc : view_project(&m, &o, &s);
+    if (rc == 0) {
+        extent(&s, e);
+        CHECK(e[2] - e[0] < 0.8 * fit_width, "the sphere fit (bench) is smaller: %.1f px",
+              e[2] - e[0]);
+        screen_free(&s);
+    }
+    mesh_free(&m);
+    /* torus: tilted by default, so its hole shows (height well above the tube's share). */
+    rc = mesh_load("torus:24", &m);
+    view_opts_default(&o);
+    rc = rc ? rc : view_project(&m, &o, &s);
+    if (rc == 0) {
+        extent(&s, e);
+        CHECK((e[3] - e[1]) > 0.6 * (e[2] - e[0]), "torus is not seen edge-on: %.0f x %.0f px",
+              e[2] - e[0], e[3] - e[1]);
+        screen_free(&s);
+    }
+    o.have_rotate = 1; /* --rotate 0,0,0: the user's rotation wins, edge-on */
+    rc = rc ? rc : view_project(&m, &o, &s);
+    if (rc == 0) {
+        extent(&s, e);
+        CHECK((e[3] - e[1]) < 0.45 * (e[2] - e[0]), "--rotate 0,0,0 is edge-on: %.0f x %.0f px",
+              e[2] - e[0], e[3] - e[1]);
+        screen_free(&s);
+    }
+    mesh_free(&m);
+}
+
 int
 main(void)
 {
@@ -358,6 +644,10 @@ main(void)
     test_view();
     test_trifile();
     test_quant();
+    test_inverted_normals();
+    test_colors();
+    test_palette();
+    test_framing();
     {
         char cmd[300];
 
