@@ -438,7 +438,7 @@ print_summary(const struct opts *o, const struct screen *s, const struct stream 
         printf("{\"scene\": \"%s\", \"port\": \"%s\", \"method\": \"%s\", \"brdf\": \"%s\", "
                "\"width\": %d, \"height\": %d, \"source_triangles\": %zu, \"culled\": %zu, "
                "\"clipped_away\": %zu, \"clip_split\": %zu, \"hidden_dropped\": %zu, "
-               "\"triangles\": %zu, "
+               "\"triangles\": %zu, \"stream_wire_bytes\": %zu, "
                "\"tris_drawn\": %lu, \"rast_pixels\": %lu, \"cpu_instr\": %llu, "
                "\"link_instr\": %llu, \"cpu_instr_per_px\": %.3f, \"rast_cycles\": %llu, "
                "\"stream_crc\": \"%08lx\", \"fb_crc\": \"%08lx\", \"seconds\": %.4f, "
@@ -447,7 +447,8 @@ print_summary(const struct opts *o, const struct screen *s, const struct stream 
                "\"device_errors\": %lu, \"metrics\": ",
                o->scene, o->model ? "model" : o->port, shade_method_name(o->method),
                shade_brdf_name(o->brdf), fr->fb_w, fr->fb_h, s->src_tris, s->culled,
-               s->clipped_away, s->clip_split, hidden, tx->ntri, (unsigned long)fr->tris_drawn,
+               s->clipped_away, s->clip_split, hidden, tx->ntri, stream_wire_bytes(tx),
+               (unsigned long)fr->tris_drawn,
                (unsigned long)fr->rast_pixels, (unsigned long long)fr->cpu_instr,
                (unsigned long long)fr->link_instr, px > 0 ? fr->cpu_instr / px : 0.0,
                (unsigned long long)fr->rast_cycles, (unsigned long)fr->stream_crc,

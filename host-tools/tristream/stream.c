@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "firmware/link/crc32c.h"
+#include "firmware/link/wire.h"
 #include "host-tools/tristream/palette.h"
 #include "host-tools/tristream/quant.h"
 #include "host-tools/tristream/tool.h"
@@ -175,6 +176,28 @@ stream_batch_payload(const struct stream *f, uint32_t frame_id, size_t first, ui
     }
     *count = n;
     return len;
+}
+
+size_t
+stream_wire_bytes(const struct stream *f)
+{
+    /* A decoded frame of at most LINK_MAX_FRAME bytes is one COBS block: one code byte, and a
+     * delimiter; LINK_MAX_WIRE counts both. */
+    const size_t per_msg = LINK_OVERHEAD + (LINK_MAX_WIRE - LINK_MAX_FRAME);
+    uint8_t p[LINK_MAX_PAYLOAD];
+    size_t bytes = 0, first = 0, count, len;
+    int next = 0;
+
+    while ((len = stream_state_payload(f, &next, p, sizeof(p))) > 0) {
+        bytes += per_msg + len;
+    }
+    bytes += per_msg + MSG_BEGIN_FRAME_SIZE;
+    while (first < f->ntri) {
+        len = stream_batch_payload(f, 0, first, p, sizeof(p), &count);
+        bytes += per_msg + len;
+        first += count;
+    }
+    return bytes + per_msg + MSG_END_FRAME_SIZE;
 }
 
 void

@@ -57,6 +57,12 @@ void stream_subset(const struct stream *f, const uint8_t *keep, struct stream *d
 size_t stream_batch_payload(const struct stream *f, uint32_t frame_id, size_t first,
                             uint8_t *buf, size_t cap, size_t *count);
 
+/* Bytes the frame's messages (SET_STATE .. END_FRAME, each sent once) take on the wire from
+ * the host: per message its decoded frame (header, payload, CRC) plus the COBS code byte and
+ * the delimiter (firmware/link/wire.h). Retransmissions, ACKs and idle resynchronisation
+ * zeros are not counted; nor is the readback, which does not depend on the triangles. */
+size_t stream_wire_bytes(const struct stream *f);
+
 /* The reference renderer's view of the same frame (tris allocated here; ref_scene_free). */
 void stream_ref_scene(const struct stream *f, struct ref_scene *rs);
 void stream_ref_scene_free(struct ref_scene *rs);

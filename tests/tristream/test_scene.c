@@ -81,19 +81,29 @@ dot3(const double *a, const double *b)
 }
 
 /* Every face's geometric normal agrees with its vertex normals (outward, CCW fronts). */
+/* The geometric normal of triangle t of the CCW winding (length: twice the area). */
+static void
+face_normal(const struct mesh *m, size_t t, double n[3])
+{
+    const double *a = m->pos[m->idx[t][0]], *b = m->pos[m->idx[t][1]];
+    const double *c = m->pos[m->idx[t][2]];
+    double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+
+    n[0] = u[1] * v[2] - u[2] * v[1];
+    n[1] = u[2] * v[0] - u[0] * v[2];
+    n[2] = u[0] * v[1] - u[1] * v[0];
+}
+
 static int
 winding_ok(const struct mesh *m)
 {
     size_t t;
 
     for (t = 0; t < m->ntri; t++) {
-        const double *a = m->pos[m->idx[t][0]], *b = m->pos[m->idx[t][1]];
-        const double *c = m->pos[m->idx[t][2]];
-        double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-        double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-        double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
-                       u[0] * v[1] - u[1] * v[0]};
+        double n[3];
 
+        face_normal(m, t, n);
         if (dot3(n, m->nrm[m->idx[t][0]]) <= 0) {
             return 0;
         }
@@ -358,13 +368,9 @@ normal_agreement(const struct mesh *m)
     int k;
 
     for (t = 0; t < m->ntri; t++) {
-        const double *a = m->pos[m->idx[t][0]], *b = m->pos[m->idx[t][1]];
-        const double *c = m->pos[m->idx[t][2]];
-        double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-        double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-        double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
-                       u[0] * v[1] - u[1] * v[0]};
+        double n[3];
 
+        face_normal(m, t, n);
         for (k = 0; k < 3; k++) {
             agree += dot3(n, m->nrm[m->idx[t][k]]);
             total += sqrt(dot3(n, n));
