@@ -12,6 +12,7 @@
 #include "firmware/app/frame.h"
 #include "firmware/app/scene.h"
 #include "firmware/link/crc32c.h"
+#include "hal/dma.h"
 #include "host-tools/tristream/tool.h"
 
 /* Pixels around a triangle's bounding box that its drawing is searched for changes in (the
@@ -28,6 +29,9 @@ start(const struct stream *f, struct scene *sc, uint8_t *bpp, uint8_t *format)
     size_t i;
     int rc;
 
+    /* Each frame_init takes its buffers from the DMA pool anew; the tool renders a few frames
+     * (the prune's passes, then the frame), and nothing else of the tool uses the pool. */
+    dma_reset();
     rc = frame_init(&id, &version);
     if (rc) {
         return tool_error(EXIT_DEVICE, "model: the rasterizer model did not probe: %s",

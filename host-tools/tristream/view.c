@@ -153,11 +153,12 @@ fit_distance(const struct mesh *mesh, double rot[3][3], const double c[3],
     return dist;
 }
 
-/* VIEW_FIT_FRAME: moves TARGET sideways so the projected bounds are centred, and sets the
- * eye at the fit distance. A few rounds: each shift changes the perspective a little. */
+/* VIEW_FIT_FRAME: moves TARGET sideways so the projected bounds are centred (unless the user
+ * gave the target: FIXED), and sets the eye at the fit distance. A few rounds: each shift
+ * changes the perspective a little. */
 static void
 fit_frame(const struct mesh *mesh, double rot[3][3], const double c[3], struct camera *cam,
-          double target[3], double halfh, double halfv, double radius)
+          double target[3], int fixed, double halfh, double halfv, double radius)
 {
     double tan_h = tan(halfh) * VIEW_FIT_MARGIN, tan_v = tan(halfv) * VIEW_FIT_MARGIN, dist;
     int round, k;
@@ -167,7 +168,7 @@ fit_frame(const struct mesh *mesh, double rot[3][3], const double c[3], struct c
         double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
 
         dist = fit_distance(mesh, rot, c, cam, target, tan_h, tan_v, radius);
-        if (round == 4) {
+        if (round == 4 || fixed) {
             break;
         }
         for (i = 0; i < mesh->nvert; i++) {
@@ -280,7 +281,7 @@ setup_camera(const struct mesh *mesh, const struct view_opts *o, double rot[3][3
         memcpy(cam->eye, target, sizeof(cam->eye));
         cam->eye[2] += dist;
     } else if (!o->have_eye) {
-        fit_frame(mesh, rot, c, cam, target, halfh, halfv, radius);
+        fit_frame(mesh, rot, c, cam, target, o->have_target, halfh, halfv, radius);
     }
     cam->focal = 0.5 * o->height / tan(halfv);
     cam->cx = 0.5 * o->width;
