@@ -77,6 +77,9 @@ static const char usage_render[] =
     "  --window N           reliable messages in flight at most (default 3, <= the device's\n"
     "                       credit)\n"
     "  -v, --verbose        log link events on stderr\n"
+    "  --send-all           also send the triangles that own no pixel of the frame (by\n"
+    "                       default the firmware's code on the host finds and drops them;\n"
+    "                       the frame stays bit-identical)\n"
     "shading (DESIGN.md section 7):\n"
     "  --shading METHOD     vertex flat gouraud gouraud-sw highlight phong bishop-weimer\n"
     "                       segments bisection slerp adaptive (default adaptive)\n"
@@ -93,13 +96,11 @@ static const char usage_render[] =
     "view (meshes and shapes; .tri files are already in screen space):\n"
     "  --width W --height H framebuffer size (default 320x240, or the .tri `size` line)\n"
     "  --fov DEG            vertical field of view (default 40)\n"
-    "  --rotate RX,RY,RZ    model rotation in degrees about x, then y, then z (default 0,0,0)\n"
-    "  --eye X,Y,Z --target X,Y,Z --up X,Y,Z   look-at camera (default: fit the mesh,\n"
-    "                       looking along -z at its centre, up +y)\n"
-    "  --no-cull            keep back faces\n"
-    "  --send-all           also send the triangles that own no pixel of the frame (by\n"
-    "                       default the firmware's code on the host finds and drops them;\n"
-    "                       the frame stays bit-identical)\n";
+    "  --rotate RX,RY,RZ    model rotation in degrees about x, then y, then z (default 0,0,0;\n"
+    "                       torus 60,0,0)\n"
+    "  --eye X,Y,Z --target X,Y,Z --up X,Y,Z   look-at camera (default: looking along -z,\n"
+    "                       up +y, the mesh's projection fitted to the frame)\n"
+    "  --no-cull            keep back faces\n";
 
 static const char usage_info[] =
     "usage: tristream info --port PORT [--json] [--timeout S] [--firmware ELF] [-v]\n"
