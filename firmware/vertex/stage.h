@@ -1,0 +1,65 @@
+/*
+ * firmware/vertex/stage.h - the vertex stage's internal interfaces between its files (see
+ * vertex.h for the formats): the per-vertex transform and projection, back-face culling, the
+ * clipper and the cache lookup. Not for callers outside firmware/vertex.
+ */
+#ifndef FIRMWARE_VERTEX_STAGE_H
+#define FIRMWARE_VERTEX_STAGE_H
+
+#include <stdint.h>
+
+#include "firmware/vertex/vertex.h"
+
+/* transform.c: view coordinates of p (int32, |.| <= VX_VIEW_MAX for a prepared mesh). */
+void vx_transform_pos(const struct vx_view *v, const int32_t p[3], int32_t out[3]);
+
+/* transform.c: the Q1.14 view-space unit normal of the Q1.14 model normal n ((0, 0, -1), facing
+ * the viewer, when the transformed normal vanishes). */
+void vx_transform_nrm(const struct vx_view *v, const int16_t n[3], int16_t out[3]);
+
+/* project.c: the VX_OUT_* bits of view point p; when 0, *x, *y (Q12.4, inside the guard band)
+ * and *z (Q0.32) are set. */
+uint32_t vx_project(const struct vx_view *v, const int32_t p[3], int16_t *x, int16_t *y,
+                    uint32_t *z);
+
+/* clip.c: draws a triangle whose vertices are not all inside (a | b | c has VX_OUT_* bits, no
+ * bit common to all three): clipped, projected, culled and emitted. Returns 0 or emit's value. */
+int vx_clip_draw(const struct vx_view *v, const struct vx_vert *a, const struct vx_vert *b,
+                 const struct vx_vert *c, uint16_t material, vx_emit_fn emit, void *ctx,
+                 struct vx_stats *st);
+
+/* cache.c: computes vertex i of m into slot e for the cache's current frame. */
+void vx_cache_fill(const struct vx_cache *c, const struct vx_mesh *m, const struct vx_view *v,
+                   uint32_t i, struct vx_vert *e);
+
+/* The transformed vertex i: from the cache, or computed now (counted in *transformed). */
+static inline const struct vx_vert *
+vx_cache_get(const struct vx_cache *c, const struct vx_mesh *m, const struct vx_view *v,
+             uint32_t i, uint32_t *transformed)
+{
+    struct vx_vert *e = &c->slots[i & c->mask];
+
+    if (e->stamp != c->frame || e->tag != i) {
+        vx_cache_fill(c, m, v, i, e);
+        ++*transformed;
+    }
+    return e;
+}
+
+/*
+ * Back-face culling: 1 when the screen triangle (Q12.4) is front-facing, D < 0 with
+ * D = (x1-x0)(y2-y0) - (x2-x0)(y1-y0) (firmware/setup's facing; D == 0 covers nothing and is
+ * dropped too). Vertices inside the guard band differ by < 2^15, so each product is < 2^30 and
+ * D fits int32.
+ */
+static inline int
+vx_front(int32_t x0, int32_t y0, int32_t x1, int32_t y1, int32_t x2, int32_t y2)
+{
+    return (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0) < 0;
+}
+
+/* draw.c: the LIT record of three projected vertices (x, y, z, n) to emit; returns its value. */
+int vx_emit(const struct vx_vert *a, const struct vx_vert *b, const struct vx_vert *c,
+            uint16_t material, vx_emit_fn emit, void *ctx);
+
+#endif /* FIRMWARE_VERTEX_STAGE_H */

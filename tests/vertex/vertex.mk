@@ -1,0 +1,11 @@
+# tests/vertex/vertex.mk: the vertex stage (firmware/vertex) against a double transform of the
+# same integer meshes on the host (real meshes through assimp, hard cases, bad input, retained
+# against the host tool's immediate projection), and its rv32 build under QEMU, which measures
+# instructions a vertex and a culled back face.
+HOST_TESTS += test_vertex
+test_vertex_SRC    = tests/vertex/test_vertex.c tests/vertex/vref.c $(VERTEX_SRC) \
+                     firmware/fixed/fxmath.c firmware/fixed/tables.c \
+                     $(TRISTREAM_SCENE_SRC) tests/target/check.c
+test_vertex_CFLAGS = $(HOST_SAN)
+test_vertex_LDLIBS = -lassimp -lm
+DEPS_PKGS += libassimp-dev assimp-testmodels
