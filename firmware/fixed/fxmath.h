@@ -42,19 +42,27 @@ uint32_t fx_rsqrt64(uint64_t x, int newton, int *shift);
  * 32-bit reciprocal square root for the per-pixel loops: x > 0 (UQ2.30 |N|^2 or any scale).
  * LUT + one Newton step in 32-bit mulhu arithmetic (each product's high word, so no overflow;
  * H16). Returns r (UQ1.31, < 2^31) and *half_shift = s/2 with 1/sqrt(x / 2^30) = r 2^(s/2) / 2^31.
- * Relative error < 2^-15 (tests/shade/test_fixed.c).
+ * Relative error < 2^-15 (tests/shade/test_fixed.c). fx_rsqrt32_norm is the same for a
+ * mantissa already in [2^30, 2^32) (UQ2.30 in [1, 4), half shift 0), for callers that know its
+ * normalization (firmware/vertex).
  */
 static inline uint32_t
-fx_rsqrt32(uint32_t x, int *half_shift)
+fx_rsqrt32_norm(uint32_t m)
 {
-    int s = q_clz32(x) & ~1;
-    uint32_t m = x << s;                       /* UQ2.30 mantissa in [1, 4) */
     uint32_t r = fx_rsqrt_lut[(m >> 24) - 64]; /* UQ1.31 */
     uint32_t t = q_mulhu(m, q_mulhu(r, r));    /* m r^2, UQ4.28 */
 
     r = q_mulhu(r, (3u << 28) - t) << 3; /* r (3 - m r^2) / 2, UQ1.31 */
-    *half_shift = s >> 1;
     return r > 0x7fffffffu ? 0x7fffffffu : r;
+}
+
+static inline uint32_t
+fx_rsqrt32(uint32_t x, int *half_shift)
+{
+    int s = q_clz32(x) & ~1;
+
+    *half_shift = s >> 1;
+    return fx_rsqrt32_norm(x << s); /* UQ2.30 mantissa in [1, 4) */
 }
 
 /*

@@ -137,16 +137,16 @@ vx_clip_draw(const struct vx_view *v, const struct vx_vert *a, const struct vx_v
         }
         poly[k].orig = in[k];
     }
-    st->clipped++;
     n = clip_poly(v, poly, 3);
     for (int k = 0; k < n; k++) {
         int32_t u[3];
 
-        if (poly[k].orig != NULL && poly[k].orig->out == 0) {
+        if (poly[k].orig != NULL && (poly[k].orig->out & (VX_OUT_NEAR | VX_OUT_FAR)) == 0) {
             pv[k] = *poly[k].orig;
             continue;
         }
-        /* inside every plane up to rounding: the guard bits only clamp, and W is in range */
+        /* inside every plane up to rounding: the guard bits only clamp, and W is in range (an
+         * input vertex kept here was projected and clamped the same way already) */
         (void)vx_project(v, poly[k].v, &pv[k].x, &pv[k].y, &pv[k].z);
         if (fx_normalize3(poly[k].n, u) != 0) {
             u[0] = u[1] = 0;

@@ -117,7 +117,8 @@ vx_view_prepare(struct vx_view *v, const struct vx_mesh *m, const struct vx_mode
         pr->width > VX_VIEWPORT_MAX || pr->height > VX_VIEWPORT_MAX) {
         return -ERANGE;
     }
-    /* Every view coordinate of the bounding box below VX_VIEW_MAX: sum |m_ij| b_j < 3 2^60. */
+    /* Every view coordinate of the bounding box below VX_VIEW_MAX: sum |m_ij| b_j < 3 2^60;
+     * 3 more for the rounding of x and y (transform.h). */
     for (int i = 0; i < 3; i++) {
         int64_t s = 0;
 
@@ -126,7 +127,7 @@ vx_view_prepare(struct vx_view *v, const struct vx_mesh *m, const struct vx_mode
 
             s += a * m->bound[j];
         }
-        s = (s >> 30) + 1 + (mv->t[i] < 0 ? -(int64_t)mv->t[i] : mv->t[i]);
+        s = (s >> 30) + 3 + (mv->t[i] < 0 ? -(int64_t)mv->t[i] : mv->t[i]);
         if (s > VX_VIEW_MAX) {
             return -EDOM;
         }
@@ -150,11 +151,16 @@ vx_view_prepare(struct vx_view *v, const struct vx_mesh *m, const struct vx_mode
     e = 31 - q_clz32((uint32_t)ratio);
     v->depth_sh = 31 - e;
     v->depth_n = (uint32_t)(((uint64_t)pr->far << v->depth_sh) / (uint64_t)(pr->far - pr->near));
+    v->depth_half = 1u << (v->depth_sh - 1);
     v->cx = pr->width * 8;
     v->cy = pr->height * 8;
     v->gx0 = -VX_GUARD_PX * 16;
     v->gy0 = -VX_GUARD_PX * 16;
     v->gx1 = (pr->width + VX_GUARD_PX) * 16;
     v->gy1 = (pr->height + VX_GUARD_PX) * 16;
+    v->gw = (uint32_t)(v->gx1 - v->gx0);
+    v->gh = (uint32_t)(v->gy1 - v->gy0);
+    v->tb[0] = v->t[0] + 1;
+    v->tb[1] = v->t[1] + 1;
     return 0;
 }

@@ -8,19 +8,9 @@
 
 #include <stdint.h>
 
+#include "firmware/vertex/project.h"
+#include "firmware/vertex/transform.h"
 #include "firmware/vertex/vertex.h"
-
-/* transform.c: view coordinates of p (int32, |.| <= VX_VIEW_MAX for a prepared mesh). */
-void vx_transform_pos(const struct vx_view *v, const int32_t p[3], int32_t out[3]);
-
-/* transform.c: the Q1.14 view-space unit normal of the Q1.14 model normal n ((0, 0, -1), facing
- * the viewer, when the transformed normal vanishes). */
-void vx_transform_nrm(const struct vx_view *v, const int16_t n[3], int16_t out[3]);
-
-/* project.c: the VX_OUT_* bits of view point p; when 0, *x, *y (Q12.4, inside the guard band)
- * and *z (Q0.32) are set. */
-uint32_t vx_project(const struct vx_view *v, const int32_t p[3], int16_t *x, int16_t *y,
-                    uint32_t *z);
 
 /* clip.c: draws a triangle whose vertices are not all inside (a | b | c has VX_OUT_* bits, no
  * bit common to all three): clipped, projected, culled and emitted. Returns 0 or emit's value. */
@@ -28,19 +18,26 @@ int vx_clip_draw(const struct vx_view *v, const struct vx_vert *a, const struct 
                  const struct vx_vert *c, uint16_t material, vx_emit_fn emit, void *ctx,
                  struct vx_stats *st);
 
-/* cache.c: computes vertex i of m into slot e for the cache's current frame. */
-void vx_cache_fill(const struct vx_cache *c, const struct vx_mesh *m, const struct vx_view *v,
-                   uint32_t i, struct vx_vert *e);
+/* cache.c: starts a frame of c (the keys of every earlier frame stop matching). */
+void vx_cache_next_frame(struct vx_cache *c);
 
-/* The transformed vertex i: from the cache, or computed now (counted in *transformed). */
+/* cache.c: the per-frame array's pass: every vertex i of m into slot i (c->mask >= nvert - 1). */
+void vx_cache_fill_all(const struct vx_cache *c, const struct vx_mesh *m, const struct vx_view *v);
+
+/* cache.c: computes vertex i of m under v into slot e, with key. */
+void vx_cache_fill(const struct vx_mesh *m, const struct vx_view *v, uint32_t i, uint32_t key,
+                   struct vx_vert *e);
+
+/* The transformed vertex i from the direct-mapped cache, computed now on a miss (counted). */
 static inline const struct vx_vert *
 vx_cache_get(const struct vx_cache *c, const struct vx_mesh *m, const struct vx_view *v,
              uint32_t i, uint32_t *transformed)
 {
     struct vx_vert *e = &c->slots[i & c->mask];
+    uint32_t key = vx_cache_key(c, i);
 
-    if (e->stamp != c->frame || e->tag != i) {
-        vx_cache_fill(c, m, v, i, e);
+    if (e->key != key) {
+        vx_cache_fill(m, v, i, key, e);
         ++*transformed;
     }
     return e;

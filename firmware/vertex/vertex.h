@@ -44,6 +44,7 @@
 #ifndef FIRMWARE_VERTEX_VERTEX_H
 #define FIRMWARE_VERTEX_VERTEX_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "firmware/link/msg.h"
@@ -99,8 +100,11 @@ struct vx_view {
     int32_t focal_sh;
     uint32_t depth_n;       /* far / (far - near) = depth_n * 2^-depth_sh, depth_n in [2^31, 2^32) */
     int32_t depth_sh;       /* in [1, 31] */
+    uint32_t depth_half;    /* 2^(depth_sh - 1): the rounding of the depth product */
     int32_t cx, cy;         /* viewport centre, Q12.4 */
     int32_t gx0, gy0, gx1, gy1; /* guard band, Q12.4 (inclusive) */
+    uint32_t gw, gh;        /* gx1 - gx0, gy1 - gy0 */
+    int32_t tb[2];          /* t[0] + 1, t[1] + 1: x and y's rounding (transform.h) */
 };
 
 /*
@@ -111,14 +115,14 @@ struct vx_view {
 int vx_view_prepare(struct vx_view *v, const struct vx_mesh *m, const struct vx_modelview *mv,
                     const struct vx_projection *pr);
 
-/* A transformed vertex, as the cache keeps it. */
+/* A transformed vertex, as the cache keeps it (32 bytes). */
 struct vx_vert {
-    uint32_t stamp;   /* the cache's frame number when this was computed */
-    uint32_t tag;     /* the vertex index */
-    int16_t x, y;     /* Q12.4, valid when out == 0 */
-    uint32_t z;       /* Q0.32, valid when out == 0 */
+    uint32_t key;     /* which vertex and frame this slot holds (vx_cache_key) */
+    int16_t x, y;     /* Q12.4, valid when out has neither NEAR nor FAR */
+    uint32_t z;       /* Q0.32, likewise */
     int16_t n[3];     /* Q1.14 view-space unit normal */
     uint8_t out;      /* VX_OUT_* bits: outside those planes */
+    uint8_t pad;
     int32_t v[3];     /* view coordinates (for clipping) */
 };
 
@@ -131,10 +135,14 @@ struct vx_vert {
 #define VX_PLANES     6
 
 /*
- * The vertex cache: slots[nslots], nslots a power of two. Vertex i lives in slot i & (nslots-1),
- * tagged with i and stamped with the frame. With nslots >= nvert nothing is ever evicted: every
- * vertex is transformed exactly once a frame (the per-frame array); a smaller cache is
- * direct-mapped and re-transforms a vertex whose slot was taken (README.md compares both).
+ * The vertex cache: slots[nslots], nslots a power of two >= 2. Vertex i lives in slot
+ * i & (nslots - 1).
+ *   - nslots >= nvert: the per-frame array. vx_draw transforms every vertex once, in order,
+ *     then reads the triangles' vertices by index: no lookup, no eviction.
+ *   - nslots < nvert: a direct-mapped cache, filled on demand; a slot's key holds the high
+ *     bits of its vertex index and the frame number modulo nslots, so a new frame invalidates
+ *     every slot by one increment (all keys are cleared when that number wraps). A vertex whose
+ *     slot was taken in between is transformed again (README.md measures both).
  */
 struct vx_cache {
     struct vx_vert *slots;
@@ -142,13 +150,29 @@ struct vx_cache {
     uint32_t frame;
 };
 
-/* Returns 0, or -EINVAL when nslots is not a power of two (or 0). Clears the slots. */
+/* Returns 0, or -EINVAL when nslots is not a power of two >= 2. Clears the slots. */
 int vx_cache_init(struct vx_cache *c, struct vx_vert *slots, uint32_t nslots);
+
+/* The slot key of vertex i in the cache's current frame. */
+static inline uint32_t
+vx_cache_key(const struct vx_cache *c, uint32_t i)
+{
+    return (i & ~c->mask) | (c->frame & c->mask);
+}
+
+/* Vertex i as transformed by the last vx_draw with c, or NULL when c does not hold it. */
+static inline const struct vx_vert *
+vx_cache_lookup(const struct vx_cache *c, uint32_t i)
+{
+    const struct vx_vert *e = &c->slots[i & c->mask];
+
+    return e->key == vx_cache_key(c, i) ? e : NULL;
+}
 
 /* Counts of one vx_draw. */
 struct vx_stats {
     uint32_t tris;        /* triangles read */
-    uint32_t culled;      /* back-facing or zero area on the screen */
+    uint32_t culled;      /* back-facing or zero area on the screen (fan pieces included) */
     uint32_t outside;     /* every vertex outside one plane (nothing to draw) */
     uint32_t clipped;     /* crossed a plane and were clipped */
     uint32_t emitted;     /* msg_tri records passed to the callback */

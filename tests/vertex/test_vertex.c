@@ -244,10 +244,10 @@ vertex_errors(const struct vref_mesh *q, const struct vx_modelview *mv,
 {
     memset(e, 0, sizeof(*e));
     for (uint32_t i = 0; i < q->m.nvert; i++) {
-        const struct vx_vert *s = &c->slots[i & c->mask];
+        const struct vx_vert *s = vx_cache_lookup(c, i);
         struct vref_vert r;
 
-        if (s->stamp != c->frame || s->tag != i) {
+        if (s == NULL) {
             continue;
         }
         e->distinct++;
@@ -367,7 +367,7 @@ check_scene(const char *name, const struct vref_mesh *q, const struct vref_camer
           "%s: depth within its bound (view unit rounding + arithmetic): max %.1f units of "
           "Q0.32 (2^-32), %.2f of the bound", name, e.z, e.z_of_bound);
     CHECK(e.nrm_ulp <= 2.0, "%s: normals within 2 ulp of Q1.14: max %.3f ulp", name, e.nrm_ulp);
-    CHECK(st.transformed == referenced(&q->m) && e.distinct == st.transformed,
+    CHECK(st.transformed == q->m.nvert && e.distinct == st.transformed,
           "%s: %u vertices transformed once each (%u referenced)", name, st.transformed,
           referenced(&q->m));
     CHECK(records_sane(&sink, pr.width, pr.height),

@@ -9,3 +9,13 @@ test_vertex_SRC    = tests/vertex/test_vertex.c tests/vertex/vref.c $(VERTEX_SRC
 test_vertex_CFLAGS = $(HOST_SAN)
 test_vertex_LDLIBS = -lassimp -lm
 DEPS_PKGS += libassimp-dev assimp-testmodels
+
+# host and rv32 bit-identical: the same integer scenes on both sides (crc-match.sh)
+VERTEX_SCENE_SRC := tests/vertex/scenes.c $(VERTEX_SRC) firmware/fixed/fxmath.c \
+                    firmware/fixed/tables.c
+HOST_PROGS += vertex_crc_host
+vertex_crc_host_SRC := tests/vertex/crc_host.c $(VERTEX_SCENE_SRC)
+TARGET_TESTS += test_vertex_target
+test_vertex_target_SRC := tests/vertex/test_target.c $(VERTEX_SCENE_SRC)
+SCRIPT_TESTS += tests/vertex/crc-match.sh
+SCRIPT_TEST_DEPS += $(HOSTBUILD)/vertex_crc_host $(BUILD)/tests/test_vertex_target.elf
