@@ -3,11 +3,12 @@
  * a perspective projection in, screen-space triangles (struct msg_tri, the records frame_draw()
  * renders) out through a callback. Integer only, bit-identical on rv32 and the host.
  *
- * Stages, one a file: prepare.c (per draw: normal matrix, projection constants, range checks),
- * transform.c (positions and normals to view space), project.c (perspective divide, viewport,
- * depth, guard-band outcode), cull.h (back faces, on the projected Q12.4 vertices), clip.c
- * (near, far and guard planes in homogeneous space), cache.c (each vertex once a frame) and
- * draw.c (the driver).
+ * Stages, one a file: prepare.c (per draw: mesh check, normal matrix, projection constants,
+ * range checks), transform.h (positions and normals to view space; transform.c its wide path),
+ * project.h (perspective divide, viewport, depth, guard-band outcode; project.c its wide path),
+ * clip.c (near, far and guard planes in homogeneous space, then the fan), cache.c (each vertex
+ * once a frame), draw.c (the driver; back faces dropped on the projected Q12.4 vertices with
+ * vx_front, stage.h) and clz.h (a byte-table count of leading zeros).
  *
  * Conventions (those of host-tools/tristream/view.c, so that retained frames match immediate
  * ones): view space is the screen-aligned frame, x right, y DOWN, z forward (away from the
@@ -22,10 +23,13 @@
  *   positions    int32 model units, |p| <= VX_POS_MAX on each axis
  *   normals      int16 Q1.14 unit vectors (the wire's format)
  *   model-view   m[3][3] Q2.30 (each entry in [-2, 2)), t[3] int32 view units:
- *                    view_i = t_i + round(sum_j m_ij p_j / 2^30)
+ *                    view_i = t_i + sum_j m_ij p_j / 2^30
+ *                z rounded to nearest, x and y within 2 units (transform.h).
  *                The view unit is free (the projection is invariant under a common scale of
  *                view space, near and far): the host picks it so that every view coordinate of
- *                the mesh's bounding box is below VX_VIEW_MAX (checked by vx_view_prepare).
+ *                the mesh's bounding box is below VX_VIEW_MAX (checked by vx_view_prepare), and
+ *                large: depth resolves W to the unit, so its error grows as the unit coarsens
+ *                (a mesh of 2^26 units across at 3 radii: about 2^-27; README.md).
  *   projection   focal UQ16.16 px (1 <= focal < 2^15 px), near and far int32 view units,
  *                VX_NEAR_MIN <= near < far <= VX_VIEW_MAX; viewport w x h px, 1..VX_VIEWPORT_MAX
  *   output       x, y Q12.4 px (rounded to nearest), z Q0.32 (rounded, in [0, 2^32 - 1]),
@@ -36,10 +40,12 @@
  *                limits, VX_GUARD_PX and VX_VIEWPORT_MAX should be checked against them).
  *
  * Measured error (tests/vertex/test_vertex.c, against a double-precision transform of the same
- * integer mesh and the same matrices, on WusonOBJ, Wuson.off, sphere:512 and the hard cases):
- * positions within 0.5 px / 16 + 2^-10 px of the exact value (rounding to Q12.4 plus under
- * 2^-10 px of arithmetic), depth within 2^-26 (under a quarter of the rasterizer's 24-bit LSB),
- * normals within 1 ulp of Q1.14. The figures printed by the test are in firmware/vertex/README.md.
+ * integer mesh under the same matrices: WusonOBJ, Wuson.off, torus:96, sphere:512 and the hard
+ * cases): positions within 0.0321 px (1/32 of rounding to Q12.4, plus arithmetic), normals
+ * within 0.87 ulp of Q1.14, depth within its bound A near / (2 W^2) + 9 A + 1 units of Q0.32
+ * (A = far / (far - near); W's rounding plus the arithmetic): 33 units (2^-27) at most on the
+ * meshes quantized to 2^26 units. Cost on rv32 (tests/vertex/test_target.c, QEMU -icount):
+ * 249 instructions a vertex, 32 a culled back face. README.md has the figures and the method.
  */
 #ifndef FIRMWARE_VERTEX_VERTEX_H
 #define FIRMWARE_VERTEX_VERTEX_H
@@ -98,7 +104,7 @@ struct vx_view {
     uint32_t focal;         /* UQ16.16 px, as given (the exact clip planes) */
     uint32_t focal_n;       /* focal << focal_sh, in [2^31, 2^32) (the projection) */
     int32_t focal_sh;
-    uint32_t depth_n;       /* far / (far - near) = depth_n * 2^-depth_sh, depth_n in [2^31, 2^32) */
+    uint32_t depth_n;       /* far / (far - near) = depth_n 2^-depth_sh, in [2^31, 2^32) */
     int32_t depth_sh;       /* in [1, 31] */
     uint32_t depth_half;    /* 2^(depth_sh - 1): the rounding of the depth product */
     int32_t cx, cy;         /* viewport centre, Q12.4 */
@@ -169,7 +175,7 @@ vx_cache_lookup(const struct vx_cache *c, uint32_t i)
     return e->key == vx_cache_key(c, i) ? e : NULL;
 }
 
-/* Counts of one vx_draw. */
+/* Counts of one vx_draw (tris = outside + clipped + the unclipped culled and emitted). */
 struct vx_stats {
     uint32_t tris;        /* triangles read */
     uint32_t culled;      /* back-facing or zero area on the screen (fan pieces included) */

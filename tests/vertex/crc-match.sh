@@ -5,7 +5,10 @@
 # integer arithmetic is the same on both. Needs HOSTBUILD and BUILD (set by `make test`).
 set -u
 pass=0 fail=0
-check() { if [ "$1" = 0 ]; then pass=$((pass + 1)); echo "ok - $2"; else fail=$((fail + 1)); echo "FAIL - $2"; fi; }
+check() {
+    if [ "$1" = 0 ]; then pass=$((pass + 1)); echo "ok - $2"
+    else fail=$((fail + 1)); echo "FAIL - $2"; fi
+}
 
 host=$("$HOSTBUILD/vertex_crc_host" | grep '^crc ') ; check $? "host scenes ran"
 qemu=$(tests/run-qemu "$BUILD/tests/test_vertex_target.elf" 2>/dev/null | tr -d '\r' | grep '^crc ')

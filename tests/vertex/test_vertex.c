@@ -1,11 +1,12 @@
 /*
  * tests/vertex/test_vertex.c - the vertex stage (firmware/vertex) on the host against a double
  * transform of the same integer mesh under the same matrices (tests/vertex/vref.c):
- *   - fx_recip63 against the exact quotient;
+ *   - fx_recip63 against the exact quotient, vx_clz32 against q_clz32;
  *   - real meshes (WusonOBJ, Wuson.off, torus, sphere:512 with 131,841 vertices and 32-bit
- *     indices, a 16-bit mesh that uses index 65535) under an orbiting camera: every cached
- *     vertex within 1/16 px, 2^-26 of depth and 2 ulp of Q1.14 of the reference; each vertex
- *     transformed exactly once a frame with the full cache; a direct-mapped cache emits the same
+ *     indices, a 16-bit mesh that uses index 65535) under an orbiting camera: every projected
+ *     vertex within 1/16 px and 2 ulp of Q1.14 of the reference, its depth within the bound
+ *     that W's rounding to a view unit sets (vertex_errors); each vertex transformed exactly
+ *     once a frame with the per-frame array; a direct-mapped cache of 256 slots emits the same
  *     records; every record front-facing and inside the guard band;
  *   - hard cases: a floor through the near plane (vertices on and behind it), single triangles
  *     cut into 1 and 2, the eye inside the mesh, a mesh far away (degenerate after projection)
@@ -22,7 +23,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "firmware/fixed/q.h"
 #include "firmware/fixed/recip.h"
+#include "firmware/vertex/clz.h"
 #include "firmware/vertex/vertex.h"
 #include "host-tools/tristream/quant.h"
 #include "host-tools/tristream/view.h"
@@ -266,7 +269,8 @@ vertex_errors(const struct vref_mesh *q, const struct vx_modelview *mv,
              * within A near / W^2 / 2 (A = far / (far - near)), plus 9 A + 1 units of Q0.32
              * of arithmetic (project.c). */
             double a = (double)pr->far / (pr->far - pr->near);
-            double bound = 4294967296.0 * a * pr->near * 0.5 / (r.v[2] * (r.v[2] - 0.5)) + 9 * a + 1;
+            double bound =
+                4294967296.0 * a * pr->near * 0.5 / (r.v[2] * (r.v[2] - 0.5)) + 9 * a + 1;
             double ez = fabs(s->z - fmin(r.z * 4294967296.0, 4294967295.0));
 
             e->z = fmax(e->z, ez);
@@ -419,10 +423,12 @@ test_real_meshes(void)
         if (load_fit(specs[s], &d, &q, &cam, EXTENT, 0) != 0) {
             continue;
         }
-        snprintf(name, sizeof(name), "%s front", strrchr(specs[s], '/') ? strrchr(specs[s], '/') + 1 : specs[s]);
+        const char *base = strrchr(specs[s], '/') ? strrchr(specs[s], '/') + 1 : specs[s];
+
+        snprintf(name, sizeof(name), "%s front", base);
         check_scene(name, &q, &cam, 1.0, 1);
         orbit(&cam, 35, 25);
-        snprintf(name, sizeof(name), "%s orbit 35/25", strrchr(specs[s], '/') ? strrchr(specs[s], '/') + 1 : specs[s]);
+        snprintf(name, sizeof(name), "%s orbit 35/25", base);
         check_scene(name, &q, &cam, 1.0, 0);
         if (d.nvert > 65536) {
             /* the triangles of the first 65536 vertices, with 16-bit indices up to 65535 */
@@ -635,7 +641,8 @@ test_single_cuts(void)
                         l = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
                         x = pr.width / 2.0 + pr.focal / 65536.0 * p[0] / p[2];
                         y = pr.height / 2.0 + pr.focal / 65536.0 * p[1] / p[2];
-                        e = fmax(fabs(sink.t[t].v[j].x / 16.0 - x), fabs(sink.t[t].v[j].y / 16.0 - y));
+                        e = fmax(fabs(sink.t[t].v[j].x / 16.0 - x),
+                                 fabs(sink.t[t].v[j].y / 16.0 - y));
                         if (e < best) {
                             best = e;
                             bn = 0;
@@ -951,6 +958,26 @@ test_immediate(void)
     mesh_free(&d);
 }
 
+/* vx_clz32 (byte table) against q_clz32 at every power of two and its neighbours. */
+static void
+test_clz(void)
+{
+    int bad = 0;
+
+    for (int b = 0; b < 32; b++) {
+        uint32_t x = 1u << b;
+        uint32_t xs[3] = {x, x | (x - 1), x + (x >> 1)};
+
+        for (int k = 0; k < 3; k++) {
+            bad += vx_clz32(xs[k]) != q_clz32(xs[k]);
+        }
+    }
+    for (uint32_t x = 1; x < 70000; x++) {
+        bad += vx_clz32(x) != q_clz32(x);
+    }
+    CHECK(bad == 0, "vx_clz32 agrees with q_clz32 (%d differences)", bad);
+}
+
 static void
 test_recip(void)
 {
@@ -972,6 +999,7 @@ int
 main(void)
 {
     test_recip();
+    test_clz();
     test_bad_input();
     test_degenerate();
     test_single_cuts();

@@ -31,14 +31,10 @@ unit3(double v[3])
     v[2] /= l;
 }
 
-int
-vref_mesh_from(struct vref_mesh *q, const struct mesh *d, int32_t extent, int force32)
+/* The mesh's bounding box. */
+static void
+bbox(const struct mesh *d, double lo[3], double hi[3])
 {
-    double lo[3], hi[3], big = 0;
-    uint32_t bad;
-    int wide = force32 || d->nvert > 65536;
-
-    memset(q, 0, sizeof(*q));
     for (int k = 0; k < 3; k++) {
         lo[k] = hi[k] = d->pos[0][k];
     }
@@ -48,6 +44,17 @@ vref_mesh_from(struct vref_mesh *q, const struct mesh *d, int32_t extent, int fo
             hi[k] = fmax(hi[k], d->pos[i][k]);
         }
     }
+}
+
+int
+vref_mesh_from(struct vref_mesh *q, const struct mesh *d, int32_t extent, int force32)
+{
+    double lo[3], hi[3], big = 0;
+    uint32_t bad;
+    int wide = force32 || d->nvert > 65536;
+
+    memset(q, 0, sizeof(*q));
+    bbox(d, lo, hi);
     for (int k = 0; k < 3; k++) {
         q->c[k] = 0.5 * (lo[k] + hi[k]);
         big = fmax(big, 0.5 * (hi[k] - lo[k]));
@@ -95,15 +102,7 @@ vref_fit(const struct mesh *d, int width, int height, struct vref_camera *cam)
     double lo[3], hi[3], c[3], radius = 0, halfv, halfh, dist, dc;
 
     memset(cam, 0, sizeof(*cam));
-    for (int k = 0; k < 3; k++) {
-        lo[k] = hi[k] = d->pos[0][k];
-    }
-    for (size_t i = 0; i < d->nvert; i++) {
-        for (int k = 0; k < 3; k++) {
-            lo[k] = fmin(lo[k], d->pos[i][k]);
-            hi[k] = fmax(hi[k], d->pos[i][k]);
-        }
-    }
+    bbox(d, lo, hi);
     for (int k = 0; k < 3; k++) {
         c[k] = 0.5 * (lo[k] + hi[k]);
     }
