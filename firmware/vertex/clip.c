@@ -145,8 +145,12 @@ vx_clip_draw(const struct vx_view *v, const struct vx_vert *a, const struct vx_v
             pv[k] = *poly[k].orig;
             continue;
         }
-        /* inside every plane up to rounding: the guard bits only clamp, and W is in range (an
-         * input vertex kept here was projected and clamped the same way already) */
+        /* inside every plane up to rounding: the guard bits only clamp (an input vertex kept
+         * here was projected and clamped the same way already); W is in [near, far], since a
+         * cut on those planes gets it exactly and any other cut lies between two such points,
+         * so the NEAR and FAR bits cannot be set and x, y, z are always written */
+        pv[k].x = pv[k].y = 0;
+        pv[k].z = 0;
         (void)vx_project(v, poly[k].v, &pv[k].x, &pv[k].y, &pv[k].z);
         if (fx_normalize3(poly[k].n, u) != 0) {
             u[0] = u[1] = 0;

@@ -36,7 +36,7 @@ vx_emit(const struct vx_vert *a, const struct vx_vert *b, const struct vx_vert *
 
 /* Counts kept in the loop; culled triangles are what is left over (see vx_draw). */
 struct loop_counts {
-    uint32_t outside, clipped_in, direct;
+    uint32_t done, outside, clipped_in, direct;
 };
 
 static inline __attribute__((always_inline)) int
@@ -90,9 +90,11 @@ draw_tris(const struct vx_mesh *m, const struct vx_view *v, const struct vx_cach
                                st);
         }
         if (err != 0) {
+            lc->done = t + 1;
             return err;
         }
     }
+    lc->done = m->ntri;
     return 0;
 }
 
@@ -101,7 +103,7 @@ vx_draw(const struct vx_mesh *m, const struct vx_view *v, struct vx_cache *c, vx
         void *ctx, struct vx_stats *st)
 {
     struct vx_stats local = {0};
-    struct loop_counts lc = {0, 0, 0};
+    struct loop_counts lc = {0, 0, 0, 0};
     int array = c->mask >= m->nvert - 1;
     int err;
 
@@ -120,12 +122,12 @@ vx_draw(const struct vx_mesh *m, const struct vx_view *v, struct vx_cache *c, vx
         err = array ? draw_tris(m, v, c, emit, ctx, &local, &lc, 0, 1)
                     : draw_tris(m, v, c, emit, ctx, &local, &lc, 0, 0);
     }
-    local.tris = m->ntri;
+    local.tris = lc.done;
     local.outside = lc.outside;
     local.clipped = lc.clipped_in;
     /* every triangle read is rejected, clipped (its pieces counted by the clipper), emitted
      * directly or culled */
-    local.culled += m->ntri - lc.outside - lc.clipped_in - lc.direct;
+    local.culled += lc.done - lc.outside - lc.clipped_in - lc.direct;
     local.emitted += lc.direct;
     if (st != NULL) {
         *st = local;

@@ -112,6 +112,9 @@ vx_view_prepare(struct vx_view *v, const struct vx_mesh *m, const struct vx_mode
     uint64_t ratio;
     int e;
 
+    if (!m->checked) {
+        return -EINVAL;
+    }
     if (pr->focal < Q16_ONE || pr->focal >= VX_FOCAL_MAX || pr->near < VX_NEAR_MIN ||
         pr->far <= pr->near || pr->far > VX_VIEW_MAX || pr->width == 0 || pr->height == 0 ||
         pr->width > VX_VIEWPORT_MAX || pr->height > VX_VIEWPORT_MAX) {

@@ -114,7 +114,8 @@ struct vx_view {
 };
 
 /*
- * Validates and prepares a draw of mesh m (checked) with mv and pr. Returns 0, or -EDOM: the
+ * Validates and prepares a draw of mesh m with mv and pr. Returns 0, or -EINVAL: m was not
+ * accepted by vx_mesh_check; -EDOM: the
  * linear part of mv is singular (its determinant is 0) or maps the mesh's bounding box beyond
  * VX_VIEW_MAX; -ERANGE: focal, near, far or the viewport outside the ranges above.
  */
@@ -190,11 +191,12 @@ typedef int (*vx_emit_fn)(void *ctx, const struct msg_tri *t);
 
 /*
  * Draws mesh m (checked by vx_mesh_check) under the prepared view v: a new frame of cache c
- * (every cached vertex of an earlier draw is stale), then every triangle in index order: its
- * vertices from the cache, trivially rejected, culled, clipped (a triangle cut by the planes
- * becomes a fan of 1 to 7 triangles, attributes interpolated in homogeneous space) and emitted
- * as MSG_TRI_FMT_LIT records. Returns 0, -EINVAL (mesh not checked) or the callback's value.
- * st (may be NULL) gets the counts.
+ * (every cached vertex of an earlier draw is stale; with the per-frame array every vertex is
+ * transformed first), then every triangle in index order: its vertices from the cache,
+ * trivially rejected, culled, clipped (a triangle cut by the planes becomes a fan of 1 to 7
+ * triangles, attributes interpolated in homogeneous space) and emitted as MSG_TRI_FMT_LIT
+ * records. Returns 0, -EINVAL (mesh not checked) or the callback's first non-zero value, which
+ * stops the draw. st (may be NULL) gets the counts of the triangles read.
  */
 int vx_draw(const struct vx_mesh *m, const struct vx_view *v, struct vx_cache *c,
             vx_emit_fn emit, void *ctx, struct vx_stats *st);

@@ -811,6 +811,8 @@ test_bad_input(void)
           bad);
     rc = vx_draw(&m, &v, &c, collect, &sink, &st);
     CHECK(rc == -EINVAL, "an unchecked mesh is not drawn (%d)", rc);
+    rc = vx_view_prepare(&v, &m, &mv, &pr);
+    CHECK(rc == -EINVAL, "nor prepared (%d)", rc);
     m.ntri = 1;
     m.idx_bits = 8;
     CHECK(vx_mesh_check(&m, &bad) == -EINVAL, "8-bit indices: -EINVAL");
@@ -857,8 +859,13 @@ test_bad_input(void)
     (void)vx_mesh_check(&m, &bad);
     sink_reset(&sink);
     sink.stop_after = 1;
+    m.ntri = 2;
+    idx[3] = 0, idx[4] = 2, idx[5] = 1; /* the same face again */
+    (void)vx_mesh_check(&m, &bad);
     rc = vx_draw(&m, &v, &c, collect, &sink, &st);
-    CHECK(rc == -EIO && sink.n == 1, "a callback's error stops the draw and is returned (%d)", rc);
+    CHECK(rc == -EIO && sink.n == 1 && st.tris == 1 && st.emitted == 1,
+          "a callback's error stops the draw after that triangle and is returned (%d, %u read)",
+          rc, st.tris);
 }
 
 /* WusonOBJ through the host tool's own view.c and quant.c (immediate) and through the stage
