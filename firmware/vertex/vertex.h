@@ -54,6 +54,7 @@
 #include <stdint.h>
 
 #include "firmware/link/msg.h"
+#include "hal/rast_cmd.h"
 
 #define VX_POS_MAX      ((1 << 29) - 1)
 #define VX_VIEW_MAX     ((1 << 30) - 1)
@@ -61,6 +62,10 @@
 #define VX_GUARD_PX     256
 #define VX_VIEWPORT_MAX 1536 /* + VX_GUARD_PX stays inside the rasterizer's 2048 px */
 #define VX_FOCAL_MAX    ((uint32_t)1 << 31) /* UQ16.16: 2^15 px, exclusive */
+/* every emitted vertex is a valid Q12.4 vertex inside the rasterizer's bbox range */
+_Static_assert((VX_VIEWPORT_MAX + VX_GUARD_PX) * (1 << RAST_VERTEX_FRAC) <= RAST_VERTEX_MAX + 1 &&
+                   VX_VIEWPORT_MAX + VX_GUARD_PX <= RAST_GUARD_PX,
+               "the vertex stage's guard band fits the rasterizer's coordinate contract");
 
 /* An indexed triangle mesh. vx_mesh_check() must accept it before vx_draw() uses it. */
 struct vx_mesh {

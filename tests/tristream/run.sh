@@ -269,8 +269,8 @@ check "  at once ($ELAPSED s <= 2 s)" test $ELAPSED -le 2
 unfake
 if command -v script >/dev/null; then
     fake tcp device
-    script -qfec "$TS render sphere:8 --width 4 --height 1 --port tcp:127.0.0.1:$FAKE" /dev/null \
-        >"$WORK/tty" 2>&1
+    script -qfec "$TS render sphere:8 --width 4 --height 1 --send-all --port tcp:127.0.0.1:$FAKE" \
+        /dev/null >"$WORK/tty" 2>&1
     report $? "render on a terminal (script(1))"
     check "  draws the triangles' progress" grep -q "20/20 sent, 20 acked" "$WORK/tty"
     check "  and the readback's" grep -q "readback 16/16 bytes" "$WORK/tty"

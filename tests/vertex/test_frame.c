@@ -117,6 +117,7 @@ main(void)
     slots = calloc(4096, sizeof(*slots));
     vref_fit(&d, 320, 240, &cam);
     view_opts_default(&o);
+    o.fit = VIEW_FIT_SPHERE; /* the camera vref_fit builds */
     rc = view_project(&d, &o, &s);
     CHECK(rc == 0, "the host tool projects WusonOBJ (%zu records)", s.ntri);
     scene_init(&sc);

@@ -892,6 +892,7 @@ test_immediate(void)
         return;
     }
     view_opts_default(&o);
+    o.fit = VIEW_FIT_SPHERE; /* the camera vref_fit builds */
     if (view_project(&d, &o, &s) != 0) {
         CHECK(0, "the host tool projects WusonOBJ");
         return;
