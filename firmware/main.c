@@ -12,6 +12,7 @@
 
 #include "firmware/app/app.h"
 #include "firmware/app/frame.h"
+#include "hal/rtc.h"
 #include "hal/timer.h"
 #include "hal/uart.h"
 
@@ -38,6 +39,16 @@ now_us(void)
     return (uint32_t)(timer_cycles64() / FW_CYCLES_PER_US);
 }
 
+/* Differs on every boot: the RTC where the board has one (under QEMU's -icount the cycle
+ * counter here is the same on every run), else 0 and the link picks one at the first HELLO. */
+static uint32_t
+boot_id(void)
+{
+    uint64_t ns;
+
+    return rtc_read_ns(&ns) == 0 ? link_boot_id(ns ^ timer_cycles64()) : 0u;
+}
+
 int
 main(void)
 {
@@ -50,7 +61,7 @@ main(void)
         return 1; /* only a bad FW_BAUD: nothing to talk over */
     }
     (void)frame_init(&id, &version); /* failures are reported through HELLO_ACK and results */
-    cfg.boot_id = (uint32_t)timer_cycles64() ^ 0x5EED0000u;
+    cfg.boot_id = boot_id();
     cfg.byte_time_ns = 10000000000u / FW_BAUD;
     cfg.rx_slots = 16;
     cfg.board = 1;

@@ -12,6 +12,9 @@ BOARD_UART_CLK      := 3686400
 BOARD_UART_IRQ      := 10
 BOARD_PLIC_BASE     := 0x0c000000
 BOARD_FINISHER_BASE := 0x00100000
+# Goldfish RTC (QEMU hw/riscv/virt.c memmap VIRT_RTC): the host's wall clock in ns, read for the
+# link's boot id (hal/rtc.c).
+BOARD_RTC_BASE      := 0x00101000
 CONFIG_RAST_BACKEND_MODEL := 1
 CONFIG_TRAP_EMU     := 1
 RUNNER              := boards/qemu-virt/run

@@ -401,6 +401,11 @@ on_hello(struct link *l, const struct link_hdr *h, const uint8_t *p, uint32_t no
     }
     session_drop(l, now_us);
     l->ctl &= (uint8_t)~CTL_ANNOUNCE;
+    if (l->cfg.boot_id == 0) {
+        /* No RTC: the boot id is fixed now, once per boot, from the time the first HELLO
+         * arrived (the host's pace, not the firmware's) and the host's random nonce. */
+        l->cfg.boot_id = link_boot_id((uint64_t)now_us << 16 | m.nonce);
+    }
     l->nonce = m.nonce;
     l->session = (uint8_t)(l->last_session % 255u + 1u);
     l->last_session = l->session;
@@ -468,8 +473,10 @@ on_announce(struct link *l, const struct link_hdr *h, const uint8_t *p, uint32_t
         bump(l, LINK_C_PEER_RESETS);
         session_drop(l, now_us);
     }
+    /* boot_id 0: a device without an RTC that has not chosen its id yet (it does at the
+     * first HELLO); it booted since any session we knew, which ANNOUNCE says anyway. */
     l->peer_boot_id = m.boot_id;
-    l->peer_boot_known = 1;
+    l->peer_boot_known = m.boot_id != 0;
 }
 
 /* ---- receive path ---- */
@@ -760,6 +767,19 @@ link_events(struct link *l)
 
     l->events = 0;
     return e;
+}
+
+uint32_t
+link_boot_id(uint64_t entropy)
+{
+    uint64_t h = entropy;
+
+    h ^= h >> 33;
+    h *= 0xff51afd7ed558ccdull;
+    h ^= h >> 33;
+    h *= 0xc4ceb9fe1a85ec53ull;
+    h ^= h >> 33;
+    return (uint32_t)h != 0 ? (uint32_t)h : 1u;
 }
 
 void

@@ -80,7 +80,9 @@ struct link_config {
     enum link_role role;
     uint8_t rx_slots;      /* receive window W (1..LINK_MAX_SLOTS); 0 = default 8          */
     uint32_t byte_time_ns; /* time of one byte on the line (8N1: 10^10 / baud); 0 = 115200 */
-    uint32_t boot_id;      /* device: changes on every boot; host: ignored                 */
+    uint32_t boot_id;      /* device: changes on every boot (link_boot_id()); 0: the link
+                              picks it at the first HELLO (boards without an RTC); host:
+                              ignored                                                   */
     uint16_t nonce_seed;   /* host: seed for HELLO nonces (any value)                      */
     uint16_t board;        /* device: board id for ANNOUNCE                                */
     const struct msg_hello_ack *caps; /* device: capability TLVs for HELLO_ACK (copied)   */
@@ -240,6 +242,12 @@ uint32_t link_events(struct link *l);
  * fixed bytes (header, batch header, CRC, COBS), with 2 % hysteresis (PROTOCOL.md "Adaptive
  * batch size"). Integer only. */
 unsigned link_batch_hint(struct link *l, unsigned kmax, unsigned rec_size, unsigned fixed);
+
+/* A boot id (never 0) from entropy the caller has: a board's RTC and cycle counter at boot
+ * (firmware/main.c), or the link's own choice at the first HELLO (its arrival time and the
+ * host's nonce). A 64-bit finaliser (MurmurHash3 fmix64): every input bit reaches every output
+ * bit, so two clocks a nanosecond apart give unrelated ids. */
+uint32_t link_boot_id(uint64_t entropy);
 
 /* Host: ask the peer for a PONG (window probe, liveness); token is echoed. */
 void link_ping(struct link *l, uint32_t token);

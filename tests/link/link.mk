@@ -62,6 +62,9 @@ fw_talk_SRC    := tests/link/fw_talk.c $(LINK_SRC) firmware/app/scene.c $(FRAME_
 fw_talk_CFLAGS := $(RAST_HOST_CFLAGS)
 SCRIPT_TESTS     += tests/link/qemu.sh
 SCRIPT_TEST_DEPS += $(HOSTBUILD)/fw_talk $(BUILD)/firmware.elf
+# Three boots, three boot ids (the RTC under -icount; tests/link/boot_id.sh).
+SCRIPT_TESTS     += tests/link/boot_id.sh
+SCRIPT_TEST_DEPS += $(HOSTBUILD)/tristream
 
 # Coverage of the framing and link code (firmware/link/*.c): the unit tests, a short matrix of
 # the simulator and the link fuzz harnesses' corpora (tests/fuzz), built with clang's source

@@ -825,6 +825,42 @@ test_app(void)
         CHECK(link_get_state(&host) == LINK_S_UP && link_peer_boot_id(&host) == 0x2000,
               "reconnected within one HELLO, new boot_id 0x%x", link_peer_boot_id(&host));
     }
+    /* A board without an RTC boots with boot_id 0: ANNOUNCE says 0 (not known), the id0
+     * HELLO fixes a non-zero id, a second session keeps it (no PEER_RESET), and another boot
+     * whose HELLO comes at another time with another nonce picks another id. */
+    {
+        uint32_t id0, ev;
+
+        boot(0);
+        run_ms(600);
+        CHECK(link_peer_boot_id(&host) == 0 && !host.peer_boot_known,
+              "no RTC: ANNOUNCE carries boot_id 0, the host records it as unknown");
+        link_connect(&host, now);
+        run_ms(5);
+        id0 = link_peer_boot_id(&host);
+        CHECK(link_get_state(&host) == LINK_S_UP && id0 != 0 && dev.link.cfg.boot_id == id0,
+              "no RTC: the first HELLO fixes boot_id 0x%08x", id0);
+        link_events(&host);
+        link_connect(&host, now);
+        run_ms(5);
+        ev = link_events(&host);
+        CHECK(link_get_state(&host) == LINK_S_UP && link_peer_boot_id(&host) == id0 &&
+                  !(ev & LINK_EV_PEER_RESET),
+              "no RTC: a second session keeps boot_id 0x%08x, no PEER_RESET (events 0x%x)",
+              link_peer_boot_id(&host), ev);
+        now += 12345;
+        boot(0);
+        run_ms(600);
+        link_connect(&host, now);
+        run_ms(5);
+        CHECK(link_get_state(&host) == LINK_S_UP && link_peer_boot_id(&host) != id0 &&
+                  link_peer_boot_id(&host) != 0,
+              "no RTC: the next boot picks another id (0x%08x, before 0x%08x)",
+              link_peer_boot_id(&host), id0);
+        CHECK(link_boot_id(0) != 0 && link_boot_id(1) != link_boot_id(2) &&
+                  link_boot_id(1ull << 40) != link_boot_id(1ull << 41),
+              "link_boot_id: never 0, neighbouring inputs give different ids");
+    }
 }
 
 /* The endpoint API's own error paths: configuration limits, bad calls, short buffers. */
