@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -230,6 +231,62 @@ show_qemu_log(const struct port *p)
     fclose(f);
 }
 
+/* The QEMU child must not outlive us (it holds a core and its TCP port). Normal exits stop it
+ * in port_close; SIGINT/SIGTERM/SIGHUP stop it here and then end us as the signal would; the
+ * child's parent-death signal covers SIGKILL and crashes. tests/tristream/link.sh checks all. */
+static volatile pid_t qemu_child;
+static char qemu_child_log[64];
+static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP};
+static struct sigaction stop_saved[3];
+
+static void
+on_stop_signal(int sig)
+{
+    if (qemu_child > 0) {
+        kill(qemu_child, SIGTERM);
+    }
+    if (qemu_child_log[0]) {
+        unlink(qemu_child_log);
+    }
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+static void
+watch_child(pid_t pid, const char *log)
+{
+    struct sigaction sa;
+    size_t i;
+
+    snprintf(qemu_child_log, sizeof(qemu_child_log), "%s", log);
+    qemu_child = pid;
+    memset(&sa, 0, sizeof(sa));
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    for (i = 0; i < sizeof(stop_signals) / sizeof(stop_signals[0]); i++) {
+        sigaction(stop_signals[i], NULL, &stop_saved[i]);
+        /* An ignored signal stays ignored (nohup; SIGINT of a shell's background job). */
+        if (stop_saved[i].sa_handler != SIG_IGN) {
+            sigaction(stop_signals[i], &sa, NULL);
+        }
+    }
+}
+
+static void
+unwatch_child(void)
+{
+    size_t i;
+
+    if (qemu_child <= 0) {
+        return;
+    }
+    for (i = 0; i < sizeof(stop_signals) / sizeof(stop_signals[0]); i++) {
+        sigaction(stop_signals[i], &stop_saved[i], NULL);
+    }
+    qemu_child = 0;
+    qemu_child_log[0] = '\0';
+}
+
 static int
 open_qemu(const struct port_opts *o, struct port *p)
 {
@@ -239,6 +296,7 @@ open_qemu(const struct port_opts *o, struct port *p)
     struct stat st;
     long deadline;
     int port, logfd, err = ECONNREFUSED, status;
+    pid_t parent;
 
     if (stat(fw, &st) != 0 || !S_ISREG(st.st_mode)) {
         return tool_error(EXIT_LINK, "qemu: firmware %s not found (build it with `make`, or "
@@ -259,6 +317,7 @@ open_qemu(const struct port_opts *o, struct port *p)
     if (logfd < 0) {
         return tool_error(EXIT_INTERNAL, "qemu: cannot create a log file: %s", strerror(errno));
     }
+    parent = getpid();
     p->qemu_pid = fork();
     if (p->qemu_pid < 0) {
         close(logfd);
@@ -270,6 +329,11 @@ open_qemu(const struct port_opts *o, struct port *p)
          * once we connect (wait=on), so no ANNOUNCE is missed. */
         int nul = open("/dev/null", O_RDONLY);
 
+        /* Die with us, whatever ends us (kept across the runner's exec of QEMU); if we are
+         * already gone, do not start. */
+        if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent) {
+            _exit(127);
+        }
         dup2(nul, 0);
         dup2(logfd, 1);
         dup2(logfd, 2);
@@ -279,11 +343,13 @@ open_qemu(const struct port_opts *o, struct port *p)
         _exit(127);
     }
     close(logfd);
+    watch_child(p->qemu_pid, p->qemu_log);
     snprintf(p->name, sizeof(p->name), "qemu (%s, tcp:127.0.0.1:%d)", fw, port);
     deadline = now_ms() + PORT_CONNECT_MS;
     while (now_ms() < deadline) {
         if (waitpid(p->qemu_pid, &status, WNOHANG) == p->qemu_pid) {
             p->qemu_pid = 0;
+            unwatch_child();
             tool_error(EXIT_LINK, "qemu: %s exited before accepting the connection", runner);
             show_qemu_log(p);
             return EXIT_LINK;
@@ -402,6 +468,7 @@ port_alive(struct port *p)
 
     if (p->qemu_pid > 0 && waitpid(p->qemu_pid, &status, WNOHANG) == p->qemu_pid) {
         p->qemu_pid = 0;
+        unwatch_child(); /* reaped: its pid may be reused */
         return 0;
     }
     return 1;
@@ -427,6 +494,7 @@ port_close(struct port *p)
         }
         p->qemu_pid = 0;
     }
+    unwatch_child();
     if (p->qemu_log[0]) {
         unlink(p->qemu_log);
         p->qemu_log[0] = '\0';

@@ -1,7 +1,7 @@
 # tests/tristream/tristream.mk - tests of the host tool: the scene path (host test, ASan/UBSan),
 # the command line's bad-input behaviour against misbehaving fake devices (run.sh), and the
 # real link against the firmware in QEMU over TCP, a pty and `--port qemu` (qemu.sh); depth at a
-# crease (crease.sh); every mesh of assimp-testmodels, adaptive against phong (meshes.sh).
+# crease (crease.sh); the link under load, stalls, drops and dead ends (link.sh); every mesh of assimp-testmodels, adaptive against phong (meshes.sh).
 HOST_TESTS += test_tristream_scene
 test_tristream_scene_SRC    = tests/tristream/test_scene.c $(TRISTREAM_SCENE_SRC) tests/target/check.c
 test_tristream_scene_CFLAGS = $(HOST_SAN)
@@ -11,6 +11,6 @@ HOST_PROGS += fakedev
 fakedev_SRC := tests/tristream/fakedev.c
 
 SCRIPT_TESTS     += tests/tristream/run.sh tests/tristream/qemu.sh tests/tristream/crease.sh \
-                    tests/tristream/meshes.sh
+                    tests/tristream/meshes.sh tests/tristream/link.sh
 DEPS_PKGS        += valgrind
 SCRIPT_TEST_DEPS += $(HOSTBUILD)/tristream $(HOSTBUILD)/fakedev $(FIRMWARE_ELF)
