@@ -465,8 +465,11 @@ int
 session_render(struct session *ss, const struct stream *f, struct session_result *r)
 {
     struct run run;
-    double last_rx = now_s(), last_draw = 0.0;
+    double last_rx = now_s(), last_draw = 0.0, last_progress = now_s();
     uint32_t rx_ok = 0;
+    uint16_t acked = 0;
+    enum phase ph = PH_STATE;
+    size_t rb_got = 0;
     int rc = 0, ev;
     struct link_msg m;
 
@@ -525,13 +528,33 @@ session_render(struct session *ss, const struct stream *f, struct session_result
                 break;
             }
             restart(&run);
+            last_progress = now_s(); /* a new session: its own bound from here */
         }
+        /* Two bounds: a device that sends nothing valid (EXIT_LINK), and one that talks but
+         * moves the frame no further (EXIT_DEVICE): no new ack of ours, no result, no readback
+         * byte. Acks that acknowledge nothing, or a frame acked and never answered, reset only
+         * the first (tests/tristream/link.sh, fakedev idleack / ackall). */
         if (link_get_stats(ss->link)->c[LINK_C_FRAMES_RX_OK] != rx_ok) {
             rx_ok = link_get_stats(ss->link)->c[LINK_C_FRAMES_RX_OK];
             last_rx = now_s();
         } else if (now_s() - last_rx > ss->o.timeout_s) {
             rc = tool_error(EXIT_LINK, "%s: the device stopped answering (nothing for %u s)",
                             ss->port->name, ss->o.timeout_s);
+            break;
+        }
+        if (ss->link->peer_ack != acked || run.ph != ph || run.rb_got != rb_got) {
+            acked = ss->link->peer_ack;
+            ph = run.ph;
+            rb_got = run.rb_got;
+            last_progress = now_s();
+        } else if (now_s() - last_progress > ss->o.timeout_s) {
+            rc = tool_error(EXIT_DEVICE,
+                            "%s: the device answers but the frame makes no progress (no new "
+                            "ack, result or readback byte for %u s; %s)",
+                            ss->port->name, ss->o.timeout_s,
+                            run.ph == PH_RESULT   ? "END_FRAME was acked, no FRAME_RESULT came"
+                            : run.ph >= PH_RBREQ ? "the readback stopped"
+                                                 : "nothing sent was acked");
             break;
         }
         if (now_s() - last_draw > (ss->o.progress ? 0.1 : 1.0)) {

@@ -7,7 +7,8 @@
  * and its complete readback have arrived. Any device reset, lost link or MISMATCH before that
  * re-handshakes and replays the whole frame (state, BEGIN_FRAME, every batch, END_FRAME) under
  * a new frame id, so nothing sent is ever lost. Every wait is bounded: the handshake by
- * timeout_s, the rest by timeout_s without any valid frame from the device.
+ * timeout_s, the rest by timeout_s without any valid frame from the device (EXIT_LINK) and by
+ * timeout_s without progress - a new ack, FRAME_RESULT or readback byte (EXIT_DEVICE).
  */
 #ifndef TRISTREAM_SESSION_H
 #define TRISTREAM_SESSION_H
@@ -54,7 +55,8 @@ struct session {
 int session_open(struct session *ss, struct port *p, const struct session_opts *o);
 
 /* Streams F, waits for its result and reads the framebuffer back. Returns 0 or an EXIT_* code
- * (EXIT_LINK: device gone; EXIT_DEVICE: rejected, rasterizer error, too many resets;
+ * (EXIT_LINK: device gone; EXIT_DEVICE: rejected, rasterizer error, too many resets, no
+ * progress;
  * EXIT_MISMATCH: the readback's CRC differs from FRAME_RESULT's). */
 int session_render(struct session *ss, const struct stream *f, struct session_result *r);
 

@@ -5,6 +5,11 @@
  *   fakedev tcp silent|garbage|close    listen on 127.0.0.1, print the port, accept once:
  *                                       silent: read and never answer; garbage: answer with
  *                                       random bytes (zeros included); close: hang up at once
+ *   fakedev tcp ackall|idleack          a TRILINK device (the real endpoint) that talks but
+ *                                       makes no progress, with a valid ACK every 0.5 s:
+ *                                       ackall acks every message and never answers one (no
+ *                                       FRAME_RESULT); idleack's ACKs acknowledge nothing (it
+ *                                       reads nothing after the handshake)
  *   fakedev pty silent|garbage          open a pty, print its name (for serial:NAME)
  *   fakedev proxy PORT EVERY            listen, print the port, forward to 127.0.0.1:PORT and
  *                                       inject a burst of 1-16 random bytes after every EVERY
@@ -24,6 +29,8 @@
 #include <sys/socket.h>
 #include <time.h>
 #include <unistd.h>
+
+#include "firmware/link/link.h"
 
 static unsigned long rng = 12345;
 
@@ -99,6 +106,69 @@ misbehave(int fd, int garbage)
     }
 }
 
+static uint32_t
+now_us(void)
+{
+    struct timespec ts;
+
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (uint32_t)((uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u);
+}
+
+/* ackall / idleack on fd until the peer goes away. */
+static void
+stuck_device(int fd, int idleack)
+{
+    static struct link l;
+    static const struct msg_hello_ack caps = {
+        .fw_id = "fakedev", .max_frame = LINK_MAX_FRAME, .max_tris = 100000, .n_materials = 16,
+        .n_lights = 4, .fb_w = 320, .fb_h = 240, .fb_bpp = 4};
+    struct link_config c = {.role = LINK_ROLE_DEVICE, .rx_slots = 8, .byte_time_ns = 86806,
+                            .boot_id = 0xFA4E, .board = 1, .caps = &caps};
+    uint8_t buf[4096], w[LINK_MAX_WIRE + 1];
+    uint32_t next_ack = 0;
+    struct link_msg m;
+    int n;
+
+    link_init(&l, &c, now_us());
+    for (;;) {
+        struct pollfd p = {fd, POLLIN, 0};
+        int up = link_get_state(&l) == LINK_S_UP;
+
+        if (poll(&p, 1, 10) > 0) {
+            ssize_t got = read(fd, buf, sizeof(buf));
+
+            if (got <= 0) {
+                return;
+            }
+            /* idleack hears nothing once the session is up: its acks never move. */
+            if (!(idleack && up)) {
+                link_rx(&l, buf, (size_t)got, now_us());
+            }
+        }
+        while (link_recv(&l, &m) > 0) {
+            link_recv_done(&l); /* acked by the link, never answered */
+        }
+        while ((n = link_tx(&l, now_us(), w, sizeof(w))) > 0) {
+            if (write(fd, w, (size_t)n) != n) {
+                return;
+            }
+        }
+        /* Both keep talking: a live device, so only a progress bound can end the wait. */
+        if (up && (int32_t)(now_us() - next_ack) >= 0) {
+            struct link_hdr h = {LINK_MAGIC_VER, LINK_T_ACK, 0, l.session, 0, l.rx_ack,
+                                 c.rx_slots, 0, 0};
+
+            w[0] = 0;
+            n = wire_frame_encode(w + 1, sizeof(w) - 1, &h, NULL, 0);
+            if (n < 0 || write(fd, w, (size_t)n + 1) != n + 1) {
+                return;
+            }
+            next_ack = now_us() + 500000u;
+        }
+    }
+}
+
 /* Copies what is readable on from to to, with a burst after every `every` bytes. */
 static int
 relay(int from, int to, unsigned every, unsigned *count)
@@ -167,6 +237,10 @@ main(int argc, char **argv)
             sleep(1);
             return 0;
         }
+        if (strcmp(argv[2], "ackall") == 0 || strcmp(argv[2], "idleack") == 0) {
+            stuck_device(fd, strcmp(argv[2], "idleack") == 0);
+            return 0;
+        }
         misbehave(fd, strcmp(argv[2], "garbage") == 0);
         return 0;
     }
@@ -193,7 +267,7 @@ main(int argc, char **argv)
         proxy(lfd, atoi(argv[2]), (unsigned)atoi(argv[3]) ? (unsigned)atoi(argv[3]) : 1000u);
         return 0;
     }
-    fprintf(stderr, "usage: fakedev tcp silent|garbage|close | pty silent|garbage | "
+    fprintf(stderr, "usage: fakedev tcp silent|garbage|close|ackall|idleack | pty silent|garbage | "
                     "proxy PORT EVERY\n");
     return 2;
 }

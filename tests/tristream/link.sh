@@ -36,4 +36,24 @@ for sig in INT TERM KILL; do
     fi
 done
 set +m
+
+# --- a device that talks but makes no progress -------------------------------------------------
+# Each wait without progress is bounded by --timeout 3 (the handshake takes one more bound at
+# most); the exit code is 6 (device), not 5 (link: nothing valid from the device).
+for mode in ackall idleack; do
+    coproc FAKEDEV_PROC { FAKEDEV_SECONDS=30 exec "$FAKEDEV" tcp $mode; }
+    FAKE_PID=$FAKEDEV_PROC_PID
+    read -r -t 5 FAKE <&"${FAKEDEV_PROC[0]}"
+    t0=$SECONDS
+    expect_rc 6 "render against a device that is $mode" \
+        timeout 30 $TS render sphere:8 --port tcp:127.0.0.1:$FAKE --out "$WORK/x.png" --timeout 3
+    elapsed=$((SECONDS - t0))
+    err_has "  says the frame makes no progress" "answers but the frame makes no progress"
+    check "  gives up within the bound ($elapsed s <= 8 s)" test $elapsed -le 8
+    case $mode in
+        ackall) err_has "  says END_FRAME was acked and no result came" "no FRAME_RESULT came" ;;
+        idleack) err_has "  says nothing sent was acked" "nothing sent was acked" ;;
+    esac
+    kill $FAKE_PID 2>/dev/null; wait $FAKE_PID 2>/dev/null
+done
 finish

@@ -8,7 +8,7 @@ test_tristream_scene_CFLAGS = $(HOST_SAN)
 test_tristream_scene_LDLIBS = -lassimp -lm
 
 HOST_PROGS += fakedev
-fakedev_SRC := tests/tristream/fakedev.c
+fakedev_SRC := tests/tristream/fakedev.c $(LINK_SRC)
 
 SCRIPT_TESTS     += tests/tristream/run.sh tests/tristream/qemu.sh tests/tristream/crease.sh \
                     tests/tristream/meshes.sh tests/tristream/link.sh
