@@ -89,6 +89,7 @@ rx_clear(struct link *l)
     l->ack_pending = 0;
     l->ack_now = 0;
     l->err_hint = 0;
+    l->dup_seen = 0;
     l->rx_errors = 0;
     l->rx_since_ack = 0;
 }
@@ -125,6 +126,9 @@ tx_clear(struct link *l)
     l->peer_edge = 0;
     l->srtt = 0;
     l->rttvar = 0;
+    l->min_rtt = 0;
+    l->rto_floor = 0;
+    l->spur_delay = 0;
     l->rto = rto_initial(l);
     l->rto_count = 0;
 }
@@ -241,6 +245,9 @@ slot_of(struct link *l, uint16_t seq)
 static void
 rtt_sample(struct link *l, uint32_t r)
 {
+    if (l->min_rtt == 0 || r < l->min_rtt) {
+        l->min_rtt = r > 0 ? r : 1;
+    }
     if (l->srtt == 0) {
         l->srtt = r > 0 ? r : 1;
         l->rttvar = r / 2;
@@ -263,10 +270,29 @@ rto_update(struct link *l)
     if (r < rto_min(l)) {
         r = rto_min(l);
     }
+    if (r < l->rto_floor) {
+        r = l->rto_floor;
+    }
     if (r > LINK_RTO_MAX_US) {
         r = LINK_RTO_MAX_US;
     }
     l->rto = r;
+}
+
+/* RACK: the newest transmission known delivered. A retransmitted frame acked sooner than
+ * the smallest round trip after its copy went out was delivered by its original (RFC 8985
+ * 6.2 step 2): taking the copy's time would call every frame sent between the two lost (a
+ * stalled peer's whole window, resent for nothing). */
+static void
+rack_update(struct link *l, const struct link_txslot *s, uint32_t now_us)
+{
+    if (!s->sent || (s->retx && (uint32_t)(now_us - s->sent_at) < l->min_rtt)) {
+        return;
+    }
+    if (!l->rack_valid || time_ge(s->sent_at, l->rack_sent)) {
+        l->rack_sent = s->sent_at;
+        l->rack_valid = 1;
+    }
 }
 
 static void
@@ -274,7 +300,7 @@ process_ack(struct link *l, uint16_t ack, uint8_t cr, uint32_t now_us)
 {
     uint16_t edge = (uint16_t)(ack + cr);
     int advanced = 0;
-    uint32_t sample = 0;
+    uint32_t sample = 0, spur = 0;
     int have_sample = 0;
 
     /* An ack older than the one we have (reordered frame) or beyond what we sent is ignored. */
@@ -291,9 +317,12 @@ process_ack(struct link *l, uint16_t ack, uint8_t cr, uint32_t now_us)
                 sample = now_us - s->sent_at;
                 have_sample = 1;
             }
-            if (s->sent && (!l->rack_valid || time_ge(s->sent_at, l->rack_sent))) {
-                l->rack_sent = s->sent_at; /* newest transmission known delivered (RACK) */
-                l->rack_valid = 1;
+            rack_update(l, s, now_us);
+            /* Resent, and nothing from the peer arrived damaged since the original went
+             * out (so no ack of ours was lost): if the peer says it got a copy twice
+             * (LINK_F_DUP), the original arrived, and this is how long it really took. */
+            if (s->retx && s->damage_mark == l->rx_damage) {
+                spur = now_us - s->first_at;
             }
             s->used = 0;
             l->fer -= l->fer >> 5; /* an acked frame: a success for the error estimate */
@@ -310,11 +339,45 @@ process_ack(struct link *l, uint16_t ack, uint8_t cr, uint32_t now_us)
     }
     if (advanced) {
         l->tlp_armed = 1;
-        if (have_sample) {
-            rtt_sample(l, sample);
+        l->acked_at = now_us;
+        if (spur != 0) {
+            l->spur_delay = spur; /* the candidate until LINK_F_DUP or a newer one */
         }
-        rto_update(l);
+        /* Karn's algorithm in full: an ack without a sample (every frame it covers was
+         * retransmitted) keeps a backed-off RTO. Recomputing it from the old SRTT there let
+         * a slow peer's queue grow into a storm: every frame timed out again, none gave a
+         * sample, and SRTT never learnt the longer round trip (issue 16, a pty with a
+         * stalled QEMU: 3038 retransmissions of 3305 frames). */
+        if (have_sample) {
+            l->rto_floor -= l->rto_floor >> 7; /* the floor fades over ~128 samples */
+            rtt_sample(l, sample);
+            rto_update(l);
+        }
     }
+}
+
+/* A spurious retransmission: the peer got a frame twice (LINK_F_DUP) that we had resent
+ * while nothing from the peer arrived damaged, so no ack of ours was lost: the original was
+ * delivered and the peer was slow or stalled, not the line lossy (Eifel detection, RFC 3522,
+ * with the flag in place of timestamps). A lost ack makes the peer see a copy twice too,
+ * but on a serial line a lost frame arrives damaged (CRC, COBS, length), and that case is
+ * left out: it must not raise the timer. Response (RFC 4015 in spirit): no RTO or probe
+ * shorter than what the original took, plus a quarter, until ~128 fresh samples say
+ * otherwise; the backoff is undone down to that. */
+static void
+spurious_rto(struct link *l)
+{
+    uint32_t floor = l->spur_delay + l->spur_delay / 4u;
+
+    l->spurious++;
+    l->spur_delay = 0;
+    if (floor > LINK_RTO_MAX_US) {
+        floor = LINK_RTO_MAX_US;
+    }
+    if (floor > l->rto_floor) {
+        l->rto_floor = floor;
+    }
+    rto_update(l);
 }
 
 /* SACK relative to ack (the ACK frame's own cumulative ack): bit i = seq ack+1+i held. */
@@ -333,10 +396,7 @@ process_sack(struct link *l, uint16_t ack, uint32_t sack, uint32_t now_us)
 
             if (s != NULL && !s->sacked) {
                 s->sacked = 1;
-                if (s->sent && (!l->rack_valid || time_ge(s->sent_at, l->rack_sent))) {
-                    l->rack_sent = s->sent_at;
-                    l->rack_valid = 1;
-                }
+                rack_update(l, s, now_us);
                 if (wire_seq_diff(s->seq, l->sack_high) > 0) {
                     l->sack_high = s->seq;
                 }
@@ -412,6 +472,7 @@ on_hello(struct link *l, const struct link_hdr *h, const uint8_t *p, uint32_t no
     l->state = LINK_S_UP;
     l->peer_edge = h->credit;
     l->heard_at = now_us;
+    l->acked_at = now_us;
     /* Sent twice: one lost HELLO_ACK (90 bytes, 8 % of them at BER 1e-4) would otherwise
      * cost a whole 200 ms attempt. */
     l->copies_left = LINK_HELLO_ACK_COPIES;
@@ -452,6 +513,7 @@ on_hello_ack(struct link *l, const struct link_hdr *h, const uint8_t *p, uint32_
     l->peer_edge = h->credit;
     l->rto_count = 0;
     l->heard_at = now_us;
+    l->acked_at = now_us;
     l->timer_at = now_us;
     l->events |= LINK_EV_UP;
     bump(l, LINK_C_HANDSHAKES);
@@ -488,8 +550,10 @@ rx_reliable(struct link *l, const struct link_hdr *h, uint32_t now_us)
     int d = wire_seq_diff(h->seq, l->rx_ack);
 
     if (d < 0) {
-        bump(l, LINK_C_DUP); /* our ack was lost: re-ack, never re-execute */
+        bump(l, LINK_C_DUP); /* our ack was lost, or the copy was spurious: re-ack, never
+                                re-execute, and say so (LINK_F_DUP) */
         l->ack_pending = l->ack_now = 1;
+        l->dup_seen = 1;
         return;
     }
     if (d >= credit(l)) {
@@ -538,6 +602,7 @@ static void
 rx_damaged(struct link *l, enum link_ctr c)
 {
     bump(l, c);
+    l->rx_damage++;
     if (l->state == LINK_S_UP) {
         if (l->rx_errors != 0xFF) {
             l->rx_errors++;
@@ -603,6 +668,9 @@ rx_frame(struct link *l, size_t n, uint32_t now_us)
     l->heard_at = now_us;
     if (h.type != LINK_T_ERROR) {
         process_ack(l, h.ack, h.credit, now_us);
+    }
+    if ((h.flags & LINK_F_DUP) && l->spur_delay != 0) {
+        spurious_rto(l);
     }
     if (h.flags & LINK_F_ERR_HINT) {
         process_hint(l, now_us);
@@ -884,6 +952,10 @@ emit(struct link *l, uint8_t *out, size_t cap, uint8_t type, uint8_t flags, uint
     h.ack = l->state == LINK_S_UP ? l->rx_ack : 0;
     h.credit = l->state == LINK_S_UP ? credit(l) : window(l);
     h.rsvd = 0;
+    if (l->state == LINK_S_UP && l->dup_seen) {
+        h.flags |= LINK_F_DUP;
+        l->dup_seen = 0;
+    }
     if (l->state == LINK_S_UP && l->err_hint && time_ge(now_us, l->hint_at + l->frame_us)) {
         h.flags |= LINK_F_ERR_HINT;
         l->err_hint = 0;
@@ -1028,7 +1100,20 @@ timers(struct link *l, uint32_t now_us)
 static uint32_t
 tlp_time(const struct link *l)
 {
-    return 2u * l->srtt + 4u * l->rttvar + l->frame_us / 4u;
+    uint32_t t = 2u * l->srtt + 4u * l->rttvar + l->frame_us / 4u;
+
+    return t > l->rto_floor ? t : l->rto_floor; /* no probe faster than a learnt stall */
+}
+
+/* The one retransmission timer (RFC 6298 5.1-5.3) runs for the oldest unacked frame, from
+ * its last transmission or the last ack that advanced, whichever is later. Frames behind it
+ * are resent on evidence (SACK, RACK, tail-loss probe), never by a timer of their own: when a
+ * stalled peer comes back, the window's frames are all in its queue, and a timer per frame
+ * had resent every one of them (a window's worth of spurious copies per stall). */
+static uint32_t
+rto_base(const struct link *l, const struct link_txslot *s)
+{
+    return time_ge(l->acked_at, s->sent_at) ? l->acked_at : s->sent_at;
 }
 
 /* 1 if a new frame could go out now (queued and inside the peer's window). */
@@ -1079,27 +1164,25 @@ tx_data(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
             s->fast = 1;
             l->tlp_armed = 0; /* one probe per progress; then the RTO and its backoff rule */
         }
-        if (s->fast || time_ge(now_us, s->sent_at + l->rto)) {
+        if (s->fast || (q == l->peer_ack && time_ge(now_us, rto_base(l, s) + l->rto))) {
             uint8_t flags = LINK_F_RETX;
 
             if (!s->fast) {
                 bump(l, LINK_C_RTO);
-                if (q == l->peer_ack) {
-                    /* The oldest frame timed out: back off (RFC 6298 5.5) while the peer is
-                     * silent (stalled, rebooting, unplugged). A peer heard from since this
-                     * frame went out (typically its ERR_HINT ack for our damaged copy) is
-                     * alive and the line is what loses the frame: waiting longer does not
-                     * help there, and doubling to 1 s per try left frames undelivered for
-                     * > 3 s at BER 1e-3 (sim S1, seed 13). No congestion on a UART. */
-                    if (l->rto_count > 0 || !time_ge(l->heard_at, s->sent_at + 1u)) {
-                        l->rto = l->rto * 2u > LINK_RTO_MAX_US ? LINK_RTO_MAX_US : l->rto * 2u;
-                    }
-                    if (++l->rto_count >= LINK_LOST_RTOS) {
-                        l->events |= LINK_EV_LOST;
-                        bump(l, LINK_C_LINK_LOST);
-                        session_drop(l, now_us);
-                        return 0;
-                    }
+                /* The oldest frame timed out: back off (RFC 6298 5.5) while the peer is
+                 * silent (stalled, rebooting, unplugged). A peer heard from since this
+                 * frame went out (typically its ERR_HINT ack for our damaged copy) is
+                 * alive and the line is what loses the frame: waiting longer does not
+                 * help there, and doubling to 1 s per try left frames undelivered for
+                 * > 3 s at BER 1e-3 (sim S1, seed 13). No congestion on a UART. */
+                if (l->rto_count > 0 || !time_ge(l->heard_at, s->sent_at + 1u)) {
+                    l->rto = l->rto * 2u > LINK_RTO_MAX_US ? LINK_RTO_MAX_US : l->rto * 2u;
+                }
+                if (++l->rto_count >= LINK_LOST_RTOS) {
+                    l->events |= LINK_EV_LOST;
+                    bump(l, LINK_C_LINK_LOST);
+                    session_drop(l, now_us);
+                    return 0;
                 }
             } else {
                 bump(l, LINK_C_FAST_RETX);
@@ -1124,6 +1207,8 @@ tx_data(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
         }
         fresh->sent = 1;
         fresh->sent_at = now_us;
+        fresh->first_at = now_us;
+        fresh->damage_mark = l->rx_damage;
         l->tlp_armed = 1;
         return emit(l, out, cap, fresh->type, flags, l->session, fresh->seq, fresh->payload,
                     fresh->len, now_us);
@@ -1219,7 +1304,11 @@ link_next_timeout(const struct link *l, uint32_t now_us)
                 }
                 continue;
             }
-            CONSIDER(s->fast ? now_us : s->sent_at + l->rto);
+            if (s->fast) {
+                CONSIDER(now_us);
+            } else if (q == l->peer_ack) {
+                CONSIDER(rto_base(l, s) + l->rto);
+            }
             if (l->srtt != 0 && l->tlp_armed) {
                 CONSIDER(s->sent_at + tlp_time(l));
             }

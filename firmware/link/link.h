@@ -114,6 +114,8 @@ struct link_txslot {
     uint8_t type;
     uint16_t seq, len;
     uint32_t sent_at;       /* last (re)transmission time, us                  */
+    uint32_t first_at;      /* first transmission time, us                     */
+    uint8_t damage_mark;    /* link.rx_damage at the first transmission        */
     uint8_t payload[LINK_MAX_PAYLOAD];
 };
 
@@ -140,6 +142,8 @@ struct link {
     uint32_t rx_last_byte;
     uint16_t rx_ack;                /* next seq expected from the peer                */
     uint8_t ack_pending, ack_now, err_hint, rx_errors, rx_since_ack;
+    uint8_t dup_seen;               /* a duplicate arrived: LINK_F_DUP on the next frame */
+    uint8_t rx_damage;              /* damaged frames received (wraps; compared only) */
     uint32_t ack_due;               /* delayed ack deadline                           */
     uint32_t hint_at;               /* last ERR_HINT sent (rate limit)                */
 
@@ -153,8 +157,15 @@ struct link {
     uint8_t rack_valid;
     uint8_t tlp_armed;              /* a tail-loss probe may fire (reset by progress) */
     uint32_t srtt, rttvar, rto;     /* us; srtt == 0 means "no sample yet"            */
+    uint32_t min_rtt;               /* smallest sample of the session (0: none)       */
     uint8_t rto_count;              /* consecutive RTOs without a valid frame         */
     uint32_t heard_at;              /* last valid frame of the session from the peer  */
+    uint32_t acked_at;              /* last advance of the peer's cumulative ack: the
+                                       retransmission timer restarts there (RFC 6298 5.3) */
+    uint32_t rto_floor;             /* learnt from spurious RTOs (0: none); decays    */
+    uint32_t spur_delay;            /* first send -> ack of a retransmitted frame acked
+                                       by its original (0: none), see spurious_rto()   */
+    uint32_t spurious;              /* spurious RTOs detected (LINK_F_DUP)            */
     uint32_t last_retx_at;
     uint32_t last_tx_at;
     uint8_t tx_started;

@@ -63,6 +63,9 @@ enum link_type {
 #define LINK_F_ACK_NOW     0x10u /* ack this immediately                          */
 #define LINK_F_RETX        0x20u /* a retransmission (Karn: no RTT sample)         */
 #define LINK_F_ERR_HINT    0x40u /* the sender just dropped a damaged frame        */
+#define LINK_F_DUP         0x80u /* the sender received a copy of a frame it already
+                                    had: the peer's retransmission was spurious (one
+                                    bit of DSACK, RFC 2883; PROTOCOL.md section 8)    */
 
 /* ERROR codes (ERROR payload, u16). */
 enum link_err {

@@ -10,8 +10,10 @@
  *   per byte  : drops, insertions of a random byte, bursts of 1-16 random bytes;
  *   per frame : duplication, adjacent reordering, truncation (the tail and its delimiter lost);
  *   device    : stalls of U[1,100] ms (bytes pile up in a 1024-byte UART ring, overflow drops
- *               them and flags the frame), resets of either side after U[a,b] frames, a tenth of
- *               them re-armed to hit within the next handshake.
+ *               them and flags the frame), periodic pauses (stopped A ms in every B ms: a
+ *               stalled or slow firmware, like a QEMU under SIGSTOP/SIGCONT), resets of either
+ *               side after U[a,b] frames, a tenth of them re-armed to hit within the next
+ *               handshake.
  * Oracle:
  *   - every frame an endpoint accepts (the link's on_frame hook, after its CRC) must equal,
  *     byte for byte (64-bit hash), a frame the other side emitted recently: otherwise it is an
@@ -24,7 +26,8 @@
  * of the line's byte rate, retransmissions, resets and handshake attempts per recovery.
  *
  * Usage: sim [--frames N] [--baud B] [--ber P] [--drop P] [--insert P] [--burst P] [--dup P]
- *            [--reorder P] [--trunc P] [--stall A:B] [--reset-dev A:B] [--reset-host A:B]
+ *            [--reorder P] [--trunc P] [--stall A:B] [--pause A:B] [--reset-dev A:B]
+ *            [--reset-host A:B]
  *            [--tris N] [--rgb-every N] [--batch K] [--window W] [--seed S] [--matrix]
  *            [--quick] [--regress]
  * --matrix runs the acceptance matrix (make test; --quick for a smaller count) and prints one
@@ -56,6 +59,7 @@ struct sim_cfg {
     uint32_t baud;
     double ber, p_drop, p_insert, p_burst, p_dup, p_reorder, p_trunc;
     uint32_t stall_a, stall_b;   /* frames between stalls (0 = none) */
+    uint32_t pause_ms, period_ms; /* device stopped pause_ms in every period_ms (0 = never) */
     uint32_t rdev_a, rdev_b;     /* frames between device resets (0 = none) */
     uint32_t rhost_a, rhost_b;   /* frames between host resets (0 = none) */
     uint64_t frames;             /* host link frames to emit */
@@ -75,6 +79,7 @@ struct sim_res {
     uint64_t max_frame_ns;       /* from a frame's first BEGIN_FRAME to its FRAME_RESULT(ok) */
     uint64_t stuck_at_frames;    /* host frames emitted when the watchdog first fired */
     uint64_t retx, ring_overflow, credit_violation, damaged;
+    uint64_t host_retx, dev_dup;  /* host retransmissions; copies the device already had */
     uint64_t bad_emit;           /* an endpoint emitted a frame that does not decode */
 };
 
@@ -735,6 +740,13 @@ run(const struct sim_cfg *c, struct sim_res *r)
         uint64_t t_next = UINT64_MAX, t;
 
         deliver(now);
+        if (c->period_ms != 0) {
+            uint64_t period = c->period_ms * 1000000ull, start = now - now % period;
+
+            if (now - start < c->pause_ms * 1000000ull && stall_until < start + c->pause_ms * 1000000ull) {
+                stall_until = start + c->pause_ms * 1000000ull;
+            }
+        }
         /* device: drain the UART ring and run the firmware unless stalled */
         if (now >= stall_until) {
             if (ring_n > 0) {
@@ -806,10 +818,12 @@ run(const struct sim_cfg *c, struct sim_res *r)
             fprintf(stderr, "ctr %2d host %10u dev %10u\n", i, host.link.stats.c[i],
                     dev.link.stats.c[i]);
         }
-        fprintf(stderr, "host rto %u srtt %u rttvar %u fer %u k %u\n", host.link.rto,
+        fprintf(stderr, "host rto %u floor %u spurious %u srtt %u rttvar %u fer %u k %u\n", host.link.rto, host.link.rto_floor, host.link.spurious,
                 host.link.srtt, host.link.rttvar, host.link.fer, host.link.batch_k);
     }
     r->retx = host.link.stats.c[LINK_C_RETX] + dev.link.stats.c[LINK_C_RETX];
+    r->host_retx = host.link.stats.c[LINK_C_RETX];
+    r->dev_dup = dev.link.stats.c[LINK_C_DUP];
     r->credit_violation = dev.link.stats.c[LINK_C_CREDIT_VIOLATION];
 }
 
@@ -827,14 +841,16 @@ report(const char *name, const struct sim_cfg *c, const struct sim_res *r)
     double tps = tris_per_s(r), line = c->baud / 10.0;
 
     printf("# %-14s baud %7u: %8llu frames, %.3f s simulated, %7.1f tri/s (%.1f%% of line as "
-           "44 B records), ok frames %llu, retx %llu, undetected %llu/%llu accepted, mismatch "
+           "44 B records), ok frames %llu, retx %llu (host %llu, duplicates at the device %llu), "
+           "undetected %llu/%llu accepted, mismatch "
            "%llu, bad result %llu, resets dev %llu host %llu, connects %llu, max HELLO tries "
            "%llu (max recovery %.1f ms; up after 1/2/3/4/5+ tries %llu/%llu/%llu/%llu/%llu), "
            "stalls %llu, ring overflow %llu, longest frame %.1f ms, stuck %llu (first after %llu "
            "frames)\n",
            name, c->baud, (unsigned long long)r->host_frames, (double)r->sim_ns / 1e9, tps,
            100.0 * tps * MSG_TRI_LIT_SIZE / line, (unsigned long long)r->frames_ok,
-           (unsigned long long)r->retx, (unsigned long long)r->undetected,
+           (unsigned long long)r->retx, (unsigned long long)r->host_retx,
+           (unsigned long long)r->dev_dup, (unsigned long long)r->undetected,
            (unsigned long long)r->accepted, (unsigned long long)r->mismatches,
            (unsigned long long)r->bad_result, (unsigned long long)r->resets_dev,
            (unsigned long long)r->resets_host, (unsigned long long)r->connects,
@@ -1055,6 +1071,53 @@ matrix(uint64_t frames)
           "S5: %llu stalls, credit violations %llu, UART ring overflow bytes %llu (repaired)",
           (unsigned long long)r.stalls, (unsigned long long)r.credit_violation,
           (unsigned long long)r.ring_overflow);
+    /* A device that stops or crawls (issue 16: a QEMU stopped 150 ms in every 400 ms, or 20
+     * in every 30), through tristream's window of 3, on a clean line: every retransmission
+     * is spurious (the device's duplicate count says so). A timer that did not adapt (main
+     * at a434c26) resent 19 % of the frames in S6 115200, 9 % in S6 921600 and 26 % in S7
+     * 921600 (10^5 frames per cell). Throughput against the same line unstopped. */
+    {
+        static const struct {
+            const char *name;
+            uint32_t baud, pause, period;
+        } cells[] = {
+            {"S6 stops 115200", 115200, 150, 400}, {"S6 stops 921600", 921600, 150, 400},
+            {"S7 slow 115200", 115200, 20, 30},    {"S7 slow 921600", 921600, 20, 30},
+        };
+        double clean_tps[2];
+
+        for (unsigned i = 0; i < 2; i++) {
+            c = base(frames / 10, i == 0 ? 115200 : 921600);
+            c.window = 3;
+            run(&c, &r);
+            clean_tps[i] = tris_per_s(&r);
+        }
+        for (unsigned i = 0; i < sizeof(cells) / sizeof(cells[0]); i++) {
+            double ratio;
+
+            c = base(frames / 10, cells[i].baud);
+            c.window = 3;
+            c.pause_ms = cells[i].pause;
+            c.period_ms = cells[i].period;
+            c.seed = 70 + i;
+            run(&c, &r);
+            report(cells[i].name, &c, &r);
+            check_zeros(cells[i].name, &r);
+            ratio = tris_per_s(&r) / clean_tps[cells[i].baud == 115200 ? 0 : 1];
+            CHECK(r.host_retx * 20u <= r.host_frames && r.dev_dup * 20u <= r.host_frames,
+                  "%s (stopped %u ms in %u): %llu retransmitted, %llu duplicates at the device, "
+                  "of %llu frames (<= 5 %%); %.0f %% of the unstopped throughput",
+                  cells[i].name, cells[i].pause, cells[i].period,
+                  (unsigned long long)r.host_retx, (unsigned long long)r.dev_dup,
+                  (unsigned long long)r.host_frames, 100.0 * ratio);
+            /* running (period - pause) / period of the time bounds it from below (bytes
+             * still land in the UART ring during a stop); half of that is the floor. */
+            CHECK(ratio >= 0.5 * (cells[i].period - cells[i].pause) / cells[i].period,
+                  "%s: throughput %.0f %% >= half of the device's running share %.0f %%",
+                  cells[i].name, 100.0 * ratio,
+                  100.0 * (cells[i].period - cells[i].pause) / cells[i].period);
+        }
+    }
     c = all_faults(frames);
     run(&c, &r);
     resets += r.resets_dev + r.resets_host;
@@ -1155,6 +1218,8 @@ main(int argc, char **argv)
             c.p_trunc = atof(v);
         } else if (strcmp(a, "--stall") == 0) {
             parse_pair(v, &c.stall_a, &c.stall_b);
+        } else if (strcmp(a, "--pause") == 0) {
+            parse_pair(v, &c.pause_ms, &c.period_ms);
         } else if (strcmp(a, "--reset-dev") == 0) {
             parse_pair(v, &c.rdev_a, &c.rdev_b);
         } else if (strcmp(a, "--reset-host") == 0) {

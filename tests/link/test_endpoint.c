@@ -912,7 +912,10 @@ test_api(void)
         }
         bad += n != -ENOSPC;
     }
-    run_ms(60);
+    /* No RTT sample yet and nothing after them to reveal the loss (no SACK, no RACK): one
+     * RTO each, oldest first (the single timer of RFC 6298), and with no sample Karn keeps
+     * the first backed-off RTO (2 x 28.4 ms initial at 921600): 8 x 57 ms at most. */
+    run_ms(8 * 57 + 20);
     CHECK(bad == 0 && link_tx_idle(&host) && dev.link.rx_ack == host.tx_next,
           "link_tx into 0..7 bytes: -ENOSPC, nothing written past the buffer; the 8 frames "
           "still delivered by retransmission (%d bad)", bad);

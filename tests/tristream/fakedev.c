@@ -131,6 +131,7 @@ stuck_device(int fd, int idleack)
     int n;
 
     link_init(&l, &c, now_us());
+    next_ack = now_us(); /* the clock wraps every 71 minutes: compare differences only */
     for (;;) {
         struct pollfd p = {fd, POLLIN, 0};
         int up = link_get_state(&l) == LINK_S_UP;

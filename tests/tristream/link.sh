@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # tests/tristream/link.sh - the link as users meet it (issue 16): `--port qemu` takes its QEMU
 # child down with it (SIGINT, SIGTERM, SIGKILL of tristream); a device that talks but makes no
-# progress ends a render at --timeout with its own exit code (fakedev ackall / idleack).
+# progress ends a render at --timeout with its own exit code (fakedev ackall / idleack); a
+# firmware whose QEMU is stopped 150 ms in every 400 ms (SIGSTOP/SIGCONT) still delivers the
+# exact frame, with retransmitted frames <= 5 % of the frames sent (counts, not seconds: they
+# hold on a busy machine; issue 16 measured 3038 of 3305 over a pty before the fix).
 set -u
 . "$(dirname "$0")/lib.sh"
 BUILD=${BUILD:-build/qemu-virt}
@@ -55,5 +58,49 @@ for mode in ackall idleack; do
         idleack) err_has "  says nothing sent was acked" "nothing sent was acked" ;;
     esac
     kill $FAKE_PID 2>/dev/null; wait $FAKE_PID 2>/dev/null
+done
+
+# --- a stalling device --------------------------------------------------------------------------
+json_field() { sed -nE "s/.*\"$1\": \"?([^\",}]*)\"?.*/\1/p" "$2"; }
+SCENE=sphere:48
+SIZE="--width 48 --height 32"
+expect_rc 0 "render $SCENE --model (the reference CRC)" $TS render $SCENE $SIZE --model --json
+want=$(json_field fb_crc "$WORK/out")
+start_qemu() { # serial: boots the firmware like `make run`; sets QPID
+    QEMU_SERIAL=$1 boards/qemu-virt/run "$FW" >"$WORK/qemu.log" 2>&1 &
+    QPID=$!
+}
+stall_loop() { # pid: stop it 150 ms in every 400 ms until it is gone
+    while kill -STOP "$1" 2>/dev/null; do sleep 0.15; kill -CONT "$1" 2>/dev/null; sleep 0.25; done
+}
+for line in tcp pty; do
+    if [ $line = tcp ]; then
+        coproc FP { FAKEDEV_SECONDS=1 exec "$FAKEDEV" tcp close; }
+        read -r -t 5 P <&"${FP[0]}"; kill $FP_PID 2>/dev/null; wait $FP_PID 2>/dev/null
+        start_qemu "tcp:127.0.0.1:$P,server=on,wait=off"
+        for i in $(seq 50); do (exec 3<>/dev/tcp/127.0.0.1/$P) 2>/dev/null && break; sleep 0.1; done
+        PORT=tcp:127.0.0.1:$P
+    else
+        start_qemu pty
+        for i in $(seq 50); do
+            PTY=$(sed -nE 's/.*char device redirected to (\/dev\/pts\/[0-9]+).*/\1/p' "$WORK/qemu.log")
+            [ -n "$PTY" ] && break; sleep 0.1
+        done
+        PORT=serial:$PTY
+    fi
+    stall_loop "$QPID" &
+    SPID=$!
+    t0=$SECONDS
+    expect_rc 0 "render $SCENE over $line, QEMU stopped 150 ms in every 400 ms" \
+        timeout 120 $TS render $SCENE $SIZE --port $PORT --json -v --timeout 30
+    elapsed=$((SECONDS - t0))
+    kill $SPID 2>/dev/null; wait $SPID 2>/dev/null
+    kill -CONT "$QPID" 2>/dev/null; kill "$QPID" 2>/dev/null; wait "$QPID" 2>/dev/null
+    crc=$(json_field fb_crc "$WORK/out")
+    check "  bit-identical: framebuffer CRC $crc equals the model's $want" test "$crc" = "$want"
+    sent=$(sed -nE 's/.*link: ([0-9]+) frames sent.*/\1/p' "$WORK/err")
+    retx=$(sed -nE 's/.*link: .* ([0-9]+) retransmitted.*/\1/p' "$WORK/err")
+    check "  retransmitted ${retx:-?} of ${sent:-?} frames sent (<= 5 %), in $elapsed s" \
+        test -n "$sent" -a -n "$retx" -a "$((${retx:-1} * 100))" -le "$((${sent:-0} * 5))"
 done
 finish
