@@ -3,6 +3,7 @@
  * handler: the handshake, one test per row of the bad-input table (firmware/link/PROTOCOL.md
  * "Bad input": counter, reply and unchanged state), and the ARQ stories (lost data, lost ack,
  * double fault, duplicate, window full, zero window, sequence wrap, RTO backoff to link lost,
+ * a stalled device (a spurious RTO flagged by LINK_F_DUP),
  * device reboot). A host endpoint and a device (firmware/app/app.c over tests/link/frame_sim.c)
  * exchange whole wire frames through a queue the tests can drop, duplicate or forge.
  */
@@ -686,6 +687,56 @@ test_arq(void)
                   host.stats.c[LINK_C_LINK_LOST] == 1 && rto_max >= 64u * rto0,
               "silent device: RTO backed off from %u to %u us, LINK_LOST after %u RTOs", rto0,
               rto_max, LINK_LOST_RTOS);
+    }
+    /* A stalled device: the original waits in its queue past the RTO, then original and copy
+     * both arrive. The device flags the duplicate (LINK_F_DUP); the host calls the RTO
+     * spurious and floors its timer at what the original took. With a damaged frame from the
+     * device in between, the same duplicate may answer a lost ack: no floor. */
+    pair_up();
+    run_ms(20);
+    for (int damaged_between = 0; damaged_between <= 1; damaged_between++) {
+        static struct wq held;
+        uint32_t sp0 = host.spurious, floor0 = host.rto_floor, retx0 = host.stats.c[LINK_C_RETX];
+        uint32_t t0 = now;
+        int dup_flag = 0;
+
+        host_send_states(1);
+        collect_side(0);
+        held = to_dev; /* the original, stuck in the stalled device's queue */
+        to_dev.count = 0;
+        while (host.stats.c[LINK_C_RETX] == retx0 && now - t0 < 2000000u) {
+            now += 1000;
+            collect_side(0); /* the copy queues behind it */
+        }
+        if (damaged_between) {
+            static const uint8_t bad_cobs[] = {0x00, 0x05, 0x11, 0x00};
+
+            link_rx(&host, bad_cobs, sizeof(bad_cobs), now);
+        }
+        now += 5000; /* the device wakes */
+        for (unsigned i = 0; i < held.count; i++) {
+            app_rx(&dev, held.b[i], held.n[i], now);
+        }
+        deliver_all();
+        collect_side(1);
+        for (unsigned i = 0; i < to_host.count; i++) {
+            struct link_hdr h;
+
+            dup_flag |= peek(&to_host, i, &h, NULL, NULL) == 0 && (h.flags & LINK_F_DUP);
+        }
+        deliver_all();
+        if (!damaged_between) {
+            CHECK(dup_flag && host.spurious == sp0 + 1u && host.rto_floor >= now - t0 &&
+                      host.rto >= host.rto_floor,
+                  "stalled device: the copy is flagged DUP, the RTO was spurious, the timer "
+                  "floors at %u us >= the %u us the original took (RTO %u)",
+                  host.rto_floor, now - t0, host.rto);
+        } else {
+            CHECK(dup_flag && host.spurious == sp0 && host.rto_floor <= floor0,
+                  "a damaged frame from the device in between (an ack may be lost): DUP does not "
+                  "count as spurious, floor %u us not raised", host.rto_floor);
+        }
+        run_ms(20);
     }
 }
 
