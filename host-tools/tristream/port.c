@@ -375,6 +375,7 @@ port_open(const char *spec, const struct port_opts *o, struct port *p)
     memset(p, 0, sizeof(*p));
     p->fd = -1;
     snprintf(p->name, sizeof(p->name), "%s", spec);
+    snprintf(p->spec, sizeof(p->spec), "%s", spec);
     if (strncmp(spec, "tcp:", 4) == 0) {
         rc = open_tcp(spec + 4, p);
     } else if (strncmp(spec, "serial:", 7) == 0) {
@@ -390,6 +391,62 @@ port_open(const char *spec, const struct port_opts *o, struct port *p)
         port_close(p);
     }
     return rc;
+}
+
+/* Errors that mean the other end went away rather than a fault of ours. */
+static int
+lost_errno(int e)
+{
+    return e == ECONNRESET || e == EPIPE || e == EIO || e == ENXIO || e == ENODEV;
+}
+
+int
+port_reopen(struct port *p)
+{
+    int fd = -1;
+
+    if (strncmp(p->spec, "tcp:", 4) == 0) {
+        const char *arg = p->spec + 4, *colon = strrchr(arg, ':');
+        char host[128];
+
+        if (!colon || (size_t)(colon - arg) >= sizeof(host)) {
+            return -1;
+        }
+        memcpy(host, arg, (size_t)(colon - arg));
+        host[colon - arg] = '\0';
+        if (tcp_try(host, colon + 1, 500, &fd) != 0) {
+            return -1;
+        }
+    } else if (strncmp(p->spec, "serial:", 7) == 0) {
+        char dev[128];
+        const char *at = strrchr(p->spec + 7, '@');
+        size_t n = at ? (size_t)(at - (p->spec + 7)) : strlen(p->spec + 7);
+        struct port q;
+
+        if (n >= sizeof(dev)) {
+            return -1;
+        }
+        memcpy(dev, p->spec + 7, n);
+        dev[n] = '\0';
+        fd = open(dev, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+        if (fd < 0) {
+            return -1; /* not back yet */
+        }
+        close(fd);
+        memset(&q, 0, sizeof(q));
+        if (open_serial(p->spec + 7, &q) != 0) {
+            return -1;
+        }
+        fd = q.fd;
+    } else {
+        return -1;
+    }
+    if (p->fd >= 0) {
+        close(p->fd);
+    }
+    p->fd = fd;
+    p->lost = 0;
+    return 0;
 }
 
 ssize_t
@@ -414,12 +471,12 @@ port_read(struct port *p, uint8_t *buf, size_t cap, int timeout_ms)
     if (n < 0 && (errno == EAGAIN || errno == EINTR)) {
         return 0;
     }
-    if (n < 0 && errno != ECONNRESET) {
+    if (n < 0 && !lost_errno(errno)) {
         tool_error(EXIT_LINK, "%s: read: %s", p->name, strerror(errno));
         return -1;
     }
     if (n <= 0) {
-        tool_error(EXIT_LINK, "%s: the device closed the connection", p->name);
+        p->lost = 1; /* end of file: the peer closed; EIO/ENXIO: the device is gone */
         return -1;
     }
     return n;
@@ -446,9 +503,8 @@ port_write(struct port *p, const uint8_t *buf, size_t n, int timeout_ms)
         if (w < 0 && (errno == EAGAIN || errno == EINTR)) {
             continue;
         }
-        if (w < 0 && (errno == EPIPE || errno == ECONNRESET)) {
-            /* a hang-up seen by a write first (the link sends its HELLO twice) */
-            tool_error(EXIT_LINK, "%s: the device closed the connection", p->name);
+        if (w < 0 && lost_errno(errno)) {
+            p->lost = 1; /* a hang-up seen by a write first (the link sends HELLO twice) */
             return -1;
         }
         if (w <= 0) {

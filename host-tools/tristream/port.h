@@ -30,6 +30,8 @@ struct port {
     int fd;
     uint32_t byte_time_ns; /* one byte on the line (nominal for TCP), for the link's timers */
     char name[160];        /* for messages */
+    char spec[160];        /* PORT as given, for port_reopen */
+    int lost;              /* the peer hung up, or the device went away (unplugged) */
     pid_t qemu_pid;        /* > 0 when we started QEMU */
     char qemu_log[64];     /* QEMU's stderr, kept for error messages */
 };
@@ -39,11 +41,19 @@ struct port {
 int port_open(const char *spec, const struct port_opts *o, struct port *p);
 
 /* Reads what is available, waiting at most timeout_ms. Returns the byte count, 0 on timeout,
- * or -1 when the port failed or was closed by the peer (message printed). */
+ * or -1 when the port failed (message printed) or was lost: the peer closed the connection
+ * or the device went away (p->lost set, nothing printed: the caller reports it once, and may
+ * port_reopen). */
 ssize_t port_read(struct port *p, uint8_t *buf, size_t cap, int timeout_ms);
 
-/* Writes all N bytes within timeout_ms. Returns 0 or -1 (message printed). */
+/* Writes all N bytes within timeout_ms. Returns 0 or -1 (message printed, or p->lost set as
+ * for port_read). */
 int port_write(struct port *p, const uint8_t *buf, size_t n, int timeout_ms);
+
+/* One attempt to open a lost tcp: or serial: port again (a restarted QEMU on the same TCP
+ * port, a USB-UART bridge plugged back), within about half a second. Returns 0 (p->lost
+ * cleared) or -1 (still gone, or a `qemu` port: nothing printed). */
+int port_reopen(struct port *p);
 
 /* 1 while a QEMU child is still running (always 1 for other ports). */
 int port_alive(struct port *p);

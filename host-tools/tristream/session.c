@@ -119,8 +119,11 @@ rx_trace(void *ctx, const uint8_t *frame, size_t n)
     }
 }
 
+#define PUMP_FAILED -1 /* the port failed (message printed) */
+#define PUMP_LOST   -2 /* the port was lost: the peer closed it, the device went away */
+
 /* Sends what the link has, waits up to wait_ms for bytes, feeds them. Returns the link events
- * (LINK_EV_*), or -1 when the port failed. */
+ * (LINK_EV_*), PUMP_FAILED or PUMP_LOST. */
 static int
 pump(struct session *ss, int wait_ms)
 {
@@ -136,7 +139,7 @@ pump(struct session *ss, int wait_ms)
             trace(ss, "tx", wire, (size_t)len);
         }
         if (port_write(ss->port, wire, (size_t)len, WRITE_TIMEOUT_MS) != 0) {
-            return -1;
+            return ss->port->lost ? PUMP_LOST : PUMP_FAILED;
         }
     }
     due = link_next_timeout(ss->link, t) / 1000u;
@@ -145,18 +148,26 @@ pump(struct session *ss, int wait_ms)
     }
     n = port_read(ss->port, buf, sizeof(buf), wait_ms < 1 ? 1 : wait_ms);
     if (n < 0) {
-        return -1;
+        return ss->port->lost ? PUMP_LOST : PUMP_FAILED;
     }
     if (n > 0) {
         link_rx(ss->link, buf, (size_t)n, now_us());
     }
     if (!port_alive(ss->port)) {
         tool_error(EXIT_LINK, "%s: the emulator exited", ss->port->name);
-        return -1;
+        return PUMP_FAILED;
     }
     return (int)link_events(ss->link);
 }
 
+/* The port was lost and will not be reopened: say so (once) and return EXIT_LINK. */
+static int
+lost_error(const struct session *ss)
+{
+    return tool_error(EXIT_LINK, "%s: the device closed the connection", ss->port->name);
+}
+
+/* Returns 0 or EXIT_LINK (reported, except a lost port: ss->port->lost, the caller's). */
 static int
 handshake(struct session *ss)
 {
@@ -168,7 +179,7 @@ handshake(struct session *ss)
     while (now_s() < deadline) {
         ev = pump(ss, 50);
         if (ev < 0) {
-            return EXIT_LINK;
+            return EXIT_LINK; /* PUMP_LOST: ss->port->lost, reported by the caller */
         }
         if (ev & LINK_EV_VERSION) {
             return tool_error(EXIT_LINK,
@@ -205,6 +216,7 @@ int
 session_open(struct session *ss, struct port *p, const struct session_opts *o)
 {
     struct link_config cfg;
+    int rc;
 
     memset(ss, 0, sizeof(*ss));
     ss->port = p;
@@ -226,7 +238,8 @@ session_open(struct session *ss, struct port *p, const struct session_opts *o)
         cfg.hook_ctx = ss;
     }
     link_init(ss->link, &cfg, now_us());
-    return handshake(ss);
+    rc = handshake(ss);
+    return rc && ss->port->lost ? lost_error(ss) : rc;
 }
 
 static size_t
@@ -449,6 +462,44 @@ handle(struct session *ss, struct run *run, const struct link_msg *m)
     return 0; /* STATUS or a late message of an earlier attempt */
 }
 
+/* The port was lost mid-frame (QEMU killed and restarted on its TCP port, a USB-UART bridge
+ * unplugged and plugged back): reopen it with backoff (50 ms doubling to 1 s) until
+ * timeout_s, shake hands again; the caller replays the frame. One message when the port is
+ * lost, one when it is back. Returns 0 or EXIT_LINK once the time is up. */
+static int
+reconnect(struct session *ss, struct session_result *r)
+{
+    double t0 = now_s(), deadline = t0 + ss->o.timeout_s;
+    unsigned wait_ms = 50;
+
+    tool_warn("%s: the device closed the connection; reopening (up to %u s)", ss->port->name,
+              ss->o.timeout_s);
+    while (now_s() < deadline) {
+        if (port_reopen(ss->port) == 0) {
+            unsigned keep = ss->o.timeout_s;
+            int rc;
+
+            /* the handshake gets what is left of the bound */
+            ss->o.timeout_s = (unsigned)(deadline - now_s()) + 1u;
+            rc = handshake(ss);
+            ss->o.timeout_s = keep;
+            if (rc == 0) {
+                r->reconnects++;
+                tool_warn("%s: reopened after %.1f s; replaying the frame", ss->port->name,
+                          now_s() - t0);
+                return 0;
+            }
+            if (!ss->port->lost) {
+                return rc; /* open, but the device does not answer: reported */
+            }
+        }
+        usleep(wait_ms * 1000u);
+        wait_ms = wait_ms * 2u > 1000u ? 1000u : wait_ms * 2u;
+    }
+    return tool_error(EXIT_LINK, "%s: the device closed the connection and the port did not "
+                      "come back within %u s", ss->port->name, ss->o.timeout_s);
+}
+
 static void
 draw_progress(struct session *ss, struct run *run, int final)
 {
@@ -485,6 +536,15 @@ session_render(struct session *ss, const struct stream *f, struct session_result
             break;
         }
         ev = pump(ss, 20);
+        if (ev == PUMP_LOST) {
+            rc = reconnect(ss, r);
+            if (rc) {
+                break;
+            }
+            restart(&run);
+            last_rx = last_progress = now_s();
+            continue;
+        }
         if (ev < 0) {
             rc = EXIT_LINK;
             break;
@@ -524,6 +584,9 @@ session_render(struct session *ss, const struct stream *f, struct session_result
                  ss->port->name,
                  (ev & LINK_EV_PEER_RESET) ? "the device restarted" : "link lost", r->replays);
             rc = handshake(ss);
+            if (rc && ss->port->lost) {
+                rc = reconnect(ss, r);
+            }
             if (rc) {
                 break;
             }
@@ -650,7 +713,8 @@ session_info(struct session *ss, FILE *out, int json)
         }
         ev = pump(ss, 50);
         if (ev < 0) {
-            break;
+            fprintf(out, json ? "}}\n" : "\n");
+            return ev == PUMP_LOST ? lost_error(ss) : EXIT_LINK;
         }
         while (link_recv(ss->link, &m) > 0) {
             if (m.type == LINK_T_STATUS) {
@@ -688,6 +752,11 @@ session_close(struct session *ss)
 
     if (!ss->link) {
         return;
+    }
+    if (ss->port->lost) {
+        free(ss->link);
+        ss->link = NULL;
+        return; /* nobody to tell */
     }
     /* Let the last acks out, then tell the device we are gone. */
     for (i = 0; i < 5 && !link_tx_idle(ss->link); i++) {

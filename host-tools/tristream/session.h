@@ -42,6 +42,7 @@ struct session_result {
     double seconds;      /* first byte of the frame to FRAME_RESULT(ok) of the last attempt */
     double readback_seconds;
     uint32_t retx, device_resets, replays, mismatches, errors;
+    uint32_t reconnects; /* the port was lost and reopened (session_render) */
 };
 
 struct session {

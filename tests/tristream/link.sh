@@ -4,7 +4,10 @@
 # progress ends a render at --timeout with its own exit code (fakedev ackall / idleack); a
 # firmware whose QEMU is stopped 150 ms in every 400 ms (SIGSTOP/SIGCONT) still delivers the
 # exact frame, with retransmitted frames <= 5 % of the frames sent (counts, not seconds: they
-# hold on a busy machine; issue 16 measured 3038 of 3305 over a pty before the fix).
+# hold on a busy machine; issue 16 measured 3038 of 3305 over a pty before the fix); a QEMU
+# killed mid-frame and restarted on its TCP port: the render reopens the port, replays the
+# frame and delivers it exactly (RECONNECT_RUNS times, default 2), one message per event; not
+# restarted: exit 5 once --timeout is up.
 set -u
 . "$(dirname "$0")/lib.sh"
 BUILD=${BUILD:-build/qemu-virt}
@@ -103,4 +106,44 @@ for line in tcp pty; do
     check "  retransmitted ${retx:-?} of ${sent:-?} frames sent (<= 5 %), in $elapsed s" \
         test -n "$sent" -a -n "$retx" -a "$((${retx:-1} * 100))" -le "$((${sent:-0} * 5))"
 done
+
+# --- the connection drops: QEMU killed and restarted on the same port --------------------------
+SCENE=sphere:64
+expect_rc 0 "render $SCENE --model (the reference CRC)" $TS render $SCENE $SIZE --model --json
+want=$(json_field fb_crc "$WORK/out")
+coproc FP { FAKEDEV_SECONDS=1 exec "$FAKEDEV" tcp close; }
+read -r -t 5 P <&"${FP[0]}"; kill $FP_PID 2>/dev/null; wait $FP_PID 2>/dev/null
+listening() { local i; for i in $(seq 50); do (exec 3<>/dev/tcp/127.0.0.1/$P) 2>/dev/null && return 0; sleep 0.1; done; return 1; }
+for run in $(seq "${RECONNECT_RUNS:-2}"); do
+    start_qemu "tcp:127.0.0.1:$P,server=on,wait=off"
+    listening
+    timeout 120 $TS render $SCENE $SIZE --port tcp:127.0.0.1:$P --json -v --timeout 20 \
+        >"$WORK/rc.json" 2>"$WORK/rc.err" &
+    TPID=$!
+    for i in $(seq 100); do grep -q "link up" "$WORK/rc.err" && break; sleep 0.1; done
+    sleep 0.5
+    kill -KILL "$QPID"; wait "$QPID" 2>/dev/null
+    sleep 0.5
+    start_qemu "tcp:127.0.0.1:$P,server=on,wait=off"
+    wait $TPID; rc=$?
+    check "run $run: QEMU killed mid-frame and restarted: the render completes (exit $rc)" test $rc = 0
+    crc=$(json_field fb_crc "$WORK/rc.json")
+    check "  nothing lost or doubled: framebuffer CRC $crc equals the model's $want" test "$crc" = "$want"
+    lost=$(grep -c "closed the connection" "$WORK/rc.err"); back=$(grep -c "reopened after" "$WORK/rc.err")
+    check "  one message for the loss ($lost), one for the reopened port ($back)" test "$lost" = 1 -a "$back" = 1
+    kill "$QPID" 2>/dev/null; wait "$QPID" 2>/dev/null
+done
+start_qemu "tcp:127.0.0.1:$P,server=on,wait=off"
+listening
+timeout 60 $TS render $SCENE $SIZE --port tcp:127.0.0.1:$P --json -v --timeout 3 \
+    >"$WORK/rc.json" 2>"$WORK/rc.err" &
+TPID=$!
+for i in $(seq 100); do grep -q "link up" "$WORK/rc.err" && break; sleep 0.1; done
+kill -KILL "$QPID"; wait "$QPID" 2>/dev/null
+t0=$SECONDS
+wait $TPID; rc=$?
+elapsed=$((SECONDS - t0))
+check "QEMU killed and not restarted: exit 5 once --timeout 3 is up ($rc, after $elapsed s <= 8)" \
+    test $rc = 5 -a $elapsed -ge 2 -a $elapsed -le 8
+check "  says the port did not come back" grep -q "did not come back within 3 s" "$WORK/rc.err"
 finish
