@@ -120,10 +120,13 @@ segments_match() {
 # through QEMU's own reset code to 0x80000000, as with -kernel), then the monitor continues it;
 # the UART goes to $tmp/uart.log. Exit: the guest's (semihosting), 124 if still running after
 # SECONDS.
+# The firmware's boot id comes from the Goldfish RTC (hal/rtc.c); a fixed base on the virtual
+# clock makes it the same on every boot, so two boots can be compared byte for byte.
+PINNED_RTC="-rtc base=2020-01-01T00:00:00,clock=vm"
 boot_dump() {
     set -- "$1" "${2:-}" "${3:-30}"
     printf 'cont\n' | timeout "$3" "$QEMU" -machine virt -m 128M -bios none -display none \
-        -monitor stdio -serial "file:$tmp/uart.log" -S -icount shift=0,sleep=off \
+        -monitor stdio -serial "file:$tmp/uart.log" -S -icount shift=0,sleep=off $PINNED_RTC \
         -semihosting-config enable=on,target=native \
         -device "loader,file=$1,addr=$RAM_BASE,force-raw=on" \
         ${2:+-device "loader,addr=$2,cpu-num=0"} >/dev/null 2>"$tmp/qemu.err"
@@ -186,11 +189,12 @@ if [ -f "$fw" ]; then
         check $? "firmware.elf ($bytes bytes) loads, verifies and is started at $fw_entry"
         # The firmware serves its link forever: compare 3 s of its UART output (fixed
         # instruction counts under -icount) booted from the dump and booted from the ELF, both
-        # through QEMU's reset code, so even its boot id (from mcycle) must agree.
+        # through QEMU's reset code and the same pinned RTC, so even its boot id (from the RTC
+        # and mcycle) must agree.
         boot_dump "$tmp/fw.bin" "" 3
         mv "$tmp/uart.log" "$tmp/uart-jtag.log"
         timeout 3 "$QEMU" -machine virt -m 128M -bios none -display none -monitor none \
-            -serial "file:$tmp/uart-elf.log" -icount shift=0,sleep=off \
+            -serial "file:$tmp/uart-elf.log" -icount shift=0,sleep=off $PINNED_RTC \
             -semihosting-config enable=on,target=native -kernel "$fw" >/dev/null 2>&1
         n1=$(wc -c <"$tmp/uart-jtag.log") n2=$(wc -c <"$tmp/uart-elf.log")
         n=$((n1 < n2 ? n1 : n2))
