@@ -73,15 +73,27 @@ start_qemu() { # serial: boots the firmware like `make run`; sets QPID
     QEMU_SERIAL=$1 boards/qemu-virt/run "$FW" >"$WORK/qemu.log" 2>&1 &
     QPID=$!
 }
+pick_port() { # sets P to a free local TCP port (bound by fakedev's listener for a moment)
+    coproc FP { FAKEDEV_SECONDS=1 exec "$FAKEDEV" tcp close; }
+    read -r -t 5 P <&"${FP[0]}"; kill $FP_PID 2>/dev/null; wait $FP_PID 2>/dev/null
+}
+boot_tcp() { # boots QEMU with its UART on tcp:127.0.0.1:$P and waits until it listens
+    local i; start_qemu "tcp:127.0.0.1:$P,server=on,wait=off"
+    for i in $(seq 50); do (exec 3<>/dev/tcp/127.0.0.1/$P) 2>/dev/null && return 0; sleep 0.1; done
+}
+render_bg() { # timeout_s: a render over tcp:$P in the background (TPID), once the link is up
+    timeout 120 $TS render $SCENE $SIZE --port tcp:127.0.0.1:$P --json -v --timeout "$1" \
+        >"$WORK/rc.json" 2>"$WORK/rc.err" &
+    TPID=$!
+    local i; for i in $(seq 100); do grep -q "link up" "$WORK/rc.err" && break; sleep 0.1; done
+}
 stall_loop() { # pid: stop it 150 ms in every 400 ms until it is gone
     while kill -STOP "$1" 2>/dev/null; do sleep 0.15; kill -CONT "$1" 2>/dev/null; sleep 0.25; done
 }
 for line in tcp pty; do
     if [ $line = tcp ]; then
-        coproc FP { FAKEDEV_SECONDS=1 exec "$FAKEDEV" tcp close; }
-        read -r -t 5 P <&"${FP[0]}"; kill $FP_PID 2>/dev/null; wait $FP_PID 2>/dev/null
-        start_qemu "tcp:127.0.0.1:$P,server=on,wait=off"
-        for i in $(seq 50); do (exec 3<>/dev/tcp/127.0.0.1/$P) 2>/dev/null && break; sleep 0.1; done
+        pick_port
+        boot_tcp
         PORT=tcp:127.0.0.1:$P
     else
         start_qemu pty
@@ -111,16 +123,10 @@ done
 SCENE=sphere:64
 expect_rc 0 "render $SCENE --model (the reference CRC)" $TS render $SCENE $SIZE --model --json
 want=$(json_field fb_crc "$WORK/out")
-coproc FP { FAKEDEV_SECONDS=1 exec "$FAKEDEV" tcp close; }
-read -r -t 5 P <&"${FP[0]}"; kill $FP_PID 2>/dev/null; wait $FP_PID 2>/dev/null
-listening() { local i; for i in $(seq 50); do (exec 3<>/dev/tcp/127.0.0.1/$P) 2>/dev/null && return 0; sleep 0.1; done; return 1; }
+pick_port
 for run in $(seq "${RECONNECT_RUNS:-2}"); do
-    start_qemu "tcp:127.0.0.1:$P,server=on,wait=off"
-    listening
-    timeout 120 $TS render $SCENE $SIZE --port tcp:127.0.0.1:$P --json -v --timeout 20 \
-        >"$WORK/rc.json" 2>"$WORK/rc.err" &
-    TPID=$!
-    for i in $(seq 100); do grep -q "link up" "$WORK/rc.err" && break; sleep 0.1; done
+    boot_tcp
+    render_bg 20
     sleep 0.5
     kill -KILL "$QPID"; wait "$QPID" 2>/dev/null
     sleep 0.5
@@ -133,12 +139,8 @@ for run in $(seq "${RECONNECT_RUNS:-2}"); do
     check "  one message for the loss ($lost), one for the reopened port ($back)" test "$lost" = 1 -a "$back" = 1
     kill "$QPID" 2>/dev/null; wait "$QPID" 2>/dev/null
 done
-start_qemu "tcp:127.0.0.1:$P,server=on,wait=off"
-listening
-timeout 60 $TS render $SCENE $SIZE --port tcp:127.0.0.1:$P --json -v --timeout 3 \
-    >"$WORK/rc.json" 2>"$WORK/rc.err" &
-TPID=$!
-for i in $(seq 100); do grep -q "link up" "$WORK/rc.err" && break; sleep 0.1; done
+boot_tcp
+render_bg 3
 kill -KILL "$QPID"; wait "$QPID" 2>/dev/null
 t0=$SECONDS
 wait $TPID; rc=$?
