@@ -80,7 +80,9 @@ struct link_config {
     enum link_role role;
     uint8_t rx_slots;      /* receive window W (1..LINK_MAX_SLOTS); 0 = default 8          */
     uint32_t byte_time_ns; /* time of one byte on the line (8N1: 10^10 / baud); 0 = 115200 */
-    uint32_t boot_id;      /* device: changes on every boot; host: ignored                 */
+    uint32_t boot_id;      /* device: changes on every boot (link_boot_id()); 0: the link
+                              picks it at the first HELLO (boards without an RTC); host:
+                              ignored                                                   */
     uint16_t nonce_seed;   /* host: seed for HELLO nonces (any value)                      */
     uint16_t board;        /* device: board id for ANNOUNCE                                */
     const struct msg_hello_ack *caps; /* device: capability TLVs for HELLO_ACK (copied)   */
@@ -112,6 +114,8 @@ struct link_txslot {
     uint8_t type;
     uint16_t seq, len;
     uint32_t sent_at;       /* last (re)transmission time, us                  */
+    uint32_t first_at;      /* first transmission time, us                     */
+    uint8_t damage_mark;    /* link.rx_damage at the first transmission        */
     uint8_t payload[LINK_MAX_PAYLOAD];
 };
 
@@ -138,6 +142,8 @@ struct link {
     uint32_t rx_last_byte;
     uint16_t rx_ack;                /* next seq expected from the peer                */
     uint8_t ack_pending, ack_now, err_hint, rx_errors, rx_since_ack;
+    uint8_t dup_seen;               /* a duplicate arrived: LINK_F_DUP on the next frame */
+    uint8_t rx_damage;              /* damaged frames received (wraps; compared only) */
     uint32_t ack_due;               /* delayed ack deadline                           */
     uint32_t hint_at;               /* last ERR_HINT sent (rate limit)                */
 
@@ -151,8 +157,15 @@ struct link {
     uint8_t rack_valid;
     uint8_t tlp_armed;              /* a tail-loss probe may fire (reset by progress) */
     uint32_t srtt, rttvar, rto;     /* us; srtt == 0 means "no sample yet"            */
+    uint32_t min_rtt;               /* smallest sample of the session (0: none)       */
     uint8_t rto_count;              /* consecutive RTOs without a valid frame         */
     uint32_t heard_at;              /* last valid frame of the session from the peer  */
+    uint32_t acked_at;              /* last advance of the peer's cumulative ack: the
+                                       retransmission timer restarts there (RFC 6298 5.3) */
+    uint32_t rto_floor;             /* learnt from spurious RTOs (0: none); decays    */
+    uint32_t spur_delay;            /* first send -> ack of a retransmitted frame acked
+                                       by its original (0: none), see spurious_rto()   */
+    uint32_t spurious;              /* spurious RTOs detected (LINK_F_DUP)            */
     uint32_t last_retx_at;
     uint32_t last_tx_at;
     uint8_t tx_started;
@@ -240,6 +253,12 @@ uint32_t link_events(struct link *l);
  * fixed bytes (header, batch header, CRC, COBS), with 2 % hysteresis (PROTOCOL.md "Adaptive
  * batch size"). Integer only. */
 unsigned link_batch_hint(struct link *l, unsigned kmax, unsigned rec_size, unsigned fixed);
+
+/* A boot id (never 0) from entropy the caller has: a board's RTC and cycle counter at boot
+ * (firmware/main.c), or the link's own choice at the first HELLO (its arrival time and the
+ * host's nonce). A 64-bit finaliser (MurmurHash3 fmix64): every input bit reaches every output
+ * bit, so two clocks a nanosecond apart give unrelated ids. */
+uint32_t link_boot_id(uint64_t entropy);
 
 /* Host: ask the peer for a PONG (window probe, liveness); token is echoed. */
 void link_ping(struct link *l, uint32_t token);

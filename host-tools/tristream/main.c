@@ -518,7 +518,7 @@ print_summary(const struct opts *o, const struct screen *s, const struct stream 
                "\"stream_crc\": \"%08lx\", \"fb_crc\": \"%08lx\", \"seconds\": %.4f, "
                "\"readback_seconds\": %.4f, \"tris_per_s\": %.1f, \"retransmissions\": %lu, "
                "\"device_resets\": %lu, \"replays\": %lu, \"mismatches\": %lu, "
-               "\"device_errors\": %lu, \"metrics\": ",
+               "\"device_errors\": %lu, \"reconnects\": %lu, \"metrics\": ",
                shade_method_name(o->method),
                shade_brdf_name(o->brdf), fr->fb_w, fr->fb_h, s->src_tris, s->culled,
                s->clipped_away, s->clip_split, hidden, tx->ntri, stream_wire_bytes(tx),
@@ -529,7 +529,7 @@ print_summary(const struct opts *o, const struct screen *s, const struct stream 
                (unsigned long)fr->fb_crc, r->seconds, r->readback_seconds, tps,
                (unsigned long)r->retx, (unsigned long)r->device_resets,
                (unsigned long)r->replays, (unsigned long)r->mismatches,
-               (unsigned long)r->errors);
+               (unsigned long)r->errors, (unsigned long)r->reconnects);
         ref_metrics_fprint_json(stdout, m);
         printf("}\n");
         return;
@@ -550,9 +550,10 @@ print_summary(const struct opts *o, const struct screen *s, const struct stream 
         printf("device   host model (instruction counts are only meaningful under QEMU)\n");
     } else {
         printf("link     %s: %.2f s for the frame = %.0f triangles/s, readback %.2f s, "
-               "%lu retransmissions, %lu device resets, %lu replays\n",
+               "%lu retransmissions, %lu device resets, %lu replays, %lu reconnects\n",
                o->port, r->seconds, tps, r->readback_seconds, (unsigned long)r->retx,
-               (unsigned long)r->device_resets, (unsigned long)r->replays);
+               (unsigned long)r->device_resets, (unsigned long)r->replays,
+               (unsigned long)r->reconnects);
         printf("cpu      %llu instructions per frame, %.1f per framebuffer pixel, %.1f per "
                "pixel written (link work excluded: %llu)\n",
                (unsigned long long)fr->cpu_instr, px > 0 ? fr->cpu_instr / px : 0.0,

@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -240,6 +241,62 @@ show_qemu_log(const struct port *p)
     fclose(f);
 }
 
+/* The QEMU child must not outlive us (it holds a core and its TCP port). Normal exits stop it
+ * in port_close; SIGINT/SIGTERM/SIGHUP stop it here and then end us as the signal would; the
+ * child's parent-death signal covers SIGKILL and crashes. tests/tristream/link.sh checks all. */
+static volatile pid_t qemu_child;
+static char qemu_child_log[64];
+static const int stop_signals[] = {SIGINT, SIGTERM, SIGHUP};
+static struct sigaction stop_saved[3];
+
+static void
+on_stop_signal(int sig)
+{
+    if (qemu_child > 0) {
+        kill(qemu_child, SIGTERM);
+    }
+    if (qemu_child_log[0]) {
+        unlink(qemu_child_log);
+    }
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+static void
+watch_child(pid_t pid, const char *log)
+{
+    struct sigaction sa;
+    size_t i;
+
+    snprintf(qemu_child_log, sizeof(qemu_child_log), "%s", log);
+    qemu_child = pid;
+    memset(&sa, 0, sizeof(sa));
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    for (i = 0; i < sizeof(stop_signals) / sizeof(stop_signals[0]); i++) {
+        sigaction(stop_signals[i], NULL, &stop_saved[i]);
+        /* An ignored signal stays ignored (nohup; SIGINT of a shell's background job). */
+        if (stop_saved[i].sa_handler != SIG_IGN) {
+            sigaction(stop_signals[i], &sa, NULL);
+        }
+    }
+}
+
+static void
+unwatch_child(void)
+{
+    size_t i;
+
+    if (qemu_child <= 0) {
+        return;
+    }
+    for (i = 0; i < sizeof(stop_signals) / sizeof(stop_signals[0]); i++) {
+        sigaction(stop_signals[i], &stop_saved[i], NULL);
+    }
+    qemu_child = 0;
+    qemu_child_log[0] = '\0';
+}
+
 static int
 open_qemu(const struct port_opts *o, struct port *p)
 {
@@ -249,6 +306,7 @@ open_qemu(const struct port_opts *o, struct port *p)
     struct stat st;
     long deadline;
     int port, logfd, err = ECONNREFUSED, status, gai;
+    pid_t parent;
 
     if (stat(fw, &st) != 0 || !S_ISREG(st.st_mode)) {
         return tool_error(EXIT_LINK, "qemu: firmware %s not found (build it with `make`, or "
@@ -269,6 +327,7 @@ open_qemu(const struct port_opts *o, struct port *p)
     if (logfd < 0) {
         return tool_error(EXIT_INTERNAL, "qemu: cannot create a log file: %s", strerror(errno));
     }
+    parent = getpid();
     p->qemu_pid = fork();
     if (p->qemu_pid < 0) {
         close(logfd);
@@ -280,6 +339,11 @@ open_qemu(const struct port_opts *o, struct port *p)
          * once we connect (wait=on), so no ANNOUNCE is missed. */
         int nul = open("/dev/null", O_RDONLY);
 
+        /* Die with us, whatever ends us (kept across the runner's exec of QEMU); if we are
+         * already gone, do not start. */
+        if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent) {
+            _exit(127);
+        }
         dup2(nul, 0);
         dup2(logfd, 1);
         dup2(logfd, 2);
@@ -289,11 +353,13 @@ open_qemu(const struct port_opts *o, struct port *p)
         _exit(127);
     }
     close(logfd);
+    watch_child(p->qemu_pid, p->qemu_log);
     snprintf(p->name, sizeof(p->name), "qemu (%s, tcp:127.0.0.1:%d)", fw, port);
     deadline = now_ms() + PORT_CONNECT_MS;
     while (now_ms() < deadline) {
         if (waitpid(p->qemu_pid, &status, WNOHANG) == p->qemu_pid) {
             p->qemu_pid = 0;
+            unwatch_child();
             tool_error(EXIT_LINK, "qemu: %s exited before accepting the connection", runner);
             show_qemu_log(p);
             return EXIT_LINK;
@@ -319,6 +385,7 @@ port_open(const char *spec, const struct port_opts *o, struct port *p)
     memset(p, 0, sizeof(*p));
     p->fd = -1;
     snprintf(p->name, sizeof(p->name), "%s", spec);
+    snprintf(p->spec, sizeof(p->spec), "%s", spec);
     if (strncmp(spec, "tcp:", 4) == 0) {
         rc = open_tcp(spec + 4, p);
     } else if (strncmp(spec, "serial:", 7) == 0) {
@@ -334,6 +401,62 @@ port_open(const char *spec, const struct port_opts *o, struct port *p)
         port_close(p);
     }
     return rc;
+}
+
+/* Errors that mean the other end went away rather than a fault of ours. */
+static int
+lost_errno(int e)
+{
+    return e == ECONNRESET || e == EPIPE || e == EIO || e == ENXIO || e == ENODEV;
+}
+
+int
+port_reopen(struct port *p)
+{
+    int fd = -1;
+
+    if (strncmp(p->spec, "tcp:", 4) == 0) {
+        const char *arg = p->spec + 4, *colon = strrchr(arg, ':');
+        char host[128];
+
+        if (!colon || (size_t)(colon - arg) >= sizeof(host)) {
+            return -1;
+        }
+        memcpy(host, arg, (size_t)(colon - arg));
+        host[colon - arg] = '\0';
+        if (tcp_try(host, colon + 1, 500, &fd) != 0) {
+            return -1;
+        }
+    } else if (strncmp(p->spec, "serial:", 7) == 0) {
+        char dev[128];
+        const char *at = strrchr(p->spec + 7, '@');
+        size_t n = at ? (size_t)(at - (p->spec + 7)) : strlen(p->spec + 7);
+        struct port q;
+
+        if (n >= sizeof(dev)) {
+            return -1;
+        }
+        memcpy(dev, p->spec + 7, n);
+        dev[n] = '\0';
+        fd = open(dev, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+        if (fd < 0) {
+            return -1; /* not back yet */
+        }
+        close(fd);
+        memset(&q, 0, sizeof(q));
+        if (open_serial(p->spec + 7, &q) != 0) {
+            return -1;
+        }
+        fd = q.fd;
+    } else {
+        return -1;
+    }
+    if (p->fd >= 0) {
+        close(p->fd);
+    }
+    p->fd = fd;
+    p->lost = 0;
+    return 0;
 }
 
 ssize_t
@@ -358,12 +481,12 @@ port_read(struct port *p, uint8_t *buf, size_t cap, int timeout_ms)
     if (n < 0 && (errno == EAGAIN || errno == EINTR)) {
         return 0;
     }
-    if (n < 0 && errno != ECONNRESET) {
+    if (n < 0 && !lost_errno(errno)) {
         tool_error(EXIT_LINK, "%s: read: %s", p->name, strerror(errno));
         return -1;
     }
     if (n <= 0) {
-        tool_error(EXIT_LINK, "%s: the device closed the connection", p->name);
+        p->lost = 1; /* end of file: the peer closed; EIO/ENXIO: the device is gone */
         return -1;
     }
     return n;
@@ -390,9 +513,8 @@ port_write(struct port *p, const uint8_t *buf, size_t n, int timeout_ms)
         if (w < 0 && (errno == EAGAIN || errno == EINTR)) {
             continue;
         }
-        if (w < 0 && (errno == EPIPE || errno == ECONNRESET)) {
-            /* a hang-up seen by a write first (the link sends its HELLO twice) */
-            tool_error(EXIT_LINK, "%s: the device closed the connection", p->name);
+        if (w < 0 && lost_errno(errno)) {
+            p->lost = 1; /* a hang-up seen by a write first (the link sends HELLO twice) */
             return -1;
         }
         if (w <= 0) {
@@ -412,6 +534,7 @@ port_alive(struct port *p)
 
     if (p->qemu_pid > 0 && waitpid(p->qemu_pid, &status, WNOHANG) == p->qemu_pid) {
         p->qemu_pid = 0;
+        unwatch_child(); /* reaped: its pid may be reused */
         return 0;
     }
     return 1;
@@ -437,6 +560,7 @@ port_close(struct port *p)
         }
         p->qemu_pid = 0;
     }
+    unwatch_child();
     if (p->qemu_log[0]) {
         unlink(p->qemu_log);
         p->qemu_log[0] = '\0';

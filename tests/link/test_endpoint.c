@@ -3,6 +3,7 @@
  * handler: the handshake, one test per row of the bad-input table (firmware/link/PROTOCOL.md
  * "Bad input": counter, reply and unchanged state), and the ARQ stories (lost data, lost ack,
  * double fault, duplicate, window full, zero window, sequence wrap, RTO backoff to link lost,
+ * a stalled device (a spurious RTO flagged by LINK_F_DUP),
  * device reboot). A host endpoint and a device (firmware/app/app.c over tests/link/frame_sim.c)
  * exchange whole wire frames through a queue the tests can drop, duplicate or forge.
  */
@@ -696,6 +697,56 @@ test_arq(void)
               "silent device: RTO backed off from %u to %u us, LINK_LOST after %u RTOs", rto0,
               rto_max, LINK_LOST_RTOS);
     }
+    /* A stalled device: the original waits in its queue past the RTO, then original and copy
+     * both arrive. The device flags the duplicate (LINK_F_DUP); the host calls the RTO
+     * spurious and floors its timer at what the original took. With a damaged frame from the
+     * device in between, the same duplicate may answer a lost ack: no floor. */
+    pair_up();
+    run_ms(20);
+    for (int damaged_between = 0; damaged_between <= 1; damaged_between++) {
+        static struct wq held;
+        uint32_t sp0 = host.spurious, floor0 = host.rto_floor, retx0 = host.stats.c[LINK_C_RETX];
+        uint32_t t0 = now;
+        int dup_flag = 0;
+
+        host_send_states(1);
+        collect_side(0);
+        held = to_dev; /* the original, stuck in the stalled device's queue */
+        to_dev.count = 0;
+        while (host.stats.c[LINK_C_RETX] == retx0 && now - t0 < 2000000u) {
+            now += 1000;
+            collect_side(0); /* the copy queues behind it */
+        }
+        if (damaged_between) {
+            static const uint8_t bad_cobs[] = {0x00, 0x05, 0x11, 0x00};
+
+            link_rx(&host, bad_cobs, sizeof(bad_cobs), now);
+        }
+        now += 5000; /* the device wakes */
+        for (unsigned i = 0; i < held.count; i++) {
+            app_rx(&dev, held.b[i], held.n[i], now);
+        }
+        deliver_all();
+        collect_side(1);
+        for (unsigned i = 0; i < to_host.count; i++) {
+            struct link_hdr h;
+
+            dup_flag |= peek(&to_host, i, &h, NULL, NULL) == 0 && (h.flags & LINK_F_DUP);
+        }
+        deliver_all();
+        if (!damaged_between) {
+            CHECK(dup_flag && host.spurious == sp0 + 1u && host.rto_floor >= now - t0 &&
+                      host.rto >= host.rto_floor,
+                  "stalled device: the copy is flagged DUP, the RTO was spurious, the timer "
+                  "floors at %u us >= the %u us the original took (RTO %u)",
+                  host.rto_floor, now - t0, host.rto);
+        } else {
+            CHECK(dup_flag && host.spurious == sp0 && host.rto_floor <= floor0,
+                  "a damaged frame from the device in between (an ack may be lost): DUP does not "
+                  "count as spurious, floor %u us not raised", host.rto_floor);
+        }
+        run_ms(20);
+    }
 }
 
 static void
@@ -876,6 +927,42 @@ test_app(void)
         CHECK(link_get_state(&host) == LINK_S_UP && link_peer_boot_id(&host) == 0x2000,
               "reconnected within one HELLO, new boot_id 0x%x", link_peer_boot_id(&host));
     }
+    /* A board without an RTC boots with boot_id 0: ANNOUNCE says 0 (not known), the id0
+     * HELLO fixes a non-zero id, a second session keeps it (no PEER_RESET), and another boot
+     * whose HELLO comes at another time with another nonce picks another id. */
+    {
+        uint32_t id0, ev;
+
+        boot(0);
+        run_ms(600);
+        CHECK(link_peer_boot_id(&host) == 0 && !host.peer_boot_known,
+              "no RTC: ANNOUNCE carries boot_id 0, the host records it as unknown");
+        link_connect(&host, now);
+        run_ms(5);
+        id0 = link_peer_boot_id(&host);
+        CHECK(link_get_state(&host) == LINK_S_UP && id0 != 0 && dev.link.cfg.boot_id == id0,
+              "no RTC: the first HELLO fixes boot_id 0x%08x", id0);
+        link_events(&host);
+        link_connect(&host, now);
+        run_ms(5);
+        ev = link_events(&host);
+        CHECK(link_get_state(&host) == LINK_S_UP && link_peer_boot_id(&host) == id0 &&
+                  !(ev & LINK_EV_PEER_RESET),
+              "no RTC: a second session keeps boot_id 0x%08x, no PEER_RESET (events 0x%x)",
+              link_peer_boot_id(&host), ev);
+        now += 12345;
+        boot(0);
+        run_ms(600);
+        link_connect(&host, now);
+        run_ms(5);
+        CHECK(link_get_state(&host) == LINK_S_UP && link_peer_boot_id(&host) != id0 &&
+                  link_peer_boot_id(&host) != 0,
+              "no RTC: the next boot picks another id (0x%08x, before 0x%08x)",
+              link_peer_boot_id(&host), id0);
+        CHECK(link_boot_id(0) != 0 && link_boot_id(1) != link_boot_id(2) &&
+                  link_boot_id(1ull << 40) != link_boot_id(1ull << 41),
+              "link_boot_id: never 0, neighbouring inputs give different ids");
+    }
 }
 
 /* The endpoint API's own error paths: configuration limits, bad calls, short buffers. */
@@ -927,7 +1014,10 @@ test_api(void)
         }
         bad += n != -ENOSPC;
     }
-    run_ms(60);
+    /* No RTT sample yet and nothing after them to reveal the loss (no SACK, no RACK): one
+     * RTO each, oldest first (the single timer of RFC 6298), and with no sample Karn keeps
+     * the first backed-off RTO (2 x 28.4 ms initial at 921600): 8 x 57 ms at most. */
+    run_ms(8 * 57 + 20);
     CHECK(bad == 0 && link_tx_idle(&host) && dev.link.rx_ack == host.tx_next,
           "link_tx into 0..7 bytes: -ENOSPC, nothing written past the buffer; the 8 frames "
           "still delivered by retransmission (%d bad)", bad);
