@@ -418,13 +418,14 @@ port_reopen(struct port *p)
     if (strncmp(p->spec, "tcp:", 4) == 0) {
         const char *arg = p->spec + 4, *colon = strrchr(arg, ':');
         char host[128];
+        int gai;
 
         if (!colon || (size_t)(colon - arg) >= sizeof(host)) {
             return -1;
         }
         memcpy(host, arg, (size_t)(colon - arg));
         host[colon - arg] = '\0';
-        if (tcp_try(host, colon + 1, 500, &fd) != 0) {
+        if (tcp_try(host, colon + 1, 500, &fd, &gai) != 0) {
             return -1;
         }
     } else if (strncmp(p->spec, "serial:", 7) == 0) {
