@@ -222,15 +222,6 @@ proxy(int lfd, int port, unsigned every)
     }
 }
 
-static uint32_t
-now_us(void)
-{
-    struct timespec ts;
-
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (uint32_t)((uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u);
-}
-
 /* The device end of the link on fd until the peer goes away. */
 static void
 device(int fd)
