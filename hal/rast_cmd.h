@@ -61,8 +61,8 @@ enum rast_op {
 /* Traversal modes (TRI word 3 bits 1:0). All give the same framebuffer, bit for bit. */
 enum rast_mode {
     RAST_MODE_SERIAL = 0,  /* one unit, 1 px/clk */
-    RAST_MODE_EVENODD = 1, /* one span, even and odd pixel streams: 2 px/clk (METHODS §3) */
-    RAST_MODE_SIERP = 2,   /* four units on the midline split (METHODS §2) */
+    RAST_MODE_EVENODD = 1, /* one span, even/odd pixel streams: 2 px/clk (docs/METHODS.md §3) */
+    RAST_MODE_SIERP = 2,   /* four units on the midline split (docs/METHODS.md §2) */
 };
 
 /* Draw flags (TRI word 3, SPAN word 2 bits 31:16). */

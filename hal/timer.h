@@ -4,7 +4,7 @@
  * On rv32 the counters are read high/low/high until the two high halves agree. Under QEMU with
  * -icount shift=0,sleep=off, minstret and mcycle both count retired instructions exactly. The
  * instructions spent in trap-and-emulate (the device model on qemu-virt) are subtracted, so a
- * figure excludes the emulation (DESIGN.md §5). On host builds a deterministic counter stands in:
+ * figure excludes the emulation (docs/DESIGN.md §5). Host builds use a deterministic counter:
  * it advances by one per call, which bounds polls without depending on wall-clock time.
  */
 #ifndef HAL_TIMER_H

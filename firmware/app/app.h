@@ -5,7 +5,7 @@
  * Owns the meaning of every application message on the device (SET_STATE, BEGIN_FRAME,
  * TRI_BATCH, END_FRAME -> FRAME_RESULT, READBACK_REQ -> READBACK_DATA, STATUS_REQ -> STATUS),
  * their validation (bad input gets ERROR(code) and loses nothing) and the idempotency rules
- * (PROTOCOL.md "Application"). Rendering goes through firmware/app/frame.h. Bytes in with
+ * (firmware/link/PROTOCOL.md section 1). Rendering goes through firmware/app/frame.h. Bytes in with
  * app_rx(), wire frames out with app_tx(); time is passed in (sans-IO), so the same code runs
  * in the firmware (firmware/main.c) and natively in the channel simulator (tests/link).
  */

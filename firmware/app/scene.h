@@ -12,7 +12,7 @@
 
 #include "firmware/link/msg.h"
 
-/* Defaults (PROTOCOL.md "Scene state"): one light toward the viewer and up-left, a grey
+/* Defaults (firmware/link/PROTOCOL.md section 6): one light toward the viewer and up-left, a grey
  * material ka=0.1 kd=0.7 ks=0.2 n=32, 320x240, adaptive shading, exact BRDF, black clear. */
 struct scene {
     struct msg_light light[MSG_MAX_LIGHTS];

@@ -32,7 +32,7 @@ uint64_t fx_sqrt_q60_up(uint64_t x);
 
 /*
  * Reciprocal square root of x > 0 from a 192-entry LUT on the normalized mantissa plus `newton`
- * (1 or 2) Newton steps computed in 64 bits (METHODS.md H16: r*(3 - m*r^2) overflows int32).
+ * (1 or 2) Newton steps computed in 64 bits (docs/METHODS.md H16: r*(3 - m*r^2) overflows int32).
  * Returns r (UQ1.31, in (0.5, 1]) and *shift such that 1/sqrt(x) = r * 2^-(*shift).
  * x == 0 returns 0 with *shift = 0 (callers check for zero first).
  */

@@ -3,7 +3,7 @@
  *
  * Owns the Q-format names used by the shading kernels and the few primitive operations whose
  * rounding and overflow behaviour must be identical on rv32 and on the host. Every name says
- * whether it wraps or saturates (STYLE.md 3.7). Integer only: no float/double anywhere.
+ * whether it wraps or saturates. Integer only: no float/double anywhere.
  *
  * Formats used across firmware/shade:
  *   q12_4_t   screen coordinates, 4 subpixel bits (+-2048 px), carried in int32

@@ -121,7 +121,7 @@ enum msg_state {
     MSG_ST_CLEAR = 5     /* 8 B: r, g, b u8, rsvd u8, depth u32 (Q0.32)                        */
 };
 
-/* Method ids on the wire (names as DESIGN's --shading); never renumbered. */
+/* Method ids on the wire (names: docs/DESIGN.md section 10); never renumbered. */
 enum msg_shade {
     MSG_SHADE_VERTEX = 0,
     MSG_SHADE_FLAT = 1,

@@ -1,5 +1,5 @@
 /*
- * firmware/shade/bisection.c - adaptive normalization by angle bisection (METHODS.md 9). Vector
+ * firmware/shade/bisection.c - adaptive normalization by bisection (docs/METHODS.md 9). Vector
  * variant: N_mid = (N_l + N_r) / z_i, then the full model per pixel. Scalar variant (the method
  * "bisection"): N.L and N.H are linear in N, so a dyadic node is x_mid = (x_l + x_r) / z_i
  * with one divisor per level, z_1 = |N_l + N_r| = 2 cos(psi/2), z_{i+1} = sqrt(2 + z_i). Below
@@ -7,7 +7,7 @@
  * diffuse part, delta / (255 ks n) for the specular part) plain averaging (1/z = 1/2) is used.
  * The span is cut into power-of-two segments of at most 2^SHADE_BIS_LEVELS pixels whose two ends
  * are exact unit normals; nodes equal slerp at t = j / 2^M between them. Every node is an
- * average, so rounding never amplifies (METHODS 9: unconditionally stable).
+ * average, so rounding never amplifies (docs/METHODS.md 9: unconditionally stable).
  */
 #include "firmware/shade/span.h"
 

@@ -3,14 +3,14 @@
  * N(x, y) = A x + B y + C (x, y in pixels from the pixel centre nearest the centroid, from the
  * setup planes of the Q1.14 normals) and the 2nd-order Taylor expansion of (V.N)/|N| for V = L
  * and V = H, with a = V.A, b = V.B, c = V.C, d = A.A, e = 2A.B, f = B.B, g = 2A.C, h = 2B.C,
- * i = C.C (METHODS.md 12, with the corrected e5 = (3cg^2 - 4cdi - 4agi) / (8 i^2 sqrt i)):
+ * i = C.C (docs/METHODS.md 12, with the corrected e5 = (3cg^2 - 4cdi - 4agi) / (8 i^2 sqrt i)):
  *     f(x, y) ~ e5 x^2 + e4 xy + e3 y^2 + e2 x + e1 y + e0
  * evaluated per span start directly and per pixel by forward differences (2 adds per quantity).
  * Fixed point: coefficients Q4.60 in int64, summed per pixel in Q.50 (products via a 128-bit
  * multiply from 32-bit halves, rv32 has no __int128); per pixel int64 adds. A triangle with
  * |C|^2 < 1/2 (normal spread so large that the expansion is meaningless) is drawn with phong
  * instead (stats say so). MEASURED (tests/shade/test_tri.c, spread 0.15 rad, 40 px): 1.04 / 1.24
- * / 2.79 levels max abs error at n = 10 / 100 / 1000 (grows with spread and n, METHODS 12).
+ * / 2.79 levels max abs error at n = 10 / 100 / 1000 (grows with spread and n, docs/METHODS.md 12).
  */
 #include "firmware/shade/tri.h"
 

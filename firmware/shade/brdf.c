@@ -2,7 +2,7 @@
  * firmware/shade/brdf.c - the specular functions and their per-material constants.
  *
  * Owns every BRDF of enum shade_brdf: the exact power, the interpolated power table, cos^k with
- * the re-fitted alpha(n) (METHODS.md 5), Schlick and the modified Schlick (6), the quadratic and
+ * the re-fitted alpha(n) (docs/METHODS.md 5), Schlick, modified Schlick (6), the quadratic and
  * cubic in sigma (7), and Lyon (12). All take lambda = |N - H|^2 / 2 (Q2.30).
  */
 #include "firmware/shade/brdf.h"
@@ -15,9 +15,9 @@
 /* cos LUT position (Q.16) of an angle theta (Q2.30 rad): theta * (1024 / (pi/2)) * 2^16,
  * computed as (theta * COS_IDX_MULT) >> 32 with COS_IDX_MULT = round(2048 / pi * 2^18). */
 #define COS_IDX_MULT 170891318u
-/* 1.4: below it k = 1 is better than k = 3 (METHODS.md 5 crossover), Q16.16 */
+/* 1.4: below it k = 1 is better than k = 3 (docs/METHODS.md 5 crossover), Q16.16 */
 #define COSK_K1_BELOW Q16_C(1.4)
-/* METHODS.md 7 constants: kappa2(n) = 2.81 - 1.62/n (exact at n = 2, 2.49 at n = 5 against
+/* docs/METHODS.md 7 constants: kappa2(n) = 2.81 - 1.62/n (exact at n = 2, 2.49 at n = 5 against
  * the per-n minimax 2.46, 2.81 for large n); cubic kappa = 3.992, c1 = -3.565, c2 = 4.660,
  * c3 = -1 - c1 - c2 (so P3(1) = 0 exactly), coefficients Q4.28 */
 #define POLY2_KAPPA_Q16   Q16_C(2.81)
@@ -72,7 +72,7 @@ spec_cosk(const struct shade_material *m, q2_30_t lambda)
     pos = (uint32_t)(((uint64_t)theta * COS_IDX_MULT) >> 32);
     i = pos >> 16;
     if (i >= FX_COS_LUT_SIZE) {
-        return 0; /* alpha gamma >= pi/2 gives 0 (METHODS.md 5), index clamped */
+        return 0; /* alpha gamma >= pi/2 gives 0 (docs/METHODS.md 5), index clamped */
     }
     v = fx_cos_lut[i] +
         (int32_t)(((int64_t)(fx_cos_lut[i + 1] - fx_cos_lut[i]) * (int32_t)(pos & 0xffffu)) >> 16);
@@ -186,7 +186,7 @@ brdf_prepare(struct shade_material *m)
     }
 
     /* cos^k: k = 1 with the Taylor scale sqrt(n) below the crossover, else k = 3 with the
-     * closed-form minimax alpha(n) = (0.9232 + 0.23/n) sqrt(n/3) (METHODS.md 5). */
+     * closed-form minimax alpha(n) = (0.9232 + 0.23/n) sqrt(n/3) (docs/METHODS.md 5). */
     if (n < COSK_K1_BELOW) {
         m->cosk_k = 1;
         m->cosk_alpha = fx_isqrt64((uint64_t)(uint32_t)n << 32); /* UQ8.24 */

@@ -1,5 +1,5 @@
 /*
- * firmware/shade/brdf.h - the specular functions (METHODS.md 5, 6, 7, 12), evaluated from
+ * firmware/shade/brdf.h - the specular functions (docs/METHODS.md 5, 6, 7, 12), evaluated from
  * lambda = |N - H|^2 / 2 (Q2.30, = 1 - cos gamma for unit N), returning a value in [0, 1] Q2.30.
  *
  * Formats and ranges: lambda in [0, 2] Q2.30 (>= 1 means N.H <= 0 and gives 0); material
@@ -13,7 +13,7 @@
  *   table        0.0000 / 0.0013 / 0.0001 / 0.0043 / 0.0119 / 0.0121  (512 entries over
  *                u = n lambda in [0, min(n, 16)], linear interpolation)
  *   cosk         0.16 / 5.39 / 2.39 / 2.45 / 3.18 / 3.25   (k = 1 below n = 1.4, else k = 3 with
- *                alpha(n) = (0.9232 + 0.23/n) sqrt(n/3); METHODS 5: 3.24 % at n = 1000)
+ *                alpha(n) = (0.9232 + 0.23/n) sqrt(n/3); docs/METHODS.md 5: 3.24 % at n = 1000)
  *   schlick      0.00 / 5.79 / 9.02 / 17.87 / 20.11 / 20.34
  *   schlick-mod  0.00 / 5.79 / 9.02 / 9.03 / 1.39 / 0.18    (p = max(0, floor(log2 n) - 2))
  *   poly2        16.4 / 3.89 / 0.00 / 5.98 / 6.90 / 6.98    (kappa2(n) = 2.81 - 1.62/n)

@@ -1,5 +1,5 @@
 /*
- * firmware/shade/duff.c - exact per-pixel Phong by Duff's reformulation (Duff 1979; METHODS.md
+ * firmware/shade/duff.c - exact per-pixel Phong by Duff's reformulation (Duff 1979; docs/METHODS.md
  * §12's "exact reformulation" anchor): along a span the lerp normal N(j) = n0 + j dn gives N.L
  * and N.H affine in j and |N|^2 quadratic, so the kernel forward-differences those three scalars
  * (4 adds a pixel) instead of stepping and normalizing N's components.

@@ -3,7 +3,7 @@
  * every per-pixel kernel (combine the diffuse and specular scalars with the material).
  *
  * Formats: N.L and spec as Q2.30 scalars (clamped to [0, 1] here), intensities Q8.16 per
- * channel (unclamped: clamping happens once, at the output, METHODS.md 1 and H17). Rounding: each
+ * channel (unclamped: clamped once, at the output, docs/METHODS.md 1 and H17). Rounding: each
  * product truncates (mulhu), the final level rounds half up.
  */
 #ifndef FIRMWARE_SHADE_EVAL_H

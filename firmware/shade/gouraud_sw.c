@@ -1,5 +1,5 @@
 /*
- * firmware/shade/gouraud_sw.c - Gouraud spans on the CPU (METHODS.md 1): constant increments,
+ * firmware/shade/gouraud_sw.c - Gouraud spans on the CPU (docs/METHODS.md 1): constant increments,
  * wrapping Q8.16 adds, truncate-and-clamp output exactly as the rasterizer's TRI does (the
  * half-LSB rounding is carried in the start value), so gouraud-sw equals gouraud bit for bit.
  */

@@ -1,5 +1,5 @@
 /*
- * firmware/shade/highlight.c - highlight formation on triangle edges for Gouraud (METHODS.md 4).
+ * firmware/shade/highlight.c - Gouraud highlights formed on triangle edges (docs/METHODS.md 4).
  *
  * On edge AB with unit normals and a = N_A.H, b = N_B.H, c = N_A.N_B, the maximum of N.H/|N|
  * along the screen-space lerp is at t = (b - ac) / ((1 - c)(a + b)), interior iff b - ac > 0 and
@@ -13,7 +13,7 @@
  * its peak, so a peak point used as a vertex (on an edge, or a vertex at the lobe's top) leaves
  * the brightest covered pixel centre, up to ~0.7 px away, up to ~13 levels short at n = 1000.
  * So the covered centre the model lights brightest near the triangle's peak (interior peak
- * point, METHODS 11 (c); brightest edge point; or vertex) becomes an interior vertex, lit
+ * point, docs/METHODS.md 11 (c); brightest edge point; or vertex) becomes an interior vertex, lit
  * exactly, of a fan over the split boundary (the ring). It is strictly inside the ring (every
  * fan piece keeps the parent's orientation strictly), so coverage equals the plain split's and
  * no vertex lies on a shared edge (no T-junction). It is used when its value is visibly (2
@@ -817,7 +817,7 @@ highlight_draw(struct tri_job *j)
         }
     }
     /* The fan's centre: the brightest covered pixel near the triangle's peak, lit exactly
-     * (Gouraud reproduces vertex values at vertices). The peak is inside (METHODS 11 (c)), at
+     * (Gouraud reproduces vertex values). The peak is inside (docs/METHODS.md 11 (c)), at
      * the brightest edge point when that is above every vertex (under a brighter vertex the fan
      * would only steepen Gouraud's fall-off from it), or at a vertex (vertex_top). The search
      * only where Gouraud is steep enough to lose visibly (steep_from). */

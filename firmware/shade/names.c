@@ -1,5 +1,5 @@
 /*
- * firmware/shade/names.c - method and BRDF names (DESIGN.md 10) <-> ids.
+ * firmware/shade/names.c - method and BRDF names (docs/DESIGN.md 10) <-> ids.
  *
  * The single table of names shared by the firmware, the host tool's --shading/--brdf and the
  * bench's method column.

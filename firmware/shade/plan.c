@@ -1,5 +1,5 @@
 /*
- * firmware/shade/plan.c - the adaptive method (METHODS.md 11 with method 4's refinement): per
+ * firmware/shade/plan.c - the adaptive method (docs/METHODS.md 11 with method 4's refinement): per
  * triangle, Gouraud wherever a bound proves it within delta, else adaptive subdivision into
  * sub-triangles that meet the bound (the CPU evaluates the exact model only at the new
  * vertices), per pixel only where subdivision stops (terminator, highlight cores at high n).

@@ -1,10 +1,10 @@
 /*
- * firmware/shade/segments.c - combined Gouraud + Phong in one pass (METHODS.md 8): exact model
+ * firmware/shade/segments.c - combined Gouraud + Phong in one pass (docs/METHODS.md 8): exact model
  * at the ends of power-of-two segments, Q8.16 linear fill in between, with the bound-driven
  * segment length
  *     4^m omega^2 B <= 8 delta,   B = max_c(C_c kd) + 255 ks n R^n,
  * omega = psi / (w - 1) the per-pixel angle and R = sqrt((a^2 + b^2 - 2abc) / (1 - c^2)) the
- * maximum of N.H over the span's whole great circle (not just the arc, METHODS 8). A segment
+ * maximum of N.H on the span's whole great circle (not just the arc, docs/METHODS.md 8). A segment
  * whose ends disagree in the sign of N.L holds the terminator kink (H18): shaded per pixel.
  * The tail of a span that is not a multiple of 2^m is cut into smaller powers of two.
  */

@@ -1,5 +1,5 @@
 /*
- * firmware/shade/shade.h - public API of the shading kernels (METHODS.md methods 1-11 and the
+ * firmware/shade/shade.h - public API of the shading kernels (docs/METHODS.md methods 1-11 and the
  * classic baselines), used by the firmware app and by the host's `render --model` path.
  *
  * Owns: method/BRDF names, light and material state (prepared on the device from integer
@@ -7,11 +7,11 @@
  * method and emits rasterizer commands through firmware/setup (TRI commands with R, G, B, Z
  * planes for the Gouraud family; PIXELS spans for the per-pixel methods). Integer only.
  *
- * Lighting model (DESIGN.md 7), per channel c, one directional light, viewer at infinity:
+ * Lighting model (docs/DESIGN.md 7), per channel c, one directional light, viewer at infinity:
  *     out_c = clamp(C_c * (ka + kd * max(0, N.L)) + 255 * ks * max(0, N.H)^n, 0, 255)
  *     V = (0, 0, -1), H = normalize(L + V); axes: x right, y down, z away from the viewer.
  * The specular power is evaluated from lambda = |N - H|^2 / 2 (= 1 - N.H for unit N), which has
- * no cancellation at large n (METHODS.md 0, H12).
+ * no cancellation at large n (docs/METHODS.md 0, H12).
  */
 #ifndef FIRMWARE_SHADE_SHADE_H
 #define FIRMWARE_SHADE_SHADE_H
@@ -21,19 +21,19 @@
 #include "firmware/fixed/q.h"
 
 /* Method ids. The numbering equals the wire's (firmware/link/msg.h enum msg_shade); names are
- * those of DESIGN.md 10 and never change meaning. */
+ * those of docs/DESIGN.md 10 and never change meaning. */
 enum shade_method {
     SHADE_VERTEX = 0,        /* "vertex": raw vertex colours interpolated, no lighting   */
     SHADE_FLAT = 1,          /* "flat": one colour per triangle (centroid normal)        */
     SHADE_GOURAUD = 2,       /* "gouraud": vertex-lit, the rasterizer interpolates (TRI) */
     SHADE_GOURAUD_SW = 3,    /* "gouraud-sw": same planes, CPU spans (PIXELS)            */
-    SHADE_HIGHLIGHT = 4,     /* "highlight": split at edge maxima t1..t3 (METHODS 4)     */
+    SHADE_HIGHLIGHT = 4,     /* "highlight": split at edge maxima t1..t3 (docs/METHODS.md 4)     */
     SHADE_PHONG = 5,         /* "phong": per-pixel normalized baseline                   */
     SHADE_BISHOP_WEIMER = 6, /* "bishop-weimer": 2nd-order Taylor (corrected e5)         */
-    SHADE_SEGMENTS = 7,      /* "segments": 2^m Gouraud/Phong segments (METHODS 8)       */
-    SHADE_BISECTION = 8,     /* "bisection": adaptive normalization (METHODS 9)          */
-    SHADE_SLERP = 9,         /* "slerp": Chebyshev recurrence in Q2.30 (METHODS 10)      */
-    SHADE_ADAPTIVE = 10,     /* "adaptive": per-triangle choice (METHODS 11), default    */
+    SHADE_SEGMENTS = 7,      /* "segments": 2^m Gouraud/Phong segments (docs/METHODS.md 8)       */
+    SHADE_BISECTION = 8,     /* "bisection": adaptive normalization (docs/METHODS.md 9)          */
+    SHADE_SLERP = 9,         /* "slerp": Chebyshev recurrence in Q2.30 (docs/METHODS.md 10)      */
+    SHADE_ADAPTIVE = 10,     /* "adaptive": per-triangle choice (docs/METHODS.md 11), default    */
     SHADE_METHOD_COUNT
 };
 
@@ -41,11 +41,11 @@ enum shade_method {
 enum shade_brdf {
     SHADE_BRDF_EXACT = 0,       /* "exact": x^n by squaring (integer n) or exp2/log2      */
     SHADE_BRDF_TABLE = 1,       /* "table": per-material table in u = n*lambda, interpolated */
-    SHADE_BRDF_COSK = 2,        /* "cosk": cos^k(alpha(n) gamma), k in {1, 3} (METHODS 5) */
+    SHADE_BRDF_COSK = 2,        /* "cosk": cos^k(alpha(n) gamma), k in {1, 3} (docs/METHODS.md 5) */
     SHADE_BRDF_SCHLICK = 3,     /* "schlick": x / (n - n x + x)                           */
-    SHADE_BRDF_SCHLICK_MOD = 4, /* "schlick-mod": [x / (n_p lambda + x)]^(2^p) (METHODS 6) */
+    SHADE_BRDF_SCHLICK_MOD = 4, /* "schlick-mod": [x/(n_p lambda + x)]^(2^p) (docs/METHODS.md 6) */
     SHADE_BRDF_POLY2 = 5,       /* "poly2": (1 - sigma)^2, sigma = lambda n / 2.81        */
-    SHADE_BRDF_POLY3 = 6,       /* "poly3": universal cubic in sigma (METHODS 7)          */
+    SHADE_BRDF_POLY3 = 6,       /* "poly3": universal cubic in sigma (docs/METHODS.md 7)          */
     SHADE_BRDF_LYON = 7,        /* "lyon": max(0, 1 - beta lambda)^(2^q)                  */
     SHADE_BRDF_COUNT
 };

@@ -1,6 +1,6 @@
 /*
  * firmware/shade/slerp.c - spherical-angular interpolation along a span by the Chebyshev
- * recurrence (METHODS.md 10; Barrera-Hast-Bengtsson 2004), piecewise between exactly
+ * recurrence (docs/METHODS.md 10; Barrera-Hast-Bengtsson 2004), piecewise between exactly
  * renormalized lerp normals; and the bound that sizes those pieces (shared with bisection.c).
  *
  * Why pieces: the reference renormalizes the lerp normal n0 + j dn per pixel. That normal stays
@@ -16,7 +16,7 @@
  * psi between them, phi = psi / L: any linear functional x = N.V obeys x(j+1) = 2 cos(phi) x(j)
  * - x(j-1); we run it in difference form, D(j) = x(j+1) - x(j): x += D, D -= k x, with
  * k = 2 (1 - cos phi) computed as a normalized mantissa (km * 2^-ks) and D with e extra fraction
- * bits (METHODS 10: the quadratic growth of rounding is cut by 2^e); the loop's k is km shifted
+ * bits (docs/METHODS.md 10: rounding's quadratic growth is cut by 2^e); the loop's k is km shifted
  * to D's scale (>= 27 bits), so both updates shift by e. Seeds without any
  * trigonometry and without unit vectors: sin^2 psi = L^2 |n0 x dn|^2 / (|N_a|^2 |N_b|^2) from
  * the line's invariant and the ends' rsqrt (chord2_line: full relative precision), hence

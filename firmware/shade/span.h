@@ -30,7 +30,7 @@ struct shade_span_in {
 };
 
 /*
- * Gouraud span (METHODS 1): I = i0 + j * di per channel, Q8.16, wrapping adds, output rounded
+ * Gouraud span (docs/METHODS.md 1): I = i0 + j di per channel, Q8.16, wrapping adds, output rounded
  * half up and clamped (the rasterizer's convention: S carries the half LSB, so pass the plane
  * value + 0x8000, see tri.c). Bit-identical to the rasterizer's TRI for the same planes
  * (test_shade_tri). 25 instructions per pixel.
@@ -91,7 +91,7 @@ int span_duff_tri(const struct duff_plane *pl, const struct setup_plane *np,
                   const struct setup_tri *t, struct duff_target *o);
 
 /*
- * Spherical-angular interpolation (METHODS 10), piecewise: exact unit normals (renormalized
+ * Spherical-angular interpolation (docs/METHODS.md 10), piecewise: exact unit normals (renormalized
  * lerp) at the ends of pieces of at most SHADE_SLERP_RESTART pixels; on each piece N.L and N.H
  * follow x(j+1) = 2 cos(phi) x(j) - x(j-1), run as D -= k x, x += D with k = 2 (1 - cos phi)
  * in a normalized fixed-point format (Q2.30 data, mulh), seeded without trigonometry from the
@@ -110,7 +110,7 @@ void span_slerp_arc(struct shade_env *env, const int32_t na[3], const int32_t nb
                     uint8_t *rgb);
 
 /*
- * Gouraud/Phong segments of 2^m pixels (METHODS 8): exact model at segment ends, Q8.16 linear
+ * Gouraud/Phong segments of 2^m pixels (docs/METHODS.md 8): exact model at the ends, Q8.16 linear
  * fill between; m from the bound 2^(2m) omega^2 B <= 8 delta with B = 255 (C kd + ks n R^n),
  * R of the span's great circle; a segment whose ends disagree in the sign of N.L (terminator,
  * H18) is shaded per pixel. Max error <= 0.94 level (delta = 0.5) with 4 / 6 / 11 / 16 % exact
@@ -129,7 +129,7 @@ void span_segments_fixed(struct shade_env *env, const struct shade_span_in *s, i
                          uint8_t *rgb);
 
 /*
- * Adaptive normalization by bisection (METHODS 9), scalar variant: N.L and N.H at dyadic nodes
+ * Adaptive normalization by bisection (docs/METHODS.md 9), scalar form: N.L and N.H at dyadic nodes
  * x_mid = (x_l + x_r) / z_i with z_i = 2 cos(psi / 2^i), plain averaging below the level i* where
  * the length deficit d_i drops under delta; spans are cut into power-of-two segments of at most
  * 2^SHADE_BIS_LEVELS pixels whose ends are exact; nodes are slerp points, so a segment is also

@@ -69,7 +69,7 @@ tri_emit_span(struct tri_job *j, int y, int x0, int w, const uint8_t *rgb)
     return err;
 }
 
-/* Highlight-preserving Gouraud (METHODS 4): split at the edge maxima t1..t3, TRIs. */
+/* Highlight-preserving Gouraud (docs/METHODS.md 4): split at the edge maxima t1..t3, TRIs. */
 int highlight_draw(struct tri_job *j);
 
 /* Bishop-Weimer (2nd-order Taylor of N.L/|N| and N.H/|N| about the centroid), PIXELS.
@@ -78,19 +78,19 @@ int highlight_draw(struct tri_job *j);
 #define BW_FALLBACK 1
 int bishop_weimer_draw(struct tri_job *j);
 
-/* The adaptive method (METHODS 11, plan.c): Gouraud pieces that meet the bound, subdivision,
+/* The adaptive method (docs/METHODS.md 11, plan.c): Gouraud pieces within the bound, subdivision,
  * per pixel where it stops. Sets j->st (method: gouraud, adaptive = subdivided, phong). */
 int plan_draw(struct tri_job *j);
 
 /*
- * Highlight tests of METHODS 11 with cap cos^2(gamma0) = (1 - cap_lambda)^2 (Q2.30):
+ * Highlight tests of docs/METHODS.md 11 with cap cos^2(gamma0) = (1 - cap_lambda)^2 (Q2.30):
  * bit 0: a vertex is inside the cap; bit 1: an edge arc reaches it; bit 2: H lies inside the
  * spherical triangle of the vertex normals. 0: no highlight anywhere on the triangle.
  */
 #define PLAN_HL_VERTEX 1u
 #define PLAN_HL_EDGE   2u
 #define PLAN_HL_INSIDE 4u
-/* When H lies strictly inside the spherical triangle nu (METHODS 11 (c)), the barycentric
+/* When H lies strictly inside the spherical triangle nu (docs/METHODS.md 11 (c)), the barycentric
  * weights (Q2.30, sum 1) of the point whose lerp normal is parallel to H: returns 1; else 0. */
 int plan_peak_barycentric(const int32_t nu[3][3], const int32_t h[3], int32_t lam[3]);
 

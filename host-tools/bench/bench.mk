@@ -1,4 +1,4 @@
-# host-tools/bench/bench.mk - `make bench` and `make bench-quick` (issue 7, DESIGN.md 8 and 10).
+# host-tools/bench/bench.mk - `make bench` and `make bench-quick` (docs/DESIGN.md 8 and 10).
 #
 # The host program build/host/bench writes scene blobs and turns the firmware's results into
 # the reports; the firmware image $(BUILD)/tests/bench_fw.elf (tests/bench/bench.mk) renders

@@ -2,7 +2,7 @@
  * host-tools/bench/eval.h - one row of the bench: a scene rendered by one method at one n,
  * measured by the firmware under QEMU and compared with the double reference.
  *
- * Definitions of the columns (DESIGN.md 10; the README states them for users):
+ * Definitions of the columns (docs/DESIGN.md 10; the README states them for users):
  *   pixels               pixels the reference covers (after the depth test)
  *   cpu_instr            retired instructions of the frame (bench_res_run.cpu_instr)
  *   cpu_instr_per_px     cpu_instr / pixels

@@ -336,7 +336,7 @@ cost_breakdown(FILE *f, const struct bench_rows *rows, const char **labels, size
                "CPU cycles = instructions x CPI (%u). The frame is rasterizer-bound when the "
                "rasterizer's busy cycles exceed the CPU's. Exact evaluations: full lighting-model "
                "evaluations (vertices, split points, segment ends, per-pixel) per covered pixel "
-               "(METHODS.md 15). The setup share leaves out scenes whose fit is undetermined."
+               "(docs/METHODS.md 15). The setup share leaves out scenes whose fit is undetermined."
                "\n\n| method | CPU instr/px | setup share of CPU | exact evals/px | "
                "raster cycles/px | frame cycles/px | bound by |\n"
                "|---|---|---|---|---|---|---|\n",
@@ -924,7 +924,7 @@ write_stability(const struct bench_rows *rows, const char *path, int *failed)
     if (f == NULL) {
         return tool_error(EXIT_OUTPUT, "%s: %s", path, strerror(errno));
     }
-    fprintf(f, "# Numerical stability: the hard cases H1-H22 (METHODS.md 14)\n\n"
+    fprintf(f, "# Numerical stability: the hard cases H1-H22 (docs/METHODS.md 14)\n\n"
                "Each case is a scene rendered by the firmware under QEMU and compared with the "
                "double reference (errors in 8-bit levels against the exact value, so 0.5 of any "
                "bound is the output rounding). The scenes are in host-tools/bench/scenes.c, the "

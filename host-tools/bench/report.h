@@ -1,6 +1,6 @@
 /*
  * host-tools/bench/report.h - the bench's output files, from the rows of every scene:
- *   results.csv    benchmark scenes, the DESIGN.md 10 columns, in that order
+ *   results.csv    benchmark scenes, the docs/DESIGN.md 10 columns, in that order
  *   stability.csv  the hard-case rows (same columns + mode, status, stray_px, rast_pixels, hash)
  *   report.md      tables, the cheapest method per error level, what dominates each cost,
  *                  the paper's claims and the project's goals next to the measurements

@@ -2,7 +2,7 @@
  * host-tools/bench/scenes.c - the bench's scenes and hard cases (see scenes.h).
  *
  * Screen-space scenes are written in pixels with unit normals in the screen-aligned axes of
- * DESIGN.md 7 (x right, y down, z away from the viewer, V = (0, 0, -1)).
+ * docs/DESIGN.md 7 (x right, y down, z away from the viewer, V = (0, 0, -1)).
  */
 #include "host-tools/bench/scenes.h"
 
@@ -184,7 +184,7 @@ build_large(struct screen *s)
     push_psi_quad(s, 16, 104, 1264, 184, 2.4);
 }
 
-/* ---- hard cases (METHODS.md 14) ---- */
+/* ---- hard cases (docs/METHODS.md 14) ---- */
 
 static void
 build_h01(struct screen *s)
@@ -503,7 +503,7 @@ static const struct bench_scene scenes[] = {
     /* the reduced set run by `make test` */
     {.name = "quick-sphere", .mesh = "sphere:10", .width = 96, .height = 72,
      .methods = &quick_methods, .ns = {100, 1000}, .quick = 2},
-    /* hard cases (METHODS.md 14) */
+    /* hard cases (docs/METHODS.md 14) */
     {.name = "h01-zero-area", .width = 40, .height = 40, .build = build_h01,
      .methods = &coverage_methods, .ns = {100}, .hard = 1},
     {.name = "h02-sliver", .width = 2048, .height = 2, .build = build_h02,

@@ -16,7 +16,7 @@
 
 #define BENCH_MAX_NS 4
 
-/* One set of methods: labels "METHOD" or "METHOD+BRDF" (DESIGN.md 10 names). */
+/* One set of methods: labels "METHOD" or "METHOD+BRDF" (docs/DESIGN.md 10 names). */
 struct bench_methods {
     const char *const *labels;
     size_t count;
@@ -43,8 +43,8 @@ const struct bench_scene *bench_scenes(size_t *count);
 /* The scene named name, or NULL. */
 const struct bench_scene *bench_scene_find(const char *name);
 
-/* The bench's light and material (DESIGN.md 7 model): tristream's default light and colour
- * (200, 150, 90) with ka 0.1, kd 0.4, ks 0.5: a specular peak of 127.5 levels (as in METHODS.md
+/* The bench's light and material (docs/DESIGN.md 7 model): tristream's default light and colour
+ * (200, 150, 90) with ka 0.1, kd 0.4, ks 0.5: a specular peak of 127.5 (as in docs/METHODS.md
  * 12, where Gouraud loses 123 of it at n = 1000) and no channel clamping at the highlight
  * (200 * 0.5 + 127.5 = 227.5 < 255), which would hide peak loss. */
 void bench_light(struct screen_light *l);

@@ -1,7 +1,7 @@
 /*
  * host-tools/ref/metrics.h - error metrics of an 8-bit image against the reference (host only).
  *
- * Owns the definitions of every accuracy number the project reports (METHODS.md §15). All are
+ * Owns the definitions of every accuracy number the project reports (docs/METHODS.md §15). All are
  * in 8-bit levels, per channel R, G, B, over the pixels the reference covers (ref.mask; every
  * pixel when the reference has no mask, e.g. one loaded from a PNG). The per-pixel error is
  *   e_c = img_c - ref_c

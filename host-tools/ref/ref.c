@@ -383,7 +383,7 @@ shade_pixel(const struct ref_tri *tri, const struct tri_setup *s, const struct l
             n[c] = w[0] * vn[0][c] + w[1] * vn[1][c] + w[2] * vn[2][c];
         }
         if (normalize3(n) != 0) {
-            /* Antiparallel vertex normals cancel (METHODS.md H10): no direction, ambient only. */
+            /* Antiparallel vertex normals cancel (docs/METHODS.md H10): ambient only. */
             for (c = 0; c < 3; c++) {
                 exact[c] = clamp255(m->rgb[c] * m->ka);
             }
@@ -409,7 +409,7 @@ draw_tri(const struct ref_scene *sc, const struct lighting *lt, size_t t, double
         y[k] = tri->v[k].y;
     }
     if (!tri_setup_init(&s, x, y)) {
-        return 0; /* zero area: nothing, no division (METHODS.md H1) */
+        return 0; /* zero area: nothing, no division (docs/METHODS.md H1) */
     }
     if (tri->lit && vertex_normals(tri, &s, vn) != 0) {
         return -EINVAL;

@@ -33,7 +33,7 @@
  *   out_c = clamp(C_c (ka + kd max(0, N.L)) + 255 ks max(0, N.H)^n, 0, 255)
  *   H = normalize(L + V), V = (0, 0, -1) (toward the viewer; z points away from the viewer).
  * N is the screen-space linear interpolation of the unit vertex normals, renormalized. If the
- * interpolated normal has length < 1e-12 (antiparallel vertex normals, METHODS.md H10) the
+ * interpolated normal has length < 1e-12 (antiparallel vertex normals, docs/METHODS.md H10) the
  * pixel gets the ambient term only. The 8-bit value is floor(exact + 0.5) (round half up);
  * the unrounded, clamped value is kept in ref_image.exact for sub-level metrics.
  * For unlit triangles: out_c = clamp(sum_k w_k C_k,c), rounded the same way.

@@ -3,7 +3,7 @@
  * `ports` and the help texts. Parses options, loads the scene, and hands the work to the
  * modules (view, stream, session, devmodel, host-tools/ref); prints the summary.
  *
- * The commands, options and exit codes are an interface (DESIGN.md section 10; README.md).
+ * The commands, options and exit codes are an interface (docs/DESIGN.md section 10; README.md).
  */
 #include <errno.h>
 #include <getopt.h>
@@ -76,7 +76,7 @@ static const char usage_render[] =
     "  --window N           reliable messages in flight at most (default 3, <= the device's\n"
     "                       credit)\n"
     "  -v, --verbose        log link events on stderr\n"
-    "shading (DESIGN.md section 7):\n"
+    "shading (docs/DESIGN.md section 7):\n"
     "  --shading METHOD     vertex flat gouraud gouraud-sw highlight phong bishop-weimer\n"
     "                       segments bisection slerp adaptive (default adaptive)\n"
     "  --brdf B             exact table cosk schlick schlick-mod poly2 poly3 lyon (default table)\n"

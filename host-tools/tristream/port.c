@@ -170,7 +170,7 @@ open_serial(const char *arg, struct port *p)
         p->fd = -1;
         return tool_error(EXIT_LINK, "%s: not a serial port or terminal", dev);
     }
-    /* Raw 8N1, no flow control (PROTOCOL.md: credits do flow control), non-blocking reads. */
+    /* Raw 8N1, no flow control (the link's credits do flow control), non-blocking reads. */
     cfmakeraw(&tio);
     tio.c_cflag &= ~(tcflag_t)(CSTOPB | PARENB | CRTSCTS);
     tio.c_cflag |= CLOCAL | CREAD | CS8;

@@ -2,7 +2,7 @@
  * host-tools/tristream/port.h - byte transports to the device: TCP (QEMU's chardev), serial
  * devices through POSIX termios (USB-UART bridges, CDC-ACM, ptys) and a QEMU child process.
  *
- * PORT syntax (DESIGN.md section 10):
+ * PORT syntax (docs/DESIGN.md section 10):
  *   tcp:HOST:PORT            connect to HOST:PORT (QEMU -serial tcp:...,server=on)
  *   serial:DEVICE[@BAUD]     open DEVICE raw, 8N1, no flow control, BAUD default 115200
  *   qemu                     start QEMU (through boards/qemu-virt/run) with the firmware on a

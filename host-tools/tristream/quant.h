@@ -2,7 +2,7 @@
  * host-tools/tristream/quant.h - quantization of the screen-space scene to the TRILINK wire
  * records (firmware/link/msg.h) and back.
  *
- * x, y: Q12.4 pixels, rounded to nearest (the 1/16 px snap of DESIGN.md section 10); z: Q0.32,
+ * x, y: Q12.4 pixels, rounded to nearest (the 1/16 px snap of docs/tri-format.md); z: Q0.32,
  * rounded, saturating at 0xFFFFFFFF; normals Q1.14, rounded, each component in [-1, 1];
  * colours rounded to 0-255. The light is Q1.14, the material coefficients UQ1.15.
  * quant_snap_light() gives the lighting exactly as the device receives it, for the reference.

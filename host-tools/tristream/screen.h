@@ -1,7 +1,7 @@
 /*
  * host-tools/tristream/screen.h - the screen-space scene every tristream command works on.
  *
- * Coordinates follow DESIGN.md section 10: pixels, x right, y down, origin at the framebuffer's
+ * Coordinates follow docs/tri-format.md: pixels, x right, y down, origin at the framebuffer's
  * top-left corner, pixel (i, j) centred at (i + 0.5, j + 0.5); z in [0, 1], smaller is nearer.
  * Normals are unit vectors in the same screen-aligned axes (z away from the viewer, so the
  * viewer direction is V = (0, 0, -1)). A scene comes from a .tri file (trifile.h) or from a mesh
@@ -34,7 +34,7 @@ struct screen_tri {
     struct screen_vertex v[3];
 };
 
-/* One directional light and the material (DESIGN.md section 7). Defaults: screen_light_default. */
+/* One directional light and material (docs/DESIGN.md section 7). Defaults: screen_light_default. */
 struct screen_light {
     double dir[3];   /* unit vector toward the light, screen-aligned axes */
     double ka, kd, ks, shininess;

@@ -3,7 +3,7 @@
  * streaming one frame (stream.h) with replay after device resets, FRAME_RESULT, READBACK, and
  * the `info` query. Drives the shared sans-IO endpoint of firmware/link/link.h.
  *
- * Delivery rule (PROTOCOL.md "Resets"): a frame counts as done only when its FRAME_RESULT(ok)
+ * Delivery (firmware/link/PROTOCOL.md 7): a frame counts as done only when its FRAME_RESULT(ok)
  * and its complete readback have arrived. Any device reset, lost link or MISMATCH before that
  * re-handshakes and replays the whole frame (state, BEGIN_FRAME, every batch, END_FRAME) under
  * a new frame id, so nothing sent is ever lost. Every wait is bounded: the handshake by
@@ -23,7 +23,7 @@
 #define SESSION_MAX_REPLAYS 5u
 /* Reliable messages in flight at most, below the device's credit: a device that reads its
  * UART only between batches acks late, and a deep queue of frames waiting in the line turns
- * that into retransmissions (PROTOCOL.md sizes W = 2-3 for 115200-921600). */
+ * that into retransmissions (the link's design sizes W = 2-3 for 115200-921600). */
 #define SESSION_DEFAULT_WINDOW 3u
 
 struct session_opts {

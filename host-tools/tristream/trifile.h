@@ -1,5 +1,5 @@
 /*
- * host-tools/tristream/trifile.h - the raw screen-space triangle list (.tri text, DESIGN.md
+ * host-tools/tristream/trifile.h - the raw screen-space triangle list (.tri text, docs/DESIGN.md
  * section 10), for exact tests:
  *
  *   # comment

@@ -1,5 +1,5 @@
 # host-tools/tristream/tristream.mk - the host tool `tristream`, its tests' programs and
-# `make demo` (DESIGN.md section 10; host-tools/tristream/README.md).
+# `make demo` (docs/DESIGN.md section 10; host-tools/tristream/README.md).
 #
 # tristream links the shared sans-IO link (firmware/link), the reference renderer
 # (host-tools/ref) and, for `render --model`, the firmware's frame renderer, shading kernels and

@@ -2,7 +2,7 @@
 # tests/bench/quick.sh - `make bench-quick` inside `make test`: keeps the bench from rotting.
 #
 # Runs the reduced bench set (a small sphere, 5 methods, n = 100 and 1000, and hard case H4)
-# twice through host-tools/bench/run.sh and checks: the CSV header is DESIGN.md 10's, every
+# twice through host-tools/bench/run.sh and checks: the CSV header is docs/DESIGN.md 10's, every
 # expected row is there with sane counts, the two runs are identical (determinism), the
 # reference and the firmware agree where they must (phong within 2 levels; Gouraud loses more
 # of the n = 1000 highlight than Phong; H4 passes), every output file was written, and broken

@@ -45,7 +45,7 @@ sim_crc16_CFLAGS := -DLINK_WEAK_CHECK=16 $(SIM_CFLAGS)
 sim_crc16_LDLIBS := -lm
 
 # The nightly soak: the matrix at 10^7 frames per cell, and the CRC-16/CCITT positive control
-# over 10^7 frames at BER 1e-3 (PROTOCOL.md measured 16 undetected per 10^7 with CRC-16;
+# over 10^7 frames at BER 1e-3 (firmware/link/PROTOCOL.md 11: 16 undetected per 10^7 with CRC-16;
 # CRC-32C must stay at 0). SOAK_FRAMES=1000000 for the make-test size.
 SOAK_FRAMES ?= 10000000
 .PHONY: soak-link

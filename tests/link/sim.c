@@ -877,7 +877,7 @@ base(uint64_t frames, uint32_t baud)
     return c;
 }
 
-/* PROTOCOL.md section 4.13 figures (44-byte records, 5 per frame, no batch header). */
+/* firmware/link/PROTOCOL.md 11's figures (44-byte records, 5 per frame, no batch header). */
 static double
 protocol_figure(uint32_t baud)
 {
@@ -951,7 +951,7 @@ matrix(uint64_t frames)
 #if LINK_WEAK_CHECK
     /* Positive control: a weak check must let corrupted frames through, and the oracle must
      * see them. */
-    /* Full 5-record frames (as PROTOCOL.md's CRC-16 measurement): the adaptive batch would
+    /* Full 5-record frames (as the CRC-16 survey measured): the adaptive batch would
      * shrink frames to one record at this BER and leave a weak check little to miss. */
     c = base(frames, 921600);
     c.ber = 1e-3;
@@ -963,7 +963,7 @@ matrix(uint64_t frames)
           "frames seen by the oracle: %llu", LINK_WEAK_CHECK, (unsigned long long)r.undetected);
     return check_done();
 #endif
-    /* S0 and S1: 44-byte lit records only, as PROTOCOL.md's figures assume. */
+    /* S0 and S1: 44-byte lit records only, as the protocol's figures assume. */
     for (int i = 0; i < 3; i++) {
         c = base(frames, bauds[i]);
         c.rgb_every = 0;
@@ -973,7 +973,7 @@ matrix(uint64_t frames)
         clean[i] = tris_per_s(&r);
         check_zeros(name, &r);
         CHECK(clean[i] >= 0.9 * protocol_figure(bauds[i]),
-              "S0 %u baud: %.1f tri/s >= 90%% of PROTOCOL.md's %.0f", bauds[i], clean[i],
+              "S0 %u baud: %.1f tri/s >= 90%% of PROTOCOL's %.0f", bauds[i], clean[i],
               protocol_figure(bauds[i]));
         CHECK(r.retx == 0, "S0 %u baud: 0 retransmissions on a clean line (%llu)", bauds[i],
               (unsigned long long)r.retx);

@@ -4,8 +4,8 @@
  *
  *   serial   one unit walks each row's covered run, 1 px/clk.
  *   even/odd one unit, two interpolators per run: the even stream is seeded with V, the odd one
- *            with V + DX, both step by 2 DX (METHODS §3): 2 px/clk.
- *   Sierp.   four units, one per sub-triangle of the midline split (METHODS §2). Each unit has
+ *            with V + DX, both step by 2 DX (docs/METHODS.md §3): 2 px/clk.
+ *   Sierp.   four units, one per midline sub-triangle (docs/METHODS.md §2). Each unit has
  *            its own edge constants (the parent edges and the midlines, in doubled units) and
  *            seeds its interpolators from the plane at its own start pixel; the triangle takes
  *            as long as its slowest unit. Where it is valid (even edge vectors, unclipped) the
@@ -207,7 +207,7 @@ sierp_units(const struct tri *t, int64_t dd, const struct unit *clip, struct uni
 }
 
 /*
- * The replay of the paper (METHODS §2), valid only when it maps pixel centres onto pixel
+ * The replay of the paper (docs/METHODS.md §2), valid only when it maps pixel centres onto pixel
  * centres: both edge vectors from v0 even in pixels (multiples of 32 subpixels), the
  * reflection centre c = v0 + (v1 + v2) / 2 on the pixel-corner lattice (v0 a multiple of 8
  * subpixels), and nothing clipped (the replayed pixels must land inside the clip rectangle).

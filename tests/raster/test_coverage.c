@@ -1,7 +1,7 @@
 /*
  * tests/raster/test_coverage.c (host): coverage of setup + driver + model against the
  * independent brute-force reference (rtest_ref_covered) on thousands of random triangles and on
- * the hard cases of METHODS.md §14 (H1-H4, H19); colour accuracy against the exact plane
+ * the hard cases of docs/METHODS.md §14 (H1-H4, H19); colour accuracy against the exact plane
  * (double precision, bound: 1 level); the setup span iterator against the same reference.
  */
 #include <math.h>

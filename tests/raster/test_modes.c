@@ -1,6 +1,6 @@
 /*
  * tests/raster/test_modes.c (host): the three traversal modes give the same framebuffer and z
- * buffer bit for bit (METHODS H22), the Sierpinski units partition the pixels exactly (H5 even
+ * buffer bit for bit (docs/METHODS.md H22), the Sierpinski units partition the pixels (H5 even
  * and H6 odd edge vectors, H21 tiny triangles), short spans (H7); and the cycle model's cycles
  * per pixel per mode, printed and checked against the stated bounds.
  */

@@ -4,7 +4,7 @@
  * Coverage is checked against an independent brute force: instead of the top-left rule table,
  * a pixel centre p is covered when p + (e, e^2) (e an infinitesimal) is strictly inside the
  * triangle, evaluated exactly in 128-bit integers over the WHOLE framebuffer. The two
- * formulations agree exactly on the top-left rule (METHODS.md §0), so any disagreement is a bug
+ * formulations agree exactly on the top-left rule (docs/METHODS.md §0), so a disagreement is a bug
  * in one of them. Shading is checked against closed forms computed here, not by the library.
  */
 #include <setjmp.h>
@@ -148,7 +148,7 @@ check_coverage_one(const struct ref_tri *t, int w, int h)
 
 /* ---- coverage ---- */
 
-/* METHODS.md H4: the diagonal through 8 pixel centres belongs to exactly one triangle. */
+/* docs/METHODS.md H4: the diagonal through 8 pixel centres belongs to exactly one triangle. */
 static void
 test_coverage_h4_shared_diagonal(void **state)
 {
@@ -273,7 +273,7 @@ test_coverage_mesh_no_holes_no_doubles(void **state)
     }
 }
 
-/* METHODS.md H1: collinear vertices cover nothing and are not an error. */
+/* docs/METHODS.md H1: collinear vertices cover nothing and are not an error. */
 static void
 test_coverage_h1_zero_area(void **state)
 {
@@ -290,7 +290,7 @@ test_coverage_h1_zero_area(void **state)
     ref_image_free(&img);
 }
 
-/* METHODS.md H3: vertices at the Q12.4 limits (+-2047.9375 px) do not overflow. */
+/* docs/METHODS.md H3: vertices at the Q12.4 limits (+-2047.9375 px) do not overflow. */
 static void
 test_coverage_h3_range_limits(void **state)
 {
@@ -328,7 +328,7 @@ count_covered(const struct ref_tri *t, int w, int h)
     return n;
 }
 
-/* The pixel counts METHODS.md states for H2 (a sliver 2000 px long and 1/16 px thick: 111),
+/* The pixel counts docs/METHODS.md states for H2 (a sliver 2000 px long and 1/16 px thick: 111),
  * H5 (148) and H6 (149), and brute-force agreement on each. */
 static void
 test_coverage_h2_h5_h6_counts(void **state)
@@ -533,7 +533,7 @@ test_shade_renormalized_closed_form(void **state)
     ref_image_free(&img);
 }
 
-/* Antiparallel vertex normals (METHODS.md H10): where they cancel, ambient only, never NaN. */
+/* Antiparallel vertex normals (docs/METHODS.md H10): where they cancel, ambient only, never NaN. */
 static void
 test_shade_antiparallel_no_nan(void **state)
 {

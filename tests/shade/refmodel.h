@@ -1,5 +1,5 @@
 /*
- * tests/shade/refmodel.h - double-precision lighting model for the shading tests (DESIGN.md 7):
+ * tests/shade/refmodel.h - double lighting model for the shading tests (docs/DESIGN.md 7):
  * out_c = clamp(C_c (ka + kd max(0, N.L)) + 255 ks max(0, N.H)^n, 0, 255), unit N.
  * Independent of the kernels' fixed-point code (only the parameter structs are shared).
  */

@@ -1,5 +1,5 @@
 /*
- * tests/shade/tcheck.h - the check/summary convention of TEAM.md for the shading host tests:
+ * tests/shade/tcheck.h - the check/summary convention of docs/TEAM.md for the shading host tests:
  * one "ok ..."/"FAIL ..." line per check and a closing "N passed, N failed" line.
  */
 #ifndef TESTS_SHADE_TCHECK_H

@@ -1,7 +1,7 @@
 /*
  * tests/shade/test_brdf.c - every BRDF of firmware/shade/brdf.c against cos^n(gamma) in double,
  * function-space max abs error over gamma in [0, pi/2] (peak 1), n in {1, 1.5, 2, 10, 100, 1000}.
- * The bounds are METHODS.md 5-7 and 12's numbers plus a stated fixed-point margin; the test
+ * The bounds are docs/METHODS.md 5-7 and 12's numbers plus a stated fixed-point margin; the test
  * also checks the H13 (n = 1, non-integer n) and H20 (N = H, lambda = 0) cases.
  */
 #include <math.h>
@@ -14,12 +14,12 @@
 #define NN 6
 static const double ns[NN] = {1, 1.5, 2, 10, 100, 1000};
 
-/* Max abs error bound in percent of the peak, per BRDF and n (METHODS.md value + margin). */
+/* Max abs error bound in percent of the peak, per BRDF and n (docs/METHODS.md value + margin). */
 static const double bound[SHADE_BRDF_COUNT][NN] = {
     [SHADE_BRDF_EXACT] = {0.001, 0.001, 0.001, 0.001, 0.001, 0.001},
     [SHADE_BRDF_TABLE] = {0.015, 0.015, 0.015, 0.015, 0.015, 0.015},
     /* k = 1 below n = 1.4 (cos gamma at n = 1); k = 3 with the closed-form alpha(n) above,
-     * which METHODS 5 fits for n >= 2 (3.25 % worst), 5.7 % at n = 1.5 (in the k-gap) */
+     * which docs/METHODS.md 5 fits for n >= 2 (3.25 % worst), 5.7 % at n = 1.5 (in the k-gap) */
     [SHADE_BRDF_COSK] = {0.3, 6.0, 2.7, 2.8, 3.4, 3.4},
     [SHADE_BRDF_SCHLICK] = {0.1, 6.0, 9.2, 18.2, 20.3, 20.5},
     [SHADE_BRDF_SCHLICK_MOD] = {0.1, 6.0, 9.2, 9.2, 1.5, 0.25},
@@ -107,11 +107,11 @@ main(void)
             }
             e = max_err(&m, (enum shade_brdf)b, ns[k]);
             if (b == SHADE_BRDF_POLY2) {
-                /* universal kappa 2.81 (METHODS 7: 7.0 % at large n, per-n kappa smaller n) */
+                /* universal kappa 2.81 (docs/METHODS.md 7: 7.0 % at large n, per-n at small n) */
                 bnd = ns[k] < 2 ? 30.0 : (ns[k] < 5 ? 16.0 : 7.5);
             }
             if (b == SHADE_BRDF_POLY3 && ns[k] < 2) {
-                bnd = 37.0; /* the universal cubic is not meant for n < 2 (METHODS 7) */
+                bnd = 37.0; /* the universal cubic is not meant for n < 2 (docs/METHODS.md 7) */
             }
             TCHECK(e <= bnd, "test_brdf_%s_n%g max abs err %.4f %% <= %.4g %%", shade_brdf_name(b),
                    ns[k], e, bnd);

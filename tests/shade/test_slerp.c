@@ -1,6 +1,6 @@
 /*
  * tests/shade/test_slerp.c - slerp and bisection (firmware/shade/slerp.c, bisection.c) against
- * the double reference (renormalized lerp normals, METHODS.md 15) on the long spans of H8
+ * the double reference (renormalized lerp normals, docs/METHODS.md 15) on the long spans of H8
  * (2048 and 4096 px, psi up to near pi, n = 1, 10, 100, 1000) and across the terminator (H17:
  * N.L from +0.8 to -0.2); and the Chebyshev recurrence alone against exact double slerp.
  * Bounds in 8-bit levels, stated per check; 0.5 of each is the output rounding.

@@ -5,7 +5,7 @@
  *  2. measures retired instructions per pixel of each span kernel under -icount shift=0
  *     (timer_instret64 around the span loops, emulation excluded), separating the per-span setup
  *     from the per-pixel cost by two widths, and checks that slerp needs >= 40 % fewer
- *     instructions per pixel than the classic Phong baseline (table BRDF; the METHODS.md 13
+ *     instructions per pixel than the classic Phong baseline (table BRDF; the docs/METHODS.md 13
  *     claim and the goal), and span_duff >= 30 % fewer.
  */
 #include <stdio.h>
@@ -79,7 +79,7 @@ main(void)
                (unsigned)((c - a) / ((uint64_t)REPS * (W_LONG - W_SHORT))));
     }
     for (si = 0; si < 2; si++) {
-        /* The goal is >= 40 % fewer (METHODS 13), amortized piece ends included (slerp's
+        /* The goal is >= 40 % fewer (docs/METHODS.md 13), amortized piece ends included (slerp's
          * pieces between exact normals follow the renormalized-lerp reference, H8): measured
          * 49.0 / 48.6 % fewer at n = 40 / 1000 (firmware/shade/README.md). */
         CHECK(per_px[VEC_SLERP][si] * 10 <= per_px[VEC_PHONG][si] * 6,

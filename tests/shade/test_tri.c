@@ -206,7 +206,7 @@ test_methods(void)
     }
 }
 
-/* METHODS 12 goal: highlight-preserving and adaptive keep the peak at n = 1000 (<= 2 levels),
+/* docs/METHODS.md 12 goal: highlight and adaptive keep the peak at n = 1000 (<= 2 levels),
  * where plain Gouraud loses more than 100: a highlight inside large triangles. */
 static void
 test_peak_loss(void)
