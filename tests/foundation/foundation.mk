@@ -11,6 +11,7 @@ test_hal_host_SRC    := tests/foundation/test_hal_host.c hal/mmio.c hal/host/tim
 test_hal_host_CFLAGS := -DHAL_MMIO_MODEL $(HOST_SAN)
 test_hal_host_LDLIBS := -lcmocka
 
-SCRIPT_TESTS += tests/foundation/check-nofloat.sh tests/foundation/test-scripts.sh
+SCRIPT_TESTS += tests/foundation/check-nofloat.sh tests/foundation/test-scripts.sh \
+                tests/foundation/check-citations.sh
 SCRIPT_TEST_DEPS += $(BUILD)/tests/test_instret.elf $(BUILD)/tests/uart_echo.elf \
                     $(BUILD)/tests/fault_report.elf
