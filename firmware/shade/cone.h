@@ -1,6 +1,6 @@
 /*
  * firmware/shade/cone.h - where the highlight lies against the cone of a triangle's unit vertex
- * normals (METHODS.md 11 (a)-(c)): the cap tests and the barycentric weights of the peak. Pure
+ * normals (docs/METHODS.md 11 (a)-(c)): the cap tests and the barycentric weights of the peak. Pure
  * geometry on Q2.30 vectors; used by highlight.c (its interior peak point) and segments.c (the
  * triangle's bound of N.H).
  */
@@ -21,7 +21,7 @@
 #define CONE_HL_INSIDE 4u
 unsigned cone_highlight_tests(const int32_t nu[3][3], const int32_t h[3], q2_30_t cap_lambda);
 
-/* When H lies strictly inside the spherical triangle nu (METHODS 11 (c)), the barycentric
+/* When H lies strictly inside the spherical triangle nu (docs/METHODS.md 11 (c)), the barycentric
  * weights (Q2.30, sum 1) of the point whose lerp normal is parallel to H: returns 1; else 0. */
 int cone_peak_barycentric(const int32_t nu[3][3], const int32_t h[3], int32_t lam[3]);
 

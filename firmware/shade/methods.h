@@ -17,7 +17,7 @@ int spans_draw(struct tri_job *j, enum shade_method m);
 /* slerp (spans.c): the same loop over whole spans. */
 int spans_draw_slerp(struct tri_job *j);
 
-/* Highlight-preserving Gouraud (METHODS 4, highlight.c): split at the edge maxima t1..t3, TRIs. */
+/* Highlight-preserving Gouraud (docs/METHODS.md 4, highlight.c): edge maxima t1..t3, TRIs. */
 int highlight_draw(struct tri_job *j);
 
 /* Bishop-Weimer (bishop_weimer.c: 2nd-order Taylor of N.L/|N| and N.H/|N| about the centroid),
@@ -26,7 +26,7 @@ int highlight_draw(struct tri_job *j);
 #define BW_FALLBACK 1
 int bishop_weimer_draw(struct tri_job *j);
 
-/* The adaptive method (METHODS 11, plan.c): Gouraud pieces that meet the bound, subdivision,
+/* The adaptive method (docs/METHODS.md 11, plan.c): Gouraud pieces within the bound, subdivision,
  * per pixel where it stops. Sets j->st (method: gouraud, adaptive = subdivided, phong). */
 int plan_draw(struct tri_job *j);
 
