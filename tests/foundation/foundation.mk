@@ -7,9 +7,9 @@ uart_echo_SRC     := tests/foundation/uart_echo.c
 fault_report_SRC  := tests/foundation/fault_report.c
 
 HOST_TESTS += test_hal_host
-test_hal_host_SRC    := tests/foundation/test_hal_host.c hal/mmio.c hal/host/timer_host.c
+test_hal_host_SRC    := tests/foundation/test_hal_host.c tests/target/check.c hal/mmio.c \
+                        hal/host/timer_host.c
 test_hal_host_CFLAGS := -DHAL_MMIO_MODEL $(HOST_SAN)
-test_hal_host_LDLIBS := -lcmocka
 
 SCRIPT_TESTS += tests/foundation/check-nofloat.sh tests/foundation/test-scripts.sh \
                 tests/foundation/check-citations.sh
