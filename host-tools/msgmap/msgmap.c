@@ -1,6 +1,6 @@
 /*
  * host-tools/msgmap/msgmap.c: generates the TRILINK payload offsets header and the payload
- * tables of PROTOCOL.md from the one hand-written layout table, firmware/link/msg_layout.def
+ * tables of firmware/link/PROTOCOL.md from the hand-written table, firmware/link/msg_layout.def
  * (included below as an X-macro list).
  *
  *   msgmap header    > firmware/link/gen/msg_layout.h   (checked in; `make test` diffs it)

@@ -540,7 +540,7 @@ session_render(struct session *ss, const struct stream *f, struct session_result
             r->errors++;
             vlog(ss, "%s: the device sent ERROR code %lu", ss->port->name,
                  (unsigned long)e->code);
-            /* A refused state item makes the device refuse the frame (PROTOCOL.md section 6):
+            /* A refused state item makes the device refuse the frame (firmware/link/PROTOCOL.md 6):
              * stop now rather than stream every triangle for nothing. */
             if (e->ref_type == LINK_T_SET_STATE) {
                 unsigned type = e->detail < (uint32_t)f->nitems ? f->item[e->detail].type : 0;

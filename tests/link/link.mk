@@ -9,7 +9,7 @@ HOST_TESTS += test_link_framing
 test_link_framing_SRC    := tests/link/test_framing.c tests/target/check.c $(LINK_SRC)
 test_link_framing_CFLAGS := $(HOST_SAN)
 
-# The payload offsets header and PROTOCOL.md's payload tables match firmware/link/msg_layout.def.
+# The offsets header and the tables of firmware/link/PROTOCOL.md match firmware/link/msg_layout.def.
 SCRIPT_TESTS     += tests/link/msgs-check.sh
 SCRIPT_TEST_DEPS += $(HOSTBUILD)/msgmap
 
