@@ -602,6 +602,83 @@ emit_tri(struct rast_dev *dev, const struct setup_tri *t, const int16_t (*q6)[3]
     return 0;
 }
 
+/* Edge function of (x0, y0) -> (x1, y1) at the centre (cx, cy) plus its top-left bias: >= 0
+ * iff the centre is on the covered side (edge() and the rasterizer's rule; int32: SMALL_EXTENT). */
+static inline int32_t
+edge_at(int32_t x0, int32_t y0, int32_t x1, int32_t y1, int32_t cx, int32_t cy)
+{
+    int32_t dx = x1 - x0, dy = y1 - y0;
+    int tl = dy < 0 || (dy == 0 && dx > 0);
+
+    return dx * (cy - y0) - dy * (cx - x0) + tl - 1;
+}
+
+/* 1 when a centre of the bbox [bx0, bx1) x [by0, by1) is covered by the triangle with D > 0.
+ * Out of line: the common path of setup_draws_nothing() then needs no saved registers. */
+static __attribute__((noinline)) int
+covers_a_centre(int32_t x0, int32_t y0, int32_t x1, int32_t y1, int32_t x2, int32_t y2,
+                int32_t bx0, int32_t by0, int32_t bx1, int32_t by1)
+{
+    for (int32_t cy = 16 * by0 + 8; cy < 16 * by1; cy += 16) {
+        for (int32_t cx = 16 * bx0 + 8; cx < 16 * bx1; cx += 16) {
+            if ((edge_at(x0, y0, x1, y1, cx, cy) | edge_at(x1, y1, x2, y2, cx, cy) |
+                 edge_at(x2, y2, x0, y0, cx, cy)) >= 0) {
+                return 1;
+            }
+        }
+    }
+    return 0;
+}
+
+int
+setup_draws_nothing(int32_t x0, int32_t y0, int32_t x1, int32_t y1, int32_t x2, int32_t y2,
+                    const struct setup_cfg *cfg)
+{
+    int32_t xmin, xmax, ymin, ymax, bx0, bx1, by0, by1, d;
+
+    if (cfg->mode > RAST_MODE_SIERP || (cfg->zflags & ~(RAST_DRAW_ZTEST | RAST_DRAW_ZWRITE)) ||
+        ((uint32_t)(x0 - RAST_VERTEX_MIN) | (uint32_t)(y0 - RAST_VERTEX_MIN) |
+         (uint32_t)(x1 - RAST_VERTEX_MIN) | (uint32_t)(y1 - RAST_VERTEX_MIN) |
+         (uint32_t)(x2 - RAST_VERTEX_MIN) | (uint32_t)(y2 - RAST_VERTEX_MIN)) > COORD_SPAN) {
+        return 0; /* an error: setup_triangle() reports it */
+    }
+    xmin = x0 < x1 ? x0 : x1;
+    xmin = x2 < xmin ? x2 : xmin;
+    xmax = x0 > x1 ? x0 : x1;
+    xmax = x2 > xmax ? x2 : xmax;
+    ymin = y0 < y1 ? y0 : y1;
+    ymin = y2 < ymin ? y2 : ymin;
+    ymax = y0 > y1 ? y0 : y1;
+    ymax = y2 > ymax ? y2 : ymax;
+    if (xmax - xmin >= SMALL_EXTENT || ymax - ymin >= SMALL_EXTENT) {
+        int64_t dw = (int64_t)(x1 - x0) * (y2 - y0) - (int64_t)(x2 - x0) * (y1 - y0);
+
+        return dw == 0 || (dw > 0 && cfg->cull == SETUP_CULL_BACK);
+    }
+    /* triangle()'s facing rule and bbox (candidate centres 16 i + 8 in [min, max]) */
+    d = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
+    if (d == 0 || (d > 0 && cfg->cull == SETUP_CULL_BACK)) {
+        return 1;
+    }
+    bx0 = (xmin + 7) >> 4;
+    bx1 = ((xmax - 8) >> 4) + 1;
+    by0 = (ymin + 7) >> 4;
+    by1 = ((ymax - 8) >> 4) + 1;
+    bx0 = bx0 > cfg->scissor.x0 ? bx0 : cfg->scissor.x0;
+    bx1 = bx1 < cfg->scissor.x1 ? bx1 : cfg->scissor.x1;
+    by0 = by0 > cfg->scissor.y0 ? by0 : cfg->scissor.y0;
+    by1 = by1 < cfg->scissor.y1 ? by1 : cfg->scissor.y1;
+    if (bx0 >= bx1 || by0 >= by1) {
+        return 1;
+    }
+    if ((bx1 - bx0) * (by1 - by0) > SETUP_SCAN_BOX) {
+        return 0;
+    }
+    /* triangle()'s swap: the rasterizer's edges run with D > 0 */
+    return d > 0 ? !covers_a_centre(x0, y0, x1, y1, x2, y2, bx0, by0, bx1, by1)
+                 : !covers_a_centre(x0, y0, x2, y2, x1, y1, bx0, by0, bx1, by1);
+}
+
 int
 setup_triangle(struct setup_tri *t, const struct setup_vertex v[3], const struct setup_cfg *cfg)
 {

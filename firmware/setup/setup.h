@@ -114,6 +114,20 @@ int setup_triangle(struct setup_tri *t, const struct setup_vertex v[3],
                    const struct setup_cfg *cfg) HAL_MUST_CHECK;
 
 /*
+ * 1 when the rasterizer would draw nothing of the triangle (x_k, y_k) under cfg: zero area,
+ * back-facing under SETUP_CULL_BACK, a bbox empty after the scissor, or (in a bbox of at most
+ * SETUP_SCAN_BOX pixels) no pixel centre covered by the top-left rule:
+ * exactly setup_triangle()'s decisions and the rasterizer's coverage, without the setup. 0 when
+ * it may draw something, and for a vertex out of range or a bad cfg (setup_triangle() then
+ * reports the error). For callers that do per-triangle work before setup (lighting, planes):
+ * shade_triangle() calls it first; tests/raster/test_coverage.c checks it against the setup
+ * and the rasterizer model pixel for pixel.
+ */
+#define SETUP_SCAN_BOX 2 /* 1x1, 1x2, 2x1: where the centre-free triangles are */
+int setup_draws_nothing(int32_t x0, int32_t y0, int32_t x1, int32_t y1, int32_t x2, int32_t y2,
+                        const struct setup_cfg *cfg);
+
+/*
  * setup_triangle() without the kept depth plane (t->z is zero): for a triangle that only a TRI
  * writer (setup_emit_tri*) draws, which computes its depth plane itself, at the bbox origin it
  * is given then (a caller may move the bbox, as plan.c's pieces do). Not for

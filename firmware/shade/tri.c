@@ -1,8 +1,10 @@
 /*
  * firmware/shade/tri.c - shade_triangle(): one screen-space triangle through the chosen method.
  *
- * Owns only the choice: it checks the request, fills the job (tri_job.h), normalizes the vertex
- * normals for every method but adaptive, runs the method (methods.h) and sums its statistics.
+ * Owns only the choice: it checks the request, fills the job (tri_job.h), runs the method
+ * (methods.h) and sums its statistics. A triangle the rasterizer would not draw (culled, or no
+ * pixel centre) costs the CPU methods no normal, light or plane: setup_draws_nothing() here,
+ * before their unit normals. Adaptive sets up first and stops there by itself.
  */
 #include "firmware/shade/shade.h"
 
@@ -12,7 +14,21 @@
 #include "firmware/shade/colours.h"
 #include "firmware/shade/methods.h"
 
-static int
+/* The methods that get the early test (setup_draws_nothing) and their unit normals here: all
+ * but adaptive, whose plan_draw sets up first and stops at no pixel centre (its unit normals
+ * only past its few-pixel case), and the Gouraud family (colours.h), which lights its three
+ * vertices for one TRI that setup_draw culls. */
+#define TESTED_EARLY                                                                              \
+    (1u << SHADE_GOURAUD_SW | 1u << SHADE_HIGHLIGHT | 1u << SHADE_PHONG |                         \
+     1u << SHADE_BISHOP_WEIMER | 1u << SHADE_SEGMENTS | 1u << SHADE_BISECTION | 1u << SHADE_SLERP)
+
+static inline int
+tested_early(enum shade_method m)
+{
+    return (TESTED_EARLY >> m) & 1u;
+}
+
+static inline __attribute__((always_inline)) int
 run_method(struct tri_job *j, enum shade_method m)
 {
     j->st->method = (uint8_t)m;
@@ -65,10 +81,18 @@ shade_triangle(struct shade_ctx *ctx, const struct shade_material *mat,
     j.cfg = cfg;
     j.st = &ctx->last;
     j.t = NULL;
-    if (m != SHADE_ADAPTIVE) {
-        tri_unit_normals(&j); /* plan_draw calls it once past its few-pixel case */
+    if (m == SHADE_ADAPTIVE) {
+        err = run_method(&j, SHADE_ADAPTIVE); /* the common case straight to plan_draw */
+    } else if (tested_early(m) &&
+               setup_draws_nothing(v[0].x, v[0].y, v[1].x, v[1].y, v[2].x, v[2].y, cfg)) {
+        ctx->last.method = (uint8_t)m; /* culled or no pixel centre: no normal, light or plane */
+        err = 0;
+    } else {
+        if (m != SHADE_ADAPTIVE) {
+            tri_unit_normals(&j);
+        }
+        err = run_method(&j, m);
     }
-    err = run_method(&j, m);
     ctx->last.exact_evals = j.env.exact_evals;
     ctx->last.culled = ctx->last.pieces == 0;
     ctx->total.triangles++;

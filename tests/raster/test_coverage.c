@@ -16,6 +16,8 @@
 
 struct result {
     long tris, pixels, wrong, outside, color_off, span_wrong;
+    long nothing, nothing_wrong; /* setup_draws_nothing: rejections, wrong decisions */
+    long nothing_scanned;        /* rejections of a non-empty bbox (the centre scan) */
     int max_color_err;
 };
 
@@ -33,6 +35,34 @@ exact(const struct setup_vertex v[3], int ch, int i, int j)
     double c = c0 + l1 * (c1 - c0) + l2 * (c2 - c0);
 
     return c < 0 ? 0 : c > 255 ? 255 : c;
+}
+
+/*
+ * setup_draws_nothing() against what was drawn: it rejects only triangles that cover no centre,
+ * and every one whose set-up bbox has at most SETUP_SCAN_BOX px (or is empty, or culled);
+ * under SETUP_CULL_BACK it adds exactly the triangles setup_triangle() culls.
+ */
+static void
+early_reject(const struct rtest *r, const struct setup_vertex v[3], long covered,
+             struct result *res)
+{
+    struct setup_cfg back = r->cfg;
+    struct setup_tri t;
+    int nothing = setup_draws_nothing(v[0].x, v[0].y, v[1].x, v[1].y, v[2].x, v[2].y, &r->cfg);
+    int err = setup_triangle(&t, v, &r->cfg);
+    int small = err != 0 || (t.bx1 - t.bx0) * (t.by1 - t.by0) <= SETUP_SCAN_BOX;
+
+    res->nothing += nothing;
+    res->nothing_scanned += nothing && err == 0 && t.bx0 < t.bx1 && t.by0 < t.by1;
+    if ((nothing && (covered != 0 || err < 0)) ||
+        (!nothing && covered == 0 && small && err >= 0)) {
+        res->nothing_wrong++;
+    }
+    back.cull = SETUP_CULL_BACK;
+    if (setup_draws_nothing(v[0].x, v[0].y, v[1].x, v[1].y, v[2].x, v[2].y, &back) !=
+        (nothing || setup_triangle(&t, v, &back) == SETUP_CULLED)) {
+        res->nothing_wrong++;
+    }
 }
 
 /*
@@ -110,6 +140,7 @@ one(struct rtest *r, const struct setup_vertex v[3], struct result *res)
     if (span_count != ref_count) {
         res->span_wrong++;
     }
+    early_reject(r, v, ref_count, res);
 }
 
 /*
@@ -181,6 +212,9 @@ report(const char *what, const struct result *res)
           what, res->color_off, res->max_color_err);
     CHECK(res->span_wrong == 0, "%s: span iterator equals the reference (%ld wrong)", what,
           res->span_wrong);
+    CHECK(res->nothing_wrong == 0, "%s: setup_draws_nothing rejects exactly what draws nothing "
+          "(%ld rejected, %ld by the centre scan, %ld wrong)", what, res->nothing,
+          res->nothing_scanned, res->nothing_wrong);
 }
 
 int
@@ -209,6 +243,8 @@ main(int argc, char **argv)
         one(&r, v, &res);
     }
     report("random", &res);
+    CHECK(res.nothing_scanned > 10, "random: the early reject's centre scan was exercised (%ld)",
+          res.nothing_scanned);
 
     /* Snapped to the pixel grid and half-pixel grid: many centres exactly on edges. */
     memset(&res, 0, sizeof(res));

@@ -427,6 +427,72 @@ test_edges_and_names(void)
     TCHECK(ok, "test_tri_names_round_trip");
 }
 
+/* The early reject (setup_draws_nothing in shade_triangle): a back face under SETUP_CULL_BACK,
+ * a zero-area triangle and a sliver whose bbox holds one pixel centre it does not cover are
+ * dropped by every method but the Gouraud family with nothing queued and no lighting evaluated;
+ * the same triangles with the other facing / a covered centre are drawn. */
+static void
+test_early_reject(void)
+{
+    /* front (D < 0) and its back face (v1, v2 swapped), ~10 px */
+    static const struct shade_vertex front[3] = {{160, 160, 0, {0, 0, -16384}, {0}},
+                                                 {160, 320, 0, {0, 0, -16384}, {0}},
+                                                 {320, 160, 0, {0, 0, -16384}, {0}}};
+    /* bbox = pixel (2, 2), centre (40, 40) subpixels; covers y in [40.5, 41] at x = 40 */
+    static const struct shade_vertex sliver[3] = {{33, 34, 0, {0, 0, -16384}, {0}},
+                                                  {47, 48, 0, {0, 0, -16384}, {0}},
+                                                  {47, 47, 0, {0, 0, -16384}, {0}}};
+    static const struct shade_vertex line[3] = {{160, 160, 0, {0, 0, -16384}, {0}},
+                                                {320, 320, 0, {0, 0, -16384}, {0}},
+                                                {400, 400, 0, {0, 0, -16384}, {0}}};
+    struct setup_cfg back = R.cfg;
+    struct shade_vertex bf[3] = {front[0], front[2], front[1]};
+    struct shade_vertex hit[3] = {sliver[0], sliver[1], sliver[2]};
+    double l[3] = {0, 0, -1};
+    int m, ok_rej = 1, ok_draw = 1;
+
+    back.cull = SETUP_CULL_BACK;
+    hit[2].y = 44; /* widened to y in [39, 41] at x = 40: the centre is covered */
+    for (m = 0; m < SHADE_METHOD_COUNT; m++) {
+        const struct {
+            const struct shade_vertex *v;
+            const struct setup_cfg *cfg;
+        } rej[3] = {{bf, &back}, {line, &R.cfg}, {sliver, &R.cfg}},
+          drawn[2] = {{front, &back}, {hit, &R.cfg}};
+        struct case_ c;
+        int k;
+
+        case_init(&c, 10, l, (enum shade_method)m);
+        for (k = 0; k < 3; k++) {
+            uint32_t tail = R.dev.tail;
+
+            if (m == SHADE_VERTEX || m == SHADE_FLAT || m == SHADE_GOURAUD) {
+                break; /* they light their vertices before setup_draw culls */
+            }
+            int err = shade_triangle(&c.ctx, &c.m, rej[k].v, &R.dev, rej[k].cfg);
+
+            if (err != 0 || !c.ctx.last.culled || c.ctx.last.exact_evals != 0 ||
+                R.dev.tail != tail) {
+                printf("# %s: case %d not rejected early (err %d culled %d evals %u)\n",
+                       shade_method_name(m), k, err, c.ctx.last.culled, c.ctx.last.exact_evals);
+                ok_rej = 0;
+            }
+        }
+        for (k = 0; k < 2; k++) {
+            uint32_t tail = R.dev.tail;
+            int err = shade_triangle(&c.ctx, &c.m, drawn[k].v, &R.dev, drawn[k].cfg);
+
+            if (err != 0 || c.ctx.last.culled || R.dev.tail == tail) {
+                printf("# %s: case %d not drawn (err %d)\n", shade_method_name(m), k, err);
+                ok_draw = 0;
+            }
+        }
+        TCHECK(rast_finish(&R.dev) == 0, "test_tri_early_reject_finish (%s)", shade_method_name(m));
+    }
+    TCHECK(ok_rej, "test_tri_early_reject_culled_and_no_centre_queue_nothing");
+    TCHECK(ok_draw, "test_tri_early_reject_keeps_front_faces_and_covered_centres");
+}
+
 /* H2 / H19: the sliver (0, 0), (2000, 1), (1000, 0.5 + 1/16) with vertex intensities 0, 255, 0:
  * huge gradients, wrapping Q8.16 accumulators; gouraud-sw equals the rasterizer's gouraud bit
  * for bit and each covered pixel is hit once (the coverage reference). H11: normal spread
@@ -580,6 +646,7 @@ main(void)
         return tcheck_done();
     }
     test_edges_and_names();
+    test_early_reject();
     test_gouraud_sw_identical();
     test_highlight_shared_edge();
     test_methods();
