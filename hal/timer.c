@@ -25,6 +25,15 @@ timer_instret64(void)
     return v - emu_overhead_instret();
 }
 
+uint32_t
+timer_instret32(void)
+{
+    uint32_t v;
+
+    __asm__ volatile("csrr %0, minstret" : "=r"(v));
+    return v - (uint32_t)emu_overhead_instret(); /* mod 2^32: the low half of the difference */
+}
+
 uint64_t
 timer_cycles64(void)
 {

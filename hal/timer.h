@@ -15,6 +15,10 @@
 /* Retired instructions since reset, excluding trap-and-emulate work. */
 uint64_t timer_instret64(void);
 
+/* The low 32 bits of timer_instret64(), from one counter read: the difference of two is exact
+ * for a span of fewer than 2^32 instructions (firmware/app/frame.c: one triangle's draw). */
+uint32_t timer_instret32(void);
+
 /* Cycles since reset, excluding trap-and-emulate work (equal to instret under QEMU icount). */
 uint64_t timer_cycles64(void);
 

@@ -162,13 +162,23 @@ begin(const struct scene *s, uint8_t flags)
     return err;
 }
 
+/* Whether b differs from a in any field: memcmp's answer, inline (once a triangle). */
+_Static_assert(sizeof(struct msg_material) == 12, "material_changed compares every field");
+static inline int
+material_changed(const struct msg_material *a, const struct msg_material *b)
+{
+    return ((a->index ^ b->index) | (a->rgb[0] ^ b->rgb[0]) | (a->rgb[1] ^ b->rgb[1]) |
+            (a->rgb[2] ^ b->rgb[2]) | (a->ka ^ b->ka) | (a->kd ^ b->kd) | (a->ks ^ b->ks) |
+            (a->shininess ^ b->shininess)) != 0;
+}
+
 /* The prepared material for index i, or NULL if the shading kernels refuse its parameters. */
 static const struct shade_material *
 material(const struct scene *s, unsigned i)
 {
     const struct msg_material *m = &s->material[i];
 
-    if (fr.mat_ok[i] == 0 || memcmp(&fr.mat_src[i], m, sizeof(*m)) != 0) {
+    if (fr.mat_ok[i] == 0 || material_changed(&fr.mat_src[i], m)) {
         /* UQ1.15 -> Q16.16 (x 2), integer shininess -> Q16.16 */
         struct shade_material_params p = {{m->rgb[0], m->rgb[1], m->rgb[2]},
                                           (q16_16_t)m->ka * 2, (q16_16_t)m->kd * 2,
@@ -249,13 +259,16 @@ frame_begin(const struct scene *s, uint8_t flags)
     return err;
 }
 
+/* One 32-bit counter read each side (timer_instret32): a draw retires far fewer than 2^32
+ * instructions (at most FRAME_MAX_W x FRAME_MAX_H pixels shaded, and a wait for the ring that
+ * fails the frame after RAST_DEFAULT_TIMEOUT), so the difference is exact. */
 int
 frame_draw(const struct scene *s, const struct msg_tri *t)
 {
-    uint64_t t0 = timer_instret64();
+    uint32_t t0 = timer_instret32();
     int err = draw(s, t);
 
-    fr.render_instr += timer_instret64() - t0;
+    fr.render_instr += timer_instret32() - t0;
     return err;
 }
 

@@ -12,6 +12,12 @@ timer_instret64(void)
     return ++host_ticks;
 }
 
+uint32_t
+timer_instret32(void)
+{
+    return (uint32_t)++host_ticks;
+}
+
 uint64_t
 timer_cycles64(void)
 {
