@@ -13,27 +13,6 @@
 
 #include "firmware/vertex/stage.h"
 
-int
-vx_emit(const struct vx_vert *a, const struct vx_vert *b, const struct vx_vert *c,
-        uint16_t material, vx_emit_fn emit, void *ctx)
-{
-    const struct vx_vert *p[3] = {a, b, c};
-    struct msg_tri t;
-
-    t.format = MSG_TRI_FMT_LIT;
-    t.material = material;
-    for (int k = 0; k < 3; k++) {
-        t.v[k].x = p[k]->x;
-        t.v[k].y = p[k]->y;
-        t.v[k].z = p[k]->z;
-        for (int i = 0; i < 3; i++) {
-            t.v[k].n[i] = p[k]->n[i];
-            t.v[k].rgb[i] = 0;
-        }
-    }
-    return emit(ctx, &t);
-}
-
 /* Counts kept in the loop; culled triangles are what is left over (see vx_draw). */
 struct loop_counts {
     uint32_t done, outside, clipped_in, direct;

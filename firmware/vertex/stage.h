@@ -55,8 +55,28 @@ vx_front(int32_t x0, int32_t y0, int32_t x1, int32_t y1, int32_t x2, int32_t y2)
     return (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0) < 0;
 }
 
-/* draw.c: the LIT record of three projected vertices (x, y, z, n) to emit; returns its value. */
-int vx_emit(const struct vx_vert *a, const struct vx_vert *b, const struct vx_vert *c,
-            uint16_t material, vx_emit_fn emit, void *ctx);
+/* The LIT record of three projected vertices (x, y, z, n) to emit; returns its value. Inline:
+ * the driver (draw.c) and the clipper (clip.c) both hand records on, and neither calls the
+ * other back. */
+static inline int
+vx_emit(const struct vx_vert *a, const struct vx_vert *b, const struct vx_vert *c,
+        uint16_t material, vx_emit_fn emit, void *ctx)
+{
+    const struct vx_vert *p[3] = {a, b, c};
+    struct msg_tri t;
+
+    t.format = MSG_TRI_FMT_LIT;
+    t.material = material;
+    for (int k = 0; k < 3; k++) {
+        t.v[k].x = p[k]->x;
+        t.v[k].y = p[k]->y;
+        t.v[k].z = p[k]->z;
+        for (int i = 0; i < 3; i++) {
+            t.v[k].n[i] = p[k]->n[i];
+            t.v[k].rgb[i] = 0;
+        }
+    }
+    return emit(ctx, &t);
+}
 
 #endif /* FIRMWARE_VERTEX_STAGE_H */
