@@ -13,10 +13,12 @@ bench_SRC = host-tools/bench/main.c host-tools/bench/eval.c host-tools/bench/sce
 bench_LDLIBS = -lassimp $(REF_LDLIBS)
 DEPS_PKGS += libassimp-dev assimp-testmodels gnuplot-nox
 
-BENCH_ENV = BENCH=$(HOSTBUILD)/bench FW=$(BUILD)/tests/bench_fw.elf RUNNER=$(RUNNER) QEMU=$(QEMU)
+BENCH_ENV = BENCH=$(HOSTBUILD)/bench FW=$(BUILD)/tests/bench_fw.elf RUNNER=$(RUNNER) QEMU=$(QEMU) \
+            TRISTREAM=$(HOSTBUILD)/tristream
 
 .PHONY: bench bench-quick bench-check-ready bench-readme
-bench: bench-check-ready $(DEPS_STAMP) $(HOSTBUILD)/bench $(BUILD)/tests/bench_fw.elf
+bench: bench-check-ready $(DEPS_STAMP) $(HOSTBUILD)/bench $(BUILD)/tests/bench_fw.elf \
+       $(HOSTBUILD)/tristream
 	$(Q)$(BENCH_ENV) host-tools/bench/run.sh full $(O)/bench
 
 bench-quick: bench-check-ready $(DEPS_STAMP) $(HOSTBUILD)/bench $(BUILD)/tests/bench_fw.elf
