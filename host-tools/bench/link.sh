@@ -6,7 +6,7 @@
 # of the frame dropped (the default) and with --send-all. Both frames must have the same fb CRC
 # (the drop is exact); the bytes are the frame's host-to-device messages on the wire, each once
 # (stream_wire_bytes), and the seconds are bytes x 10 / baud (8N1, no retransmissions). Writes
-# OUTDIR/link.csv and OUTDIR/link.md.
+# link.csv and link.md in OUTDIR.
 set -eu
 [ $# -eq 1 ] || { echo "usage: $0 OUTDIR" >&2; exit 2; }
 out=$1

@@ -12,7 +12,7 @@
 #      citation of a file the tree does not have (docs/DESIGN.md, docs/METHODS.md are the tree's).
 # Not citations, so skipped: tokens built from a variable or a format ($out/report.md,
 # %s/stability.md), paths under build/, and the bench's output names (report.md, stability.md,
-# summary.md) and the SUMMARY.md placeholder of update-readme.sh's usage.
+# summary.md, link.md) and the SUMMARY.md placeholder of update-readme.sh's usage.
 # Without --tree it checks this repository and then itself on a scratch tree with one dangling
 # citation of each kind (it must fail there, or the check could not fail).
 set -u
@@ -51,7 +51,7 @@ n=0
 while IFS= read -r hit; do
     file=${hit%%:*} rest=${hit#*:} line=${rest%%:*} tok=${rest#*:}
     case $tok in
-        build/*|./build/*|report.md|stability.md|summary.md|SUMMARY.md) continue ;;
+        build/*|./build/*|report.md|stability.md|summary.md|link.md|SUMMARY.md) continue ;;
         /*) bad "$file:$line: cites $tok, outside the tree"; continue ;;
     esac
     n=$((n + 1))
