@@ -488,10 +488,10 @@ test_early_reject(void)
                 ok_draw = 0;
             }
         }
-        TCHECK(rast_finish(&R.dev) == 0, "test_tri_early_reject_finish (%s)", shade_method_name(m));
+        CHECK(rast_finish(&R.dev) == 0, "test_tri_early_reject_finish (%s)", shade_method_name(m));
     }
-    TCHECK(ok_rej, "test_tri_early_reject_culled_and_no_centre_queue_nothing");
-    TCHECK(ok_draw, "test_tri_early_reject_keeps_front_faces_and_covered_centres");
+    CHECK(ok_rej, "test_tri_early_reject_culled_and_no_centre_queue_nothing");
+    CHECK(ok_draw, "test_tri_early_reject_keeps_front_faces_and_covered_centres");
 }
 
 /* H2 / H19: the sliver (0, 0), (2000, 1), (1000, 0.5 + 1/16) with vertex intensities 0, 255, 0:
