@@ -94,7 +94,8 @@ rast_probe(struct rast_dev *dev, uintptr_t base)
         return -ENODEV;
     }
     ver = rd(dev, RAST_VERSION);
-    if (FIELD_GET(RAST_VERSION_MAJOR, ver) != RAST_DRIVER_VERSION_MAJOR) {
+    if (FIELD_GET(RAST_VERSION_MAJOR, ver) != RAST_DRIVER_VERSION_MAJOR ||
+        FIELD_GET(RAST_VERSION_MINOR, ver) < RAST_DRIVER_VERSION_MINOR) {
         return -EPROTO;
     }
     dev->caps = rd(dev, RAST_CAPS);

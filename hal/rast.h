@@ -28,6 +28,8 @@
 #include "hal/rast_cmd.h"
 
 #define RAST_DRIVER_VERSION_MAJOR 1u
+/* the least MINOR the driver needs: 1.1's z-tested PIXELS command (firmware/setup emits it) */
+#define RAST_DRIVER_VERSION_MINOR 1u
 #define RAST_RING_MIN_WORDS       64u
 #define RAST_DEFAULT_TIMEOUT      50000000u /* instructions; a full 640x480 frame is far less */
 

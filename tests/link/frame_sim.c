@@ -21,7 +21,7 @@ int
 frame_init(uint32_t *id, uint32_t *version)
 {
     *id = 0x53494D31u; /* "SIM1" */
-    *version = 0x00010000u;
+    *version = 0x00010001u;
     return 0;
 }
 

@@ -131,6 +131,9 @@ test_probe(void)
     CHECK(rast_probe(&dev, RAST_MODEL_HOST_BASE + 0x1000) == -ENODEV, "probe: no device -> -ENODEV");
     version_override = 0x00020000;
     CHECK(rast_probe(&dev, RAST_MODEL_HOST_BASE) == -EPROTO, "probe: VERSION.MAJOR 2 -> -EPROTO");
+    version_override = 0x00010000;
+    CHECK(rast_probe(&dev, RAST_MODEL_HOST_BASE) == -EPROTO,
+          "probe: VERSION 1.0 (no z-tested PIXELS) -> -EPROTO");
     version_override = 0x00010007;
     CHECK(rast_probe(&dev, RAST_MODEL_HOST_BASE) == 0, "probe: a newer MINOR is accepted");
     version_override = 0;
