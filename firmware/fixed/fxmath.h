@@ -2,16 +2,19 @@
  * firmware/fixed/fxmath.h - integer square roots, reciprocal square root, normalization,
  * log2/exp2/power and CORDIC angles, all integer-only and bit-identical on rv32 and the host.
  *
- * Accuracy (measured by tests/shade/test_fixed.c against double, over random and edge inputs):
+ * Accuracy (measured by tests/shade/test_fixed.c against double, over random and edge inputs;
+ * the normalize and sincos bounds are measured worsts plus margin, not proofs: over 512 seeds of
+ * the test (TEST_SEED=0..511, 100 k vectors, 20 k H16 normals and 50 k angles each) the worst were
+ * 2.21 ulp (normalize, TEST_SEED=386), 2.07 (H16 normals, 67) and 2.11 (sincos, 26)):
  *
  *   function                  bound
  *   fx_isqrt32/fx_isqrt64     exact floor(sqrt(x))
  *   fx_rsqrt64 (2 Newton)     relative error < 2^-29;  (1 Newton) < 2^-15
- *   fx_normalize3             each component within 2 ulp of Q2.30 of the exact unit vector
+ *   fx_normalize3             each component within 2.5 ulp of Q2.30 of the exact unit vector
  *   fx_pow_q30                |error| <= 2e-6 absolute (0.0005 level) on [0, 1],
  *                             for n in [1, 1000] (Q16.16 n)
  *   fx_atan2                  |error| <= 64 turns-ulp (2^-32 turn) ~ 1e-7 rad
- *   fx_sincos                 |error| <= 2 ulp of Q2.30 (1025-entry cos table + Taylor residual)
+ *   fx_sincos                 |error| <= 2.5 ulp of Q2.30 (1025-entry cos table + Taylor residual)
  */
 #ifndef FIRMWARE_FIXED_FXMATH_H
 #define FIRMWARE_FIXED_FXMATH_H

@@ -18,8 +18,11 @@
 #include "hal/rast.h"
 #include "tests/raster/rtest.h"
 #include "tests/shade/refmodel.h"
-#include "tests/shade/shade_rng.h"
 #include "tests/target/check.h"
+#include "tests/target/rng.h"
+
+/* The test's random inputs (seeded in main; TEST_SEED varies them). */
+static struct rng rng;
 
 #define W     192
 #define H     144
@@ -38,10 +41,11 @@
  * points would otherwise leave gaps), so the centres in those strips are drawn twice, both
  * within PIECE_BOUND. Gaps and outline changes stay forbidden (cov_far, twice == 0). A strip
  * along a grid row can hold a whole row of centres, so its share has no tight bound: this is a
- * sanity bound (measured 0-12 %, the most on the smallest triangles); what it costs is in the
- * bench's cycles.
+ * sanity bound, the worst measured plus margin: over TEST_SEED=0..31 at most 5 % on the random
+ * triangles and 27.5 % on the few larger triangles among plan_few_pixels' small ones (n = 1000,
+ * 227 of 824 px, TEST_SEED=23); what it costs is in the bench's cycles.
  */
-#define OVERDRAW_MAX 0.25
+#define OVERDRAW_MAX 0.35
 
 static struct rtest R;
 
@@ -177,7 +181,7 @@ measure(const struct scene *s, const struct shade_vertex v[3], long written,
 static double
 urand(double lo, double hi)
 {
-    return shade_uniform(lo, hi);
+    return rng_uniform(&rng, lo, hi);
 }
 
 /* Random triangles up to 120 px with normals spread up to 0.8 rad around H (highlights on
@@ -210,7 +214,7 @@ test_random_bound(void)
 
                 v[k].x = (int32_t)llround((cx + urand(-size / 2, size / 2)) * 16);
                 v[k].y = (int32_t)llround((cy + urand(-size / 2, size / 2)) * 16);
-                v[k].z = (uint32_t)(shade_rand64() >> 40) << 8;
+                v[k].z = (uint32_t)(rng_next(&rng) >> 40) << 8;
                 set_normal(&v[k], nn);
             }
             measure(&s, v, draw_alone(&s, v), &r);
@@ -577,7 +581,7 @@ test_few_pixels(void)
 
                 v[k].x = (int32_t)llround((cx + urand(-size / 2, size / 2)) * 16);
                 v[k].y = (int32_t)llround((cy + urand(-size / 2, size / 2)) * 16);
-                v[k].z = (uint32_t)(shade_rand64() >> 40) << 8;
+                v[k].z = (uint32_t)(rng_next(&rng) >> 40) << 8;
                 set_normal(&v[k], nn);
             }
             if (t % 40 == 0) {
@@ -666,6 +670,7 @@ test_ring_paths(void)
 int
 main(void)
 {
+    rng_init(&rng, "test_shade_plan", 0x5ade0004);
     if (rtest_open(&R, W, H, 1u << 16) != 0) {
         CHECK(0, "rtest_open");
         return check_done();

@@ -10,8 +10,11 @@
 
 #include "firmware/shade/span.h"
 #include "tests/shade/refmodel.h"
-#include "tests/shade/shade_rng.h"
 #include "tests/target/check.h"
+#include "tests/target/rng.h"
+
+/* The test's random inputs (seeded in main; TEST_SEED varies them). */
+static struct rng rng;
 
 typedef void (*span_fn)(struct shade_env *, const struct shade_span_in *, uint8_t *);
 
@@ -47,7 +50,7 @@ scene_make(struct scene *sc, double n, const double ldir[3])
 static void
 rand_unit(double v[3])
 {
-    double z = shade_uniform(-1, 1), a = shade_uniform(0, 2 * M_PI), r = sqrt(1 - z * z);
+    double z = rng_uniform(&rng, -1, 1), a = rng_uniform(&rng, 0, 2 * M_PI), r = sqrt(1 - z * z);
 
     v[0] = r * cos(a);
     v[1] = r * sin(a);
@@ -147,7 +150,7 @@ test_random(void)
                 struct shade_env env;
                 struct shade_span_in s;
                 double l[3], p[3], q[3], hv[3];
-                int w = 1 + (int)(shade_rand64() % 300);
+                int w = 1 + (int)(rng_next(&rng) % 300);
 
                 rand_unit(l);
                 l[2] = -fabs(l[2]) - 0.3;
@@ -155,8 +158,8 @@ test_random(void)
                 for (int c = 0; c < 3; c++) {
                     hv[c] = sc.lt.h[c] / 1073741824.0;
                 }
-                rotate_away(hv, shade_uniform(0, 0.3), p);
-                rotate_away(p, shade_uniform(0, 0.5), q);
+                rotate_away(hv, rng_uniform(&rng, 0, 0.3), p);
+                rotate_away(p, rng_uniform(&rng, 0, 0.5), q);
                 span_make(&s, p, q, w);
                 env = (struct shade_env){&sc.m, SHADE_BRDF_TABLE, &sc.lt, 1 << 15, 0};
                 kernels[k].fn(&env, &s, out_rgb);
@@ -198,7 +201,7 @@ test_long(void)
                 for (int c = 0; c < 3; c++) {
                     hv[c] = sc.lt.h[c] / 1073741824.0;
                 }
-                rotate_away(hv, psis[b] / 2 * shade_uniform(0.2, 1), p);
+                rotate_away(hv, psis[b] / 2 * rng_uniform(&rng, 0.2, 1), p);
                 rotate_away(p, psis[b], q);
                 span_make(&s, p, q, ws[a]);
                 env = (struct shade_env){&sc.m, SHADE_BRDF_EXACT, &sc.lt, 1 << 15, 0};
@@ -326,6 +329,7 @@ test_terminator(void)
 int
 main(void)
 {
+    rng_init(&rng, "test_shade_span", 0x5ade0002);
     test_random();
     test_long();
     test_hard();
