@@ -151,6 +151,9 @@ LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         const uint8_t *chunk;
         size_t k;
 
+        /* Not tests/target/rng.h: this LCG is part of how an input decodes (byte 1 picks the
+         * chunk sizes), so changing it would change what every saved corpus input and
+         * recorded crash means. */
         rng = rng * 1103515245u + 12345u;
         k = fz_bytes(&in, 1u + (rng >> 16) % 300u, &chunk);
         for (size_t i = 0; i < k; i++) {
