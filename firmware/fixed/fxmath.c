@@ -8,6 +8,15 @@
 
 #include "firmware/fixed/tables.h"
 
+/* The UQ2.30 mantissa m = (x << *s) / 2^62 of x != 0, in [1, 4), with *s the even normalizing
+ * shift (so a square root halves it exactly): the one normalization the 64-bit roots share. */
+static inline uint32_t
+mantissa_q2_30(uint64_t x, int *s)
+{
+    *s = q_clz64(x) & ~1;
+    return (uint32_t)((x << *s) >> 32);
+}
+
 uint32_t
 fx_isqrt32(uint32_t x)
 {
@@ -65,8 +74,7 @@ fx_sqrt_q60_up(uint64_t x)
     if (x == 0) {
         return 0;
     }
-    s = q_clz64(x) & ~1;
-    m = (uint32_t)((x << s) >> 32); /* in [2^30, 2^32): fx_rsqrt32's half shift is 0 */
+    m = mantissa_q2_30(x, &s); /* in [2^30, 2^32): fx_rsqrt32's half shift is 0 */
     v = ((uint64_t)m * fx_rsqrt32(m, &hs)) >> (30 + s / 2);
     return v + (v >> 13) + 2; /* fx_rsqrt32 is within 2^-15; the shift floors (<= 1) */
 }
@@ -75,7 +83,6 @@ uint32_t
 fx_rsqrt64(uint64_t x, int newton, int *shift)
 {
     int s;
-    uint64_t m64;
     uint32_t m30;
     uint32_t r;
     int i;
@@ -84,11 +91,8 @@ fx_rsqrt64(uint64_t x, int newton, int *shift)
         *shift = 0;
         return 0;
     }
-    /* Even normalizing shift so the mantissa m = (x << s) / 2^62 lies in [1, 4). */
-    s = q_clz64(x) & ~1;
-    m64 = x << s;
-    m30 = (uint32_t)(m64 >> 32);        /* UQ2.30 mantissa */
-    r = fx_rsqrt_lut[(m64 >> 56) - 64]; /* UQ1.31, top 8 bits in [64, 256) */
+    m30 = mantissa_q2_30(x, &s);
+    r = fx_rsqrt_lut[(m30 >> 24) - 64]; /* UQ1.31, top 8 bits in [64, 256) */
     for (i = 0; i < newton; i++) {
         /* r' = r * (3 - m r^2) / 2, every product in 64 bits (H16). */
         uint64_t r2 = ((uint64_t)r * r) >> 31;   /* UQ1.31 (<= 2^31) */

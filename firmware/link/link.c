@@ -450,6 +450,19 @@ process_hint(struct link *l, uint32_t now_us)
 
 /* ---- handshake ---- */
 
+/* What both sides do when a session opens (the device on HELLO, the host on HELLO_ACK): up,
+ * the peer's credit edge from the header, both liveness clocks from now. */
+static void
+session_up(struct link *l, const struct link_hdr *h, uint32_t now_us)
+{
+    l->state = LINK_S_UP;
+    l->peer_edge = h->credit;
+    l->heard_at = now_us;
+    l->acked_at = now_us;
+    l->events |= LINK_EV_UP;
+    bump(l, LINK_C_HANDSHAKES);
+}
+
 static void
 on_hello(struct link *l, const struct link_hdr *h, const uint8_t *p, uint32_t now_us)
 {
@@ -481,16 +494,11 @@ on_hello(struct link *l, const struct link_hdr *h, const uint8_t *p, uint32_t no
     l->nonce = m.nonce;
     l->session = (uint8_t)(l->last_session % 255u + 1u);
     l->last_session = l->session;
-    l->state = LINK_S_UP;
-    l->peer_edge = h->credit;
-    l->heard_at = now_us;
-    l->acked_at = now_us;
     /* Sent twice: one lost HELLO_ACK (90 bytes, 8 % of them at BER 1e-4) would otherwise
      * cost a whole 200 ms attempt. */
     l->copies_left = LINK_HELLO_ACK_COPIES;
     l->ctl |= CTL_HELLO_ACK;
-    l->events |= LINK_EV_UP;
-    bump(l, LINK_C_HANDSHAKES);
+    session_up(l, h, now_us);
 }
 
 static void
@@ -519,16 +527,11 @@ on_hello_ack(struct link *l, const struct link_hdr *h, const uint8_t *p, uint32_
     l->peer_boot_id = m.boot_id;
     l->peer_boot_known = 1;
     l->session = m.session;
-    l->state = LINK_S_UP;
     l->ctl &= (uint8_t)~CTL_HELLO;
     l->peer_ack = 0;
-    l->peer_edge = h->credit;
     l->rto_count = 0;
-    l->heard_at = now_us;
-    l->acked_at = now_us;
     l->timer_at = now_us;
-    l->events |= LINK_EV_UP;
-    bump(l, LINK_C_HANDSHAKES);
+    session_up(l, h, now_us);
 }
 
 static void

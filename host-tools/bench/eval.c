@@ -16,6 +16,7 @@
 #include "firmware/shade/shade.h"
 #include "host-tools/bench/blob.h"
 #include "host-tools/ref/png_io.h"
+#include "host-tools/ref/ref.h"
 #include "host-tools/tristream/quant.h"
 #include "host-tools/tristream/tool.h"
 
@@ -50,21 +51,6 @@ read_file(const char *path, size_t max, uint8_t **buf, size_t *len)
     }
     fclose(f);
     return err;
-}
-
-static uint32_t
-pack_rgb(const double rgb[3])
-{
-    uint32_t v = 0;
-    int c;
-
-    for (c = 0; c < 3; c++) {
-        double r = nearbyint(rgb[c]);
-        uint32_t b = r <= 0.0 ? 0u : (r >= 255.0 ? 255u : (uint32_t)r);
-
-        v = (v << 8) | b;
-    }
-    return v;
 }
 
 static int32_t
@@ -185,7 +171,7 @@ bench_gen(const struct bench_scene *sc, const char *path, const char *res_name)
     for (c = 0; c < 3; c++) {
         hdr.light[c] = ql.dir[c];
     }
-    hdr.rgb = pack_rgb(light.color);
+    hdr.rgb = ref_pack_rgb(light.color);
     hdr.ka_q16 = q16(light.ka);
     hdr.kd_q16 = q16(light.kd);
     hdr.ks_q16 = q16(light.ks);

@@ -41,6 +41,7 @@
 #ifndef HOST_TOOLS_REF_REF_H
 #define HOST_TOOLS_REF_REF_H
 
+#include <math.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -116,5 +117,22 @@ size_t ref_tri_coverage(const struct ref_tri *tri, int width, int height);
 
 /* Round a clamped exact value to the 8-bit level: floor(v + 0.5), clamped to [0, 255]. */
 uint8_t ref_round8(double v);
+
+/* Pack a double RGB triple as 0xRRGGBB: each channel rounded by nearbyint (the current rounding
+ * mode, ties to even by default; not ref_round8's half up) and clamped to [0, 255], NaN to 0.
+ * The one colour key the bench's evaluation and tristream's palette both use. */
+static inline uint32_t
+ref_pack_rgb(const double rgb[3])
+{
+    uint32_t key = 0;
+    int c;
+
+    for (c = 0; c < 3; c++) {
+        double v = nearbyint(rgb[c]);
+
+        key = key << 8 | (v > 0.0 ? (v < 255.0 ? (uint32_t)v : 255u) : 0u);
+    }
+    return key;
+}
 
 #endif /* HOST_TOOLS_REF_REF_H */

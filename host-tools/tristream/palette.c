@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "host-tools/ref/ref.h"
 #include "host-tools/tristream/tool.h"
 
 struct entry {
@@ -36,20 +37,6 @@ cmp_entry(const void *pa, const void *pb)
         return channel(a->key, sort_channel) < channel(b->key, sort_channel) ? -1 : 1;
     }
     return a->key < b->key ? -1 : a->key > b->key;
-}
-
-static uint32_t
-key_of(const double rgb[3])
-{
-    uint32_t key = 0;
-    int c;
-
-    for (c = 0; c < 3; c++) {
-        double v = nearbyint(rgb[c]);
-
-        key = key << 8 | (uint32_t)(v > 0.0 ? fmin(v, 255.0) : 0.0);
-    }
-    return key;
 }
 
 /* The box and channel with the widest range among boxes of two or more colours; -1 if none. */
@@ -116,7 +103,7 @@ palette_build(const double (*rgb)[3], size_t n, size_t max, uint8_t (*pal)[3], u
     }
     e = tool_calloc(n, sizeof(*e));
     for (i = 0; i < n; i++) {
-        e[i].key = key_of(rgb[i]);
+        e[i].key = ref_pack_rgb(rgb[i]);
         e[i].weight = 1;
     }
     sort_channel = 3;
@@ -167,7 +154,7 @@ palette_build(const double (*rgb)[3], size_t n, size_t max, uint8_t (*pal)[3], u
     sort_channel = 3;
     qsort(e, ne, sizeof(*e), cmp_entry);
     for (i = 0; i < n; i++) {
-        probe.key = key_of(rgb[i]);
+        probe.key = ref_pack_rgb(rgb[i]);
         hit = bsearch(&probe, e, ne, sizeof(*e), cmp_entry);
         index[i] = hit ? hit->box : 0; /* always found: every colour was entered */
     }

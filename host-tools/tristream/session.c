@@ -52,21 +52,30 @@ struct run {
     int tris_bar_done;    /* the triangles' progress line was ended (readback drawn next) */
 };
 
-static double
-now_s(void)
+/* The monotonic clock, read in one place: seconds for the session's bounds and figures,
+ * wrapping microseconds for the link's timers (link.h takes a uint32_t now). */
+static struct timespec
+monotonic(void)
 {
     struct timespec ts;
 
     clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts;
+}
+
+static double
+now_s(void)
+{
+    struct timespec ts = monotonic();
+
     return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
 static uint32_t
 now_us(void)
 {
-    struct timespec ts;
+    struct timespec ts = monotonic();
 
-    clock_gettime(CLOCK_MONOTONIC, &ts);
     return (uint32_t)((uint64_t)ts.tv_sec * 1000000u + (uint64_t)ts.tv_nsec / 1000u);
 }
 
