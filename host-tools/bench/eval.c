@@ -347,10 +347,7 @@ fnv1a(const uint8_t *p, size_t n)
 static void
 rows_push(struct bench_rows *rows, const struct bench_row *r)
 {
-    if (rows->count == rows->cap) {
-        rows->cap = rows->cap ? rows->cap * 2 : 64;
-        rows->row = tool_realloc_array(rows->row, rows->cap, sizeof(*rows->row));
-    }
+    rows->row = tool_grow(rows->row, rows->count, &rows->cap, 64, sizeof(*rows->row));
     rows->row[rows->count++] = *r;
 }
 

@@ -38,10 +38,7 @@ screen_init(struct screen *s, int width, int height)
 void
 screen_push(struct screen *s, const struct screen_tri *t)
 {
-    if (s->ntri == s->cap) {
-        s->cap = s->cap ? s->cap * 2 : 256;
-        s->tri = tool_realloc_array(s->tri, s->cap, sizeof(*s->tri));
-    }
+    s->tri = tool_grow(s->tri, s->ntri, &s->cap, 256, sizeof(*s->tri));
     s->tri[s->ntri++] = *t;
 }
 

@@ -283,10 +283,7 @@ send_msg(struct session *ss, struct run *run, uint8_t type, const uint8_t *p, si
     int rc = link_send(ss->link, type, p, len);
 
     if (rc == 0) {
-        if (run->nmsg == run->msg_cap) {
-            run->msg_cap = run->msg_cap ? 2 * run->msg_cap : 256;
-            run->msg_tris = tool_realloc_array(run->msg_tris, run->msg_cap, sizeof(size_t));
-        }
+        run->msg_tris = tool_grow(run->msg_tris, run->nmsg, &run->msg_cap, 256, sizeof(size_t));
         run->msg_tris[run->nmsg++] = tris;
     }
     return rc;

@@ -71,3 +71,13 @@ tool_realloc_array(void *p, size_t n, size_t size)
     }
     return q;
 }
+
+void *
+tool_grow(void *p, size_t count, size_t *cap, size_t first, size_t size)
+{
+    if (count < *cap) {
+        return p;
+    }
+    *cap = *cap ? *cap * 2 : first;
+    return tool_realloc_array(p, *cap, size);
+}

@@ -36,4 +36,9 @@ void tool_warn(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 void *tool_calloc(size_t n, size_t size);
 void *tool_realloc_array(void *p, size_t n, size_t size);
 
+/* Room for one more element in a growable array of count elements of size bytes with capacity
+ * *cap: p itself while count < *cap, else p grown to twice *cap (first when *cap is 0), *cap
+ * updated. Exits like tool_realloc_array when out of memory. */
+void *tool_grow(void *p, size_t count, size_t *cap, size_t first, size_t size);
+
 #endif
