@@ -62,6 +62,19 @@ emit(struct rast_draw *d, int x, int y, const uint32_t *v)
     rast_draw_pixel(d, x, y, v);
 }
 
+/* Down one pixel row, as both traversals step: the edge functions by their y coefficient, the
+ * attributes by their y step. */
+static void
+next_row(const struct tri *t, const struct unit *u, int64_t er[3], uint32_t vr[RAST_ATTRS])
+{
+    for (int k = 0; k < 3; k++) {
+        er[k] += u->b[k];
+    }
+    for (int a = 0; a < RAST_ATTRS; a++) {
+        vr[a] += t->dy[a];
+    }
+}
+
 /* Walks one unit at ppc (1 or 2) pixels per clock; returns its cycles, counts its pixels. */
 static uint32_t
 walk(struct rast_draw *d, const struct tri *t, const struct unit *u, unsigned ppc, uint32_t *npix)
@@ -123,12 +136,7 @@ walk(struct rast_draw *d, const struct tri *t, const struct unit *u, unsigned pp
                 }
             }
         }
-        for (int k = 0; k < 3; k++) {
-            er[k] += u->b[k];
-        }
-        for (int a = 0; a < RAST_ATTRS; a++) {
-            vr[a] += t->dy[a];
-        }
+        next_row(t, u, er, vr);
     }
     return cycles;
 }
@@ -296,12 +304,7 @@ replay(struct rast_draw *d, const struct tri *t, const struct unit *u, uint32_t 
         npix[1] += ntl;
         npix[2] += ntl;
         npix[3] += nbr;
-        for (int k = 0; k < 3; k++) {
-            er[k] += u->b[k];
-        }
-        for (int a = 0; a < RAST_ATTRS; a++) {
-            vr[a] += t->dy[a];
-        }
+        next_row(t, u, er, vr);
     }
     return cycles;
 }
