@@ -275,6 +275,21 @@ link_get_stats(const struct link *l)
     return &l->stats;
 }
 
+/* The retransmission timer's state (RFC 6298 with Karn's rule; PROTOCOL.md section 8), for
+ * reports: microseconds, 0 = no RTT sample yet (srtt, min_rtt) or none learnt (rto_floor). */
+struct link_timer {
+    uint32_t rto_us, srtt_us, rttvar_us, min_rtt_us, rto_floor_us;
+    uint32_t spurious; /* retransmissions the peer reported as spurious (LINK_F_DUP) */
+};
+
+static inline struct link_timer
+link_get_timer(const struct link *l)
+{
+    struct link_timer t = {l->rto, l->srtt, l->rttvar, l->min_rtt, l->rto_floor, l->spurious};
+
+    return t;
+}
+
 /* Host: the device's capabilities from HELLO_ACK (valid once LINK_EV_UP was reported). */
 static inline const struct msg_hello_ack *
 link_peer_caps(const struct link *l)

@@ -783,3 +783,17 @@ msg_status_next(const uint8_t *p, size_t len, size_t *off, uint8_t *id, uint32_t
     }
     return r;
 }
+
+const char *
+msg_status_name(uint8_t id)
+{
+    switch (id) {
+#define MSG_STATUS_CASE_(name, value, lower, doc) \
+    case value:                                   \
+        return #lower;
+        MSG_STATUS_LIST(MSG_STATUS_CASE_)
+#undef MSG_STATUS_CASE_
+    default:
+        return wire_ctr_name(id);
+    }
+}

@@ -284,12 +284,25 @@ struct msg_readback_data {
 };
 
 /* STATUS_REQ: empty. STATUS: counter TLVs (id u8, len u8, value: layout TLV_COUNTER); ids are
- * enum link_ctr, plus MSG_STATUS_* below for the application/UART. */
-#define MSG_STATUS_UART_OVERFLOW 0x80u
-#define MSG_STATUS_UPTIME_MS     0x81u
-#define MSG_STATUS_BOOT_ID       0x82u
-#define MSG_STATUS_APP_REJECTS   0x83u
-#define MSG_STATUS_FRAMES_DONE   0x84u
+ * enum link_ctr (LINK_CTR_LIST in wire.h), plus these for the application and the UART:
+ * X(NAME, id, lowercase name, meaning), the one list (enum, msg_status_name(), the table of
+ * firmware/link/README.md). */
+#define MSG_STATUS_LIST(X)                                                                  \
+    X(UART_OVERFLOW, 0x80, uart_overflow, "bytes the UART receive ring had to drop")      \
+    X(UPTIME_MS, 0x81, uptime_ms, "milliseconds since boot")                             \
+    X(BOOT_ID, 0x82, boot_id, "this boot's id (as in ANNOUNCE)")                          \
+    X(APP_REJECTS, 0x83, app_rejects, "commands the application rejected with ERROR")    \
+    X(FRAMES_DONE, 0x84, frames_done, "frames completed (FRAME_RESULT sent)")
+
+enum msg_status_id {
+#define MSG_STATUS_ENUM_(name, id, lower, doc) MSG_STATUS_##name = id,
+    MSG_STATUS_LIST(MSG_STATUS_ENUM_)
+#undef MSG_STATUS_ENUM_
+};
+
+/* The lowercase name of STATUS counter id (a link counter or MSG_STATUS_*), or NULL for an id
+ * this version does not know. */
+const char *msg_status_name(uint8_t id);
 
 /* ---- encoders: return the payload length or -EMSGSIZE ---- */
 int msg_announce_put(uint8_t *p, size_t cap, const struct msg_announce *m);

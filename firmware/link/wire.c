@@ -1,5 +1,6 @@
 /*
- * firmware/link/wire.c - the 12-byte header, frame building and the header/length/CRC checks.
+ * firmware/link/wire.c - the 12-byte header, frame building, the header/length/CRC checks and
+ * the names of the frame types and counters (from wire.h's lists).
  *
  * The frame check is CRC-32C. A test-only build (-DLINK_WEAK_CHECK=8 or 16) replaces it by an
  * 8-bit sum or CRC-16/CCITT in the low bytes of the trailer: tests/link's positive control
@@ -17,6 +18,32 @@
 #ifndef LINK_WEAK_CHECK
 #define LINK_WEAK_CHECK 0
 #endif
+
+const char *
+wire_type_name(uint8_t t)
+{
+    switch (t) {
+#define LINK_TYPE_CASE_(name, value, doc) \
+    case value:                           \
+        return #name;
+        LINK_TYPE_LIST(LINK_TYPE_CASE_)
+#undef LINK_TYPE_CASE_
+    default:
+        return NULL;
+    }
+}
+
+const char *
+wire_ctr_name(uint8_t id)
+{
+    static const char *const names[LINK_C_COUNT] = {
+#define LINK_CTR_NAME_(name, lower, doc) #lower,
+        LINK_CTR_LIST(LINK_CTR_NAME_)
+#undef LINK_CTR_NAME_
+    };
+
+    return id < LINK_C_COUNT ? names[id] : NULL;
+}
 
 static uint32_t
 check_value(const uint8_t *p, size_t n)

@@ -26,25 +26,32 @@
 #define LINK_MAX_PAYLOAD  (LINK_MAX_FRAME - LINK_OVERHEAD) /* 238 */
 #define LINK_MAX_WIRE     256u /* LINK_MAX_FRAME + 1 code byte + 1 delimiter: one RX slot */
 
-/* Frame types (header byte 1). */
+/* Frame types (header byte 1): X(NAME, value, direction and reliability). The one list of
+ * the types: it makes enum link_type (LINK_T_<NAME>) and wire_type_name() (the NAME, which is
+ * the name PROTOCOL.md section 4 uses and the host's -v -v trace prints). */
+#define LINK_TYPE_LIST(X)                                               \
+    X(ANNOUNCE, 0x01, "fw->host, unreliable, sessionless")              \
+    X(HELLO, 0x02, "host->fw, unreliable, sessionless")                 \
+    X(HELLO_ACK, 0x03, "fw->host, unreliable, sessionless")             \
+    X(RESET, 0x04, "either, unreliable, own session")                   \
+    X(PING, 0x05, "either, unreliable")                                 \
+    X(PONG, 0x06, "either, unreliable")                                 \
+    X(ACK, 0x07, "either, unreliable")                                  \
+    X(ERROR, 0x08, "either, unreliable, rate-limited")                  \
+    X(STATUS_REQ, 0x09, "host->fw, reliable")                           \
+    X(STATUS, 0x0A, "fw->host, reliable")                               \
+    X(BEGIN_FRAME, 0x20, "host->fw, reliable")                          \
+    X(TRI_BATCH, 0x21, "host->fw, reliable")                            \
+    X(SET_STATE, 0x22, "host->fw, reliable")                            \
+    X(END_FRAME, 0x23, "host->fw, reliable")                            \
+    X(FRAME_RESULT, 0x24, "fw->host, reliable")                         \
+    X(READBACK_REQ, 0x25, "host->fw, reliable")                         \
+    X(READBACK_DATA, 0x26, "fw->host, reliable")
+
 enum link_type {
-    LINK_T_ANNOUNCE = 0x01,     /* fw->host, unreliable, sessionless */
-    LINK_T_HELLO = 0x02,        /* host->fw, unreliable, sessionless */
-    LINK_T_HELLO_ACK = 0x03,    /* fw->host, unreliable, sessionless */
-    LINK_T_RESET = 0x04,        /* either, unreliable, own session   */
-    LINK_T_PING = 0x05,         /* either, unreliable                */
-    LINK_T_PONG = 0x06,         /* either, unreliable                */
-    LINK_T_ACK = 0x07,          /* either, unreliable                */
-    LINK_T_ERROR = 0x08,        /* either, unreliable, rate-limited  */
-    LINK_T_STATUS_REQ = 0x09,   /* host->fw, reliable                */
-    LINK_T_STATUS = 0x0A,       /* fw->host, reliable                */
-    LINK_T_BEGIN_FRAME = 0x20,  /* host->fw, reliable                */
-    LINK_T_TRI_BATCH = 0x21,    /* host->fw, reliable                */
-    LINK_T_SET_STATE = 0x22,    /* host->fw, reliable                */
-    LINK_T_END_FRAME = 0x23,    /* host->fw, reliable                */
-    LINK_T_FRAME_RESULT = 0x24, /* fw->host, reliable                */
-    LINK_T_READBACK_REQ = 0x25, /* host->fw, reliable                */
-    LINK_T_READBACK_DATA = 0x26 /* fw->host, reliable                */
+#define LINK_TYPE_ENUM_(name, value, doc) LINK_T_##name = value,
+    LINK_TYPE_LIST(LINK_TYPE_ENUM_)
+#undef LINK_TYPE_ENUM_
 };
 
 /* Reliable types carry a sequence number and go through the ARQ; the others have seq 0.
@@ -93,34 +100,43 @@ enum link_reset_reason {
     LINK_RESET_REBOOT = 3
 };
 
-/* Link counter ids: the STATUS counter TLV ids and the index into struct link_stats. */
+/* Link counter ids: the STATUS counter TLV ids and the index into struct link_stats.
+ * X(NAME, lowercase name, meaning): the one list of the counters. It makes enum link_ctr
+ * (LINK_C_<NAME>, numbered from 0 in this order: never reorder, the ids are on the wire),
+ * wire_ctr_name() (the names `tristream info` prints and its --json keys) and the table of
+ * firmware/link/README.md (tests/tristream/names-check.sh fails when it is stale). */
+#define LINK_CTR_LIST(X)   \
+    X(EMPTY, empty, "empty frames (00 00), ignored") \
+    X(OVERSIZE, oversize, "frames longer than a slot, discarded to the delimiter") \
+    X(COBS_ERR, cobs_err, "frames with bad COBS") \
+    X(RUNT, runt, "frames shorter than the 16-byte minimum") \
+    X(LEN_ERR, len_err, "frames whose len field disagrees with their size") \
+    X(BAD_MAGIC, bad_magic, "frames with a good CRC and a bad magic/version byte") \
+    X(CRC_ERR, crc_err, "frames failing the CRC-32C check, or marked bad by the UART") \
+    X(BAD_FLAGS, bad_flags, "frames with an unknown incompatible flag or rsvd != 0") \
+    X(BAD_SESSION, bad_session, "frames of a wrong or zero session") \
+    X(DUP, dup, "reliable frames received again (seq below the ack)") \
+    X(OUT_OF_WINDOW, out_of_window, "reliable frames beyond the receive window") \
+    X(CREDIT_VIOLATION, credit_violation, "reliable frames inside the window, beyond the credit given") \
+    X(UNSUPPORTED, unsupported, "reliable frames of an unknown type (acked, not executed)") \
+    X(RX_TIMEOUT, rx_timeout, "partial frames dropped after 50 ms without a byte") \
+    X(RATE_LIMITED, rate_limited, "ERROR replies suppressed by the token bucket") \
+    X(FRAMES_RX_OK, frames_rx_ok, "frames received that passed every check") \
+    X(FRAMES_TX, frames_tx, "frames sent, retransmissions included") \
+    X(BYTES_RX, bytes_rx, "bytes received") \
+    X(BYTES_TX, bytes_tx, "bytes sent") \
+    X(RETX, retx, "reliable frames retransmitted: rto + fast_retx") \
+    X(RTO, rto, "retransmission timer expiries (each one resends a frame)") \
+    X(FAST_RETX, fast_retx, "resends before the timer: SACK/RACK fast retransmit, tail-loss probe") \
+    X(SLOTS_HWM, slots_hwm, "most receive slots held at once (high-water mark)") \
+    X(HANDSHAKES, handshakes, "sessions established") \
+    X(LINK_LOST, link_lost, "sessions dropped after 8 consecutive RTOs without a valid frame") \
+    X(PEER_RESETS, peer_resets, "peer resets seen: new boot id, RESET, host: ERROR(BAD_SESSION)")
+
 enum link_ctr {
-    LINK_C_EMPTY,
-    LINK_C_OVERSIZE,
-    LINK_C_COBS_ERR,
-    LINK_C_RUNT,
-    LINK_C_LEN_ERR,
-    LINK_C_BAD_MAGIC,
-    LINK_C_CRC_ERR,
-    LINK_C_BAD_FLAGS,
-    LINK_C_BAD_SESSION,
-    LINK_C_DUP,
-    LINK_C_OUT_OF_WINDOW,
-    LINK_C_CREDIT_VIOLATION,
-    LINK_C_UNSUPPORTED,
-    LINK_C_RX_TIMEOUT,
-    LINK_C_RATE_LIMITED,
-    LINK_C_FRAMES_RX_OK,
-    LINK_C_FRAMES_TX,
-    LINK_C_BYTES_RX,
-    LINK_C_BYTES_TX,
-    LINK_C_RETX,
-    LINK_C_RTO,
-    LINK_C_FAST_RETX,
-    LINK_C_SLOTS_HWM,
-    LINK_C_HANDSHAKES,
-    LINK_C_LINK_LOST,
-    LINK_C_PEER_RESETS,
+#define LINK_CTR_ENUM_(name, lower, doc) LINK_C_##name,
+    LINK_CTR_LIST(LINK_CTR_ENUM_)
+#undef LINK_CTR_ENUM_
     LINK_C_COUNT
 };
 
@@ -187,6 +203,13 @@ wire_seq_diff(uint16_t a, uint16_t b)
 {
     return (int16_t)(uint16_t)(a - b);
 }
+
+/* The name of frame type t (LINK_TYPE_LIST: "SET_STATE"), or NULL for a type v1 does not
+ * define. */
+const char *wire_type_name(uint8_t t);
+
+/* The lowercase name of link counter id (LINK_CTR_LIST: "crc_err"), or NULL past the list. */
+const char *wire_ctr_name(uint8_t id);
 
 /* Write hdr into out[0..12). */
 void wire_hdr_put(uint8_t *out, const struct link_hdr *hdr);

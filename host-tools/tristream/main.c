@@ -518,7 +518,9 @@ print_summary(const struct opts *o, const struct screen *s, const struct stream 
                "\"stream_crc\": \"%08lx\", \"fb_crc\": \"%08lx\", \"seconds\": %.4f, "
                "\"readback_seconds\": %.4f, \"tris_per_s\": %.1f, \"retransmissions\": %lu, "
                "\"device_resets\": %lu, \"replays\": %lu, \"mismatches\": %lu, "
-               "\"device_errors\": %lu, \"reconnects\": %lu, \"metrics\": ",
+               "\"device_errors\": %lu, \"reconnects\": %lu, \"rto_expiries\": %lu, "
+               "\"fast_retransmissions\": %lu, \"spurious_retransmissions\": %lu, "
+               "\"link_lost\": %lu, \"rto_ms\": %.3f, \"srtt_ms\": %.3f, \"metrics\": ",
                shade_method_name(o->method),
                shade_brdf_name(o->brdf), fr->fb_w, fr->fb_h, s->src_tris, s->culled,
                s->clipped_away, s->clip_split, hidden, tx->ntri, stream_wire_bytes(tx),
@@ -529,7 +531,10 @@ print_summary(const struct opts *o, const struct screen *s, const struct stream 
                (unsigned long)fr->fb_crc, r->seconds, r->readback_seconds, tps,
                (unsigned long)r->retx, (unsigned long)r->device_resets,
                (unsigned long)r->replays, (unsigned long)r->mismatches,
-               (unsigned long)r->errors, (unsigned long)r->reconnects);
+               (unsigned long)r->errors, (unsigned long)r->reconnects,
+               (unsigned long)r->rto_expiries, (unsigned long)r->fast_retx,
+               (unsigned long)r->spurious_retx, (unsigned long)r->link_lost, r->rto_us / 1000.0,
+               r->srtt_us / 1000.0);
         ref_metrics_fprint_json(stdout, m);
         printf("}\n");
         return;
@@ -550,8 +555,10 @@ print_summary(const struct opts *o, const struct screen *s, const struct stream 
         printf("device   host model (instruction counts are only meaningful under QEMU)\n");
     } else {
         printf("link     %s: %.2f s for the frame = %.0f triangles/s, readback %.2f s, "
-               "%lu retransmissions, %lu device resets, %lu replays, %lu reconnects\n",
+               "%lu retransmissions (%lu RTO expiries, %lu spurious), %lu device resets, "
+               "%lu replays, %lu reconnects\n",
                o->port, r->seconds, tps, r->readback_seconds, (unsigned long)r->retx,
+               (unsigned long)r->rto_expiries, (unsigned long)r->spurious_retx,
                (unsigned long)r->device_resets, (unsigned long)r->replays,
                (unsigned long)r->reconnects);
         printf("cpu      %llu instructions per frame, %.1f per framebuffer pixel, %.1f per "

@@ -87,6 +87,29 @@ vlog(const struct session *ss, const char *fmt, ...)
     }
 }
 
+/* A frame type for messages: its name (wire_type_name), or "type 0x.." when v1 has none. */
+static const char *
+type_label(char buf[16], uint8_t type)
+{
+    const char *name = wire_type_name(type);
+
+    if (name != NULL) {
+        return name;
+    }
+    snprintf(buf, 16, "type 0x%02x", type);
+    return buf;
+}
+
+/* -v -v: one decoded header. */
+static void
+trace_hdr(const struct session *ss, const char *dir, const struct link_hdr *h)
+{
+    char buf[16];
+
+    vlog(ss, "%s %s seq %u ack %u credit %u flags 0x%02x len %u", dir, type_label(buf, h->type),
+         h->seq, h->ack, h->credit, h->flags, h->len);
+}
+
 /* -v -v: one line per frame sent (decoded header). */
 static void
 trace(const struct session *ss, const char *dir, const uint8_t *wire, size_t n)
@@ -104,8 +127,7 @@ trace(const struct session *ss, const char *dir, const uint8_t *wire, size_t n)
         return;
     }
     wire_hdr_get(frame, &h);
-    vlog(ss, "%s type 0x%02x seq %u ack %u credit %u flags 0x%02x len %u", dir, h.type, h.seq,
-         h.ack, h.credit, h.flags, h.len);
+    trace_hdr(ss, dir, &h);
 }
 
 /* -v -v: one line per valid frame received (the link's test hook). */
@@ -117,8 +139,7 @@ rx_trace(void *ctx, const uint8_t *frame, size_t n)
 
     if (n >= LINK_HDR_SIZE) {
         wire_hdr_get(frame, &h);
-        vlog(ss, "rx type 0x%02x seq %u ack %u credit %u flags 0x%02x len %u", h.type, h.seq,
-             h.ack, h.credit, h.flags, h.len);
+        trace_hdr(ss, "rx", &h);
     }
 }
 
@@ -340,7 +361,9 @@ feed(struct session *ss, struct run *run)
             return 0;
         }
         if (n != 0) {
-            return tool_error(EXIT_INTERNAL, "cannot queue message type 0x%02x: %s", type,
+            char buf[16];
+
+            return tool_error(EXIT_INTERNAL, "cannot queue %s: %s", type_label(buf, type),
                               strerror(-n));
         }
         switch (run->ph) {
@@ -513,6 +536,42 @@ reconnect(struct session *ss, struct session_result *r)
                       "come back within %u s", ss->port->name, ss->o.timeout_s);
 }
 
+/* The counters of a STATUS message, by name (msg_status_name; an id from a newer firmware
+ * keeps its number: "counter_200"): JSON members, or name=value lines of at most 100 columns
+ * under the label "status". */
+static void
+print_status(FILE *out, int json, const struct link_msg *m)
+{
+    size_t off = 0;
+    unsigned col = 0;
+    uint8_t id;
+    uint32_t val;
+
+    while (msg_status_next(m->payload, m->len, &off, &id, &val) > 0) {
+        const char *name = msg_status_name(id);
+        char unknown[24], item[48];
+        int n;
+
+        if (name == NULL) {
+            snprintf(unknown, sizeof(unknown), "counter_%u", id);
+            name = unknown;
+        }
+        if (json) {
+            fprintf(out, "%s\"%s\": %lu", col ? ", " : "", name, (unsigned long)val);
+            col = 1;
+            continue;
+        }
+        n = snprintf(item, sizeof(item), "%s=%lu", name, (unsigned long)val);
+        if (col == 0) {
+            col = (unsigned)fprintf(out, "%-13s %s", "status", item);
+        } else if (col + 2u + (unsigned)n > 100u) {
+            col = (unsigned)fprintf(out, ",\n%-13s %s", "", item) - 2u;
+        } else {
+            col += (unsigned)fprintf(out, ", %s", item);
+        }
+    }
+}
+
 /* The triangles' bar while streaming, then (its line ended) the readback's. */
 static void
 draw_progress(struct session *ss, struct run *run, int final)
@@ -600,9 +659,11 @@ session_render(struct session *ss, const struct stream *f, struct session_result
         if (ev & LINK_EV_ERROR) {
             const struct msg_error *e = link_last_error(ss->link);
 
+            char buf[16];
+
             r->errors++;
-            vlog(ss, "%s: the device sent ERROR code %lu", ss->port->name,
-                 (unsigned long)e->code);
+            vlog(ss, "%s: the device sent ERROR code %lu about %s seq %u", ss->port->name,
+                 (unsigned long)e->code, type_label(buf, e->ref_type), e->ref_seq);
             /* A refused state item makes the device refuse the frame (firmware/link/PROTOCOL.md 6):
              * stop now rather than stream every triangle for nothing. */
             if (e->ref_type == LINK_T_SET_STATE) {
@@ -689,7 +750,18 @@ session_render(struct session *ss, const struct stream *f, struct session_result
              (unsigned long)st->c[LINK_C_RETX], (unsigned long)st->c[LINK_C_RTO],
              (unsigned long)st->c[LINK_C_CRC_ERR], (unsigned long)st->c[LINK_C_DUP]);
     }
-    r->retx = link_get_stats(ss->link)->c[LINK_C_RETX];
+    {
+        const struct link_stats *st = link_get_stats(ss->link);
+        struct link_timer t = link_get_timer(ss->link);
+
+        r->retx = st->c[LINK_C_RETX];
+        r->rto_expiries = st->c[LINK_C_RTO];
+        r->fast_retx = st->c[LINK_C_FAST_RETX];
+        r->link_lost = st->c[LINK_C_LINK_LOST];
+        r->spurious_retx = t.spurious;
+        r->rto_us = t.rto_us;
+        r->srtt_us = t.srtt_us;
+    }
     if (rc == 0) {
         r->seconds = run.t_result - run.t_start;
         r->readback_seconds = now_s() - run.t_result;
@@ -711,7 +783,7 @@ session_info(struct session *ss, FILE *out, int json)
     uint8_t p[LINK_MAX_PAYLOAD];
     double deadline = now_s() + ss->o.timeout_s;
     struct link_msg m;
-    int sent = 0, ev, first = 1;
+    int sent = 0, ev;
 
     char v[8][192];
     const struct {
@@ -761,20 +833,7 @@ session_info(struct session *ss, FILE *out, int json)
         }
         while (link_recv(ss->link, &m) > 0) {
             if (m.type == LINK_T_STATUS) {
-                size_t off = 0;
-                uint8_t id;
-                uint32_t val;
-
-                while (msg_status_next(m.payload, m.len, &off, &id, &val) > 0) {
-                    if (json) {
-                        fprintf(out, "%s\"%u\": %lu", first ? "" : ", ", id,
-                                (unsigned long)val);
-                    } else {
-                        fprintf(out, "%scounter %u=%lu", first ? "status        " : ", ", id,
-                                (unsigned long)val);
-                    }
-                    first = 0;
-                }
+                print_status(out, json, &m);
                 link_recv_done(ss->link);
                 fprintf(out, json ? "}}\n" : "\n");
                 return 0;

@@ -43,6 +43,9 @@ struct session_result {
     double readback_seconds;
     uint32_t retx, device_resets, replays, mismatches, errors;
     uint32_t reconnects; /* the port was lost and reopened (session_render) */
+    /* the host endpoint's link figures at the end (link counters and timer, firmware/link) */
+    uint32_t rto_expiries, fast_retx, spurious_retx, link_lost;
+    uint32_t rto_us, srtt_us; /* srtt 0: no RTT sample */
 };
 
 struct session {

@@ -53,7 +53,7 @@ done
 check "  frame.png written" test -s "$WORK/q.png"
 expect_rc 0 "the 20-material scene's state takes two SET_STATE messages" $TS render "$WORK/m20.obj" \
     $SIZE --port qemu --firmware "$FW" --json -v -v --timeout 30
-check "  two sent ($(grep -c 'tx type 0x22 seq' "$WORK/err"))" test "$(grep -c 'tx type 0x22 seq' "$WORK/err")" -ge 2
+check "  two sent ($(grep -c 'tx SET_STATE seq' "$WORK/err"))" test "$(grep -c 'tx SET_STATE seq' "$WORK/err")" -ge 2
 check "  framebuffer CRC equals the host model's" test "$(json_field fb_crc "$WORK/out")" = "${MODEL_CRC[$WORK/m20.obj]}"
 
 free_port() { # a free local TCP port (bound by fakedev's listener for a moment)
@@ -79,6 +79,8 @@ crc=$(json_field fb_crc "$WORK/out")
 check "  framebuffer CRC equals the model's" test "$crc" = "${MODEL_CRC[sphere:24]}"
 expect_rc 0 "info over the same firmware (second session)" $TS info --port tcp:127.0.0.1:$P --json
 check "  info reports the protocol" grep -q '"proto": "TRILINK 1\.' "$WORK/out"
+check "  and the firmware's counters by name (one handshake at least, frames sent)" \
+    grep -qE '"handshakes": [1-9][0-9]*, .*"frames_tx": [1-9]' "$WORK/out"
 check "  and the framebuffer it holds (640x480)" grep -q 'framebuffer 640x480' "$WORK/out"
 # Larger frames are refused after the handshake, before any triangle is streamed (they used
 # to stream the whole frame and then fail with "the device rendered 320x240").

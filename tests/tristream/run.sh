@@ -254,11 +254,27 @@ check "  the id is escaped ($want)" grep -qF "$want" "$WORK/out"
 check "  the output is valid UTF-8" iconv -f UTF-8 -t UTF-8 "$WORK/out" -o /dev/null
 if command -v python3 >/dev/null; then
     check "  and valid JSON" json_ok "$WORK/out"
+    # every counter the firmware sends, by its name (LINK_CTR_LIST, MSG_STATUS_LIST), as a number
+    check "  the STATUS counters are keyed by name" python3 -c '
+import json, sys
+st = json.load(open(sys.argv[1], encoding="utf-8"))["status"]
+want = ["empty", "crc_err", "dup", "frames_rx_ok", "frames_tx", "bytes_tx", "retx", "rto",
+        "handshakes", "peer_resets", "uart_overflow", "boot_id", "app_rejects", "frames_done"]
+sys.exit(not (all(isinstance(st.get(k), int) for k in want) and st["handshakes"] >= 1
+              and not any(k.startswith("counter") or k.isdigit() for k in st)))' "$WORK/out"
 fi
 unfake
 fake tcp device
-expect_rc 0 "info (text) of the same device" $TS info --port tcp:127.0.0.1:$FAKE
+expect_rc 0 "info (text) of the same device, -v -v" $TS info --port tcp:127.0.0.1:$FAKE -v -v
 check "  no control byte reaches the terminal" test "$(LC_ALL=C tr -d '\n -~' <"$WORK/out" | wc -c)" -eq 0
+check "  the counters by name, in lines of at most 100 columns" sh -c "
+    grep -qE '^status +empty=[0-9]+, oversize=[0-9]+,' '$WORK/out' &&
+    grep -qE '^ +.*handshakes=[1-9]' '$WORK/out' &&
+    awk '/^(status| )/ && length > 100 { bad = 1 } END { exit bad }' '$WORK/out'"
+check "  no unnamed counter" test "$(grep -c 'counter' "$WORK/out")" -eq 0
+check "  the trace names the messages (tx HELLO, tx STATUS_REQ, rx STATUS)" \
+    sh -c "grep -q 'tx HELLO seq' '$WORK/err' && grep -q 'tx STATUS_REQ seq' '$WORK/err' &&
+           grep -q 'rx STATUS seq' '$WORK/err' && ! grep -q 'type 0x' '$WORK/err'"
 unfake
 unset FAKEDEV_FW_ID
 fake tcp device
