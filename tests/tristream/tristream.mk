@@ -13,6 +13,13 @@ test_tristream_scene_LDLIBS = -lassimp $(REF_LDLIBS)
 HOST_PROGS += fakedev
 fakedev_SRC := tests/tristream/fakedev.c $(APP_SRC) tests/link/frame_sim.c $(LINK_SRC)
 
+# The link's name tables in firmware/link/README.md, from firmware/link/wire.h and msg.h.
+HOST_PROGS += linknames
+linknames_SRC := tests/tristream/linknames.c firmware/link/wire.c firmware/link/msg.c \
+                 firmware/link/crc32c.c firmware/link/cobs.c
+SCRIPT_TESTS     += tests/tristream/names-check.sh
+SCRIPT_TEST_DEPS += $(HOSTBUILD)/linknames
+
 SCRIPT_TESTS     += tests/tristream/run.sh tests/tristream/qemu.sh tests/tristream/crease.sh \
                     tests/tristream/meshes.sh tests/tristream/link.sh
 DEPS_PKGS        += valgrind
