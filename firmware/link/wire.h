@@ -126,7 +126,7 @@ enum link_reset_reason {
     X(BYTES_RX, bytes_rx, "bytes received") \
     X(BYTES_TX, bytes_tx, "bytes sent") \
     X(RETX, retx, "reliable frames retransmitted: rto + fast_retx") \
-    X(RTO, rto, "retransmission timer expiries (each one resends a frame)") \
+    X(RTO, rto, "retransmission timer expiries (each resends, the 8th in a row drops the session)") \
     X(FAST_RETX, fast_retx, "resends before the timer: SACK/RACK fast retransmit, tail-loss probe") \
     X(SLOTS_HWM, slots_hwm, "most receive slots held at once (high-water mark)") \
     X(HANDSHAKES, handshakes, "sessions established") \

@@ -296,6 +296,21 @@ fake tcp device
 expect_rc 0 "render not on a terminal" $TS render sphere:8 --width 4 --height 1 --port tcp:127.0.0.1:$FAKE
 check "  draws no progress (stderr empty)" test ! -s "$WORK/err"
 unfake
+fake tcp device
+expect_rc 0 "render --json over a link" $TS render sphere:8 --width 4 --height 1 \
+    --port tcp:127.0.0.1:$FAKE --json
+if command -v python3 >/dev/null; then
+    # the link's figures by name: counts as integers, the timer in ms (an RTT was measured)
+    check "  valid JSON with the link's figures" python3 -c '
+import json, sys
+j = json.load(open(sys.argv[1], encoding="utf-8"))
+counts = ["retransmissions", "rto_expiries", "fast_retransmissions", "spurious_retransmissions",
+          "device_resets", "link_lost", "replays", "reconnects"]
+sys.exit(not (all(isinstance(j[k], int) and j[k] >= 0 for k in counts)
+              and j["retransmissions"] <= j["rto_expiries"] + j["fast_retransmissions"]
+              and 0 < j["srtt_ms"] <= j["rto_ms"] <= 1000))' "$WORK/out"
+fi
+unfake
 for mode in silent garbage close; do
     fake tcp $mode
     bounded expect_rc 5 "device over TCP that is $mode" \
