@@ -117,7 +117,7 @@ enum link_reset_reason {
     X(BAD_SESSION, bad_session, "frames of a wrong or zero session") \
     X(DUP, dup, "reliable frames received again (seq below the ack)") \
     X(OUT_OF_WINDOW, out_of_window, "reliable frames beyond the receive window") \
-    X(CREDIT_VIOLATION, credit_violation, "reliable frames inside the window, beyond the credit given") \
+    X(CREDIT_VIOLATION, credit_violation, "reliable frames in the window but past the credit") \
     X(UNSUPPORTED, unsupported, "reliable frames of an unknown type (acked, not executed)") \
     X(RX_TIMEOUT, rx_timeout, "partial frames dropped after 50 ms without a byte") \
     X(RATE_LIMITED, rate_limited, "ERROR replies suppressed by the token bucket") \
@@ -126,8 +126,8 @@ enum link_reset_reason {
     X(BYTES_RX, bytes_rx, "bytes received") \
     X(BYTES_TX, bytes_tx, "bytes sent") \
     X(RETX, retx, "reliable frames retransmitted: rto + fast_retx") \
-    X(RTO, rto, "retransmission timer expiries (each resends, the 8th in a row drops the session)") \
-    X(FAST_RETX, fast_retx, "resends before the timer: SACK/RACK fast retransmit, tail-loss probe") \
+    X(RTO, rto, "retransmission timer expiries (each resends; 8 in a row drop the session)") \
+    X(FAST_RETX, fast_retx, "resends before the timer: SACK/RACK fast retransmit, loss probe") \
     X(SLOTS_HWM, slots_hwm, "most receive slots held at once (high-water mark)") \
     X(HANDSHAKES, handshakes, "sessions established") \
     X(LINK_LOST, link_lost, "sessions dropped after 8 consecutive RTOs without a valid frame") \

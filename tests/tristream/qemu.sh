@@ -80,7 +80,7 @@ check "  framebuffer CRC equals the model's" test "$crc" = "${MODEL_CRC[sphere:2
 expect_rc 0 "info over the same firmware (second session)" $TS info --port tcp:127.0.0.1:$P --json
 check "  info reports the protocol" grep -q '"proto": "TRILINK 1\.' "$WORK/out"
 check "  and the firmware's counters by name (one handshake at least, frames sent)" \
-    grep -qE '"handshakes": [1-9][0-9]*, .*"frames_tx": [1-9]' "$WORK/out"
+    grep -qE '"frames_tx": [1-9][0-9]*, .*"handshakes": [1-9]' "$WORK/out"
 check "  and the framebuffer it holds (640x480)" grep -q 'framebuffer 640x480' "$WORK/out"
 # Larger frames are refused after the handshake, before any triangle is streamed (they used
 # to stream the whole frame and then fail with "the device rendered 320x240").
