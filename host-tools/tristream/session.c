@@ -658,7 +658,6 @@ session_render(struct session *ss, const struct stream *f, struct session_result
         }
         if (ev & LINK_EV_ERROR) {
             const struct msg_error *e = link_last_error(ss->link);
-
             char buf[16];
 
             r->errors++;
