@@ -5,6 +5,7 @@
 # --update) rewrites them. Needs HOSTBUILD (set by `make test`; defaults to build/host).
 set -u
 cd "$(dirname "$0")/../.."
+. tests/foundation/markers.sh
 gen="${HOSTBUILD:-build/host}/msgmap"
 hdr=firmware/link/gen/msg_layout.h
 doc=firmware/link/PROTOCOL.md
@@ -16,17 +17,14 @@ if ! "$gen" header > "$tmp/header" || ! "$gen" markdown > "$tmp/table"; then
     echo "0 passed, 1 failed"
     exit 1
 fi
-if [ "$(grep -cxF "$begin" "$doc")" != 1 ] || [ "$(grep -cxF "$end" "$doc")" != 1 ]; then
+if ! markers_ok "$doc" "$begin" "$end"; then
     echo "FAIL - $doc needs exactly one pair of MSGMAP markers"
     echo "0 passed, 1 failed"
     exit 1
 fi
 
 if [ "${1:-}" = --update ]; then
-    awk -v b="$begin" -v e="$end" -v t="$tmp/table" '
-        $0 == b { print; while ((getline l < t) > 0) print l; skip = 1; next }
-        $0 == e { skip = 0 }
-        !skip' "$doc" > "$tmp/doc" && cp "$tmp/doc" "$doc" && cp "$tmp/header" "$hdr"
+    markers_replace "$doc" "$begin" "$end" "$tmp/table" && cp "$tmp/header" "$hdr"
     exit
 fi
 
@@ -34,7 +32,7 @@ pass=0 fail=0
 check() { if [ "$1" = 0 ]; then pass=$((pass + 1)); echo "ok - $2"; else fail=$((fail + 1)); echo "FAIL - $2"; fi; }
 cmp -s "$tmp/header" "$hdr"
 check $? "$hdr is what host-tools/msgmap makes of firmware/link/msg_layout.def (run make msgs)"
-awk -v b="$begin" -v e="$end" '$0 == e { f = 0 } f; $0 == b { f = 1 }' "$doc" | cmp -s - "$tmp/table"
+markers_current "$doc" "$begin" "$end" "$tmp/table"
 check $? "the payload tables in $doc are current (run make msgs)"
 echo "$pass passed, $fail failed"
 [ "$fail" = 0 ]
