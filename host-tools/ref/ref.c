@@ -393,8 +393,28 @@ shade_pixel(const struct ref_tri *tri, const struct tri_setup *s, const struct l
     }
 }
 
+/*
+ * A pixel's depth as the exact rational num / den: the barycentric sum of the vertex depths
+ * with the integer edge values as weights, over the doubled area. In double, two coplanar faces
+ * sharing the pixel got depths apart by rounding alone (1e-18 on IFC/AC14-FZK-Haus.ifc), and
+ * the later face won a tie the device's rule (the earlier keeps it) gives to the earlier one.
+ * Ranges: the weights sum to den, 0 <= e[k] <= den < 2^51 (COORD_LIMIT) and z <= REF_Z_MAX <
+ * 2^24, so 0 <= num < den 2^24 < 2^75 and the cross products stay under 2^126, inside __int128.
+ * den == 0 is the empty pixel (infinitely far).
+ */
+struct depth {
+    __int128 num;
+    int64_t den;
+};
+
 static int
-draw_tri(const struct ref_scene *sc, const struct lighting *lt, size_t t, double *zbuf,
+depth_nearer(struct depth a, struct depth b)
+{
+    return b.den == 0 || a.num * b.den < b.num * a.den;
+}
+
+static int
+draw_tri(const struct ref_scene *sc, const struct lighting *lt, size_t t, struct depth *zbuf,
          struct ref_image *out)
 {
     const struct ref_tri *tri = &sc->tris[t];
@@ -420,7 +440,8 @@ draw_tri(const struct ref_scene *sc, const struct lighting *lt, size_t t, double
         for (i = i0; i <= i1; i++) {
             size_t px = (size_t)j * (size_t)sc->width + (size_t)i;
             int64_t e[3];
-            double w[3], z;
+            double w[3];
+            struct depth z;
             int c;
 
             if (!tri_setup_eval(&s, i, j, e)) {
@@ -429,9 +450,10 @@ draw_tri(const struct ref_scene *sc, const struct lighting *lt, size_t t, double
             for (k = 0; k < 3; k++) {
                 w[k] = (double)e[k] / (double)s.area2;
             }
-            z = w[0] * tri->v[s.order[0]].z + w[1] * tri->v[s.order[1]].z +
-                w[2] * tri->v[s.order[2]].z;
-            if (!(z < zbuf[px])) {
+            z.num = (__int128)e[0] * tri->v[s.order[0]].z + (__int128)e[1] * tri->v[s.order[1]].z +
+                    (__int128)e[2] * tri->v[s.order[2]].z;
+            z.den = s.area2;
+            if (!depth_nearer(z, zbuf[px])) {
                 continue; /* strictly nearer wins; the earlier triangle keeps a tie */
             }
             zbuf[px] = z;
@@ -450,7 +472,7 @@ int
 ref_render(const struct ref_scene *sc, struct ref_image *out)
 {
     struct lighting lt;
-    double *zbuf;
+    struct depth *zbuf;
     size_t px, k;
     int err;
 
@@ -473,7 +495,7 @@ ref_render(const struct ref_scene *sc, struct ref_image *out)
         return -ENOMEM;
     }
     for (k = 0; k < px; k++) {
-        zbuf[k] = INFINITY;
+        zbuf[k] = (struct depth){0, 0};
         memcpy(&out->rgb[k * 3], sc->background, 3);
         out->exact[k * 3 + 0] = sc->background[0];
         out->exact[k * 3 + 1] = sc->background[1];

@@ -404,6 +404,56 @@ test_depth_nearer_wins_tie_keeps_first(void)
     ref_image_free(&img);
 }
 
+/* Coplanar faces tie exactly: both triangles lie on z = 4000000 + 37 X + 101 Y (X, Y in Q12.4
+ * units), so every vertex depth is an integer and the two faces have the same depth at every
+ * pixel centre they share; the earlier must keep each one. With the depth in double the
+ * barycentric sums differed by rounding (1e-18 relative) and the later face won some of them:
+ * IFC/AC14-FZK-Haus.ifc, 37 levels on one pixel. Random pairs, so that many roundings are hit. */
+static void
+test_depth_coplanar_tie_exact(void)
+{
+    struct ref_tri t[2];
+    struct ref_scene sc;
+    struct ref_image img;
+    size_t shared = 0, bad = 0;
+    int pair, k, n;
+
+    for (pair = 0; pair < 200; pair++) {
+        for (n = 0; n < 2; n++) {
+            for (k = 0; k < 3; k++) {
+                struct ref_vertex *v = &t[n].v[k];
+
+                memset(v, 0, sizeof(*v));
+                v->x = (int32_t)rng_range(&rng, 0, 64 * 16);
+                v->y = (int32_t)rng_range(&rng, 0, 64 * 16);
+                v->z = (uint32_t)(4000000 + 37 * v->x + 101 * v->y);
+            }
+            t[n].lit = 0;
+        }
+        scene_init(&sc, 64, 64, t, 2, NULL, 0);
+        if (ref_render(&sc, &img) != 0) {
+            CHECK(0, "depth_coplanar_tie_exact: pair %d renders", pair);
+            return;
+        }
+        for (k = 0; k < 64 * 64; k++) {
+            int32_t x[3], y[3];
+            int covered0;
+
+            tri_xy(&t[0], x, y);
+            covered0 = brute_covers(x, y, k % 64, k / 64);
+            tri_xy(&t[1], x, y);
+            if (covered0 && brute_covers(x, y, k % 64, k / 64)) {
+                shared++;
+                bad += img.tri_id[k] != 0;
+            }
+        }
+        ref_image_free(&img);
+    }
+    CHECK(shared > 5000 && bad == 0,
+          "depth: coplanar faces, the earlier keeps every shared pixel (%zu of %zu taken by the "
+          "later)", bad, shared);
+}
+
 /* Depth interpolates linearly: z1 = 2000 - 2000 x / 64 (x in px) pierces the flat z0 = 1000
  * along x = 32 px; pixel centres are never on that line. */
 static void
@@ -702,6 +752,7 @@ main(void)
     test_coverage_h3_range_limits();
     test_coverage_h2_h5_h6_counts();
     test_depth_nearer_wins_tie_keeps_first();
+    test_depth_coplanar_tie_exact();
     test_depth_interpolated();
     test_shade_flat_closed_form();
     test_shade_normal_clamps();

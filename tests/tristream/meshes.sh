@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
 # tests/tristream/meshes.sh - every file of Debian's assimp-testmodels that tristream loads, rendered
 # through the firmware's own code (`render --model`) with phong and with adaptive (the default):
-# wherever phong is within 1 level of the double-precision reference, adaptive must be too.
+# phong (the exact per-pixel baseline) must be within 1 level of the double-precision reference
+# on every file, and adaptive (the default) too.
 #
-# Phong is the exact per-pixel baseline; a mesh where it is off by more than a level (coplanar
-# faces fighting in the depth test) says nothing about adaptive's approximation, so it is listed,
-# not judged. A file that does not load (images, material files, formats assimp refuses) is
-# counted. So that the test cannot pass by loading nothing, it also requires that at least
-# MESHES_MIN files load and are judged (288 of 595 files were judged when this was written,
-# in ~10 s on 2 cores).
-# Found by it: OBJ/regr01.obj, where adaptive painted a face across a crease (max err 79.7).
+# A file where phong is off by more than a level fails, and is not judged for adaptive (it says
+# nothing of adaptive's approximation): it would be two faces nearer than the device's 24-bit
+# depth resolves, or a bug in the depth path or the reference. A file that does not load
+# (images, material files, formats assimp refuses) is counted. So that the test cannot pass by
+# loading nothing, it also requires that at least MESHES_MIN files load and are judged (298 of
+# 595 are, in ~10 s on 2 cores).
+# Found by it: OBJ/regr01.obj, where adaptive painted a face across a crease (max err 79.7), and
+# IFC/AC14-FZK-Haus.ifc, where the reference broke a tie of coplanar faces by rounding (37 levels).
 . "$(dirname "$0")/lib.sh"
 
 MESHES_MIN=${MESHES_MIN:-250}
@@ -49,7 +51,7 @@ while read -r i f; do
     fi
     if awk -v e="$pe" 'BEGIN { exit !(e > 1) }'; then
         skipped=$((skipped + 1))
-        echo "# $name: phong itself is $pe levels off: not judged"
+        report 1 "$name: phong within 1 level of the reference (phong $pe: adaptive not judged)"
         continue
     fi
     judged=$((judged + 1))
