@@ -8,6 +8,7 @@
  * what was found and every frame then answers FRAME_RESULT(RAST_ERROR). Nothing here blocks
  * without a bound (uart_write waits a bounded time per byte; the handler's waits are bounded).
  */
+#include <errno.h>
 #include <stdint.h>
 
 #include "firmware/app/app.h"
@@ -15,6 +16,7 @@
 #include "hal/rtc.h"
 #include "hal/timer.h"
 #include "hal/uart.h"
+#include "hal/uart_rates.h"
 
 #ifndef FW_BAUD
 #define FW_BAUD 115200u
@@ -53,6 +55,7 @@ int
 main(void)
 {
     static uint8_t rx[256], tx[LINK_MAX_WIRE + 4];
+    static uint32_t rates[MSG_RATES_MAX];
     struct app_config cfg = {0};
     uint32_t id, version, line_bad = 0;
     int n;
@@ -69,6 +72,9 @@ main(void)
     cfg.rast_id = id;
     cfg.rast_version = version;
     cfg.uart_overflows = uart_rx_overflows;
+    cfg.baud = FW_BAUD;
+    cfg.rates = rates;
+    cfg.n_rates = (uint8_t)uart_rates(BOARD_UART_CLK, BOARD_UART_MAX_BAUD, rates, MSG_RATES_MAX);
     app_init(&app, &cfg, now_us());
     line_bad = uart_rx_errors() + uart_rx_overflows();
     for (;;) {
@@ -87,6 +93,13 @@ main(void)
         }
         while ((n = app_tx(&app, now_us(), tx, sizeof(tx))) > 0) {
             (void)uart_write(tx, (size_t)n);
+        }
+        /* CONFIG: once its CONFIG_ACK is written, drain and switch (firmware/link/baud.h) */
+        uint32_t rate = baud_dev_due(&app.baud, &app.link, now_us());
+
+        if (rate != 0) {
+            rate = uart_set_baud(rate) == -EINVAL ? app.baud.cur : rate;
+            baud_dev_switched(&app.baud, &app.link, rate, now_us());
         }
     }
     return 0;

@@ -5,9 +5,10 @@
 
 #include <errno.h>
 
+#include "hal/irq.h"
 #include "hal/mmio.h"
 #include "hal/timer.h"
-#include "hal/irq.h"
+#include "hal/uart_rates.h"
 
 /* Register offsets (byte registers, stride 1) and bits, from the 16550 data sheet. */
 #define UART_RBR  0u /* read: receive buffer     */
@@ -32,6 +33,7 @@
 #define LSR_DR      BIT(0)
 #define LSR_ERRORS  (BIT(1) | BIT(2) | BIT(3) | BIT(4))
 #define LSR_THRE    BIT(5)
+#define LSR_TEMT    BIT(6) /* FIFO and shift register empty: the last stop bit is out */
 #define UART_TX_FIFO 16u /* bytes the 16550's transmit FIFO holds */
 
 /* At 115200 baud a byte takes ~87 us; this bound is far above any legal THRE wait. */
@@ -80,24 +82,38 @@ uart_isr(void)
     }
 }
 
-int
-uart_init(uint32_t baud)
+/* The divisor for baud at BOARD_UART_CLK, or 0 when the rate it makes is more than
+ * UART_RATE_MAX_ERR_PPM (2 %) off or out of the latch's range. */
+static uint32_t
+divisor(uint32_t baud)
 {
-    uint32_t div;
+    int32_t err = 0;
+    uint32_t div = uart_rate_divisor(BOARD_UART_CLK, baud, &err);
 
-    if (baud == 0) {
-        return -EINVAL;
-    }
-    div = (BOARD_UART_CLK + 8u * baud) / (16u * baud);
-    if (div == 0 || div > 0xffffu) {
-        return -EINVAL;
-    }
-    reg_write(UART_IER, 0);
+    return (err > UART_RATE_MAX_ERR_PPM || err < -UART_RATE_MAX_ERR_PPM) ? 0 : div;
+}
+
+/* Divisor latch write; the FIFOs are reset (bytes half-received at the old rate are noise). */
+static void
+program(uint32_t div)
+{
     reg_write(UART_LCR, LCR_DLAB);
     reg_write(UART_DLL, (uint8_t)div);
     reg_write(UART_DLM, (uint8_t)(div >> 8));
     reg_write(UART_LCR, LCR_8N1);
     reg_write(UART_FCR, FCR_ENABLE | FCR_CLR_RX | FCR_CLR_TX | FCR_TRIG_8);
+}
+
+int
+uart_init(uint32_t baud)
+{
+    uint32_t div = divisor(baud);
+
+    if (div == 0) {
+        return -EINVAL;
+    }
+    reg_write(UART_IER, 0);
+    program(div);
     reg_write(UART_MCR, MCR_DTR_RTS | MCR_OUT2);
     rx_head = rx_tail = 0;
     rx_overflows = rx_errors = 0;
@@ -119,6 +135,33 @@ tx_ready(void)
         }
     } while (timer_instret64() < deadline);
     return (reg_read(UART_LSR) & LSR_THRE) != 0;
+}
+
+int
+uart_tx_drain(void)
+{
+    uint64_t deadline = timer_instret64() + UART_TX_TIMEOUT_INSTR;
+
+    while (!(reg_read(UART_LSR) & LSR_TEMT)) {
+        if (timer_instret64() >= deadline) {
+            return -ETIMEDOUT;
+        }
+    }
+    return 0;
+}
+
+int
+uart_set_baud(uint32_t baud)
+{
+    uint32_t div = divisor(baud);
+    int rc;
+
+    if (div == 0) {
+        return -EINVAL;
+    }
+    rc = uart_tx_drain();
+    program(div); /* IER and the ring stay as they are */
+    return rc;
 }
 
 void

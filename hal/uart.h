@@ -17,8 +17,18 @@
 /* Holds the link's whole receive window (16 frames of at most 256 wire bytes) during a stall. */
 #define UART_RX_RING 4096u
 
-/* Programs 8N1 at baud from BOARD_UART_CLK, enables the RX interrupt. 0 or -EINVAL. */
+/* Programs 8N1 at baud from BOARD_UART_CLK, enables the RX interrupt. 0 or -EINVAL (a rate more
+ * than 2 % off at this clock, hal/uart_rates.h). */
 HAL_MUST_CHECK int uart_init(uint32_t baud);
+
+/* Waits (bounded: UART_TX_TIMEOUT_INSTR instructions, far above 16 bytes at 9600) until the TX
+ * FIFO and shift register are empty. 0 or -ETIMEDOUT. */
+int uart_tx_drain(void);
+
+/* Switches to baud (hal/uart_rates.h: within 2 % at BOARD_UART_CLK, else -EINVAL and nothing
+ * changes) after draining what is being sent; returns 0, or -ETIMEDOUT when the drain timed out
+ * (the rate is switched anyway: the caller's peer is switching too). */
+HAL_MUST_CHECK int uart_set_baud(uint32_t baud);
 
 /* Writes one byte; drops it (and counts it) if THRE stays clear past the bounded wait. */
 void uart_putc(char c);

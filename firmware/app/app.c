@@ -38,6 +38,13 @@ app_init(struct app *a, const struct app_config *cfg, uint32_t now_us)
     a->caps.fb_bpp = bpp;
     a->caps.rast_id = cfg->rast_id;
     a->caps.rast_version = cfg->rast_version;
+    for (unsigned i = 0; i < cfg->n_rates && i < MSG_RATES_MAX; i++) {
+        a->caps.rates[a->caps.n_rates++] = cfg->rates[i];
+    }
+    if (a->caps.n_rates > 0) {
+        a->caps.features |= MSG_FEAT_BAUD;
+    }
+    baud_dev_init(&a->baud, cfg->baud != 0 ? cfg->baud : 115200u, now_us);
     if (a->scene.width > w || a->scene.height > h) {
         a->scene.width = w;
         a->scene.height = h;
@@ -299,7 +306,8 @@ handle_messages(struct app *a)
             return;
         }
         /* Replies need a send slot: leave the message in its slot until there is one. */
-        if ((m.type == LINK_T_END_FRAME || m.type == LINK_T_STATUS_REQ) &&
+        if ((m.type == LINK_T_END_FRAME || m.type == LINK_T_STATUS_REQ ||
+             m.type == LINK_T_CONFIG) &&
             link_send_space(&a->link) == 0) {
             return;
         }
@@ -318,6 +326,9 @@ handle_messages(struct app *a)
             break;
         case LINK_T_READBACK_REQ:
             on_readback(a, &m);
+            break;
+        case LINK_T_CONFIG:
+            baud_dev_on_config(&a->baud, &a->link, &m);
             break;
         default: /* LINK_T_STATUS_REQ: the link delivers only the types the device knows */
             on_status(a);

@@ -3,7 +3,8 @@
  * state and the frame commands, with no I/O of its own.
  *
  * Owns the meaning of every application message on the device (SET_STATE, BEGIN_FRAME,
- * TRI_BATCH, END_FRAME -> FRAME_RESULT, READBACK_REQ -> READBACK_DATA, STATUS_REQ -> STATUS),
+ * TRI_BATCH, END_FRAME -> FRAME_RESULT, READBACK_REQ -> READBACK_DATA, STATUS_REQ -> STATUS,
+ * CONFIG -> CONFIG_ACK through firmware/link/baud.h),
  * their validation (bad input gets ERROR(code) and loses nothing) and the idempotency rules
  * (firmware/link/PROTOCOL.md section 1). Rendering goes through firmware/app/frame.h. Bytes in with
  * app_rx(), wire frames out with app_tx(); time is passed in (sans-IO), so the same code runs
@@ -16,6 +17,7 @@
 #include <stdint.h>
 
 #include "firmware/app/scene.h"
+#include "firmware/link/baud.h"
 #include "firmware/link/link.h"
 
 /* Application messages handled per app_tx() call at most (bounds the work per loop turn). */
@@ -29,6 +31,9 @@ struct app_config {
     const char *fw_id;     /* firmware id for HELLO_ACK (e.g. git describe), may be NULL */
     uint32_t rast_id, rast_version; /* as read at boot */
     uint32_t (*uart_overflows)(void); /* for STATUS, may be NULL */
+    uint32_t baud;          /* the UART's start rate (0 = 115200) */
+    const uint32_t *rates;  /* the rates it can switch to (TLV 11); n_rates 0: no baud switch */
+    uint8_t n_rates;
     /* test hook, passed to link_config.on_frame (NULL in the firmware) */
     void (*on_frame)(void *ctx, const uint8_t *frame, size_t n);
     void *hook_ctx;
@@ -38,6 +43,7 @@ struct app {
     struct link link;
     struct scene scene;
     struct msg_hello_ack caps;
+    struct baud_dev baud;   /* CONFIG: the driver programs baud_dev_due()'s rate (main.c) */
     uint32_t (*uart_overflows)(void);
     /* The last SET_STATE had a refused item (e.g. a viewport larger than the framebuffer):
      * frames are refused, not rendered with the state the host did not ask for, until a

@@ -169,10 +169,7 @@ link_init(struct link *l, const struct link_config *cfg, uint32_t now_us)
     if (l->cfg.rx_slots > LINK_MAX_SLOTS) {
         l->cfg.rx_slots = LINK_MAX_SLOTS;
     }
-    if (l->cfg.byte_time_ns == 0) {
-        l->cfg.byte_time_ns = 86806u; /* 115200 8N1 */
-    }
-    l->frame_us = (uint32_t)(((uint64_t)LINK_MAX_WIRE * l->cfg.byte_time_ns + 999u) / 1000u);
+    link_set_byte_time(l, l->cfg.byte_time_ns); /* 0: 115200 8N1 */
     if (cfg->caps != NULL) {
         l->caps = *cfg->caps;
     }
@@ -184,6 +181,13 @@ link_init(struct link *l, const struct link_config *cfg, uint32_t now_us)
         l->ctl = CTL_ANNOUNCE;
     }
     l->timer_at = now_us;
+}
+
+void
+link_set_byte_time(struct link *l, uint32_t byte_time_ns)
+{
+    l->cfg.byte_time_ns = byte_time_ns != 0 ? byte_time_ns : 86806u;
+    l->frame_us = (uint32_t)(((uint64_t)LINK_MAX_WIRE * l->cfg.byte_time_ns + 999u) / 1000u);
 }
 
 void
@@ -788,6 +792,12 @@ link_rx_mark_bad(struct link *l)
 static int
 known_type(const struct link *l, uint8_t type)
 {
+    if (type == LINK_T_CONFIG || type == LINK_T_CONFIG_ACK) { /* a device without the feature
+                                                                  answers UNSUPPORTED_TYPE */
+        return l->cfg.role == LINK_ROLE_DEVICE ? type == LINK_T_CONFIG &&
+                                                     (l->caps.features & MSG_FEAT_BAUD) != 0
+                                               : type == LINK_T_CONFIG_ACK;
+    }
     if (l->cfg.role == LINK_ROLE_DEVICE) {
         return type == LINK_T_STATUS_REQ || type == LINK_T_BEGIN_FRAME ||
                type == LINK_T_TRI_BATCH || type == LINK_T_SET_STATE ||

@@ -197,6 +197,20 @@ struct link {
 /* Set up an endpoint (no session). The device starts announcing at once. */
 void link_init(struct link *l, const struct link_config *cfg, uint32_t now_us);
 
+/* The line rate changed (baud switch, firmware/link/baud.h): byte_time_ns as in link_config
+ * (0 = 115200). The timers scale with it; call link_connect (host) or let the next HELLO (device)
+ * start the session at the new rate. */
+void link_set_byte_time(struct link *l, uint32_t byte_time_ns);
+
+/* 1 once reliable frame seq has been handed to link_tx's caller at least once (or acked). */
+static inline int
+link_seq_sent(const struct link *l, uint16_t seq)
+{
+    const struct link_txslot *s = &l->tx[seq % LINK_MAX_SLOTS];
+
+    return !(s->used && s->seq == seq) || s->sent;
+}
+
 /* Host: start (or restart) the handshake with a fresh nonce; any session is dropped.
  * Progress is reported by LINK_EV_UP / LINK_EV_HELLO_FAIL / LINK_EV_VERSION. */
 void link_connect(struct link *l, uint32_t now_us);

@@ -196,6 +196,17 @@ msg_hello_ack_put(uint8_t *p, size_t cap, const struct msg_hello_ack *m)
     if (tlv_put(p, cap, &len, MSG_TLV_RAST, v, MSG_TLV_RAST_SIZE) < 0) {
         return -EMSGSIZE;
     }
+    if (m->n_rates > 0) {
+        uint8_t r[MSG_RATES_MAX * MSG_TLV_RATE_SIZE];
+        unsigned k = m->n_rates < MSG_RATES_MAX ? m->n_rates : MSG_RATES_MAX;
+
+        for (unsigned i = 0; i < k; i++) {
+            wire_put32(r + i * MSG_TLV_RATE_SIZE + MSG_TLV_RATE_BAUD, m->rates[i]);
+        }
+        if (tlv_put(p, cap, &len, MSG_TLV_RATES, r, k * MSG_TLV_RATE_SIZE) < 0) {
+            return -EMSGSIZE;
+        }
+    }
     return (int)len;
 }
 
@@ -259,6 +270,12 @@ msg_hello_ack_get(const uint8_t *p, size_t len, struct msg_hello_ack *m)
             if (n >= MSG_TLV_RAST_SIZE) {
                 m->rast_id = wire_get32(v + MSG_TLV_RAST_ID);
                 m->rast_version = wire_get32(v + MSG_TLV_RAST_VERSION);
+            }
+            break;
+        case MSG_TLV_RATES: /* whole values only, at most MSG_RATES_MAX */
+            for (unsigned i = 0; i + MSG_TLV_RATE_SIZE <= n && m->n_rates < MSG_RATES_MAX;
+                 i += MSG_TLV_RATE_SIZE) {
+                m->rates[m->n_rates++] = wire_get32(v + i + MSG_TLV_RATE_BAUD);
             }
             break;
         default:

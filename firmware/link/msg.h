@@ -49,12 +49,16 @@ enum msg_tlv {
     MSG_TLV_RX_SLOTS = 6,
     MSG_TLV_FEATURES = 7, /* MSG_FEAT_* */
     MSG_TLV_LIMITS = 8,
-    MSG_TLV_RAST = 9
+    MSG_TLV_RAST = 9,
+    MSG_TLV_RATES = 11 /* v1.1: 1..MSG_RATES_MAX values of layout TLV_RATE (baud switch) */
 };
 
 #define MSG_FEAT_READBACK 0x01u
 #define MSG_FEAT_TRI_RGB  0x02u /* TRI_BATCH format MSG_TRI_FMT_RGB */
 #define MSG_FEAT_STATUS   0x04u
+#define MSG_FEAT_BAUD     0x20u /* v1.1: CONFIG/CONFIG_ACK and TLV 11 RATES (firmware/link/baud.h) */
+
+#define MSG_RATES_MAX 12u /* rates in TLV 11 at most (hal/uart_rates.h considers 11) */
 
 #define MSG_FW_ID_MAX 16u
 
@@ -77,6 +81,8 @@ struct msg_hello_ack {
     uint16_t fb_w, fb_h;
     uint8_t fb_format, fb_bpp;
     uint32_t rast_id, rast_version;
+    uint8_t n_rates;                  /* TLV 11: the line rates the device can switch to */
+    uint32_t rates[MSG_RATES_MAX];
 };
 
 /* RESET: layout RESET. */

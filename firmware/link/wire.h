@@ -15,7 +15,7 @@
 #include <stdint.h>
 
 #define LINK_PROTO_MAJOR 1u
-#define LINK_PROTO_MINOR 0u
+#define LINK_PROTO_MINOR 1u /* v1.1: features by FEATURES bit, PROTOCOL.md section 4 */
 #define LINK_MAGIC_BASE  0xB0u
 #define LINK_MAGIC_VER   (LINK_MAGIC_BASE | LINK_PROTO_MAJOR) /* 0xB1 */
 
@@ -40,6 +40,8 @@
     X(ERROR, 0x08, "either, unreliable, rate-limited")                  \
     X(STATUS_REQ, 0x09, "host->fw, reliable")                           \
     X(STATUS, 0x0A, "fw->host, reliable")                               \
+    X(CONFIG, 0x0B, "host->fw, reliable (v1.1, FEATURES BAUD)")         \
+    X(CONFIG_ACK, 0x0C, "fw->host, reliable (v1.1, FEATURES BAUD)")     \
     X(BEGIN_FRAME, 0x20, "host->fw, reliable")                          \
     X(TRI_BATCH, 0x21, "host->fw, reliable")                            \
     X(SET_STATE, 0x22, "host->fw, reliable")                            \
@@ -90,7 +92,10 @@ enum link_err {
     LINK_E_TOO_MANY_TRIS = 21,  /* beyond LIMITS.max_tris_per_frame             */
     LINK_E_BAD_STATE = 22,      /* SET_STATE value out of range                 */
     LINK_E_BAD_REGION = 23,     /* READBACK region outside the framebuffer      */
-    LINK_E_BUSY = 24            /* command refused now (e.g. readback pending)  */
+    LINK_E_BUSY = 24,           /* command refused now (e.g. readback pending)  */
+    /* baud switch (CONFIG, v1.1; firmware/link/baud.h) */
+    LINK_E_BAD_RATE = 32,       /* CONFIG names a rate the device does not list */
+    LINK_E_RATE_BUSY = 33       /* CONFIG while a switch is pending or a frame is open */
 };
 
 /* RESET reasons (RESET payload, u8). */

@@ -9,6 +9,10 @@
  *               hit is a framing error (random byte, LSR error flag -> link_rx_mark_bad);
  *   per byte  : drops, insertions of a random byte, bursts of 1-16 random bytes;
  *   per frame : duplication, adjacent reordering, truncation (the tail and its delimiter lost);
+ *   baud      : the host switches from the start rate --baud to --switch B (CONFIG,
+ *               firmware/link/baud.h); each direction carries bytes at its sender's rate and a
+ *               receiver at another rate gets noise (framing errors); --lose-new N loses the
+ *               first N frames each side sends at a rate other than the start rate;
  *   device    : stalls of U[1,100] ms (bytes pile up in a 1024-byte UART ring, overflow drops
  *               them and flags the frame), periodic pauses (stopped A ms in every B ms: a
  *               stalled or slow firmware, like a QEMU under SIGSTOP/SIGCONT), resets of either
@@ -27,7 +31,7 @@
  *
  * Usage: sim [--frames N] [--baud B] [--ber P] [--drop P] [--insert P] [--burst P] [--dup P]
  *            [--reorder P] [--trunc P] [--stall A:B] [--pause A:B] [--reset-dev A:B]
- *            [--reset-host A:B]
+ *            [--reset-host A:B] [--switch B] [--lose-new N]
  *            [--tris N] [--rgb-every N] [--batch K] [--window W] [--seed S] [--matrix]
  *            [--quick] [--regress]
  * --matrix runs the acceptance matrix (make test; --quick for a smaller count) and prints one
@@ -42,9 +46,11 @@
 #include <string.h>
 
 #include "firmware/app/app.h"
+#include "firmware/link/baud.h"
 #include "firmware/link/cobs.h"
 #include "firmware/link/crc32c.h"
 #include "firmware/link/link.h"
+#include "hal/uart_rates.h"
 #include "tests/link/sim_tri.h"
 #include "tests/target/check.h"
 #include "tests/target/rng.h"
@@ -68,7 +74,16 @@ struct sim_cfg {
     uint32_t rgb_every;          /* every n-th rendered frame uses RGB records (0: never) */
     uint32_t batch;              /* fixed records per TRI_BATCH (0: link_batch_hint) */
     uint8_t window;
+    uint32_t switch_to;          /* the host asks for this rate after the first HELLO (0: no) */
+    uint32_t lose_new;           /* frames lost per side at a rate other than the start rate */
+    int dev_plain;               /* the device offers no baud switch (a v1.0 device) */
+    int claim_listed;            /* the host believes the device lists switch_to (it does not) */
 };
+
+/* The simulated device's rates: the ULX3S's (boards/ulx3s/README.md: its 16550 at 191.67 MHz
+ * behind an FT231X, up to 3 Mbaud). */
+#define SIM_UART_CLK      191666667u
+#define SIM_UART_MAX_BAUD 3000000u
 
 struct sim_res {
     uint64_t host_frames, dev_frames, sim_ns;
@@ -82,6 +97,14 @@ struct sim_res {
     uint64_t retx, ring_overflow, credit_violation, damaged;
     uint64_t host_retx, dev_dup;  /* host retransmissions; copies the device already had */
     uint64_t bad_emit;           /* an endpoint emitted a frame that does not decode */
+    enum baud_outcome outcome;   /* the host's baud switch */
+    uint16_t refused_code;
+    uint32_t host_rate, dev_rate; /* at the end */
+    uint64_t switched_ns;        /* when the host reached BAUD_OK at the new rate (0: never) */
+    uint64_t fell_back_ns;       /* when the host was up again at the start rate after a failure */
+    uint64_t noise_frames;       /* chunks that arrived at a receiver set to another rate */
+    uint32_t dev_fallbacks, dev_unsupported;
+    uint32_t host_switches;      /* the host's port set to a rate other than the start rate */
 };
 
 /* ---- random numbers: one stream of tests/target/rng.h, seeded per run from cfg->seed (the
@@ -107,12 +130,16 @@ geom(double p)
 
 struct chunk {
     uint64_t t;
+    uint32_t rate;               /* the sender's rate */
     uint16_t n;
     uint8_t b[CHUNK_MAX];
     uint8_t bad[CHUNK_MAX];
 };
 
 struct dir {
+    uint32_t rate;               /* the sender's rate now */
+    uint64_t byte_ns;
+    uint32_t lost_new;           /* frames lost at a rate other than the start rate */
     struct chunk q[QMAX];
     unsigned head, count;
     uint64_t line_free;
@@ -129,7 +156,17 @@ static const struct sim_cfg *cfg;
 static struct dir to_dev, to_host;
 static uint64_t trace_from, trace_to, trace_now; /* SIM_TRACE=from:to seconds (debugging) */
 static struct sim_res *res;
-static uint64_t byte_ns;
+static uint64_t byte_ns;         /* at the start rate */
+static struct baud_host hbaud;   /* the host's switch */
+static uint32_t dev_rates[MSG_RATES_MAX];
+static unsigned n_dev_rates;
+
+static void
+set_rate(struct dir *d, uint32_t rate)
+{
+    d->rate = rate;
+    d->byte_ns = 10000000000ull / rate;
+}
 
 static struct app dev;
 
@@ -296,8 +333,9 @@ line_put(struct dir *d, uint64_t now, const uint8_t *w, size_t n)
         c->b[c->n] = b;
         c->bad[c->n++] = bad;
     }
-    d->line_free = start + (uint64_t)n * byte_ns;
+    d->line_free = start + (uint64_t)n * d->byte_ns;
     c->t = d->line_free;
+    c->rate = d->rate;
     d->count++;
 }
 
@@ -306,6 +344,10 @@ static void
 emit(struct dir *d, uint64_t now, const uint8_t *w, size_t n)
 {
     log_sent(d, w, n);
+    if (d->rate != cfg->baud && d->lost_new < cfg->lose_new) {
+        d->lost_new++; /* a line that does not carry the new rate at first */
+        return;
+    }
     if (rng_unit(&rng) < cfg->p_reorder && !d->have_held) {
         memcpy(d->held, w, n);
         d->held_n = n;
@@ -366,6 +408,10 @@ dev_boot(uint64_t now)
     memset(&ac, 0, sizeof(ac));
     ac.boot_id = (uint32_t)rng_next(&rng);
     ac.byte_time_ns = (uint32_t)byte_ns;
+    ac.baud = cfg->baud;
+    ac.rates = dev_rates;
+    ac.n_rates = cfg->dev_plain ? 0 : (uint8_t)n_dev_rates;
+    set_rate(&to_host, cfg->baud); /* a device boots at its start rate */
     ac.rx_slots = cfg->window;
     ac.board = 0x51;
     ac.fw_id = "sim";
@@ -462,6 +508,8 @@ host_boot(uint64_t now)
     lc.on_frame = hook_host;
     link_init(&host.link, &lc, (uint32_t)(now / 1000));
     host.phase = H_CONNECT;
+    baud_host_init(&hbaud, cfg->baud, cfg->switch_to);
+    set_rate(&to_dev, cfg->baud);
 }
 
 static void
@@ -494,12 +542,47 @@ host_result(const struct link_msg *m, uint64_t now)
 
 static uint64_t reset_at; /* time of the last reset not yet recovered (0: none) */
 
+/* The host's port goes to rate (what it wrote so far is on the line at the old rate). */
+static void
+host_switch(uint32_t rate, uint64_t now)
+{
+    set_rate(&to_dev, rate);
+    res->host_switches += rate != cfg->baud;
+    baud_host_switched(&hbaud, &host.link, rate, (uint32_t)(now / 1000));
+    host.phase = H_WAITUP;
+}
+
+/* The host's switch after the link's events (and a CONFIG_ACK when m is one). */
+static void
+host_baud(uint32_t ev, const struct link_msg *m, uint64_t now)
+{
+    enum baud_outcome before = hbaud.outcome;
+    uint32_t rate;
+
+    if ((ev & LINK_EV_UP) && cfg->claim_listed && hbaud.st == BH_IDLE) {
+        host.link.caps.rates[0] = cfg->switch_to; /* the device's refusal is what is tested */
+    }
+    rate = baud_host_step(&hbaud, &host.link, ev, m, (uint32_t)(now / 1000));
+    if (rate != 0) {
+        host_switch(rate, now);
+    }
+    if (hbaud.outcome != before && hbaud.outcome == BAUD_OK && hbaud.cur != cfg->baud &&
+        res->switched_ns == 0) {
+        res->switched_ns = now;
+    }
+    if (hbaud.outcome != before && hbaud.outcome == BAUD_FELL_BACK) {
+        res->fell_back_ns = now;
+    }
+}
+
 static void
 host_step(uint64_t now)
 {
     uint32_t ev = link_events(&host.link);
     struct link_msg m;
     uint8_t p[LINK_MAX_PAYLOAD];
+
+    host_baud(ev, NULL, now);
 
     if (ev & LINK_EV_UP) {
         res->hello_hist[host.link.hello_tries >= 5 ? 4 : host.link.hello_tries - 1u]++;
@@ -536,6 +619,7 @@ host_step(uint64_t now)
         host.phase = H_CONNECT;
     }
     if (host.phase == H_CONNECT) {
+        baud_host_rejoin(&hbaud, (uint32_t)(now / 1000));
         link_connect(&host.link, (uint32_t)(now / 1000));
         res->connects++;
         host.phase = H_WAITUP;
@@ -544,8 +628,13 @@ host_step(uint64_t now)
     while (link_recv(&host.link, &m) > 0) {
         if (m.type == LINK_T_FRAME_RESULT) {
             host_result(&m, now);
+        } else if (m.type == LINK_T_CONFIG_ACK) {
+            host_baud(0, &m, now);
         }
         link_recv_done(&host.link);
+    }
+    if (baud_host_busy(&hbaud) || host.phase == H_WAITUP) {
+        return; /* no new work while the rate changes: the next session replays the frame */
     }
     while (link_send_space(&host.link) > 0) {
         size_t len = 0;
@@ -634,17 +723,34 @@ host_step(uint64_t now)
 
 /* ---- the event loop ---- */
 
+/* A receiver set to another rate than the sender's samples noise: random bytes, each a
+ * framing error (the UART's LSR flags; the link drops the frame they are in). */
+static void
+noise(struct chunk *c, uint32_t rx_rate)
+{
+    if (c->rate == rx_rate) {
+        return;
+    }
+    res->noise_frames++;
+    for (unsigned i = 0; i < c->n; i++) {
+        c->b[i] = (uint8_t)rng_next(&rng);
+        c->bad[i] = 1;
+    }
+}
+
 static void
 deliver(uint64_t now)
 {
     while (to_dev.count > 0 && to_dev.q[to_dev.head].t <= now) {
+        noise(&to_dev.q[to_dev.head], dev.baud.cur);
         ring_put(&to_dev.q[to_dev.head]);
         to_dev.head = (to_dev.head + 1) % QMAX;
         to_dev.count--;
     }
     while (to_host.count > 0 && to_host.q[to_host.head].t <= now) {
-        const struct chunk *c = &to_host.q[to_host.head];
+        struct chunk *c = &to_host.q[to_host.head];
 
+        noise(c, hbaud.cur);
         feed(&host.link, NULL, c->b, c->bad, c->n, (uint32_t)(now / 1000));
         to_host.head = (to_host.head + 1) % QMAX;
         to_host.count--;
@@ -663,6 +769,7 @@ run(const struct sim_cfg *c, struct sim_res *r)
     memset(r, 0, sizeof(*r));
     rng_seed(&rng, c->seed);
     byte_ns = 10000000000ull / c->baud;
+    n_dev_rates = uart_rates(SIM_UART_CLK, SIM_UART_MAX_BAUD, dev_rates, MSG_RATES_MAX);
     memset(&to_dev, 0, sizeof(to_dev));
     memset(&to_host, 0, sizeof(to_host));
     for (struct dir *d = &to_dev; d != NULL; d = (d == &to_dev) ? &to_host : NULL) {
@@ -715,6 +822,13 @@ run(const struct sim_cfg *c, struct sim_res *r)
                    (n = app_tx(&dev, us, w, sizeof(w))) > 0) {
                 emit(&to_host, now, w, (size_t)n);
                 r->dev_frames++;
+            }
+            /* CONFIG_ACK is on the line (its bytes keep the old rate): switch */
+            uint32_t rate = baud_dev_due(&dev.baud, &dev.link, us);
+
+            if (rate != 0) {
+                set_rate(&to_host, rate);
+                baud_dev_switched(&dev.baud, &dev.link, rate, us);
             }
         }
         host_step(now);
@@ -785,6 +899,12 @@ run(const struct sim_cfg *c, struct sim_res *r)
     r->host_retx = host.link.stats.c[LINK_C_RETX];
     r->dev_dup = dev.link.stats.c[LINK_C_DUP];
     r->credit_violation = dev.link.stats.c[LINK_C_CREDIT_VIOLATION];
+    r->outcome = hbaud.outcome;
+    r->refused_code = hbaud.refused_code;
+    r->host_rate = hbaud.cur;
+    r->dev_rate = dev.baud.cur;
+    r->dev_fallbacks = dev.baud.fallbacks;
+    r->dev_unsupported = dev.link.stats.c[LINK_C_UNSUPPORTED];
 }
 
 /* ---- reporting ---- */
@@ -910,6 +1030,129 @@ regress(void)
           (unsigned long long)(r.resets_dev + r.resets_host),
           (unsigned long long)r.max_hello_tries, (double)r.max_recovery_ns / 1e6);
     return check_done();
+}
+
+static const char *
+outcome_name(enum baud_outcome o)
+{
+    static const char *names[] = {"pending", "ok", "no feature", "not listed", "refused",
+                                  "fell back"};
+
+    return names[o];
+}
+
+static void
+report_baud(const char *name, const struct sim_res *r)
+{
+    printf("# %-14s baud switch: %s (code %u), host at %u, device at %u, switched at %.1f ms, "
+           "fell back at %.1f ms, %llu chunks at a wrong rate, device fallbacks %u\n",
+           name, outcome_name(r->outcome), r->refused_code, r->host_rate, r->dev_rate,
+           (double)r->switched_ns / 1e6, (double)r->fell_back_ns / 1e6,
+           (unsigned long long)r->noise_frames, r->dev_fallbacks);
+}
+
+/* B: the baud switch (firmware/link/baud.h), from 115200 as every board boots. */
+static void
+baud_cells(uint64_t frames)
+{
+    static const uint32_t to[] = {921600, 3000000};
+    struct sim_cfg c;
+    struct sim_res r;
+    char name[64];
+
+    /* B0: throughput after the switch, against PROTOCOL.md 11's figures for the line rate
+     * (the run includes the handshake at 115200 and the switch). */
+    for (unsigned i = 0; i < 2; i++) {
+        c = base(frames, 115200);
+        c.rgb_every = 0;
+        c.switch_to = to[i];
+        c.seed = 80 + i;
+        run(&c, &r);
+        snprintf(name, sizeof(name), "B0 to %u", to[i]);
+        report(name, &c, &r);
+        report_baud(name, &r);
+        check_zeros(name, &r);
+        CHECK(r.outcome == BAUD_OK && r.host_rate == to[i] && r.dev_rate == to[i] &&
+                  r.switched_ns > 0 && r.switched_ns < 100000000ull,
+              "%s: both ends switched from 115200 (outcome %s, at %.1f ms < 100 ms)", name,
+              outcome_name(r.outcome), (double)r.switched_ns / 1e6);
+        CHECK(tris_per_s(&r) >= 0.9 * protocol_figure(to[i]),
+              "%s: %.1f tri/s >= 90%% of PROTOCOL's %.0f at %u baud", name, tris_per_s(&r),
+              protocol_figure(to[i]), to[i]);
+    }
+    /* B1: the first frames at the new rate are lost (HELLO, HELLO_ACK copies): the switch
+     * still completes, a HELLO attempt or two later. */
+    c = base(10000, 115200); /* B1-B5: fixed sizes, the same at every scale of the matrix */
+    c.switch_to = 921600;
+    c.lose_new = 3;
+    c.seed = 82;
+    run(&c, &r);
+    report("B1 lose 3", &c, &r);
+    report_baud("B1 lose 3", &r);
+    check_zeros("B1 first frames at the new rate lost", &r);
+    CHECK(r.outcome == BAUD_OK && r.host_rate == 921600 && r.dev_rate == 921600,
+          "B1: 3 frames lost each way after the switch: switched anyway (%s)",
+          outcome_name(r.outcome));
+    /* B2: nothing gets through at the new rate: both ends fall back to 115200 within the
+     * stated bounds (host BAUD_TRY_US, device BAUD_FALLBACK_US) and the frames complete. */
+    c = base(5000, 115200);
+    c.switch_to = 3000000;
+    c.lose_new = UINT32_MAX;
+    c.seed = 83;
+    run(&c, &r);
+    report("B2 lose all", &c, &r);
+    report_baud("B2 lose all", &r);
+    check_zeros("B2 new rate dead", &r);
+    CHECK(r.outcome == BAUD_FELL_BACK && r.host_rate == 115200 && r.dev_rate == 115200 &&
+              r.dev_fallbacks == 1 &&
+              r.fell_back_ns <= (BAUD_FALLBACK_US + 2u * LINK_HELLO_US) * 1000ull + 1000000000ull,
+          "B2: the new rate carries nothing: both back at 115200 (outcome %s, device "
+          "fallbacks %u), up again %.0f ms after the start (<= fallback %u ms + 2 HELLO "
+          "periods + 1 s)",
+          outcome_name(r.outcome), r.dev_fallbacks, (double)r.fell_back_ns / 1e6,
+          BAUD_FALLBACK_US / 1000u);
+    /* B3: a device without the feature (v1.0): no CONFIG is sent, everything at 115200. */
+    c = base(5000, 115200);
+    c.switch_to = 921600;
+    c.dev_plain = 1;
+    c.seed = 84;
+    run(&c, &r);
+    report("B3 v1.0 device", &c, &r);
+    report_baud("B3 v1.0 device", &r);
+    check_zeros("B3 device without the feature", &r);
+    CHECK(r.outcome == BAUD_NO_FEATURE && r.host_rate == 115200 && r.dev_rate == 115200 &&
+              r.dev_unsupported == 0,
+          "B3: v1.0 device: outcome %s, both at 115200, %u unsupported frames at the device",
+          outcome_name(r.outcome), r.dev_unsupported);
+    /* B4: the device refuses a rate it does not list (the host is made to believe it does). */
+    c = base(5000, 115200);
+    c.switch_to = 2500000;
+    c.claim_listed = 1;
+    c.seed = 85;
+    run(&c, &r);
+    report("B4 refused", &c, &r);
+    report_baud("B4 refused", &r);
+    check_zeros("B4 refused rate", &r);
+    CHECK(r.outcome == BAUD_REFUSED && r.refused_code == LINK_E_BAD_RATE &&
+              r.host_rate == 115200 && r.dev_rate == 115200,
+          "B4: CONFIG(2500000) refused with code %u (BAD_RATE %u), both at 115200",
+          r.refused_code, LINK_E_BAD_RATE);
+    /* B5: device resets at 3 Mbaud: it reboots at 115200; the host finds it there and
+     * switches again. */
+    c = base(20000, 115200);
+    c.switch_to = 3000000;
+    c.rdev_a = 1000;
+    c.rdev_b = 4000;
+    c.seed = 86;
+    run(&c, &r);
+    report("B5 dev resets", &c, &r);
+    report_baud("B5 dev resets", &r);
+    check_zeros("B5 device resets at the new rate", &r);
+    CHECK(r.resets_dev > 0 && r.host_switches > r.resets_dev / 2u && r.outcome == BAUD_OK &&
+              r.host_rate == 3000000 && r.dev_rate == 3000000,
+          "B5: %llu device resets (to 115200), %u switches to 3000000 (> half the resets), "
+          "both at 3000000 at the end (host %u, device %u)",
+          (unsigned long long)r.resets_dev, r.host_switches, r.host_rate, r.dev_rate);
 }
 
 static int
@@ -1090,6 +1333,7 @@ matrix(uint64_t frames)
           (unsigned long long)r.max_hello_tries, (double)r.max_recovery_ns / 1e6);
     CHECK(resets >= frames / 1000, "matrix: %llu resets in all (>= %llu, 10^3 per 10^6 frames)",
           (unsigned long long)resets, (unsigned long long)(frames / 1000));
+    baud_cells(frames / 10);
     return check_done();
 }
 
@@ -1149,6 +1393,10 @@ main(int argc, char **argv)
         if (strcmp(a, "--regress") == 0) {
             return regress();
         }
+        if (strcmp(a, "--baud-cells") == 0) {
+            baud_cells(mframes / 10);
+            return check_done();
+        }
         if (strcmp(a, "--quick") == 0) {
             mframes = 100000;
             continue;
@@ -1192,6 +1440,10 @@ main(int argc, char **argv)
             c.rgb_every = (uint32_t)strtoul(v, NULL, 0);
         } else if (strcmp(a, "--window") == 0) {
             c.window = (uint8_t)strtoul(v, NULL, 0);
+        } else if (strcmp(a, "--switch") == 0) {
+            c.switch_to = (uint32_t)strtoul(v, NULL, 0);
+        } else if (strcmp(a, "--lose-new") == 0) {
+            c.lose_new = (uint32_t)strtoul(v, NULL, 0);
         } else if (strcmp(a, "--seed") == 0) {
             c.seed = strtoull(v, NULL, 0);
         } else {

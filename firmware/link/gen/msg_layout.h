@@ -96,9 +96,23 @@
 #define MSG_TLV_RAST_ID                  0u /* u32 */
 #define MSG_TLV_RAST_VERSION             4u /* u32 */
 
+/* capability TLV 11 RATES (v1.1): 1 to 8 of these, the line rates the device can switch to */
+#define MSG_TLV_RATE_SIZE                4u
+#define MSG_TLV_RATE_BAUD                0u /* u32 */
+
 /* STATUS (0x0A) counter TLV value (TLV type = counter id) */
 #define MSG_TLV_COUNTER_SIZE             4u
 #define MSG_TLV_COUNTER_VALUE            0u /* u32 */
+
+/* CONFIG (0x0B) payload: the host proposes a line rate */
+#define MSG_CONFIG_SIZE                  4u
+#define MSG_CONFIG_BAUD                  0u /* u32 */
+
+/* CONFIG_ACK (0x0C) payload */
+#define MSG_CONFIG_ACK_SIZE              8u
+#define MSG_CONFIG_ACK_BAUD              0u /* u32 */
+#define MSG_CONFIG_ACK_STATUS            4u /* u16 */
+#define MSG_CONFIG_ACK_FALLBACK_MS       6u /* u16 */
 
 /* BEGIN_FRAME (0x20) payload */
 #define MSG_BEGIN_FRAME_SIZE             8u
