@@ -7,7 +7,11 @@ BOARD_CLOCK_HZ      := 100000000
 BOARD_OSLIB         := dummyhost
 BOARD_RAST_BASE     := 0xf0000000
 BOARD_UART_BASE     := 0xf0001000
-BOARD_UART_CLK      := 100000000
+# The UART's own clock (the 16550's XIN), an MMCM output: 100 MHz x 48 / 5 / 5; at it the
+# FT2232H's rates up to 12 Mbaud are within 0.2 %; 3 Mbaud at most with the 16-byte FIFO
+# (the receive interrupt's load, boards/arty-a7/README.md "UART").
+BOARD_UART_CLK      := 192000000
+BOARD_UART_MAX_BAUD := 3000000
 BOARD_UART_IRQ      := 1
 BOARD_PLIC_BASE     := 0x0c000000
 BOARD_FINISHER_BASE := 0

@@ -240,13 +240,19 @@ baud_host_step(struct baud_host *b, struct link *l, uint32_t ev, const struct li
         }
         return 0;
     case BH_IDLE:
-        if (b->cur != b->start && l->state == LINK_S_UP &&
-            time_ge(now_us, l->last_tx_at + BAUD_KEEPALIVE_US)) {
-            link_ping(l, now_us); /* the device keeps a switched rate only while it hears us */
-        }
+        baud_host_keepalive(b, l, now_us);
         return 0;
     default:
         return 0;
+    }
+}
+
+void
+baud_host_keepalive(struct baud_host *b, struct link *l, uint32_t now_us)
+{
+    if (b->st == BH_IDLE && b->cur != b->start && l->state == LINK_S_UP &&
+        time_ge(now_us, l->last_tx_at + BAUD_KEEPALIVE_US)) {
+        link_ping(l, now_us); /* the device keeps a switched rate only while it hears us */
     }
 }
 

@@ -114,6 +114,10 @@ uint32_t baud_host_step(struct baud_host *b, struct link *l, uint32_t ev,
                         const struct link_msg *m, uint32_t now_us);
 void baud_host_switched(struct baud_host *b, struct link *l, uint32_t rate, uint32_t now_us);
 
+/* At a switched rate, a PING when nothing was sent for BAUD_KEEPALIVE_US (baud_host_step does
+ * it too; a driver that waits elsewhere calls this before link_tx). */
+void baud_host_keepalive(struct baud_host *b, struct link *l, uint32_t now_us);
+
 /* The driver is about to shake hands again (link lost, device reset) at cur: at a switched rate
  * it is tried for BAUD_TRY_US, then the start rate (and the switch again from there). A switch
  * in progress (TRY, START) goes on. */

@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/ioctl.h>
 #include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
@@ -24,6 +25,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "host-tools/tristream/serial_rate.h"
 #include "host-tools/tristream/tool.h"
 
 #define RUNNER_DEFAULT "boards/qemu-virt/run"
@@ -168,10 +170,14 @@ open_serial(const char *arg, struct port *p)
             return tool_error(EXIT_USAGE, "serial:%s: bad baud rate '%s'", arg, at + 1);
         }
     }
-    code = baud_code(baud);
-    if (!code) {
-        return tool_error(EXIT_USAGE, "serial:%s: unsupported baud rate %lu", arg, baud);
+    if (baud < 1200 || baud > PORT_MAX_BAUD) {
+        return tool_error(EXIT_USAGE, "serial:%s: unsupported baud rate %lu (1200 to %u)", arg,
+                          baud, PORT_MAX_BAUD);
     }
+    p->want_baud = at ? (uint32_t)baud : 0;
+    /* Open at the boot rate; @BAUD is reached by the session's switch (port.h). */
+    baud = PORT_DEFAULT_BAUD;
+    code = baud_code(baud);
     p->fd = open(dev, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
     if (p->fd < 0) {
         return tool_error(EXIT_LINK, "%s: cannot open: %s", dev, strerror(errno));
@@ -199,6 +205,28 @@ open_serial(const char *arg, struct port *p)
     }
     tcflush(p->fd, TCIOFLUSH);
     /* 8N1: ten bit times per byte. */
+    p->byte_time_ns = (uint32_t)(10000000000ull / baud);
+    p->baud = (uint32_t)baud;
+    return 0;
+}
+
+int
+port_set_baud(struct port *p, uint32_t baud)
+{
+    long deadline = now_ms() + 500;
+    int queued = 0, err;
+
+    /* What we wrote (our last ack of CONFIG_ACK) goes out at the old rate: 500 ms holds a
+     * 4 KiB driver buffer at 115200. */
+    while (ioctl(p->fd, TIOCOUTQ, &queued) == 0 && queued > 0 && now_ms() < deadline) {
+        usleep(1000);
+    }
+    err = serial_set_rate(p->fd, baud);
+    if (err) {
+        return tool_error(EXIT_LINK, "%s: cannot set %lu baud: %s", p->name,
+                          (unsigned long)baud, strerror(err));
+    }
+    p->baud = baud;
     p->byte_time_ns = (uint32_t)(10000000000ull / baud);
     return 0;
 }
@@ -449,6 +477,8 @@ port_reopen(struct port *p)
             return -1;
         }
         fd = q.fd;
+        p->baud = q.baud; /* a replugged bridge's device boots at its start rate again */
+        p->byte_time_ns = q.byte_time_ns;
     } else {
         return -1;
     }

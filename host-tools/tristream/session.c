@@ -166,6 +166,7 @@ pump(struct session *ss, int wait_ms)
     ssize_t n;
     int len;
 
+    baud_host_keepalive(&ss->baud, ss->link, t);
     /* Bounded: even a misbehaving link state cannot flood the line from one call. */
     while (frames++ < PUMP_MAX_FRAMES && (len = link_tx(ss->link, t, wire, sizeof(wire))) > 0) {
         if (ss->o.verbose > 1) {
@@ -200,7 +201,83 @@ lost_error(const struct session *ss)
     return tool_error(EXIT_LINK, "%s: the device closed the connection", ss->port->name);
 }
 
-/* Returns 0 or EXIT_LINK (reported, except a lost port: ss->port->lost, the caller's). */
+/* The rates of TLV 11 as text ("115200, 921600"), for messages. */
+static const char *
+rates_text(char *buf, size_t cap, const struct msg_hello_ack *c)
+{
+    size_t n = 0;
+
+    buf[0] = '\0';
+    for (unsigned i = 0; i < c->n_rates && n + 1 < cap; i++) {
+        n += (size_t)snprintf(buf + n, cap - n, "%s%lu", i ? ", " : "", (unsigned long)c->rates[i]);
+    }
+    return c->n_rates ? buf : "none";
+}
+
+/* The switch's outcome, said once: 0, or the EXIT_* code of a rate the device will not take. */
+static int
+baud_outcome(struct session *ss)
+{
+    const struct baud_host *b = &ss->baud;
+    const char *name = ss->port->name;
+    char list[160];
+
+    if (ss->baud_said || b->outcome == BAUD_PENDING) {
+        return 0;
+    }
+    ss->baud_said = 1;
+    switch (b->outcome) {
+    case BAUD_NO_FEATURE:
+        tool_warn("%s: the device has no baud switch (TRILINK %u.%u, no FEATURES 0x20): staying "
+                  "at %lu baud", name, ss->caps.major, ss->caps.minor, (unsigned long)b->cur);
+        return 0;
+    case BAUD_NOT_LISTED:
+        return tool_error(EXIT_USAGE, "%s: the device does not offer %lu baud (it offers %s)",
+                          name, (unsigned long)b->target,
+                          rates_text(list, sizeof(list), &ss->caps));
+    case BAUD_REFUSED:
+        return tool_error(EXIT_DEVICE, "%s: the device refused %lu baud (error code %u)", name,
+                          (unsigned long)b->target, b->refused_code);
+    case BAUD_FELL_BACK:
+        tool_warn("%s: no answer at %lu baud within %u ms; both ends are back at %lu baud",
+                  name, (unsigned long)b->target, BAUD_TRY_US / 1000u, (unsigned long)b->cur);
+        return 0;
+    default:
+        if (b->cur != b->start) {
+            vlog(ss, "%s: switched to %lu baud", name, (unsigned long)b->cur);
+        }
+        return 0;
+    }
+}
+
+/* Drives the switch with the link's events ev and any CONFIG_ACK delivered; sets the port's
+ * rate when it says so. Returns 0 or EXIT_LINK (the port refused the rate: printed). */
+static int
+baud_drive(struct session *ss, uint32_t ev)
+{
+    struct link_msg m;
+    uint32_t rate = baud_host_step(&ss->baud, ss->link, ev, NULL, now_us());
+
+    while (rate == 0 && link_recv(ss->link, &m) > 0) {
+        if (m.type == LINK_T_CONFIG_ACK) {
+            rate = baud_host_step(&ss->baud, ss->link, 0, &m, now_us());
+        }
+        link_recv_done(ss->link); /* nothing else is in flight during the handshake */
+    }
+    if (rate == 0) {
+        return 0;
+    }
+    vlog(ss, "%s: line rate %lu -> %lu baud", ss->port->name, (unsigned long)ss->baud.cur,
+         (unsigned long)rate);
+    if (port_set_baud(ss->port, rate) != 0) {
+        return EXIT_LINK;
+    }
+    baud_host_switched(&ss->baud, ss->link, rate, now_us());
+    return 0;
+}
+
+/* Returns 0 or EXIT_LINK (reported, except a lost port: ss->port->lost, the caller's), or
+ * baud_outcome's code. */
 static int
 handshake(struct session *ss)
 {
@@ -232,7 +309,12 @@ handshake(struct session *ss)
             ss->caps = *link_peer_caps(ss->link);
             vlog(ss, "link up with %s (boot id %lu)", ss->port->name,
                  (unsigned long)ss->caps.boot_id);
-            return 0;
+        }
+        if (baud_drive(ss, (uint32_t)ev) != 0) {
+            return EXIT_LINK;
+        }
+        if (link_get_state(ss->link) == LINK_S_UP && !baud_host_busy(&ss->baud)) {
+            return baud_outcome(ss);
         }
         if (ev & LINK_EV_HELLO_FAIL) {
             tries++;
@@ -271,6 +353,7 @@ session_open(struct session *ss, struct port *p, const struct session_opts *o)
         cfg.hook_ctx = ss;
     }
     link_init(ss->link, &cfg, now_us());
+    baud_host_init(&ss->baud, p->baud, p->want_baud != 0 ? p->want_baud : p->baud);
     rc = handshake(ss);
     return rc && ss->port->lost ? lost_error(ss) : rc;
 }
@@ -521,6 +604,9 @@ reconnect(struct session *ss, struct session_result *r)
             unsigned keep = ss->o.timeout_s;
             int rc;
 
+            /* a reopened serial port is at the start rate, and so is a replugged device */
+            baud_host_init(&ss->baud, ss->port->baud,
+                           ss->port->want_baud != 0 ? ss->port->want_baud : ss->port->baud);
             /* the handshake gets what is left of the bound */
             ss->o.timeout_s = (unsigned)(deadline - now_s()) + 1u;
             rc = handshake(ss);
@@ -694,6 +780,7 @@ session_render(struct session *ss, const struct stream *f, struct session_result
             vlog(ss, "%s: %s; reconnecting and replaying the frame (replay %u)",
                  ss->port->name,
                  (ev & LINK_EV_PEER_RESET) ? "the device restarted" : "link lost", r->replays);
+            baud_host_rejoin(&ss->baud, now_us());
             rc = handshake(ss);
             if (rc && ss->port->lost) {
                 rc = reconnect(ss, r);
@@ -790,7 +877,7 @@ session_info(struct session *ss, FILE *out, int json)
     struct link_msg m;
     int sent = 0, ev;
 
-    char v[8][192];
+    char v[8][256];
     const struct {
         const char *key, *label;
     } rows[8] = {
@@ -805,8 +892,13 @@ session_info(struct session *ss, FILE *out, int json)
     snprintf(v[2], sizeof(v[2]), "%lu", (unsigned long)c->boot_id);
     snprintf(v[3], sizeof(v[3]), "%04x:%04x rev %u", c->board_vendor, c->board_id, c->board_rev);
     snprintf(v[4], sizeof(v[4]), "%s", c->fw_id);
-    snprintf(v[5], sizeof(v[5]), "max frame %u bytes, %u receive slots, features 0x%08lx",
-             c->max_frame, c->rx_slots, (unsigned long)c->features);
+    {
+        char list[160];
+
+        snprintf(v[5], sizeof(v[5]), "max frame %u bytes, %u receive slots, features 0x%08lx, "
+                 "rates %s", c->max_frame, c->rx_slots, (unsigned long)c->features,
+                 rates_text(list, sizeof(list), c));
+    }
     snprintf(v[6], sizeof(v[6]), "%lu triangles per frame, %u materials, %u lights, "
              "framebuffer %ux%u format %u (%u bytes per pixel)", (unsigned long)c->max_tris,
              c->n_materials, c->n_lights, c->fb_w, c->fb_h, c->fb_format, c->fb_bpp);

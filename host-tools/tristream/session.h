@@ -16,6 +16,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "firmware/link/baud.h"
 #include "firmware/link/link.h"
 #include "host-tools/tristream/port.h"
 #include "host-tools/tristream/stream.h"
@@ -53,9 +54,14 @@ struct session {
     struct port *port;
     struct session_opts o;
     struct msg_hello_ack caps;
+    struct baud_host baud;  /* serial:DEV@BAUD: the switch (firmware/link/baud.h) */
+    int baud_said;          /* its outcome was reported */
 };
 
-/* Handshake on P. Returns 0, or EXIT_LINK (no answer within the bound, version mismatch). */
+/* Handshake on P, then (serial:DEV@BAUD) the switch to BAUD: a device without the feature goes on
+ * at the start rate with a one-line notice, so does a rate that carried nothing (fallback).
+ * Returns 0, or EXIT_LINK (no answer within the bound, version mismatch), EXIT_USAGE (the device
+ * does not list BAUD), EXIT_DEVICE (it refused BAUD). */
 int session_open(struct session *ss, struct port *p, const struct session_opts *o);
 
 /* Streams F, waits for its result and reads the framebuffer back. Returns 0 or an EXIT_* code

@@ -87,3 +87,21 @@ LINK_COV_FUZZ := link_rx dev_cmds host_replies
 link-cov: $(LINK_COV_PROGS:%=$(HOSTBUILD)/cov/%) $(LINK_COV_FUZZ:%=$(HOSTBUILD)/fuzz/cov_%)
 	$(Q)HOSTBUILD=$(HOSTBUILD) O=$(O) LINK_COV_PROGS="$(LINK_COV_PROGS)" \
 	    LINK_COV_FUZZ="$(LINK_COV_FUZZ)" tests/link/coverage.sh
+
+# The UART receive interrupt's cost in instructions (per interrupt, per byte) under QEMU, for
+# the line-rate budget of boards/arty-a7/README.md (tests/link/uart_isr.c).
+TARGET_TESTS += test_uart_isr
+test_uart_isr_SRC := tests/link/uart_isr.c
+
+# The switch end to end over a pty against QEMU, and against a device without it
+# (tests/link/baud.sh).
+SCRIPT_TESTS     += tests/link/baud.sh
+SCRIPT_TEST_DEPS += $(HOSTBUILD)/tristream $(HOSTBUILD)/fakedev $(BUILD)/firmware.elf
+
+# The switch's pieces, deterministic: divisors, payloads, the device's rules, the host's
+# sequence (tests/link/test_baud.c).
+HOST_TESTS += test_baud
+test_baud_SRC    := tests/link/test_baud.c tests/link/frame_sim.c $(APP_SRC) $(LINK_SRC) \
+                    hal/uart_rates.c tests/target/check.c
+test_baud_CFLAGS := $(HOST_SAN)
+test_baud_LDLIBS := -lm

@@ -10,7 +10,9 @@
  *                                       ackall acks every message and never answers one (no
  *                                       FRAME_RESULT); idleack's ACKs acknowledge nothing (it
  *                                       reads nothing after the handshake)
- *   fakedev pty silent|garbage          open a pty, print its name (for serial:NAME)
+ *   fakedev pty silent|garbage|device   open a pty, print its name (for serial:NAME); device:
+ *                                       as `tcp device` (it offers no baud switch: a v1.0
+ *                                       device for tests/link/baud.sh)
  *   fakedev proxy PORT EVERY            listen, print the port, forward to 127.0.0.1:PORT and
  *                                       inject a burst of 1-16 random bytes after every EVERY
  *                                       bytes, in both directions
@@ -305,6 +307,10 @@ main(int argc, char **argv)
         }
         printf("%s\n", ptsname(fd));
         fflush(stdout);
+        if (strcmp(argv[2], "device") == 0) {
+            device(fd); /* a device without the baud switch behind a serial port */
+            return 0;
+        }
         misbehave(fd, strcmp(argv[2], "garbage") == 0);
         return 0;
     }
@@ -315,6 +321,6 @@ main(int argc, char **argv)
         return 0;
     }
     fprintf(stderr, "usage: fakedev tcp silent|garbage|close|device|ackall|idleack | "
-                    "pty silent|garbage | proxy PORT EVERY\n");
+                    "pty silent|garbage|device | proxy PORT EVERY\n");
     return 2;
 }
