@@ -58,7 +58,8 @@ static const char usage_main[] =
     "SCENE: a mesh file (OBJ, PLY, STL, glTF, Collada, ... through assimp), a .tri raw\n"
     "  triangle list, or a generated shape: sphere[:N] (N segments, default 32) or\n"
     "  torus[:N] (default 48).\n"
-    "PORT: tcp:HOST:PORT | serial:DEVICE[@BAUD] (default 115200) | qemu\n"
+    "PORT: tcp:HOST:PORT | serial:DEVICE[@BAUD] (opened at 115200, the boot rate, then switched\n"
+    "      to BAUD when the device offers it) | qemu\n"
     "\n"
     "exit codes: 0 ok, 1 internal error, 2 usage, 3 bad input scene, 4 cannot write output,\n"
     "  5 link/device unreachable or silent, 6 device refused or failed, 7 result mismatch\n";

@@ -1060,8 +1060,8 @@ baud_cells(uint64_t frames)
     struct sim_res r;
     char name[64];
 
-    /* B0: throughput after the switch, against PROTOCOL.md 11's figures for the line rate
-     * (the run includes the handshake at 115200 and the switch). */
+    /* B0: throughput after the switch, against firmware/link/PROTOCOL.md 11's figures for
+     * the line rate (the run includes the handshake at 115200 and the switch). */
     for (unsigned i = 0; i < 2; i++) {
         c = base(frames, 115200);
         c.rgb_every = 0;

@@ -96,7 +96,7 @@
 #define MSG_TLV_RAST_ID                  0u /* u32 */
 #define MSG_TLV_RAST_VERSION             4u /* u32 */
 
-/* capability TLV 11 RATES (v1.1): 1 to 8 of these, the line rates the device can switch to */
+/* capability TLV 11 RATES (v1.1): 1 to 12 of these (MSG_RATES_MAX), the line rates the device can switch to */
 #define MSG_TLV_RATE_SIZE                4u
 #define MSG_TLV_RATE_BAUD                0u /* u32 */
 
