@@ -410,7 +410,10 @@ dev_boot(uint64_t now)
     ac.byte_time_ns = (uint32_t)byte_ns;
     ac.baud = cfg->baud;
     ac.rates = dev_rates;
-    ac.n_rates = cfg->dev_plain ? 0 : (uint8_t)n_dev_rates;
+    /* TLV 11 only in the baud cells: it makes HELLO_ACK 34 bytes longer, which shifts the
+     * seeded fault sequence of every other cell (their figures are PROTOCOL.md 11's; S9 with
+     * the longer HELLO_ACK is measured there too). */
+    ac.n_rates = cfg->dev_plain || cfg->switch_to == 0 ? 0 : (uint8_t)n_dev_rates;
     set_rate(&to_host, cfg->baud); /* a device boots at its start rate */
     ac.rx_slots = cfg->window;
     ac.board = 0x51;
