@@ -15,13 +15,9 @@ FW=$BUILD/firmware.elf
 RUN=boards/qemu-virt/run
 json_field() { sed -nE "s/.*\"$1\": \"?([^\",}]*)\"?.*/\1/p" "$2"; }
 
-cat >"$WORK/s.tri" <<'TRI'
-size 96 64
-tri  2 2 0.5 255 0 0   90 4 0.5 0 255 0   10 60 0.5 0 0 255
-trin 20 10 0.25 -0.3 -0.2 -1   80 20 0.25 0.4 0 -1   40 62 0.25 0 0.5 -1
-TRI
+SCENE=sphere:12
 SIZE="--width 96 --height 64"
-expect_rc 0 "render --model (the reference frame)" $TS render "$WORK/s.tri" $SIZE --model --json
+expect_rc 0 "render $SCENE --model (the reference frame)" $TS render $SCENE $SIZE --model --json
 want=$(json_field fb_crc "$WORK/out")
 
 QEMU_SERIAL=pty "$RUN" "$FW" >"$WORK/qemu.log" 2>&1 &
@@ -32,7 +28,7 @@ for i in $(seq 50); do
 done
 check "QEMU -serial pty printed its pty ($PTY)" test -n "$PTY"
 
-expect_rc 0 "render over serial:$PTY@230400 (start at 115200, switch)" $TS render "$WORK/s.tri" \
+expect_rc 0 "render over serial:$PTY@230400 (start at 115200, switch)" $TS render $SCENE \
     $SIZE --port "serial:$PTY@230400" --json -v --timeout 30
 check "  the switch happened: 115200 -> 230400" grep -q "line rate 115200 -> 230400 baud" "$WORK/err"
 check "  and the session came up at the new rate" grep -q "switched to 230400 baud" "$WORK/err"

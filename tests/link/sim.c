@@ -1054,6 +1054,16 @@ report_baud(const char *name, const struct sim_res *r)
            (unsigned long long)r->noise_frames, r->dev_fallbacks);
 }
 
+/* One baud cell: run, report, and the checks every cell has. */
+static void
+baud_run(const char *name, const struct sim_cfg *c, struct sim_res *r)
+{
+    run(c, r);
+    report(name, c, r);
+    report_baud(name, r);
+    check_zeros(name, r);
+}
+
 /* B: the baud switch (firmware/link/baud.h), from 115200 as every board boots. */
 static void
 baud_cells(uint64_t frames)
@@ -1070,11 +1080,8 @@ baud_cells(uint64_t frames)
         c.rgb_every = 0;
         c.switch_to = to[i];
         c.seed = 80 + i;
-        run(&c, &r);
         snprintf(name, sizeof(name), "B0 to %u", to[i]);
-        report(name, &c, &r);
-        report_baud(name, &r);
-        check_zeros(name, &r);
+        baud_run(name, &c, &r);
         CHECK(r.outcome == BAUD_OK && r.host_rate == to[i] && r.dev_rate == to[i] &&
                   r.switched_ns > 0 && r.switched_ns < 100000000ull,
               "%s: both ends switched from 115200 (outcome %s, at %.1f ms < 100 ms)", name,
@@ -1089,10 +1096,7 @@ baud_cells(uint64_t frames)
     c.switch_to = 921600;
     c.lose_new = 3;
     c.seed = 82;
-    run(&c, &r);
-    report("B1 lose 3", &c, &r);
-    report_baud("B1 lose 3", &r);
-    check_zeros("B1 first frames at the new rate lost", &r);
+    baud_run("B1 lose 3", &c, &r);
     CHECK(r.outcome == BAUD_OK && r.host_rate == 921600 && r.dev_rate == 921600,
           "B1: 3 frames lost each way after the switch: switched anyway (%s)",
           outcome_name(r.outcome));
@@ -1102,10 +1106,7 @@ baud_cells(uint64_t frames)
     c.switch_to = 3000000;
     c.lose_new = UINT32_MAX;
     c.seed = 83;
-    run(&c, &r);
-    report("B2 lose all", &c, &r);
-    report_baud("B2 lose all", &r);
-    check_zeros("B2 new rate dead", &r);
+    baud_run("B2 lose all", &c, &r);
     CHECK(r.outcome == BAUD_FELL_BACK && r.host_rate == 115200 && r.dev_rate == 115200 &&
               r.dev_fallbacks == 1 &&
               r.fell_back_ns <= (BAUD_FALLBACK_US + 2u * LINK_HELLO_US) * 1000ull + 1000000000ull,
@@ -1119,10 +1120,7 @@ baud_cells(uint64_t frames)
     c.switch_to = 921600;
     c.dev_plain = 1;
     c.seed = 84;
-    run(&c, &r);
-    report("B3 v1.0 device", &c, &r);
-    report_baud("B3 v1.0 device", &r);
-    check_zeros("B3 device without the feature", &r);
+    baud_run("B3 v1.0 device", &c, &r);
     CHECK(r.outcome == BAUD_NO_FEATURE && r.host_rate == 115200 && r.dev_rate == 115200 &&
               r.dev_unsupported == 0,
           "B3: v1.0 device: outcome %s, both at 115200, %u unsupported frames at the device",
@@ -1132,10 +1130,7 @@ baud_cells(uint64_t frames)
     c.switch_to = 2500000;
     c.claim_listed = 1;
     c.seed = 85;
-    run(&c, &r);
-    report("B4 refused", &c, &r);
-    report_baud("B4 refused", &r);
-    check_zeros("B4 refused rate", &r);
+    baud_run("B4 refused", &c, &r);
     CHECK(r.outcome == BAUD_REFUSED && r.refused_code == LINK_E_BAD_RATE &&
               r.host_rate == 115200 && r.dev_rate == 115200,
           "B4: CONFIG(2500000) refused with code %u (BAD_RATE %u), both at 115200",
@@ -1147,10 +1142,7 @@ baud_cells(uint64_t frames)
     c.rdev_a = 1000;
     c.rdev_b = 4000;
     c.seed = 86;
-    run(&c, &r);
-    report("B5 dev resets", &c, &r);
-    report_baud("B5 dev resets", &r);
-    check_zeros("B5 device resets at the new rate", &r);
+    baud_run("B5 dev resets", &c, &r);
     CHECK(r.resets_dev > 0 && r.host_switches > r.resets_dev / 2u && r.outcome == BAUD_OK &&
               r.host_rate == 3000000 && r.dev_rate == 3000000,
           "B5: %llu device resets (to 115200), %u switches to 3000000 (> half the resets), "
