@@ -7,7 +7,7 @@ BOARD_CLOCK_HZ      := 50000000
 BOARD_OSLIB         := dummyhost
 BOARD_RAST_BASE     := 0xf0000000
 BOARD_UART_BASE     := 0xf0001000
-# The UART's own clock (the 16550's XIN), a second output of the PLL: 25 MHz x 23 / 3; at it
+# The UART's own clock (the 16550's XIN), from a second PLL: 25 MHz x 23 / 3; at it
 # the FT231X's rates up to 3 Mbaud are within 0.2 % (boards/ulx3s/README.md "UART").
 BOARD_UART_CLK      := 191666667
 BOARD_UART_MAX_BAUD := 3000000
