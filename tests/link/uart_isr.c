@@ -7,8 +7,10 @@
  * interrupts off; k bytes are written, the receive interrupt is left time to assert (the FIFO's
  * character timeout), then minstret is read around "interrupts on, off": the difference, less
  * the same with nothing pending (k = 0), is one interrupt that takes k bytes. From k = 1 and
- * k = 16: the per-interrupt and the per-byte cost. The bytes must all arrive in order.
+ * k = 16: the per-interrupt and the per-byte cost. The bytes must all arrive in order. Also
+ * uart_set_baud's 2 % rule at this board's clock.
  */
+#include <errno.h>
 #include <stdint.h>
 
 #include "hal/irq.h"
@@ -84,5 +86,10 @@ main(void)
           "ISR: %lld instructions per interrupt besides (<= 400): trap entry and exit, PLIC "
           "claim and complete, dispatch; an interrupt of 8 bytes costs %lld",
           (long long)fixed, (long long)(c8 - base));
+    /* The divisor rule on this board (3.6864 MHz, boards/qemu-virt/README.md's table):
+     * 230400 is exact, 460800 would be 50 % slow and is refused, nothing changing. */
+    CHECK(uart_set_baud(460800) == -EINVAL && uart_set_baud(230400) == 0 &&
+              uart_set_baud(115200) == 0,
+          "uart_set_baud: 460800 refused (> 2 %% off at this clock), 230400 and back accepted");
     return check_done();
 }
