@@ -1,6 +1,7 @@
 # tests/link/link.mk: unit tests of the link, the seeded channel simulator (matrix in make test,
 # a larger soak in `make soak-link`), and the firmware boot test under QEMU.
-SIM_SRC := tests/link/sim.c tests/link/frame_sim.c $(APP_SRC) $(LINK_SRC) tests/target/check.c
+SIM_SRC := tests/link/sim.c tests/link/frame_sim.c $(APP_SRC) $(LINK_SRC) hal/uart_rates.c \
+           tests/target/check.c
 # CRC-32C by the SSE4.2 instruction on x86-64 hosts (firmware/link/crc32c.c; the simulator
 # checks it against the bitwise form at start-up): the table was a third of its time.
 SIM_CFLAGS := $(if $(filter x86_64,$(shell uname -m)),-msse4.2)
@@ -86,3 +87,21 @@ LINK_COV_FUZZ := link_rx dev_cmds host_replies
 link-cov: $(LINK_COV_PROGS:%=$(HOSTBUILD)/cov/%) $(LINK_COV_FUZZ:%=$(HOSTBUILD)/fuzz/cov_%)
 	$(Q)HOSTBUILD=$(HOSTBUILD) O=$(O) LINK_COV_PROGS="$(LINK_COV_PROGS)" \
 	    LINK_COV_FUZZ="$(LINK_COV_FUZZ)" tests/link/coverage.sh
+
+# The UART receive interrupt's cost in instructions (per interrupt, per byte) under QEMU, for
+# the line-rate budget of boards/arty-a7/README.md (tests/link/uart_isr.c).
+TARGET_TESTS += test_uart_isr
+test_uart_isr_SRC := tests/link/uart_isr.c
+
+# The switch end to end over a pty against QEMU, and against a device without it
+# (tests/link/baud.sh).
+SCRIPT_TESTS     += tests/link/baud.sh
+SCRIPT_TEST_DEPS += $(HOSTBUILD)/tristream $(HOSTBUILD)/fakedev $(BUILD)/firmware.elf
+
+# The switch's pieces, deterministic: divisors, payloads, the device's rules, the host's
+# sequence (tests/link/test_baud.c).
+HOST_TESTS += test_baud
+test_baud_SRC    := tests/link/test_baud.c tests/link/frame_sim.c $(APP_SRC) $(LINK_SRC) \
+                    hal/uart_rates.c tests/target/check.c
+test_baud_CFLAGS := $(HOST_SAN)
+test_baud_LDLIBS := -lm
