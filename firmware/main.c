@@ -7,11 +7,19 @@
  * (frame_init); a missing or incompatible rasterizer does not stop the link: HELLO_ACK reports
  * what was found and every frame then answers FRAME_RESULT(RAST_ERROR). Nothing here blocks
  * without a bound (uart_write waits a bounded time per byte; the handler's waits are bounded).
+ *
+ * With nothing received, nothing to send and no timer due, the loop sleeps in wfi (hal/idle.h)
+ * until the UART's RX interrupt or the link's next timer (at most 1 s): an idle firmware no
+ * longer spins. The cycle counter stops while the core sleeps, so the link's clock is the cycle
+ * counter plus the time slept. FRAME_RESULT's counts are instructions retired, which a sleep
+ * does not touch.
  */
 #include <stdint.h>
 
 #include "firmware/app/app.h"
 #include "firmware/app/frame.h"
+#include "hal/idle.h"
+#include "hal/irq.h"
 #include "hal/rtc.h"
 #include "hal/timer.h"
 #include "hal/uart.h"
@@ -32,11 +40,30 @@
 #endif
 
 static struct app app;
+static uint32_t slept_us; /* time spent in idle_wait_us, which the cycle counter misses */
 
 static uint32_t
 now_us(void)
 {
-    return (uint32_t)(timer_cycles64() / FW_CYCLES_PER_US);
+    return (uint32_t)(timer_cycles64() / FW_CYCLES_PER_US) + slept_us;
+}
+
+/* Sleep until a byte arrives or the link's next timer, unless there is work now. Interrupts
+ * are off across the check and the wfi, so a byte that lands in between still wakes it. */
+static void
+idle(void)
+{
+    uint32_t wait = app_next_timeout(&app, now_us());
+    uint32_t irq;
+
+    if (wait == 0) {
+        return;
+    }
+    irq = irq_disable();
+    if (!uart_rx_ready()) {
+        slept_us += idle_wait_us(wait);
+    }
+    irq_restore(irq);
 }
 
 /* Differs on every boot: the RTC where the board has one (under QEMU's -icount the cycle
@@ -87,6 +114,9 @@ main(void)
         }
         while ((n = app_tx(&app, now_us(), tx, sizeof(tx))) > 0) {
             (void)uart_write(tx, (size_t)n);
+        }
+        if (got == 0) {
+            idle();
         }
     }
     return 0;

@@ -175,6 +175,12 @@ uart_read(void *buf, size_t max)
     return n;
 }
 
+int
+uart_rx_ready(void)
+{
+    return rx_head != rx_tail;
+}
+
 uint32_t
 uart_rx_overflows(void)
 {

@@ -32,6 +32,9 @@ void uart_write_polled(const void *buf, size_t n);
 /* Copies up to max received bytes out of the RX ring; never blocks. */
 size_t uart_read(void *buf, size_t max);
 
+/* Whether the RX ring holds a byte (for an idle check with interrupts disabled, hal/idle.h). */
+int uart_rx_ready(void);
+
 /* Counters since uart_init: bytes dropped on a full ring, line errors seen, TX bytes dropped. */
 uint32_t uart_rx_overflows(void);
 uint32_t uart_rx_errors(void);

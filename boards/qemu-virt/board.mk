@@ -15,6 +15,10 @@ BOARD_FINISHER_BASE := 0x00100000
 # Goldfish RTC (QEMU hw/riscv/virt.c memmap VIRT_RTC): the host's wall clock in ns, read for the
 # link's boot id (hal/rtc.c).
 BOARD_RTC_BASE      := 0x00101000
+# CLINT (VIRT_CLINT): the machine timer that bounds the firmware's idle wfi (hal/idle.c); mtime
+# ticks at the virt machine's timebase-frequency, 10 MHz.
+BOARD_CLINT_BASE    := 0x02000000
+BOARD_MTIME_HZ      := 10000000
 CONFIG_TRAP_EMU     := 1
 # The board's own runtime: board_init attaches the rasterizer model (model/, MODEL_SRC, set by
 # model/model.mk: hence `=`) at BOARD_RAST_BASE.

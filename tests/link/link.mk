@@ -86,3 +86,8 @@ LINK_COV_FUZZ := link_rx dev_cmds host_replies
 link-cov: $(LINK_COV_PROGS:%=$(HOSTBUILD)/cov/%) $(LINK_COV_FUZZ:%=$(HOSTBUILD)/fuzz/cov_%)
 	$(Q)HOSTBUILD=$(HOSTBUILD) O=$(O) LINK_COV_PROGS="$(LINK_COV_PROGS)" \
 	    LINK_COV_FUZZ="$(LINK_COV_FUZZ)" tests/link/coverage.sh
+
+# An idle firmware sleeps in wfi and leaves the host's CPU alone; its timers still fire
+# (tests/link/idle-cpu.sh, a CPU-time bound).
+SCRIPT_TESTS     += tests/link/idle-cpu.sh
+SCRIPT_TEST_DEPS += $(BUILD)/firmware.elf

@@ -1,0 +1,29 @@
+/*
+ * hal/idle.h: sleep with `wfi` until an interrupt or a deadline, so an idle firmware does not
+ * spin (on qemu-virt an idle `make run` kept a host core busy).
+ *
+ * The wake-up deadline is the machine timer (the board's CLINT mtimecmp, BOARD_CLINT_BASE,
+ * ticking at BOARD_MTIME_HZ); any enabled interrupt (the UART's RX through the PLIC) wakes it
+ * sooner. A board without a CLINT (BOARD_CLINT_BASE 0) does not sleep: idle_wait_us returns 0 at
+ * once and the caller polls as before. The cycle counters stop while the core sleeps, so the
+ * caller adds the slept time to its clock (firmware/main.c). tests/foundation/idle-cpu.sh checks
+ * that an idle firmware under QEMU leaves the host's CPU alone; the link tests check that the
+ * timers still fire.
+ */
+#ifndef HAL_IDLE_H
+#define HAL_IDLE_H
+
+#include <stdint.h>
+
+/* Sleeps until an interrupt is pending or `us` microseconds (at most IDLE_MAX_US) have passed,
+ * and returns the microseconds slept by the machine timer. Call with interrupts disabled
+ * (irq_disable) after checking there is no work: a pending interrupt still ends the wait (wfi
+ * wakes on any interrupt enabled in mie, whatever mstatus.MIE), and its handler runs at
+ * irq_restore, so none is missed between the check and the sleep. The timer interrupt itself is
+ * never taken: MTIE is set only around the wfi. */
+uint32_t idle_wait_us(uint32_t us);
+
+/* Longest sleep: every wait bounded even if a caller passes more. */
+#define IDLE_MAX_US 1000000u
+
+#endif /* HAL_IDLE_H */
