@@ -91,3 +91,8 @@ link-cov: $(LINK_COV_PROGS:%=$(HOSTBUILD)/cov/%) $(LINK_COV_FUZZ:%=$(HOSTBUILD)/
 # (tests/link/idle-cpu.sh, a CPU-time bound).
 SCRIPT_TESTS     += tests/link/idle-cpu.sh
 SCRIPT_TEST_DEPS += $(BUILD)/firmware.elf
+
+# The READBACK_RLE pixel code: round trips, hard images, bad streams (tests/link/test_rle.c).
+HOST_TESTS += test_rle
+test_rle_SRC    := tests/link/test_rle.c firmware/link/rle.c tests/target/check.c
+test_rle_CFLAGS := $(HOST_SAN)
