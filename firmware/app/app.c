@@ -28,7 +28,8 @@ app_init(struct app *a, const struct app_config *cfg, uint32_t now_us)
     if (cfg->fw_id != NULL) {
         strncpy(a->caps.fw_id, cfg->fw_id, MSG_FW_ID_MAX);
     }
-    a->caps.features = MSG_FEAT_READBACK | MSG_FEAT_TRI_RGB | MSG_FEAT_STATUS;
+    a->caps.features = MSG_FEAT_READBACK | MSG_FEAT_TRI_RGB | MSG_FEAT_STATUS |
+                       MSG_FEAT_READBACK_RLE;
     a->caps.max_tris = UINT32_MAX;
     a->caps.n_materials = MSG_MAX_MATERIALS;
     a->caps.n_lights = MSG_MAX_LIGHTS;
@@ -43,6 +44,7 @@ app_init(struct app *a, const struct app_config *cfg, uint32_t now_us)
         a->scene.height = h;
     }
     a->uart_overflows = cfg->uart_overflows;
+    readback_rle_init(&a->rle);
     memset(&lc, 0, sizeof(lc));
     lc.role = LINK_ROLE_DEVICE;
     lc.rx_slots = cfg->rx_slots;
@@ -113,6 +115,7 @@ on_begin(struct app *a, const struct link_msg *m)
     a->stream_crc = CRC32C_INIT;
     a->frame_rejects = 0;
     a->frame_refused = a->state_refused;
+    readback_rle_frame_begin(&a->rle, a->scene.width, a->scene.height);
     if (a->frame_refused) {
         reject(a, m, LINK_E_BAD_STATE, b.frame_id);
         a->frame_rejects++;
@@ -198,6 +201,9 @@ on_end(struct app *a, const struct link_msg *m)
         } else {
             r.status = MSG_FR_OK;
         }
+        if (!a->frame_refused) {
+            readback_rle_frame_end(&a->rle, e.frame_id, r.fb_w, r.fb_h);
+        }
         a->result = r;
         a->have_result = 1;
         a->frames_done++;
@@ -229,6 +235,23 @@ on_readback(struct app *a, const struct link_msg *m)
 }
 
 static void
+on_readback_rle(struct app *a, const struct link_msg *m)
+{
+    struct msg_rle_req q;
+    uint32_t detail = 0;
+    int code;
+
+    if (msg_rle_req_get(m->payload, m->len, &q) < 0) {
+        reject(a, m, LINK_E_BAD_PAYLOAD, 0);
+        return;
+    }
+    code = readback_rle_request(&a->rle, &q, &detail);
+    if (code != 0) {
+        reject(a, m, (uint16_t)code, detail);
+    }
+}
+
+static void
 on_status(struct app *a)
 {
     uint8_t p[LINK_MAX_PAYLOAD];
@@ -257,6 +280,12 @@ on_status(struct app *a)
 #define RB_UNIT  26u
 #define RB_FIXED (LINK_OVERHEAD + 2u + MSG_READBACK_HDR)
 
+static uint32_t
+chunk_size(struct app *a)
+{
+    return RB_UNIT * link_batch_hint(&a->link, MSG_READBACK_CHUNK / RB_UNIT, RB_UNIT, RB_FIXED);
+}
+
 static void
 readback_pump(struct app *a)
 {
@@ -272,8 +301,7 @@ readback_pump(struct app *a)
             a->rb_active = 0; /* the viewport shrank under us */
             break;
         }
-        uint32_t chunk = RB_UNIT * link_batch_hint(&a->link, MSG_READBACK_CHUNK / RB_UNIT,
-                                                   RB_UNIT, RB_FIXED);
+        uint32_t chunk = chunk_size(a);
 
         if (n > chunk) {
             n = chunk;
@@ -295,7 +323,7 @@ handle_messages(struct app *a)
     struct link_msg m;
 
     for (unsigned k = 0; k < APP_MSGS_PER_TURN; k++) {
-        if (a->rb_active || link_recv(&a->link, &m) <= 0) {
+        if (a->rb_active || readback_rle_active(&a->rle) || link_recv(&a->link, &m) <= 0) {
             return;
         }
         /* Replies need a send slot: leave the message in its slot until there is one. */
@@ -319,6 +347,9 @@ handle_messages(struct app *a)
         case LINK_T_READBACK_REQ:
             on_readback(a, &m);
             break;
+        case LINK_T_READBACK_RLE_REQ:
+            on_readback_rle(a, &m);
+            break;
         default: /* LINK_T_STATUS_REQ: the link delivers only the types the device knows */
             on_status(a);
             break;
@@ -335,9 +366,13 @@ app_tx(struct app *a, uint32_t now_us, uint8_t *out, size_t cap)
     a->last_now = now_us;
     if (link_events(&a->link) & (LINK_EV_UP | LINK_EV_LOST)) {
         a->rb_active = 0; /* a new session: the host re-asks for what it still needs */
+        readback_rle_stop(&a->rle);
     }
     handle_messages(a);
     readback_pump(a);
+    if (readback_rle_active(&a->rle)) {
+        readback_rle_pump(&a->rle, &a->link, chunk_size(a));
+    }
     frame_link_enter();
     n = link_tx(&a->link, now_us, out, cap);
     frame_link_exit();
@@ -347,7 +382,7 @@ app_tx(struct app *a, uint32_t now_us, uint8_t *out, size_t cap)
 uint32_t
 app_next_timeout(const struct app *a, uint32_t now_us)
 {
-    if (a->rb_active || a->link.dl_count > 0) {
+    if (a->rb_active || readback_rle_active(&a->rle) || a->link.dl_count > 0) {
         return 0;
     }
     return link_next_timeout(&a->link, now_us);

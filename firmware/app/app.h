@@ -15,6 +15,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "firmware/app/readback.h"
 #include "firmware/app/scene.h"
 #include "firmware/link/link.h"
 
@@ -56,6 +57,7 @@ struct app {
     /* READBACK in progress: [rb_off, rb_end) still to send */
     uint8_t rb_active;
     uint32_t rb_off, rb_end;
+    struct readback rle;    /* READBACK_RLE (v1.1): firmware/app/readback.h */
     uint32_t rejects;       /* application rejects (ERROR codes >= 16) */
     uint32_t frames_done;
     uint32_t last_now;

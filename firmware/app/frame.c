@@ -1,7 +1,8 @@
 /*
  * firmware/app/frame.c - one frame on the real rasterizer (see frame.h): CLEAR, one
  * shade_triangle() per triangle (firmware/shade through firmware/setup into the hal/rast
- * ring), FENCE and a bounded wait, PERF deltas, the framebuffer CRC-32C.
+ * ring), FENCE and a bounded wait, PERF deltas, the framebuffer CRC-32C (unless the host said
+ * it does not want it) and the frame's drawn region (READBACK_RLE, firmware/app/readback.c).
  *
  * Buffers come from the DMA pool once, at frame_init: a colour buffer and a z buffer of
  * FRAME_MAX_W x FRAME_MAX_H (XRGB8888, 4 bytes per pixel) and the command ring. A frame uses
@@ -50,6 +51,8 @@ static struct {
     struct rast_perf perf0;
     uint32_t drawn;
     int failed;              /* the rasterizer stopped during this frame */
+    int want_crc;            /* BEGIN_FRAME without MSG_BEGIN_NO_FB_CRC */
+    struct frame_region region;
 } fr;
 
 int
@@ -117,6 +120,7 @@ begin(const struct scene *s, uint8_t flags)
 
     fr.drawn = 0;
     fr.failed = 0;
+    fr.region = (struct frame_region){.x0 = s->width, .y0 = s->height};
     if (!fr.ready) {
         return -ENODEV;
     }
@@ -155,6 +159,10 @@ begin(const struct scene *s, uint8_t flags)
     w[3] = ((flags & MSG_BEGIN_CLEAR_COLOR) ? RAST_CLEAR_COLOR_BIT : 0u) |
            ((flags & MSG_BEGIN_CLEAR_DEPTH) ? RAST_CLEAR_DEPTH_BIT : 0u);
     rast_commit(&fr.dev, RAST_CLEAR_WORDS);
+    if (flags & MSG_BEGIN_CLEAR_COLOR) {
+        fr.region.cleared = 1;
+        fr.region.fill = w[1] & 0xFFFFFFu; /* as the rasterizer stores an XRGB8888 pixel */
+    }
     err = rast_kick(&fr.dev);
     if (err < 0) {
         fr.failed = 1;
@@ -190,6 +198,40 @@ material(const struct scene *s, unsigned i)
     return fr.mat_ok[i] == 1 ? &fr.mat[i] : NULL;
 }
 
+/* Adds the pixels triangle v can write to the frame's region: every pixel whose centre
+ * (i + 0.5) lies in the vertices' bounding box, clipped to the framebuffer. Over-covering is
+ * harmless (the readback sends a few pixels more); missing one would lose it, which the
+ * readback tests (tests/tristream/readback.sh) see as a framebuffer CRC mismatch. */
+static void
+grow_region(const struct shade_vertex v[3])
+{
+    int32_t lo_x = v[0].x, hi_x = v[0].x, lo_y = v[0].y, hi_y = v[0].y;
+    struct frame_region *r = &fr.region;
+
+    for (int k = 1; k < 3; k++) {
+        lo_x = v[k].x < lo_x ? v[k].x : lo_x;
+        hi_x = v[k].x > hi_x ? v[k].x : hi_x;
+        lo_y = v[k].y < lo_y ? v[k].y : lo_y;
+        hi_y = v[k].y > hi_y ? v[k].y : hi_y;
+    }
+    /* Q12.4 -> the first and one past the last pixel index (arithmetic shift: floor) */
+    lo_x = lo_x >> 4;
+    lo_y = lo_y >> 4;
+    hi_x = (hi_x >> 4) + 1;
+    hi_y = (hi_y >> 4) + 1;
+    lo_x = lo_x < 0 ? 0 : lo_x;
+    lo_y = lo_y < 0 ? 0 : lo_y;
+    hi_x = hi_x > fr.w ? fr.w : hi_x;
+    hi_y = hi_y > fr.h ? fr.h : hi_y;
+    if (lo_x >= hi_x || lo_y >= hi_y) {
+        return;
+    }
+    r->x0 = lo_x < r->x0 ? (uint16_t)lo_x : r->x0;
+    r->y0 = lo_y < r->y0 ? (uint16_t)lo_y : r->y0;
+    r->x1 = hi_x > r->x1 ? (uint16_t)hi_x : r->x1;
+    r->y1 = hi_y > r->y1 ? (uint16_t)hi_y : r->y1;
+}
+
 static int
 draw(const struct scene *s, const struct msg_tri *t)
 {
@@ -218,6 +260,7 @@ draw(const struct scene *s, const struct msg_tri *t)
             v[k].rgb[c] = t->format == MSG_TRI_FMT_RGB ? t->v[k].rgb[c] : mat->p.rgb[c];
         }
     }
+    grow_region(v);
     /* RGB records are the .tri format's `tri` lines: always raw vertex colours. */
     if (t->format == MSG_TRI_FMT_RGB) {
         fr.ctx.method = SHADE_VERTEX;
@@ -254,6 +297,7 @@ frame_begin(const struct scene *s, uint8_t flags)
 
     fr.render_instr = 0;
     fr.link_instr = 0;
+    fr.want_crc = (flags & MSG_BEGIN_NO_FB_CRC) == 0;
     err = begin(s, flags);
     fr.render_instr += timer_instret64() - t0;
     return err;
@@ -298,9 +342,10 @@ frame_end(struct msg_frame_result *res)
     if (err == 0 && fr.failed) {
         err = -EIO;
     }
-    fr.render_instr += timer_instret64() - t0;
+    /* The CRC is the frame's work when the host asked for it: counted in cpu_instr. */
     fb = frame_fb(&len);
-    res->fb_crc = crc32c(fb, len);
+    res->fb_crc = fr.want_crc ? crc32c(fb, len) : 0u;
+    fr.render_instr += timer_instret64() - t0;
     res->fb_w = fr.w;
     res->fb_h = fr.h;
     res->tris_drawn = fr.drawn;
@@ -334,6 +379,12 @@ frame_zb(void)
     return fr.zb;
 }
 #endif
+
+const struct frame_region *
+frame_region(void)
+{
+    return &fr.region;
+}
 
 const uint8_t *
 frame_fb(size_t *len)

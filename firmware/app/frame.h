@@ -28,7 +28,8 @@ int frame_init(uint32_t *id, uint32_t *version);
 void frame_limits(uint16_t *max_w, uint16_t *max_h, uint8_t *bpp, uint8_t *format);
 
 /* Start a frame with the scene's viewport, clearing colour and/or depth per flags
- * (MSG_BEGIN_*). Returns 0 or a negative errno (the rasterizer could not be programmed). */
+ * (MSG_BEGIN_*; MSG_BEGIN_NO_FB_CRC: frame_end leaves fb_crc 0). Returns 0 or a negative errno
+ * (the rasterizer could not be programmed). */
 int frame_begin(const struct scene *s, uint8_t flags);
 
 /* Draw one triangle with the scene's method, light and material. Returns 0 (drawn or culled)
@@ -38,8 +39,9 @@ int frame_begin(const struct scene *s, uint8_t flags);
 int frame_draw(const struct scene *s, const struct msg_tri *t);
 
 /* Finish the frame: wait (bounded) for the rasterizer's fence, read its PERF counters and
- * status, compute the framebuffer CRC-32C. Fills fb_crc, cpu_instr (instructions retired
- * inside frame_begin, frame_draw and frame_end: the rendering), link_instr (inside the
+ * status, compute the framebuffer CRC-32C unless frame_begin had MSG_BEGIN_NO_FB_CRC (then
+ * fb_crc is 0). Fills fb_crc, cpu_instr (instructions retired inside frame_begin, frame_draw
+ * and frame_end: the rendering, and the CRC when computed), link_instr (inside the
  * frame_link brackets), rast_cycles, rast_pixels, rast_status, fb_w,
  * fb_h, tris_drawn; leaves the other fields alone. Returns 0, -ETIMEDOUT or -EIO. */
 int frame_end(struct msg_frame_result *res);
@@ -59,6 +61,18 @@ int frame_sync(void);
 /* The z buffer of the current viewport: width * height words, rows top to bottom. */
 const uint32_t *frame_zb(void);
 #endif
+
+/* What the current frame can have written (READBACK_RLE, firmware/app/readback.c): the
+ * rectangle [x0, x1) x [y0, y1) holding every pixel a triangle of the frame may have touched
+ * (their bounding boxes, clipped to the framebuffer; empty: x0 >= x1), and whether the frame
+ * began by clearing the colour, to fill (the pixel as stored: 0x00RRGGBB), so that every pixel
+ * outside the rectangle is fill. Valid from frame_begin to the next frame_begin. */
+struct frame_region {
+    uint16_t x0, y0, x1, y1;
+    uint8_t cleared;
+    uint32_t fill;
+};
+const struct frame_region *frame_region(void);
 
 /* The framebuffer bytes (rows top to bottom, width * bpp bytes each, no padding) of the
  * current viewport; *len = width * height * bpp. */

@@ -788,6 +788,10 @@ link_rx_mark_bad(struct link *l)
 static int
 known_type(const struct link *l, uint8_t type)
 {
+    /* v1.1 READBACK_RLE (firmware/link/msg_rle.h): the request one way, the answers the other */
+    if (type >= LINK_T_READBACK_RLE_REQ && type <= LINK_T_READBACK_RLE_END) {
+        return (l->cfg.role == LINK_ROLE_DEVICE) == (type == LINK_T_READBACK_RLE_REQ);
+    }
     if (l->cfg.role == LINK_ROLE_DEVICE) {
         return type == LINK_T_STATUS_REQ || type == LINK_T_BEGIN_FRAME ||
                type == LINK_T_TRI_BATCH || type == LINK_T_SET_STATE ||

@@ -55,6 +55,8 @@ enum msg_tlv {
 #define MSG_FEAT_READBACK 0x01u
 #define MSG_FEAT_TRI_RGB  0x02u /* TRI_BATCH format MSG_TRI_FMT_RGB */
 #define MSG_FEAT_STATUS   0x04u
+#define MSG_FEAT_READBACK_RLE 0x10u /* v1.1: READBACK_RLE_REQ, BEGIN_FRAME MSG_BEGIN_NO_FB_CRC
+                                       (firmware/link/msg_rle.h) */
 
 #define MSG_FW_ID_MAX 16u
 
@@ -183,6 +185,10 @@ struct msg_state_item {
  * after a reset starts here). */
 #define MSG_BEGIN_CLEAR_COLOR 0x01u
 #define MSG_BEGIN_CLEAR_DEPTH 0x02u
+/* v1.1, devices with MSG_FEAT_READBACK_RLE: the host does not want fb_crc, FRAME_RESULT carries
+ * 0 there and the device saves the CRC's ~10 instructions a framebuffer byte. A v1.0 device
+ * ignores the bit and a v1.0 host never sets it, so both keep the CRC. */
+#define MSG_BEGIN_NO_FB_CRC   0x04u
 struct msg_begin_frame {
     uint32_t frame_id;
     uint8_t flags;

@@ -39,6 +39,45 @@ offset(const struct rle_state *s)
     return ((s->r.y0 + s->y) * s->r.stride + s->r.x0 + s->x) * 4u;
 }
 
+static inline uint32_t
+get_px(const uint8_t *p)
+{
+    return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+}
+
+/* The plane through the left (a), upper (b) and upper-left (c) values, clamped: exact on a
+ * linear ramp (Gouraud's colours, and nearly the other methods'); LOCO-I's median edge
+ * detector cost 4 % more code on the demo frame, losing on smooth gradients. */
+static inline uint32_t
+plane(uint32_t a, uint32_t b, uint32_t c)
+{
+    int32_t p = (int32_t)a + (int32_t)b - (int32_t)c;
+
+    return p < 0 ? 0u : p > 255 ? 255u : (uint32_t)p;
+}
+
+/* The prediction of the next pixel from the rectangle's pixels already coded, read from fb
+ * (the source when encoding, the copy being decoded into when decoding: the same values). */
+static uint32_t
+predict(const struct rle_state *s, const uint8_t *fb)
+{
+    const uint8_t *p = fb + offset(s);
+    uint32_t a, b, c, up = s->r.stride * 4u;
+
+    if (s->y == 0) {
+        return s->x == 0 ? 0u : get_px(p - 4);
+    }
+    if (s->x == 0) {
+        return get_px(p - up);
+    }
+    a = get_px(p - 4);
+    b = get_px(p - up);
+    c = get_px(p - up - 4);
+    return (a & 0xFF000000u) | plane(a >> 16 & 0xFFu, b >> 16 & 0xFFu, c >> 16 & 0xFFu) << 16 |
+           plane(a >> 8 & 0xFFu, b >> 8 & 0xFFu, c >> 8 & 0xFFu) << 8 |
+           plane(a & 0xFFu, b & 0xFFu, c & 0xFFu);
+}
+
 void
 rle_enc_init(struct rle_state *e, const uint8_t *fb, const struct rle_rect *r)
 {
@@ -52,11 +91,11 @@ rle_done(const struct rle_state *s)
     return s->y >= s->r.h && s->run == 0;
 }
 
-/* The op for px after prev (not a run), at out; returns its length. */
+/* The op for px, predicted as prev (px != prev), at out; returns its length. */
 static size_t
-put_op(struct rle_state *e, uint32_t px, uint8_t *out)
+put_op(struct rle_state *e, uint32_t px, uint32_t prev, uint8_t *out)
 {
-    uint32_t h = RLE_HASH(px), prev = e->prev;
+    uint32_t h = RLE_HASH(px);
     int dr, dg, db;
 
     if (e->table[h] == px) {
@@ -97,7 +136,7 @@ rle_enc_fill(struct rle_state *e, const uint8_t *fb, uint8_t *out, size_t cap)
     size_t n = 0;
 
     while (n + RLE_FILL_MIN <= cap) {
-        uint32_t px;
+        uint32_t px, pred;
         const uint8_t *p;
 
         if (e->y >= e->r.h) {
@@ -109,9 +148,10 @@ rle_enc_fill(struct rle_state *e, const uint8_t *fb, uint8_t *out, size_t cap)
             break;
         }
         p = fb + offset(e);
-        px = (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+        px = get_px(p);
+        pred = predict(e, fb);
         advance(e);
-        if (px == e->prev) {
+        if (px == pred) {
             if (++e->run == RLE_RUN_MAX) {
                 out[n++] = (uint8_t)(OP_RUN | (RLE_RUN_MAX - 1u));
                 e->run = 0;
@@ -122,8 +162,7 @@ rle_enc_fill(struct rle_state *e, const uint8_t *fb, uint8_t *out, size_t cap)
             out[n++] = (uint8_t)(OP_RUN | (e->run - 1u));
             e->run = 0;
         }
-        n += put_op(e, px, out + n);
-        e->prev = px;
+        n += put_op(e, px, pred, out + n);
     }
     return n;
 }
@@ -141,7 +180,7 @@ rle_dec_feed(struct rle_state *d, uint8_t *fb, const uint8_t *in, size_t n)
 
     while (i < n) {
         uint64_t left = (uint64_t)(d->r.h - d->y) * d->r.w - d->x;
-        uint32_t px = d->prev, count = 1;
+        uint32_t px, count = 1;
         int stored = 1; /* every op but INDEX and RUN enters the table (as the encoder does) */
         uint8_t b;
         int dg;
@@ -150,6 +189,7 @@ rle_dec_feed(struct rle_state *d, uint8_t *fb, const uint8_t *in, size_t n)
             return -EBADMSG; /* bytes after the last pixel */
         }
         b = in[i++];
+        px = predict(d, fb);
         if (b == OP_RGB) {
             if (n - i < 3) {
                 return -EBADMSG;
@@ -194,13 +234,15 @@ rle_dec_feed(struct rle_state *d, uint8_t *fb, const uint8_t *in, size_t n)
         for (uint32_t k = 0; k < count; k++) {
             uint8_t *p = fb + offset(d);
 
+            if (k > 0) {
+                px = predict(d, fb); /* a RUN: each pixel is its own prediction */
+            }
             p[0] = (uint8_t)px;
             p[1] = (uint8_t)(px >> 8);
             p[2] = (uint8_t)(px >> 16);
             p[3] = (uint8_t)(px >> 24);
             advance(d);
         }
-        d->prev = px;
     }
     return 0;
 }

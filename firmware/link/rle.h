@@ -6,17 +6,21 @@
  *
  * A pixel is the little-endian 32-bit word of its 4 framebuffer bytes: x (bits 31:24, the
  * unused byte, kept exactly), r (23:16), g (15:8), b (7:0). Pixels are coded row by row, left
- * to right, top row first, each against the previous one (before the first: 0) and a table of
- * 64 pixels seen, indexed by RLE_HASH. The ops (the layout of the QOI image format's, with
- * QOI's alpha as the x byte):
+ * to right, top row first, each against its prediction P from the rectangle's pixels already
+ * coded: per channel the plane through the left, upper and upper-left pixels, left + up -
+ * upper-left clamped to 0..255 (x: the left pixel's), the left pixel in the top row, the upper
+ * one in the left column, 0 for the first. Shaded surfaces are close to planes, which the predictor continues exactly,
+ * so most of a frame is runs; a table of 64 pixels seen (RLE_HASH) codes edges back to a
+ * colour met before. The ops (the layout of the QOI image format's, with QOI's "previous
+ * pixel" replaced by P and its alpha by the x byte):
  *
  *   00iiiiii              INDEX  the pixel is table[i]
- *   01rrggbb              DIFF   r, g, b each differ from the previous by rr-2, gg-2, bb-2
- *                                (-2..1, wrapping mod 256); x unchanged
+ *   01rrggbb              DIFF   r, g, b each differ from P's by rr-2, gg-2, bb-2 (-2..1,
+ *                                wrapping mod 256); x is P's
  *   10gggggg rrrrbbbb     LUMA   g differs by gggggg-32 (-32..31); r by that + rrrr-8, b by
- *                                that + bbbb-8 (-8..7); x unchanged
- *   11nnnnnn (n < 62)     RUN    the previous pixel n+1 times (1..62)
- *   11111110 r g b        RGB    r, g, b given; x unchanged
+ *                                that + bbbb-8 (-8..7); x is P's
+ *   11nnnnnn (n < 62)     RUN    n+1 pixels (1..62), each its own prediction
+ *   11111110 r g b        RGB    r, g, b given; x is P's
  *   11111111 b g r x      XRGB   the whole pixel, little-endian
  *
  * Every pixel coded (except within a RUN) is stored in table[RLE_HASH(pixel)]. A stream ends
@@ -46,7 +50,6 @@ struct rle_rect {
 
 struct rle_state {
     uint32_t table[RLE_TABLE];
-    uint32_t prev;
     uint32_t x, y;  /* the next pixel of the rectangle (y == h: all coded) */
     uint32_t run;   /* encoder: pixels equal to prev not yet coded; decoder: unused */
     struct rle_rect r;

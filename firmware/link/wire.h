@@ -15,7 +15,7 @@
 #include <stdint.h>
 
 #define LINK_PROTO_MAJOR 1u
-#define LINK_PROTO_MINOR 0u
+#define LINK_PROTO_MINOR 1u
 #define LINK_MAGIC_BASE  0xB0u
 #define LINK_MAGIC_VER   (LINK_MAGIC_BASE | LINK_PROTO_MAJOR) /* 0xB1 */
 
@@ -46,7 +46,11 @@
     X(END_FRAME, 0x23, "host->fw, reliable")                            \
     X(FRAME_RESULT, 0x24, "fw->host, reliable")                         \
     X(READBACK_REQ, 0x25, "host->fw, reliable")                         \
-    X(READBACK_DATA, 0x26, "fw->host, reliable")
+    X(READBACK_DATA, 0x26, "fw->host, reliable")                        \
+    X(READBACK_RLE_REQ, 0x27, "host->fw, reliable, v1.1")               \
+    X(READBACK_REGION, 0x28, "fw->host, reliable, v1.1")                \
+    X(READBACK_RLE_DATA, 0x29, "fw->host, reliable, v1.1")              \
+    X(READBACK_RLE_END, 0x2A, "fw->host, reliable, v1.1")
 
 enum link_type {
 #define LINK_TYPE_ENUM_(name, value, doc) LINK_T_##name = value,
@@ -90,7 +94,10 @@ enum link_err {
     LINK_E_TOO_MANY_TRIS = 21,  /* beyond LIMITS.max_tris_per_frame             */
     LINK_E_BAD_STATE = 22,      /* SET_STATE value out of range                 */
     LINK_E_BAD_REGION = 23,     /* READBACK region outside the framebuffer      */
-    LINK_E_BUSY = 24            /* command refused now (e.g. readback pending)  */
+    LINK_E_BUSY = 24,           /* command refused now (e.g. readback pending)  */
+    /* v1.1 READBACK_RLE (40-44) */
+    LINK_E_NO_SUCH_FRAME = 40   /* READBACK_RLE_REQ for a frame the framebuffer does not hold
+                                   (detail: the frame it holds, 0 none)         */
 };
 
 /* RESET reasons (RESET payload, u8). */

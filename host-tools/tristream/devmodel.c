@@ -13,6 +13,8 @@
 #include "firmware/app/scene.h"
 #include "firmware/link/crc32c.h"
 #include "hal/dma.h"
+#include "firmware/app/readback.h"
+#include "host-tools/tristream/rlerx.h"
 #include "host-tools/tristream/tool.h"
 
 /* Pixels around a triangle's bounding box that its drawing is searched for changes in (the
@@ -103,6 +105,44 @@ devmodel_render(const struct stream *f, struct session_result *r)
     if (crc32c(r->fb, r->fb_len) != r->fr.fb_crc) {
         return tool_error(EXIT_MISMATCH, "model: frame_end's CRC does not match the framebuffer");
     }
+    r->fb_crc_checked = 1;
+    return 0;
+}
+
+int
+devmodel_readback(struct session_result *r)
+{
+    struct readback rb;
+    struct msg_rle_req q = {r->fr.frame_id, 0};
+    struct rle_rx x;
+    uint8_t p[LINK_MAX_PAYLOAD], type = 0, *copy;
+    uint32_t detail = 0;
+    int n, got = 0;
+
+    if (r->fb_bpp != 4) {
+        return 0; /* READBACK_RLE codes 4-byte pixels: a device would send READBACK_DATA */
+    }
+    readback_rle_init(&rb);
+    readback_rle_frame_begin(&rb, (uint16_t)r->fb_w, (uint16_t)r->fb_h);
+    readback_rle_frame_end(&rb, r->fr.frame_id, (uint16_t)r->fb_w, (uint16_t)r->fb_h);
+    if (readback_rle_request(&rb, &q, &detail) != 0) {
+        return tool_error(EXIT_INTERNAL, "model: the readback refused its own frame");
+    }
+    copy = tool_calloc(r->fb_len, 1);
+    rle_rx_start(&x, copy, (uint16_t)r->fb_w, (uint16_t)r->fb_h, r->fr.frame_id, 0);
+    while (got == 0 && (n = readback_rle_next(&rb, MSG_RLE_CHUNK, p, &type)) > 0) {
+        struct link_msg m = {type, 0, (uint16_t)n, p};
+
+        got = rle_rx_msg(&x, &m);
+    }
+    if (got != 1 || memcmp(copy, r->fb, r->fb_len) != 0) {
+        free(copy);
+        return tool_error(EXIT_MISMATCH, "model: the READBACK_RLE answer does not give back the "
+                          "framebuffer (%s)", got < 0 ? x.err : "it differs");
+    }
+    free(copy);
+    r->readback_bytes = rle_rx_bytes(&x);
+    r->readback_rle = 1;
     return 0;
 }
 

@@ -22,6 +22,12 @@
 /* Renders F into R (fr, fb, fb_* filled as a device would). Returns 0 or an EXIT_* code. */
 int devmodel_render(const struct stream *f, struct session_result *r);
 
+/* After devmodel_render: the frame's READBACK_RLE answer, as the device's code
+ * (firmware/app/readback.c) makes it from the frame's region and the host's (rlerx.h) applies
+ * it, without the link in between; it must give back R's framebuffer byte for byte
+ * (EXIT_MISMATCH if not). Sets R's readback_bytes and readback_rle. */
+int devmodel_readback(struct session_result *r);
+
 /* KEPT: the triangles of F that own a pixel of its final frame (stream_subset), after
  * checking that they render to the same framebuffer CRC (*crc). Returns 0, or an EXIT_* code
  * after printing why (the model refused the frame, or the check failed: then send F whole). */

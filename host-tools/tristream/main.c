@@ -39,11 +39,15 @@ struct opts {
     uint32_t given; /* GIVEN(OPT_*) of every option on the command line */
     int method, brdf;
     int keep_normals, send_all, color_given;
+    int readback, fb_crc; /* READBACK_*, --fb-crc */
     double max_err;
     unsigned timeout_s, window;
     struct view_opts view;
     struct screen_light light;
 };
+
+/* --readback: which frames a command reads back (render draws one: every = last). */
+enum { READBACK_LAST, READBACK_EVERY, READBACK_NONE };
 
 static const char usage_main[] =
     "usage: tristream COMMAND [options]   (tristream COMMAND --help for details)\n"
@@ -72,6 +76,14 @@ static const char usage_render[] =
     "  --ref REF.png        also write the host reference image (render)\n"
     "  --diff DIFF.png      also write |frame - reference| x 8 (render)\n"
     "  --max-err E          exit 7 if the max error against the reference exceeds E levels\n"
+    "  --readback last|every|none  read the frame back (default last; render draws one\n"
+    "                       frame, so every = last). none: only FRAME_RESULT's figures, no\n"
+    "                       PNG, no error metrics (--out, --diff and --max-err refused).\n"
+    "                       A TRILINK 1.1 device sends only the rectangle the frame drew,\n"
+    "                       coded (READBACK_RLE); a 1.0 device the whole framebuffer\n"
+    "  --fb-crc             ask the device for the framebuffer CRC-32C and check the\n"
+    "                       readback against it (about 10 device instructions a framebuffer\n"
+    "                       byte, counted in cpu_instr; a 1.0 device always sends it)\n"
     "  --json               one JSON summary on stdout instead of the text summary (an\n"
     "                       infinite PSNR, a perfect match, is null)\n"
     "device:\n"
@@ -126,7 +138,7 @@ enum {
     OPT_PORT = 256, OPT_MODEL, OPT_OUT, OPT_REF, OPT_DIFF, OPT_JSON, OPT_SHADING, OPT_BRDF,
     OPT_WIDTH, OPT_HEIGHT, OPT_LIGHT, OPT_MATERIAL, OPT_COLOR, OPT_FOV, OPT_ROTATE, OPT_EYE,
     OPT_TARGET, OPT_UP, OPT_NOCULL, OPT_FIRMWARE, OPT_RUNNER, OPT_TIMEOUT, OPT_MAXERR, OPT_WINDOW,
-    OPT_KEEP_NORMALS, OPT_SEND_ALL,
+    OPT_KEEP_NORMALS, OPT_SEND_ALL, OPT_READBACK, OPT_FB_CRC,
     OPT_HELP
 };
 #define GIVEN(opt) (1u << ((opt) - OPT_PORT))
@@ -148,6 +160,7 @@ static const struct option longopts[] = {
     {"window", required_argument, 0, OPT_WINDOW},
     {"keep-normals", no_argument, 0, OPT_KEEP_NORMALS},
     {"send-all", no_argument, 0, OPT_SEND_ALL},
+    {"readback", required_argument, 0, OPT_READBACK}, {"fb-crc", no_argument, 0, OPT_FB_CRC},
     {"help", no_argument, 0, OPT_HELP},           {0, 0, 0, 0},
 };
 
@@ -231,6 +244,20 @@ parse_opt(struct opts *o, int c, const char *arg)
         break;
     case OPT_SEND_ALL:
         o->send_all = 1;
+        break;
+    case OPT_FB_CRC:
+        o->fb_crc = 1;
+        break;
+    case OPT_READBACK:
+        if (strcmp(arg, "last") == 0) {
+            o->readback = READBACK_LAST;
+        } else if (strcmp(arg, "every") == 0) {
+            o->readback = READBACK_EVERY;
+        } else if (strcmp(arg, "none") == 0) {
+            o->readback = READBACK_NONE;
+        } else {
+            return tool_error(EXIT_USAGE, "--readback %s: expected last, every or none", arg);
+        }
         break;
     case OPT_SHADING:
         o->method = shade_method_from_name(arg);
@@ -496,6 +523,13 @@ frame_to_send(const struct opts *o, const struct stream *f, struct stream *kept)
     return kept;
 }
 
+/* How the frame came back: "rle" (READBACK_RLE, v1.1), "full" (READBACK_DATA), "none". */
+static const char *
+readback_kind(const struct opts *o, const struct session_result *r)
+{
+    return o->readback == READBACK_NONE ? "none" : r->readback_rle ? "rle" : "full";
+}
+
 static void
 print_summary(const struct opts *o, const struct screen *s, const struct stream *tx,
               size_t hidden, const struct session_result *r, const struct ref_metrics *m)
@@ -520,7 +554,7 @@ print_summary(const struct opts *o, const struct screen *s, const struct stream 
                "\"device_resets\": %lu, \"replays\": %lu, \"mismatches\": %lu, "
                "\"device_errors\": %lu, \"reconnects\": %lu, \"rto_expiries\": %lu, "
                "\"fast_retransmissions\": %lu, \"spurious_retransmissions\": %lu, "
-               "\"link_lost\": %lu, \"rto_ms\": %.3f, \"srtt_ms\": %.3f, \"metrics\": ",
+               "\"link_lost\": %lu, \"rto_ms\": %.3f, \"srtt_ms\": %.3f, ",
                shade_method_name(o->method),
                shade_brdf_name(o->brdf), fr->fb_w, fr->fb_h, s->src_tris, s->culled,
                s->clipped_away, s->clip_split, hidden, tx->ntri, stream_wire_bytes(tx),
@@ -535,7 +569,14 @@ print_summary(const struct opts *o, const struct screen *s, const struct stream 
                (unsigned long)r->rto_expiries, (unsigned long)r->fast_retx,
                (unsigned long)r->spurious_retx, (unsigned long)r->link_lost, r->rto_us / 1000.0,
                r->srtt_us / 1000.0);
-        ref_metrics_fprint_json(stdout, m);
+        printf("\"readback\": \"%s\", \"readback_bytes\": %zu, \"fb_crc_checked\": %s, "
+               "\"metrics\": ", readback_kind(o, r), r->readback_bytes,
+               r->fb_crc_checked ? "true" : "false");
+        if (m != NULL) {
+            ref_metrics_fprint_json(stdout, m);
+        } else {
+            fputs("null", stdout);
+        }
         printf("}\n");
         return;
     }
@@ -547,10 +588,14 @@ print_summary(const struct opts *o, const struct screen *s, const struct stream 
     if (hidden) {
         printf("; %zu more own no pixel of the frame and were not sent (--send-all)", hidden);
     }
-    printf("\nframe    %ux%u, %s/%s, %lu triangles drawn, %lu pixels written, fb crc %08lx\n",
-           fr->fb_w, fr->fb_h, shade_method_name(o->method), shade_brdf_name(o->brdf),
-           (unsigned long)fr->tris_drawn, (unsigned long)fr->rast_pixels,
-           (unsigned long)fr->fb_crc);
+    printf("\nframe    %ux%u, %s/%s, %lu triangles drawn, %lu pixels written, ", fr->fb_w,
+           fr->fb_h, shade_method_name(o->method), shade_brdf_name(o->brdf),
+           (unsigned long)fr->tris_drawn, (unsigned long)fr->rast_pixels);
+    if (r->fb != NULL || r->fb_crc_checked) {
+        printf("fb crc %08lx\n", (unsigned long)fr->fb_crc);
+    } else {
+        printf("fb crc not known (nothing read back)\n");
+    }
     if (o->model) {
         printf("device   host model (instruction counts are only meaningful under QEMU)\n");
     } else {
@@ -568,6 +613,14 @@ print_summary(const struct opts *o, const struct screen *s, const struct stream 
                (unsigned long long)fr->link_instr);
     }
     printf("raster   %llu rasterizer cycles\n", (unsigned long long)fr->rast_cycles);
+    if (m == NULL) {
+        printf("readback none (--readback none)\n");
+        printf("error    not measured: no frame read back\n");
+        return;
+    }
+    printf("readback %zu bytes (%s; the framebuffer is %zu)%s\n", r->readback_bytes,
+           readback_kind(o, r), r->fb_len,
+           r->fb_crc_checked ? ", equal to the device's framebuffer CRC" : "");
     printf("error    ");
     ref_metrics_fprint(stdout, m);
     printf("\n");
@@ -590,6 +643,10 @@ cmd_render(const struct opts *o)
     }
     if (!o->model == !o->port) {
         return tool_error(EXIT_USAGE, "render: give exactly one of --port PORT and --model");
+    }
+    if (o->readback == READBACK_NONE && (o->out || o->diff || o->max_err >= 0)) {
+        return tool_error(EXIT_USAGE, "render: --readback none reads no frame back, so there "
+                          "is nothing for --out, --diff or --max-err");
     }
     rc = check_outputs(o);
     if (rc) {
@@ -616,10 +673,13 @@ cmd_render(const struct opts *o)
         /* refused above, before the prune */
     } else if (o->model) {
         rc = devmodel_render(tx, &r);
+        if (rc == 0 && o->readback != READBACK_NONE) {
+            rc = devmodel_readback(&r);
+        }
     } else {
         struct port_opts po = {o->firmware, o->runner, o->verbose};
         struct session_opts so = {o->verbose, !o->json && progress_wanted(), o->timeout_s,
-                                  o->window};
+                                  o->window, o->readback == READBACK_NONE, o->fb_crc};
         struct session ss;
         struct port p;
 
@@ -640,14 +700,14 @@ cmd_render(const struct opts *o)
         rc = tool_error(EXIT_DEVICE, "the device rendered %dx%d, not the requested %dx%d",
                         r.fb_w, r.fb_h, f.width, f.height);
     }
-    if (rc == 0) {
+    if (rc == 0 && o->readback != READBACK_NONE) {
         rgb = tool_calloc((size_t)r.fb_w * r.fb_h, 3);
         rc = fb_to_rgb(r.fb, r.fb_len, r.fb_w, r.fb_h, r.fb_bpp, r.fb_format, rgb);
     }
-    if (rc == 0) {
+    if (rc == 0 && (rgb != NULL || o->ref)) {
         rc = render_ref(&f, &ref);
     }
-    if (rc == 0 && ref_metrics_compute(&ref, rgb, r.fb_w, r.fb_h, NULL, &m) != 0) {
+    if (rc == 0 && rgb != NULL && ref_metrics_compute(&ref, rgb, r.fb_w, r.fb_h, NULL, &m) != 0) {
         rc = tool_error(EXIT_INTERNAL, "cannot compute the error metrics");
     }
     if (rc == 0 && o->out) {
@@ -664,8 +724,8 @@ cmd_render(const struct opts *o)
         free(d);
     }
     if (rc == 0) {
-        print_summary(o, &s, tx, f.ntri - tx->ntri, &r, &m);
-        if (o->max_err >= 0 && m.max_err[3] > o->max_err) {
+        print_summary(o, &s, tx, f.ntri - tx->ntri, &r, rgb != NULL ? &m : NULL);
+        if (rgb != NULL && o->max_err >= 0 && m.max_err[3] > o->max_err) {
             rc = tool_error(EXIT_MISMATCH, "max error %.2f levels exceeds --max-err %.2f",
                             m.max_err[3], o->max_err);
         }
@@ -691,6 +751,7 @@ cmd_ref(const struct opts *o)
         return tool_error(EXIT_USAGE, "ref: need SCENE and --out F.png (see --help)");
     }
     rc = refuse_options("ref", o, ~(GIVEN(OPT_PORT) | GIVEN(OPT_MODEL) | GIVEN(OPT_REF) |
+                                    GIVEN(OPT_READBACK) | GIVEN(OPT_FB_CRC) |
                                     GIVEN(OPT_DIFF) | GIVEN(OPT_MAXERR) | GIVEN(OPT_FIRMWARE) |
                                     GIVEN(OPT_RUNNER) | GIVEN(OPT_TIMEOUT) | GIVEN(OPT_WINDOW)));
     if (rc == 0) {
@@ -731,7 +792,7 @@ static int
 cmd_info(const struct opts *o)
 {
     struct port_opts po = {o->firmware, o->runner, o->verbose};
-    struct session_opts so = {o->verbose, 0, o->timeout_s, o->window};
+    struct session_opts so = {o->verbose, 0, o->timeout_s, o->window, 0, 0};
     struct session ss;
     struct port p;
     int rc;

@@ -17,6 +17,7 @@
 
 #include "firmware/link/crc32c.h"
 #include "host-tools/tristream/progress.h"
+#include "host-tools/tristream/rlerx.h"
 #include "host-tools/tristream/text.h"
 #include "host-tools/tristream/tool.h"
 
@@ -50,6 +51,8 @@ struct run {
     size_t nmsg, msg_cap;
     double t_start, t_result;
     int tris_bar_done;    /* the triangles' progress line was ended (readback drawn next) */
+    int use_rle;          /* the device offers READBACK_RLE (MSG_FEAT_READBACK_RLE) */
+    struct rle_rx rle;    /* its answer being applied to r->fb */
 };
 
 /* The monotonic clock, read in one place: seconds for the session's bounds and figures,
@@ -333,6 +336,10 @@ feed(struct session *ss, struct run *run)
         case PH_BEGIN: {
             struct msg_begin_frame b = {run->frame_id, run->f->begin_flags};
 
+            if ((ss->caps.features & MSG_FEAT_READBACK_RLE) && !ss->o.want_fb_crc) {
+                b.flags |= MSG_BEGIN_NO_FB_CRC; /* fb_crc not wanted: the device skips it */
+            }
+
             n = msg_begin_frame_put(p, sizeof(p), &b);
             len = (size_t)n;
             type = LINK_T_BEGIN_FRAME;
@@ -353,10 +360,12 @@ feed(struct session *ss, struct run *run)
         }
         case PH_RBREQ: {
             struct msg_readback_req q = {run->frame_id, 0, (uint32_t)run->rb_len};
+            struct msg_rle_req rq = {run->frame_id, 0}; /* no earlier frame held: base 0 */
 
-            n = msg_readback_req_put(p, sizeof(p), &q);
+            n = run->use_rle ? msg_rle_req_put(p, sizeof(p), &rq)
+                             : msg_readback_req_put(p, sizeof(p), &q);
             len = (size_t)n;
-            type = LINK_T_READBACK_REQ;
+            type = run->use_rle ? LINK_T_READBACK_RLE_REQ : LINK_T_READBACK_REQ;
             break;
         }
         default:
@@ -475,11 +484,35 @@ handle(struct session *ss, struct run *run, const struct link_msg *m)
         r->fb_format = ss->caps.fb_format;
         run->rb_len = (size_t)fr.fb_w * fr.fb_h * ss->caps.fb_bpp;
         free(r->fb);
+        r->fb = NULL;
+        r->fb_len = 0;
+        run->rb_got = 0;
+        if (ss->o.no_readback) {
+            run->ph = PH_DONE;
+            return 0;
+        }
         r->fb = tool_calloc(run->rb_len, 1);
         r->fb_len = run->rb_len;
-        run->rb_got = 0;
+        /* READBACK_RLE codes 4-byte pixels (firmware/link/rle.h) */
+        run->use_rle = (ss->caps.features & MSG_FEAT_READBACK_RLE) && ss->caps.fb_bpp == 4;
+        if (run->use_rle) {
+            rle_rx_start(&run->rle, r->fb, fr.fb_w, fr.fb_h, run->frame_id, 0);
+        }
         run->ph = PH_RBREQ;
         return 0;
+    }
+    if (run->use_rle && run->ph == PH_RBDATA) {
+        int got = rle_rx_msg(&run->rle, m);
+
+        if (got < 0) {
+            return tool_error(EXIT_DEVICE, "%s: refused the device's readback: %s",
+                              ss->port->name, run->rle.err);
+        }
+        if (got != 2) { /* 2: not READBACK_RLE's, handled below */
+            run->rb_got = rle_rx_bytes(&run->rle); /* progress for the no-progress bound */
+            run->ph = got == 1 ? PH_DONE : run->ph;
+            return 0;
+        }
     }
     if (m->type == LINK_T_READBACK_DATA && run->ph == PH_RBDATA) {
         struct msg_readback_data d;
@@ -598,9 +631,14 @@ draw_progress(struct session *ss, struct run *run, int final)
     }
     if (readback) {
         double dt = now_s() - run->t_result;
+        size_t got = run->rb_got, total = run->rb_len;
 
-        progress_draw_readback(run->rb_got, run->rb_len, dt > 0 ? run->rb_got / dt : 0.0,
-                               final);
+        if (run->use_rle) { /* the framebuffer bytes decoded of the rectangle's */
+            rle_rx_progress(&run->rle, &got, &total);
+            got *= 4u;
+            total *= 4u;
+        }
+        progress_draw_readback(got, total, dt > 0 ? got / dt : 0.0, final);
     }
 }
 
@@ -669,6 +707,18 @@ session_render(struct session *ss, const struct stream *f, struct session_result
             r->errors++;
             vlog(ss, "%s: the device sent ERROR code %lu about %s seq %u", ss->port->name,
                  (unsigned long)e->code, type_label(buf, e->ref_type), e->ref_seq);
+            /* The device no longer holds the frame to read back (it began another, or lost
+             * it): render it again. */
+            if (e->ref_type == LINK_T_READBACK_RLE_REQ && e->code == LINK_E_NO_SUCH_FRAME &&
+                run.ph == PH_RBDATA && run.use_rle) {
+                if (++r->replays > SESSION_MAX_REPLAYS) {
+                    rc = tool_error(EXIT_DEVICE, "%s: the device keeps losing the frame before "
+                                    "its readback", ss->port->name);
+                    break;
+                }
+                restart(&run);
+                continue;
+            }
             /* A refused state item makes the device refuse the frame (firmware/link/PROTOCOL.md 6):
              * stop now rather than stream every triangle for nothing. */
             if (e->ref_type == LINK_T_SET_STATE) {
@@ -770,6 +820,18 @@ session_render(struct session *ss, const struct stream *f, struct session_result
     if (rc == 0) {
         r->seconds = run.t_result - run.t_start;
         r->readback_seconds = now_s() - run.t_result;
+        r->readback_rle = run.use_rle;
+        r->readback_bytes = ss->o.no_readback ? 0 : run.use_rle ? rle_rx_bytes(&run.rle)
+                                                                : run.rb_len;
+        /* fb_crc is there unless the host told a READBACK_RLE device it need not be */
+        r->fb_crc_checked = !ss->o.no_readback &&
+                            (!(ss->caps.features & MSG_FEAT_READBACK_RLE) || ss->o.want_fb_crc);
+    }
+    if (rc == 0 && !r->fb_crc_checked && r->fb != NULL) {
+        /* The device was told not to compute it: the summary's fb_crc is the readback's. */
+        r->fr.fb_crc = crc32c(r->fb, r->fb_len);
+    }
+    if (rc == 0 && r->fb_crc_checked) {
         if (crc32c(r->fb, r->fb_len) != r->fr.fb_crc) {
             rc = tool_error(EXIT_MISMATCH,
                             "the framebuffer read back has CRC %08lx, FRAME_RESULT said %08lx",

@@ -32,6 +32,9 @@ struct session_opts {
     int progress;       /* progress bar on stderr (only when it is a terminal) */
     unsigned timeout_s; /* bound on any wait for the device (0: default) */
     unsigned window;    /* messages in flight at most (0: SESSION_DEFAULT_WINDOW) */
+    int no_readback;    /* FRAME_RESULT(ok) ends the frame: nothing read back (fb NULL) */
+    int want_fb_crc;    /* ask for FRAME_RESULT's fb_crc and check the readback against it
+                           (a device without READBACK_RLE always sends and it is checked) */
 };
 
 struct session_result {
@@ -41,6 +44,12 @@ struct session_result {
     int fb_w, fb_h, fb_bpp, fb_format;
     double seconds;      /* first byte of the frame to FRAME_RESULT(ok) of the last attempt */
     double readback_seconds;
+    size_t readback_bytes; /* payload bytes the readback took: READBACK_RLE's REGION, code and
+                              END, or the framebuffer bytes of READBACK_DATA */
+    int readback_rle;      /* the readback was READBACK_RLE (v1.1) */
+    int fb_crc_checked;    /* the readback equals FRAME_RESULT's fb_crc; else the device was
+                              not asked for it and fr.fb_crc is the readback's own CRC (0
+                              without a readback) */
     uint32_t retx, device_resets, replays, mismatches, errors;
     uint32_t reconnects; /* the port was lost and reopened (session_render) */
     /* the host endpoint's link figures at the end (link counters and timer, firmware/link) */

@@ -86,3 +86,12 @@ frame_fb(size_t *len)
     *len = sizeof(fb);
     return fb;
 }
+
+/* The whole 16-byte framebuffer (the hash and the count), over a cleared black picture. */
+const struct frame_region *
+frame_region(void)
+{
+    static const struct frame_region whole = {0, 0, SIM_FB_W, SIM_FB_H, 1, 0};
+
+    return &whole;
+}

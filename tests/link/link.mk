@@ -96,3 +96,11 @@ SCRIPT_TEST_DEPS += $(BUILD)/firmware.elf
 HOST_TESTS += test_rle
 test_rle_SRC    := tests/link/test_rle.c firmware/link/rle.c tests/target/check.c
 test_rle_CFLAGS := $(HOST_SAN)
+
+# READBACK_RLE end to end in memory: the device's handler on the rasterizer model, a host
+# endpoint and tristream's rlerx; resets and losses mid-readback, bad requests and answers.
+HOST_TESTS += test_readback
+test_readback_SRC    := tests/link/test_readback.c $(APP_SRC) $(LINK_SRC) $(FRAME_SRC) \
+                        $(SHADE_SRC) $(RAST_HOST_SRC) hal/mmio.c hal/host/timer_host.c \
+                        host-tools/tristream/rlerx.c tests/target/check.c
+test_readback_CFLAGS := $(RAST_HOST_CFLAGS) $(HOST_SAN)

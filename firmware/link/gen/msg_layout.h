@@ -167,6 +167,33 @@
 #define MSG_READBACK_HDR_SIZE            4u
 #define MSG_READBACK_HDR_OFFSET          0u /* u32 */
 
+/* READBACK_RLE_REQ (0x27) payload */
+#define MSG_READBACK_RLE_REQ_SIZE        8u
+#define MSG_READBACK_RLE_REQ_FRAME_ID    0u /* u32 */
+#define MSG_READBACK_RLE_REQ_BASE_ID     4u /* u32 */
+
+/* READBACK_REGION (0x28) payload: what the code that follows covers */
+#define MSG_READBACK_REGION_SIZE         24u
+#define MSG_READBACK_REGION_FRAME_ID     0u /* u32 */
+#define MSG_READBACK_REGION_BASE_ID      4u /* u32 */
+#define MSG_READBACK_REGION_FILL         8u /* u32 */
+#define MSG_READBACK_REGION_X0           12u /* u16 */
+#define MSG_READBACK_REGION_Y0           14u /* u16 */
+#define MSG_READBACK_REGION_W            16u /* u16 */
+#define MSG_READBACK_REGION_H            18u /* u16 */
+#define MSG_READBACK_REGION_FB_W         20u /* u16 */
+#define MSG_READBACK_REGION_FB_H         22u /* u16 */
+
+/* READBACK_RLE_DATA (0x29) header; up to 234 code bytes follow, whole ops */
+#define MSG_READBACK_RLE_HDR_SIZE        4u
+#define MSG_READBACK_RLE_HDR_OFFSET      0u /* u32 */
+
+/* READBACK_RLE_END (0x2A) payload: the code stream is complete */
+#define MSG_READBACK_RLE_END_SIZE        12u
+#define MSG_READBACK_RLE_END_FRAME_ID    0u /* u32 */
+#define MSG_READBACK_RLE_END_CODE_LEN    4u /* u32 */
+#define MSG_READBACK_RLE_END_CODE_CRC    8u /* u32 */
+
 /* state item 1 LIGHT */
 #define MSG_ST_LIGHT_SIZE                7u
 #define MSG_ST_LIGHT_INDEX               0u /* u8 */
