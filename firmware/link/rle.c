@@ -6,12 +6,36 @@
 #include <errno.h>
 #include <string.h>
 
-#define OP_INDEX 0x00u
-#define OP_DIFF  0x40u
+#define OP_INDEX 0x00u /* .. 0x33 */
+#define OP_PAIR  0x34u /* .. 0x64: 0x34 + 7 * first + second, each a STEP */
+#define OP_DIFF  0x65u /* .. 0x7F: 0x65 + 9 * (dr + 1) + 3 * (dg + 1) + (db + 1) */
 #define OP_LUMA  0x80u
 #define OP_RUN   0xC0u
 #define OP_RGB   0xFEu
 #define OP_XRGB  0xFFu
+
+/* The seven residuals a PAIR codes per pixel: none, or one channel off by +-1. */
+static const uint32_t step[RLE_STEPS] = {0, 0x010000u, 0xFF0000u, 0x0100u, 0xFF00u, 0x01u, 0xFFu};
+
+/* pred with PAIR step k applied (each channel mod 256). */
+static uint32_t
+apply_step(uint32_t pred, unsigned k)
+{
+    return (pred & 0xFF000000u) | ((pred + (step[k] & 0xFF0000u)) & 0xFF0000u) |
+           ((pred + (step[k] & 0xFF00u)) & 0xFF00u) | ((pred + (step[k] & 0xFFu)) & 0xFFu);
+}
+
+/* px predicted as pred, as a PAIR step (0..6), or -1 when px is not one of them. */
+static int
+step_of(uint32_t px, uint32_t pred)
+{
+    for (int k = 0; k < (int)RLE_STEPS; k++) {
+            if (apply_step(pred, (unsigned)k) == px) {
+            return k;
+        }
+    }
+    return -1;
+}
 
 static void
 state_init(struct rle_state *s, const struct rle_rect *r)
@@ -114,8 +138,8 @@ put_op(struct rle_state *e, uint32_t px, uint32_t prev, uint8_t *out)
     dr = (int8_t)(uint8_t)((px >> 16) - (prev >> 16));
     dg = (int8_t)(uint8_t)((px >> 8) - (prev >> 8));
     db = (int8_t)(uint8_t)(px - prev);
-    if (dr >= -2 && dr <= 1 && dg >= -2 && dg <= 1 && db >= -2 && db <= 1) {
-        out[0] = (uint8_t)(OP_DIFF | (dr + 2) << 4 | (dg + 2) << 2 | (db + 2));
+    if (dr >= -1 && dr <= 1 && dg >= -1 && dg <= 1 && db >= -1 && db <= 1) {
+        out[0] = (uint8_t)(OP_DIFF + 9 * (dr + 1) + 3 * (dg + 1) + (db + 1));
         return 1;
     }
     if (dg >= -32 && dg <= 31 && dr - dg >= -8 && dr - dg <= 7 && db - dg >= -8 && db - dg <= 7) {
@@ -128,6 +152,29 @@ put_op(struct rle_state *e, uint32_t px, uint32_t prev, uint8_t *out)
     out[2] = (uint8_t)(px >> 8);
     out[3] = (uint8_t)px;
     return 4;
+}
+
+/* px (predicted as pred, already passed) and the next pixel as one PAIR at out, when both are
+ * steps (the first not 0: that pixel would be in a run); returns 1 if it did. */
+static int
+pair(struct rle_state *e, const uint8_t *fb, uint32_t px, uint32_t pred, uint8_t *out)
+{
+    int s1 = step_of(px, pred), s2;
+    uint32_t next;
+
+    if (s1 <= 0 || e->y >= e->r.h) {
+        return 0;
+    }
+    next = get_px(fb + offset(e));
+    s2 = step_of(next, predict(e, fb));
+    if (s2 < 0) {
+        return 0;
+    }
+    advance(e);
+    e->table[RLE_HASH(px)] = px;
+    e->table[RLE_HASH(next)] = next;
+    out[0] = (uint8_t)(OP_PAIR + 7 * s1 + s2);
+    return 1;
 }
 
 size_t
@@ -162,9 +209,26 @@ rle_enc_fill(struct rle_state *e, const uint8_t *fb, uint8_t *out, size_t cap)
             out[n++] = (uint8_t)(OP_RUN | (e->run - 1u));
             e->run = 0;
         }
+        if (pair(e, fb, px, pred, out + n)) {
+            n++;
+            continue;
+        }
         n += put_op(e, px, pred, out + n);
     }
     return n;
+}
+
+/* Writes the next pixel of the rectangle and moves past it. */
+static void
+put(struct rle_state *d, uint8_t *fb, uint32_t px)
+{
+    uint8_t *p = fb + offset(d);
+
+    p[0] = (uint8_t)px;
+    p[1] = (uint8_t)(px >> 8);
+    p[2] = (uint8_t)(px >> 16);
+    p[3] = (uint8_t)(px >> 24);
+    advance(d);
 }
 
 void
@@ -203,14 +267,22 @@ rle_dec_feed(struct rle_state *d, uint8_t *fb, const uint8_t *in, size_t n)
             px = (uint32_t)in[i] | (uint32_t)in[i + 1] << 8 | (uint32_t)in[i + 2] << 16 |
                  (uint32_t)in[i + 3] << 24;
             i += 4;
-        } else if ((b & 0xC0u) == OP_INDEX) {
-            px = d->table[b & 0x3Fu];
+        } else if (b < OP_PAIR) {
+            px = d->table[b];
             stored = 0;
-        } else if ((b & 0xC0u) == OP_DIFF) {
-            px = (px & 0xFF000000u) |
-                 (((px >> 16) + ((b >> 4) & 3u) - 2u) & 0xFFu) << 16 |
-                 (((px >> 8) + ((b >> 2) & 3u) - 2u) & 0xFFu) << 8 |
-                 ((px + (b & 3u) - 2u) & 0xFFu);
+        } else if (b < OP_DIFF) {
+            if (left < 2) {
+                return -EBADMSG; /* a pair past the rectangle */
+            }
+            px = apply_step(px, (b - OP_PAIR) / 7u);
+            d->table[RLE_HASH(px)] = px;
+            put(d, fb, px);
+            px = apply_step(predict(d, fb), (b - OP_PAIR) % 7u);
+        } else if (b < OP_LUMA) {
+            uint32_t c = b - OP_DIFF;
+
+            px = (px & 0xFF000000u) | (((px >> 16) + c / 9u - 1u) & 0xFFu) << 16 |
+                 (((px >> 8) + c / 3u % 3u - 1u) & 0xFFu) << 8 | ((px + c % 3u - 1u) & 0xFFu);
         } else if ((b & 0xC0u) == OP_LUMA) {
             if (n - i < 1) {
                 return -EBADMSG;
@@ -232,16 +304,7 @@ rle_dec_feed(struct rle_state *d, uint8_t *fb, const uint8_t *in, size_t n)
             d->table[RLE_HASH(px)] = px;
         }
         for (uint32_t k = 0; k < count; k++) {
-            uint8_t *p = fb + offset(d);
-
-            if (k > 0) {
-                px = predict(d, fb); /* a RUN: each pixel is its own prediction */
-            }
-            p[0] = (uint8_t)px;
-            p[1] = (uint8_t)(px >> 8);
-            p[2] = (uint8_t)(px >> 16);
-            p[3] = (uint8_t)(px >> 24);
-            advance(d);
+            put(d, fb, k > 0 ? predict(d, fb) : px); /* a RUN: each pixel its own prediction */
         }
     }
     return 0;

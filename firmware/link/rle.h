@@ -10,20 +10,23 @@
  * coded: per channel the plane through the left, upper and upper-left pixels, left + up -
  * upper-left clamped to 0..255 (x: the left pixel's), the left pixel in the top row, the upper
  * one in the left column, 0 for the first. Shaded surfaces are close to planes, which the predictor continues exactly,
- * so most of a frame is runs; a table of 64 pixels seen (RLE_HASH) codes edges back to a
- * colour met before. The ops (the layout of the QOI image format's, with QOI's "previous
- * pixel" replaced by P and its alpha by the x byte):
+ * so most of a frame is runs, and most of the rest is the rounding of the shading: one
+ * channel off by one, two such pixels a byte (PAIR). A table of 52 pixels seen (RLE_HASH)
+ * codes edges back to a colour met before. The ops (after the QOI image format's, with its
+ * "previous pixel" replaced by P and its alpha by the x byte); all wrap mod 256, x is P's
+ * unless given:
  *
- *   00iiiiii              INDEX  the pixel is table[i]
- *   01rrggbb              DIFF   r, g, b each differ from P's by rr-2, gg-2, bb-2 (-2..1,
- *                                wrapping mod 256); x is P's
+ *   0x00 + i (i < 52)     INDEX  the pixel is table[i]
+ *   0x34 + 7 a + b        PAIR   this pixel is P + STEP[a] (a > 0), the next one its own
+ *                                P + STEP[b]; STEP = none, r+1, r-1, g+1, g-1, b+1, b-1
+ *   0x65 + 9 r + 3 g + b  DIFF   r, g, b differ from P's by r-1, g-1, b-1 (-1..1 each)
  *   10gggggg rrrrbbbb     LUMA   g differs by gggggg-32 (-32..31); r by that + rrrr-8, b by
- *                                that + bbbb-8 (-8..7); x is P's
+ *                                that + bbbb-8 (-8..7)
  *   11nnnnnn (n < 62)     RUN    n+1 pixels (1..62), each its own prediction
- *   11111110 r g b        RGB    r, g, b given; x is P's
+ *   11111110 r g b        RGB    r, g, b given
  *   11111111 b g r x      XRGB   the whole pixel, little-endian
  *
- * Every pixel coded (except within a RUN) is stored in table[RLE_HASH(pixel)]. A stream ends
+ * Every pixel coded by PAIR, DIFF, LUMA, RGB or XRGB is stored in table[RLE_HASH(pixel)]. A stream ends
  * when the rectangle's last pixel is coded; the encoder never splits an op across two
  * rle_enc_fill() outputs (each READBACK_RLE_DATA message holds whole ops), and the decoder
  * refuses an op cut at the end of its input, a run or op past the rectangle, and bytes after
@@ -38,7 +41,8 @@
 #define RLE_OP_MAX   5u  /* the longest op: XRGB */
 #define RLE_FILL_MIN 6u  /* rle_enc_fill's smallest useful cap: a pending RUN and one op */
 #define RLE_RUN_MAX  62u
-#define RLE_TABLE    64u
+#define RLE_TABLE    52u
+#define RLE_STEPS    7u  /* a PAIR's residuals per pixel */
 #define RLE_HASH(px) ((((px) >> 16 & 0xFFu) * 3u + ((px) >> 8 & 0xFFu) * 5u + ((px) & 0xFFu) * 7u + \
                        ((px) >> 24) * 11u) % RLE_TABLE)
 
