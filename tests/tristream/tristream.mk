@@ -21,6 +21,6 @@ SCRIPT_TESTS     += tests/tristream/names-check.sh
 SCRIPT_TEST_DEPS += $(HOSTBUILD)/linknames
 
 SCRIPT_TESTS     += tests/tristream/run.sh tests/tristream/qemu.sh tests/tristream/crease.sh \
-                    tests/tristream/meshes.sh tests/tristream/link.sh
+                    tests/tristream/meshes.sh tests/tristream/link.sh tests/tristream/readback.sh
 DEPS_PKGS        += valgrind
 SCRIPT_TEST_DEPS += $(HOSTBUILD)/tristream $(HOSTBUILD)/fakedev $(FIRMWARE_ELF)
