@@ -2,7 +2,8 @@
  * hal/timer.h: the CPU's 64-bit counters, as the code being measured sees them.
  *
  * On rv32 the counters are read high/low/high until the two high halves agree. Under QEMU with
- * -icount shift=0,sleep=off, minstret and mcycle both count retired instructions exactly. The
+ * -icount shift=0, minstret and mcycle both count retired instructions exactly (and stop while
+ * the core sleeps in wfi: hal/idle.h). The
  * instructions spent in trap-and-emulate (the device model on qemu-virt) are subtracted, so a
  * figure excludes the emulation (docs/DESIGN.md §5). Host builds use a deterministic counter:
  * it advances by one per call, which bounds polls without depending on wall-clock time.
