@@ -361,26 +361,21 @@ test_bad_answers(void)
     struct msg_rle_end e = {7, 0, 0};
     int n;
 
-    r = ok;
-    r.x0 = 62;
-    n = msg_rle_region_put(p, sizeof(p), &r);
-    CHECK(feed(&x, NULL, LINK_T_READBACK_REGION, p, (size_t)n) < 0 && x.err[0],
-          "a rectangle past the framebuffer's edge: refused (%s)", x.err);
-    r = ok;
-    r.frame_id = 8;
-    n = msg_rle_region_put(p, sizeof(p), &r);
-    CHECK(feed(&x, NULL, LINK_T_READBACK_REGION, p, (size_t)n) < 0 && x.err[0],
-          "a region of another frame: refused (%s)", x.err);
-    r = ok;
-    r.base_id = 6;
-    n = msg_rle_region_put(p, sizeof(p), &r);
-    CHECK(feed(&x, NULL, LINK_T_READBACK_REGION, p, (size_t)n) < 0 && x.err[0],
-          "a region relative to a frame the host does not hold: refused (%s)", x.err);
-    r = ok;
-    r.fb_w = FB_W + 1;
-    n = msg_rle_region_put(p, sizeof(p), &r);
-    CHECK(feed(&x, NULL, LINK_T_READBACK_REGION, p, (size_t)n) < 0 && x.err[0],
-          "a region of another framebuffer size: refused (%s)", x.err);
+    for (int i = 0; i < 4; i++) {
+        static const char *what[4] = {"a rectangle past the framebuffer's edge",
+                                      "a region of another frame",
+                                      "a region relative to a frame the host does not hold",
+                                      "a region of another framebuffer size"};
+
+        r = ok;
+        r.x0 = i == 0 ? 62 : r.x0;
+        r.frame_id = i == 1 ? 8 : r.frame_id;
+        r.base_id = i == 2 ? 6 : r.base_id;
+        r.fb_w = i == 3 ? FB_W + 1 : r.fb_w;
+        n = msg_rle_region_put(p, sizeof(p), &r);
+        CHECK(feed(&x, NULL, LINK_T_READBACK_REGION, p, (size_t)n) < 0 && x.err[0],
+              "%s: refused (%s)", what[i], x.err);
+    }
     CHECK(feed(&x, NULL, LINK_T_READBACK_REGION, p, 10) < 0 && x.err[0],
           "a 10-byte region: refused (%s)", x.err);
     n = msg_rle_data_put(p, sizeof(p), 0, 1);
