@@ -11,8 +11,9 @@
  * With nothing received, nothing to send and no timer due, the loop sleeps in wfi (hal/idle.h)
  * until the UART's RX interrupt or the link's next timer (at most 1 s): an idle firmware no
  * longer spins. The cycle counter stops while the core sleeps, so the link's clock is the cycle
- * counter plus the time slept. FRAME_RESULT's counts are instructions retired, which a sleep
- * does not touch.
+ * counter plus the time slept (and so is the rasterizer model's on qemu-virt: it works on
+ * while the core sleeps). FRAME_RESULT's counts are instructions retired, which a sleep does
+ * not touch.
  */
 #include <stdint.h>
 
@@ -40,12 +41,12 @@
 #endif
 
 static struct app app;
-static uint32_t slept_us; /* time spent in idle_wait_us, which the cycle counter misses */
 
+/* The cycle counter stops while the core sleeps: the time slept is added. */
 static uint32_t
 now_us(void)
 {
-    return (uint32_t)(timer_cycles64() / FW_CYCLES_PER_US) + slept_us;
+    return (uint32_t)((timer_cycles64() + idle_slept_cycles()) / FW_CYCLES_PER_US);
 }
 
 /* Sleep until a byte arrives or the link's next timer, unless there is work now. Interrupts
@@ -61,7 +62,7 @@ idle(void)
     }
     irq = irq_disable();
     if (!uart_rx_ready()) {
-        slept_us += idle_wait_us(wait);
+        (void)idle_wait_us(wait);
     }
     irq_restore(irq);
 }

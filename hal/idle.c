@@ -14,8 +14,17 @@
 #define CLINT_MTIME_LO    (BOARD_CLINT_BASE + 0xBFF8u)
 #define CLINT_MTIME_HI    (BOARD_CLINT_BASE + 0xBFFCu)
 
+static uint64_t slept_cycles;
+
+uint64_t
+idle_slept_cycles(void)
+{
+    return slept_cycles;
+}
+
 #if BOARD_CLINT_BASE != 0
 _Static_assert(BOARD_MTIME_HZ % 1000000u == 0, "mtime ticks a whole number per microsecond");
+_Static_assert(BOARD_CLOCK_HZ % BOARD_MTIME_HZ == 0, "whole CPU cycles per mtime tick");
 #define TICKS_PER_US (BOARD_MTIME_HZ / 1000000u)
 
 static uint64_t
@@ -52,7 +61,9 @@ idle_wait_us(uint32_t us)
     __asm__ volatile("wfi" ::: "memory");
     __asm__ volatile("csrc mie, %0" ::"r"(MIE_MTIE) : "memory");
     set_mtimecmp(UINT64_MAX); /* the timer stays quiet until the next wait */
-    slept = (mtime() - t0) / TICKS_PER_US;
+    slept = mtime() - t0;
+    slept_cycles += slept * (BOARD_CLOCK_HZ / BOARD_MTIME_HZ);
+    slept /= TICKS_PER_US;
     return slept > IDLE_MAX_US ? IDLE_MAX_US : (uint32_t)slept;
 }
 #else

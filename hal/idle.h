@@ -5,8 +5,8 @@
  * The wake-up deadline is the machine timer (the board's CLINT mtimecmp, BOARD_CLINT_BASE,
  * ticking at BOARD_MTIME_HZ); any enabled interrupt (the UART's RX through the PLIC) wakes it
  * sooner. A board without a CLINT (BOARD_CLINT_BASE 0) does not sleep: idle_wait_us returns 0 at
- * once and the caller polls as before. The cycle counters stop while the core sleeps, so the
- * caller adds the slept time to its clock (firmware/main.c). tests/foundation/idle-cpu.sh checks
+ * once and the caller polls as before. The cycle counters stop while the core sleeps, so
+ * clocks built on them add idle_slept_cycles(). tests/foundation/idle-cpu.sh checks
  * that an idle firmware under QEMU leaves the host's CPU alone; the link tests check that the
  * timers still fire.
  */
@@ -22,6 +22,11 @@
  * irq_restore, so none is missed between the check and the sleep. The timer interrupt itself is
  * never taken: MTIE is set only around the wfi. */
 uint32_t idle_wait_us(uint32_t us);
+
+/* CPU cycles (BOARD_CLOCK_HZ) slept in idle_wait_us since reset: what the cycle counters
+ * missed. The link's clock (firmware/main.c) and the rasterizer model's (boards/qemu-virt:
+ * the peripheral works on while the core sleeps) add it. */
+uint64_t idle_slept_cycles(void);
 
 /* Longest sleep: every wait bounded even if a caller passes more. */
 #define IDLE_MAX_US 1000000u

@@ -9,12 +9,25 @@
  */
 #include "hal/board.h"
 
+#include <stddef.h>
 #include <stdint.h>
 
+#include "hal/idle.h"
+#include "hal/timer.h"
 #include "hal/trap_emu.h"
 #include "model/rast_model.h"
 
 static struct rast_model emu_model;
+
+/* The model's time: instructions retired plus the cycles the core slept in wfi (hal/idle.h), so
+ * the rasterizer works on while the firmware sleeps, as the hardware would, rather than stall
+ * until the core runs again (which made a frame's rendering count the wait). */
+static uint64_t
+model_clock(void *ctx)
+{
+    (void)ctx;
+    return timer_instret64() + idle_slept_cycles();
+}
 
 static uint32_t
 emu_read(void *ctx, uint32_t off, unsigned bytes)
@@ -45,5 +58,6 @@ int
 board_init(void)
 {
     rast_model_init(&emu_model);
+    rast_model_set_clock(&emu_model, model_clock, NULL);
     return emu_attach(&emu_dev);
 }
