@@ -636,7 +636,7 @@ draw_progress(struct session *ss, struct run *run, int final)
         if (run->use_rle) { /* the framebuffer bytes decoded of the rectangle's */
             rle_rx_progress(&run->rle, &got, &total);
             got *= 4u;
-            total *= 4u;
+            total = total ? total * 4u : run->rb_len; /* before the REGION: the framebuffer */
         }
         progress_draw_readback(got, total, dt > 0 ? got / dt : 0.0, final);
     }
