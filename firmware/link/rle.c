@@ -29,10 +29,21 @@ apply_step(uint32_t pred, unsigned k)
 static int
 step_of(uint32_t px, uint32_t pred)
 {
-    for (int k = 0; k < (int)RLE_STEPS; k++) {
-            if (apply_step(pred, (unsigned)k) == px) {
-            return k;
-        }
+    int dr = (int8_t)(uint8_t)((px >> 16) - (pred >> 16));
+    int dg = (int8_t)(uint8_t)((px >> 8) - (pred >> 8));
+    int db = (int8_t)(uint8_t)(px - pred);
+
+    if ((px >> 24) != (pred >> 24)) {
+        return -1;
+    }
+    if (dg == 0 && db == 0) {
+        return dr == 0 ? 0 : dr == 1 ? 1 : dr == -1 ? 2 : -1;
+    }
+    if (dr == 0 && db == 0) {
+        return dg == 1 ? 3 : dg == -1 ? 4 : -1;
+    }
+    if (dr == 0 && dg == 0) {
+        return db == 1 ? 5 : db == -1 ? 6 : -1;
     }
     return -1;
 }
