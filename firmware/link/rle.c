@@ -77,7 +77,14 @@ offset(const struct rle_state *s)
 static inline uint32_t
 get_px(const uint8_t *p)
 {
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+    uint32_t v;
+
+    memcpy(&v, __builtin_assume_aligned(p, 4), 4); /* one load: pixels are 4-byte aligned */
+    return v;
+#else
     return (uint32_t)p[0] | (uint32_t)p[1] << 8 | (uint32_t)p[2] << 16 | (uint32_t)p[3] << 24;
+#endif
 }
 
 /* The plane through the left (a), upper (b) and upper-left (c) values, clamped: exact on a
@@ -91,12 +98,11 @@ plane(uint32_t a, uint32_t b, uint32_t c)
     return p < 0 ? 0u : p > 255 ? 255u : (uint32_t)p;
 }
 
-/* The prediction of the next pixel from the rectangle's pixels already coded, read from fb
- * (the source when encoding, the copy being decoded into when decoding: the same values). */
+/* The prediction of the next pixel, at p, from the rectangle's pixels already coded around it
+ * (in the source when encoding, in the copy being decoded into when decoding: the same). */
 static uint32_t
-predict(const struct rle_state *s, const uint8_t *fb)
+predict(const struct rle_state *s, const uint8_t *p)
 {
-    const uint8_t *p = fb + offset(s);
     uint32_t a, b, c, up = s->r.stride * 4u;
 
     if (s->y == 0) {
@@ -108,6 +114,14 @@ predict(const struct rle_state *s, const uint8_t *fb)
     a = get_px(p - 4);
     b = get_px(p - up);
     c = get_px(p - up - 4);
+    /* the plane is exact without clamping when two corners agree: flat areas, and edges
+     * along a row or a column (the common case, and 4x cheaper on rv32) */
+    if (a == c) {
+        return (a & 0xFF000000u) | (b & 0x00FFFFFFu);
+    }
+    if (b == c) {
+        return a;
+    }
     return (a & 0xFF000000u) | plane(a >> 16 & 0xFFu, b >> 16 & 0xFFu, c >> 16 & 0xFFu) << 16 |
            plane(a >> 8 & 0xFFu, b >> 8 & 0xFFu, c >> 8 & 0xFFu) << 8 |
            plane(a & 0xFFu, b & 0xFFu, c & 0xFFu);
@@ -177,7 +191,7 @@ pair(struct rle_state *e, const uint8_t *fb, uint32_t px, uint32_t pred, uint8_t
         return 0;
     }
     next = get_px(fb + offset(e));
-    s2 = step_of(next, predict(e, fb));
+    s2 = step_of(next, predict(e, fb + offset(e)));
     if (s2 < 0) {
         return 0;
     }
@@ -207,7 +221,7 @@ rle_enc_fill(struct rle_state *e, const uint8_t *fb, uint8_t *out, size_t cap)
         }
         p = fb + offset(e);
         px = get_px(p);
-        pred = predict(e, fb);
+        pred = predict(e, p);
         advance(e);
         if (px == pred) {
             if (++e->run == RLE_RUN_MAX) {
@@ -264,7 +278,7 @@ rle_dec_feed(struct rle_state *d, uint8_t *fb, const uint8_t *in, size_t n)
             return -EBADMSG; /* bytes after the last pixel */
         }
         b = in[i++];
-        px = predict(d, fb);
+        px = predict(d, fb + offset(d));
         if (b == OP_RGB) {
             if (n - i < 3) {
                 return -EBADMSG;
@@ -288,7 +302,7 @@ rle_dec_feed(struct rle_state *d, uint8_t *fb, const uint8_t *in, size_t n)
             px = apply_step(px, (b - OP_PAIR) / 7u);
             d->table[RLE_HASH(px)] = px;
             put(d, fb, px);
-            px = apply_step(predict(d, fb), (b - OP_PAIR) % 7u);
+            px = apply_step(predict(d, fb + offset(d)), (b - OP_PAIR) % 7u);
         } else if (b < OP_LUMA) {
             uint32_t c = b - OP_DIFF;
 
@@ -315,7 +329,8 @@ rle_dec_feed(struct rle_state *d, uint8_t *fb, const uint8_t *in, size_t n)
             d->table[RLE_HASH(px)] = px;
         }
         for (uint32_t k = 0; k < count; k++) {
-            put(d, fb, k > 0 ? predict(d, fb) : px); /* a RUN: each pixel its own prediction */
+            /* a RUN: each pixel its own prediction */
+            put(d, fb, k > 0 ? predict(d, fb + offset(d)) : px);
         }
     }
     return 0;

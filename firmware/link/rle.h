@@ -47,7 +47,8 @@
                        ((px) >> 24) * 11u) % RLE_TABLE)
 
 /* A rectangle of a framebuffer of 32-bit pixels: w x h pixels from (x0, y0), rows stride
- * pixels apart. */
+ * pixels apart. The framebuffers given to the coder are 4-byte aligned (pixels are read as
+ * words). */
 struct rle_rect {
     uint32_t x0, y0, w, h, stride;
 };

@@ -104,3 +104,7 @@ test_readback_SRC    := tests/link/test_readback.c $(APP_SRC) $(LINK_SRC) $(FRAM
                         $(SHADE_SRC) $(RAST_HOST_SRC) hal/mmio.c hal/host/timer_host.c \
                         host-tools/tristream/rlerx.c tests/target/check.c
 test_readback_CFLAGS := $(RAST_HOST_CFLAGS) $(HOST_SAN)
+
+# The pixel code on rv32: its cost per pixel (bounded) and the target's decoder.
+TARGET_TESTS += test_rle_target
+test_rle_target_SRC := tests/link/test_rle_target.c firmware/link/rle.c firmware/link/crc32c.c

@@ -35,7 +35,7 @@ static struct link host;
 static uint32_t now_us = 1000;
 static struct rng g;
 static unsigned drop_pct; /* frames lost in each direction, percent */
-static uint8_t copy[FB_W * FB_H * 4];
+static _Alignas(4) uint8_t copy[FB_W * FB_H * 4];
 static struct msg_frame_result result;
 static int have_result;
 static uint16_t last_error;

@@ -20,7 +20,8 @@
 #define H 61
 #define GUARD 0xA5u
 
-static uint8_t src[W * H * 4], dst[W * H * 4], code[W * H * 5 + 64];
+static _Alignas(4) uint8_t src[W * H * 4], dst[W * H * 4];
+static uint8_t code[W * H * 5 + 64];
 
 static void
 put_px(uint8_t *fb, uint32_t x, uint32_t y, uint32_t px)
