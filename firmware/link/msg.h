@@ -254,8 +254,9 @@ enum msg_frame_status {
 };
 
 /* FRAME_RESULT (layout FRAME_RESULT). cpu_instr counts the instructions the frame's rendering
- * retired: begin, every triangle's setup and shading, the end's fence; link work and idle
- * polling excluded. */
+ * retired: begin, every triangle's setup and shading, the end's fence, and fb_crc when it is
+ * computed (not after MSG_BEGIN_NO_FB_CRC: then fb_crc is 0); link work and idle polling
+ * excluded. */
 struct msg_frame_result {
     uint32_t frame_id;
     uint16_t status;
