@@ -135,6 +135,22 @@ baud_dev_due(struct baud_dev *d, struct link *l, uint32_t now_us)
     return 0;
 }
 
+uint32_t
+baud_dev_wait_us(const struct baud_dev *d, const struct link *l, uint32_t now_us)
+{
+    uint32_t last, end;
+
+    if (d->due != 0 || d->cur == d->start) {
+        return UINT32_MAX; /* a pending switch waits for link_tx, an event, not the clock */
+    }
+    if (l->state != LINK_S_UP) {
+        return 0u;
+    }
+    last = time_ge(l->heard_at, d->since) ? l->heard_at : d->since;
+    end = last + BAUD_FALLBACK_US;
+    return time_ge(now_us, end) ? 0u : end - now_us;
+}
+
 void
 baud_dev_switched(struct baud_dev *d, struct link *l, uint32_t rate, uint32_t now_us)
 {

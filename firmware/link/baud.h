@@ -77,6 +77,9 @@ void baud_dev_on_config(struct baud_dev *d, struct link *l, const struct link_ms
  * dropped). The caller drains the UART's TX, programs the rate, then baud_dev_switched(). */
 uint32_t baud_dev_due(struct baud_dev *d, struct link *l, uint32_t now_us);
 void baud_dev_switched(struct baud_dev *d, struct link *l, uint32_t rate, uint32_t now_us);
+/* Microseconds until baud_dev_due() can next return a rate by the clock (the fallback rule),
+ * UINT32_MAX when no deadline is pending: a caller that sleeps (firmware/main.c) wakes by then. */
+uint32_t baud_dev_wait_us(const struct baud_dev *d, const struct link *l, uint32_t now_us);
 
 /* ---- host ---- */
 enum baud_outcome {

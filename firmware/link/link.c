@@ -798,6 +798,10 @@ known_type(const struct link *l, uint8_t type)
                                                      (l->caps.features & MSG_FEAT_BAUD) != 0
                                                : type == LINK_T_CONFIG_ACK;
     }
+    /* v1.1 READBACK_RLE (firmware/link/msg_rle.h): the request one way, the answers the other */
+    if (type >= LINK_T_READBACK_RLE_REQ && type <= LINK_T_READBACK_RLE_END) {
+        return (l->cfg.role == LINK_ROLE_DEVICE) == (type == LINK_T_READBACK_RLE_REQ);
+    }
     if (l->cfg.role == LINK_ROLE_DEVICE) {
         return type == LINK_T_STATUS_REQ || type == LINK_T_BEGIN_FRAME ||
                type == LINK_T_TRI_BATCH || type == LINK_T_SET_STATE ||

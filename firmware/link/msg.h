@@ -56,6 +56,8 @@ enum msg_tlv {
 #define MSG_FEAT_READBACK 0x01u
 #define MSG_FEAT_TRI_RGB  0x02u /* TRI_BATCH format MSG_TRI_FMT_RGB */
 #define MSG_FEAT_STATUS   0x04u
+#define MSG_FEAT_READBACK_RLE 0x10u /* v1.1: READBACK_RLE_REQ, BEGIN_FRAME MSG_BEGIN_NO_FB_CRC
+                                       (firmware/link/msg_rle.h) */
 #define MSG_FEAT_BAUD     0x20u /* v1.1: CONFIG/CONFIG_ACK and TLV 11 RATES (firmware/link/baud.h) */
 
 #define MSG_RATES_MAX 12u /* rates in TLV 11 at most (hal/uart_rates.h considers 11) */
@@ -189,6 +191,10 @@ struct msg_state_item {
  * after a reset starts here). */
 #define MSG_BEGIN_CLEAR_COLOR 0x01u
 #define MSG_BEGIN_CLEAR_DEPTH 0x02u
+/* v1.1, devices with MSG_FEAT_READBACK_RLE: the host does not want fb_crc, FRAME_RESULT carries
+ * 0 there and the device saves the CRC's ~10 instructions a framebuffer byte. A v1.0 device
+ * ignores the bit and a v1.0 host never sets it, so both keep the CRC. */
+#define MSG_BEGIN_NO_FB_CRC   0x04u
 struct msg_begin_frame {
     uint32_t frame_id;
     uint8_t flags;
@@ -254,8 +260,9 @@ enum msg_frame_status {
 };
 
 /* FRAME_RESULT (layout FRAME_RESULT). cpu_instr counts the instructions the frame's rendering
- * retired: begin, every triangle's setup and shading, the end's fence; link work and idle
- * polling excluded. */
+ * retired: begin, every triangle's setup and shading, the end's fence, and fb_crc when it is
+ * computed (not after MSG_BEGIN_NO_FB_CRC: then fb_crc is 0); link work and idle polling
+ * excluded. */
 struct msg_frame_result {
     uint32_t frame_id;
     uint16_t status;

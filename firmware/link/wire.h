@@ -48,7 +48,11 @@
     X(END_FRAME, 0x23, "host->fw, reliable")                            \
     X(FRAME_RESULT, 0x24, "fw->host, reliable")                         \
     X(READBACK_REQ, 0x25, "host->fw, reliable")                         \
-    X(READBACK_DATA, 0x26, "fw->host, reliable")
+    X(READBACK_DATA, 0x26, "fw->host, reliable")                        \
+    X(READBACK_RLE_REQ, 0x27, "host->fw, reliable, v1.1")               \
+    X(READBACK_REGION, 0x28, "fw->host, reliable, v1.1")                \
+    X(READBACK_RLE_DATA, 0x29, "fw->host, reliable, v1.1")              \
+    X(READBACK_RLE_END, 0x2A, "fw->host, reliable, v1.1")
 
 enum link_type {
 #define LINK_TYPE_ENUM_(name, value, doc) LINK_T_##name = value,
@@ -95,7 +99,10 @@ enum link_err {
     LINK_E_BUSY = 24,           /* command refused now (e.g. readback pending)  */
     /* baud switch (CONFIG, v1.1; firmware/link/baud.h) */
     LINK_E_BAD_RATE = 32,       /* CONFIG names a rate the device does not list */
-    LINK_E_RATE_BUSY = 33       /* CONFIG while a switch is pending or a frame is open */
+    LINK_E_RATE_BUSY = 33,      /* CONFIG while a switch is pending or a frame is open */
+    /* v1.1 READBACK_RLE (40-44) */
+    LINK_E_NO_SUCH_FRAME = 40   /* READBACK_RLE_REQ for a frame the framebuffer does not hold
+                                   (detail: the frame it holds, 0 none)         */
 };
 
 /* RESET reasons (RESET payload, u8). */

@@ -11,10 +11,10 @@ TRISTREAM_SCENE_SRC := $(addprefix $(TRISTREAM_DIR)/,tool.c mesh.c shapes.c scre
                        trifile.c quant.c text.c palette.c)
 TRISTREAM_SRC  := $(TRISTREAM_SCENE_SRC) $(addprefix $(TRISTREAM_DIR)/,main.c port.c ports.c \
                   session.c stream.c progress.c fb.c devmodel.c \
-                  serial_rate.c)
+                  serial_rate.c rlerx.c)
 TRISTREAM_LINK_SRC   = $(wildcard firmware/link/*.c)
-TRISTREAM_MODEL_SRC  = $(FRAME_SRC) firmware/app/scene.c $(SHADE_SRC) $(RAST_HOST_SRC) \
-                       hal/mmio.c hal/host/timer_host.c
+TRISTREAM_MODEL_SRC  = $(FRAME_SRC) firmware/app/scene.c firmware/app/readback.c $(SHADE_SRC) \
+                       $(RAST_HOST_SRC) hal/mmio.c hal/host/timer_host.c
 TRISTREAM_LDLIBS     = -lassimp -lserialport $(REF_LDLIBS) -lm
 
 HOST_PROGS += tristream

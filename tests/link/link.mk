@@ -105,3 +105,25 @@ test_baud_SRC    := tests/link/test_baud.c tests/link/frame_sim.c $(APP_SRC) $(L
                     hal/uart_rates.c tests/target/check.c
 test_baud_CFLAGS := $(HOST_SAN)
 test_baud_LDLIBS := -lm
+
+# An idle firmware sleeps in wfi and leaves the host's CPU alone; its timers still fire
+# (tests/link/idle-cpu.sh, a CPU-time bound).
+SCRIPT_TESTS     += tests/link/idle-cpu.sh
+SCRIPT_TEST_DEPS += $(BUILD)/firmware.elf
+
+# The READBACK_RLE pixel code: round trips, hard images, bad streams (tests/link/test_rle.c).
+HOST_TESTS += test_rle
+test_rle_SRC    := tests/link/test_rle.c firmware/link/rle.c tests/target/check.c
+test_rle_CFLAGS := $(HOST_SAN)
+
+# READBACK_RLE end to end in memory: the device's handler on the rasterizer model, a host
+# endpoint and tristream's rlerx; resets and losses mid-readback, bad requests and answers.
+HOST_TESTS += test_readback
+test_readback_SRC    := tests/link/test_readback.c $(APP_SRC) $(LINK_SRC) $(FRAME_SRC) \
+                        $(SHADE_SRC) $(RAST_HOST_SRC) hal/mmio.c hal/host/timer_host.c \
+                        host-tools/tristream/rlerx.c tests/target/check.c
+test_readback_CFLAGS := $(RAST_HOST_CFLAGS) $(HOST_SAN)
+
+# The pixel code on rv32: its cost per pixel (bounded) and the target's decoder.
+TARGET_TESTS += test_rle_target
+test_rle_target_SRC := tests/link/test_rle_target.c firmware/link/rle.c firmware/link/crc32c.c
