@@ -11,7 +11,9 @@
  */
 #include <string.h>
 
+#include "firmware/link/baud.h"
 #include "firmware/link/msg.h"
+#include "firmware/link/msg_rle.h"
 #include "tests/fuzz/fuzz.h"
 #include "tests/fuzz/lib_msg.h"
 
@@ -109,6 +111,36 @@ check_readback_data(const uint8_t *p, size_t len)
 }
 
 static int
+check_rle_data(const uint8_t *p, size_t len)
+{
+    struct msg_rle_data d;
+
+    if (msg_rle_data_get(p, len, &d) != 0) {
+        return 0;
+    }
+    FZ_CHECK(len >= MSG_RLE_HDR && d.n == len - MSG_RLE_HDR && d.n <= MSG_RLE_CHUNK &&
+                 d.data == p + MSG_RLE_HDR,
+             "READBACK_RLE_DATA of %zu bytes claims %u code bytes", len, d.n);
+    return 1;
+}
+
+static int
+check_config(const uint8_t *p, size_t len)
+{
+    uint32_t a, b;
+    uint8_t e[LINK_MAX_PAYLOAD];
+    int n;
+
+    if (baud_config_get(p, len, &a) != 0) {
+        return 0;
+    }
+    n = baud_config_put(e, sizeof(e), a);
+    FZ_CHECK(n >= 0 && baud_config_get(e, (size_t)n, &b) == 0 && b == a,
+             "CONFIG does not round-trip (%d)", n);
+    return 1;
+}
+
+static int
 check_status(const uint8_t *p, size_t len)
 {
     size_t off = 0, prev;
@@ -170,6 +202,18 @@ fz_msg_check(uint8_t type, const uint8_t *p, size_t len)
         ROUNDTRIP(struct msg_readback_req, msg_readback_req_get, msg_readback_req_put, p, len);
     case LINK_T_READBACK_DATA:
         return check_readback_data(p, len);
+    case LINK_T_READBACK_RLE_REQ:
+        ROUNDTRIP(struct msg_rle_req, msg_rle_req_get, msg_rle_req_put, p, len);
+    case LINK_T_READBACK_REGION:
+        ROUNDTRIP(struct msg_rle_region, msg_rle_region_get, msg_rle_region_put, p, len);
+    case LINK_T_READBACK_RLE_DATA:
+        return check_rle_data(p, len);
+    case LINK_T_READBACK_RLE_END:
+        ROUNDTRIP(struct msg_rle_end, msg_rle_end_get, msg_rle_end_put, p, len);
+    case LINK_T_CONFIG:
+        return check_config(p, len);
+    case LINK_T_CONFIG_ACK:
+        ROUNDTRIP(struct baud_config_ack, baud_config_ack_get, baud_config_ack_put, p, len);
     default:
         return -1;
     }
