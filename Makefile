@@ -98,6 +98,7 @@ help:
 	@echo "  link-cov       coverage report of firmware/link from its tests"
 	@echo "  regs           regenerate hal/gen/rast_regs.h from the register map"
 	@echo "  msgs           regenerate firmware/link/gen/msg_layout.h and firmware/link/PROTOCOL.md section 12"
+	@echo "  rates          regenerate the line-rate tables of boards/*/README.md (host-tools/uartrates)"
 	@echo "  flash          load, verify and start the firmware on a board through OpenOCD"
 	@echo "  flash-spi      write firmware.bin to the board's SPI flash (persistent)"
 	@echo "  bitstream      configure the FPGA with BITSTREAM=soc.bit (volatile)"

@@ -24,6 +24,7 @@ static const uint8_t rx_types[] = {LINK_T_SET_STATE, LINK_T_BEGIN_FRAME, LINK_T_
 static const uint8_t tx_types[] = {LINK_T_FRAME_RESULT, LINK_T_READBACK_DATA, LINK_T_STATUS};
 
 static struct app app;
+static const uint32_t rates[] = {115200, 921600, 3000000}; /* CONFIG is handled (v1.1) */
 
 /* Every frame the device's link accepts (CRC and header sound): its payload decoders. */
 static void
@@ -51,6 +52,9 @@ ep_init(uint32_t now)
     cfg.rast_id = id;
     cfg.rast_version = version;
     cfg.on_frame = on_frame;
+    cfg.baud = 115200;
+    cfg.rates = rates;
+    cfg.n_rates = 3;
     app_init(&app, &cfg, now);
     return &app.link;
 }
@@ -61,10 +65,17 @@ ep_rx(const uint8_t *b, size_t n, uint32_t now)
     app_rx(&app, b, n, now);
 }
 
+/* As firmware/main.c: once nothing is left to send, a due rate is programmed. */
 static int
 ep_tx(uint32_t now, uint8_t *out, size_t cap)
 {
-    return app_tx(&app, now, out, cap);
+    int n = app_tx(&app, now, out, cap);
+    uint32_t rate = n == 0 ? baud_dev_due(&app.baud, &app.link, now) : 0;
+
+    if (rate != 0) {
+        baud_dev_switched(&app.baud, &app.link, rate, now);
+    }
+    return n;
 }
 
 int

@@ -11,6 +11,7 @@
  */
 #include <string.h>
 
+#include "firmware/link/baud.h"
 #include "firmware/link/msg.h"
 #include "tests/fuzz/fuzz.h"
 #include "tests/fuzz/lib_msg.h"
@@ -137,6 +138,22 @@ check_hello_ack(const uint8_t *p, size_t len)
     ROUNDTRIP(struct msg_hello_ack, msg_hello_ack_get, msg_hello_ack_put, p, len);
 }
 
+/* CONFIG (v1.1): one u32; the encoder takes the value, not a struct. */
+static int
+check_config(const uint8_t *p, size_t len)
+{
+    uint8_t e[MSG_CONFIG_SIZE];
+    uint32_t a = 0, b = 0;
+
+    if (baud_config_get(p, len, &a) != 0) {
+        return 0;
+    }
+    FZ_CHECK(baud_config_put(e, sizeof(e), a) == (int)MSG_CONFIG_SIZE &&
+                 baud_config_get(e, sizeof(e), &b) == 0 && a == b,
+             "CONFIG does not round-trip");
+    return 1;
+}
+
 int
 fz_msg_check(uint8_t type, const uint8_t *p, size_t len)
 {
@@ -170,6 +187,10 @@ fz_msg_check(uint8_t type, const uint8_t *p, size_t len)
         ROUNDTRIP(struct msg_readback_req, msg_readback_req_get, msg_readback_req_put, p, len);
     case LINK_T_READBACK_DATA:
         return check_readback_data(p, len);
+    case LINK_T_CONFIG:
+        return check_config(p, len);
+    case LINK_T_CONFIG_ACK:
+        ROUNDTRIP(struct baud_config_ack, baud_config_ack_get, baud_config_ack_put, p, len);
     default:
         return -1;
     }

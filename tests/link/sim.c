@@ -411,8 +411,8 @@ dev_boot(uint64_t now)
     ac.baud = cfg->baud;
     ac.rates = dev_rates;
     /* TLV 11 only in the baud cells: it makes HELLO_ACK 34 bytes longer, which shifts the
-     * seeded fault sequence of every other cell (their figures are PROTOCOL.md 11's; S9 with
-     * the longer HELLO_ACK is measured there too). */
+     * seeded fault sequence of every other cell (their figures are those of
+     * firmware/link/PROTOCOL.md 11, which measures S9 with the longer HELLO_ACK too). */
     ac.n_rates = cfg->dev_plain || cfg->switch_to == 0 ? 0 : (uint8_t)n_dev_rates;
     set_rate(&to_host, cfg->baud); /* a device boots at its start rate */
     ac.rx_slots = cfg->window;
