@@ -21,8 +21,9 @@
  * than 2 % off at this clock, hal/uart_rates.h). */
 HAL_MUST_CHECK int uart_init(uint32_t baud);
 
-/* Waits (bounded: UART_TX_TIMEOUT_INSTR instructions, far above 16 bytes at 9600) until the TX
- * FIFO and shift register are empty. 0 or -ETIMEDOUT. */
+/* Waits until the TX FIFO and shift register are empty, bounded by UART_TX_TIMEOUT_INSTR (2 x
+ * 10^6 instructions: 2 ms at qemu-virt's 1 GHz, 20-40 ms on the FPGA boards; a full 16-byte FIFO
+ * takes 1.4 ms at 115200, the slowest rate the link switches from). 0 or -ETIMEDOUT. */
 int uart_tx_drain(void);
 
 /* Switches to baud (hal/uart_rates.h: within 2 % at BOARD_UART_CLK, else -EINVAL and nothing
