@@ -125,22 +125,6 @@ check_rle_data(const uint8_t *p, size_t len)
 }
 
 static int
-check_config(const uint8_t *p, size_t len)
-{
-    uint32_t a, b;
-    uint8_t e[LINK_MAX_PAYLOAD];
-    int n;
-
-    if (baud_config_get(p, len, &a) != 0) {
-        return 0;
-    }
-    n = baud_config_put(e, sizeof(e), a);
-    FZ_CHECK(n >= 0 && baud_config_get(e, (size_t)n, &b) == 0 && b == a,
-             "CONFIG does not round-trip (%d)", n);
-    return 1;
-}
-
-static int
 check_status(const uint8_t *p, size_t len)
 {
     size_t off = 0, prev;
@@ -167,6 +151,22 @@ check_hello_ack(const uint8_t *p, size_t len)
     }
     FZ_CHECK(memchr(a.fw_id, 0, sizeof(a.fw_id)) != NULL, "firmware id not NUL-terminated");
     ROUNDTRIP(struct msg_hello_ack, msg_hello_ack_get, msg_hello_ack_put, p, len);
+}
+
+/* CONFIG (v1.1): one u32; the encoder takes the value, not a struct. */
+static int
+check_config(const uint8_t *p, size_t len)
+{
+    uint8_t e[MSG_CONFIG_SIZE];
+    uint32_t a = 0, b = 0;
+
+    if (baud_config_get(p, len, &a) != 0) {
+        return 0;
+    }
+    FZ_CHECK(baud_config_put(e, sizeof(e), a) == (int)MSG_CONFIG_SIZE &&
+                 baud_config_get(e, sizeof(e), &b) == 0 && a == b,
+             "CONFIG does not round-trip");
+    return 1;
 }
 
 int
