@@ -3,7 +3,9 @@
 # The host program build/host/bench writes scene blobs and turns the firmware's results into
 # the reports; the firmware image $(BUILD)/tests/bench_fw.elf (tests/bench/bench.mk) renders
 # them under QEMU; host-tools/bench/run.sh drives the two. Outputs: $(O)/bench/results.csv,
-# report.md, stability.md, stability.csv, pareto.png (bench-quick: $(O)/bench-quick/).
+# report.md, stability.md, stability.csv, pareto.png, and from tristream and the firmware
+# ($(FIRMWARE_ELF) in QEMU): link.csv/.md (link.sh) and retained.csv/.md (retained.sh)
+# (bench-quick: $(O)/bench-quick/, the shading part only).
 HOST_PROGS += bench
 bench_SRC = host-tools/bench/main.c host-tools/bench/eval.c host-tools/bench/scenes.c \
             host-tools/bench/report.c firmware/shade/names.c \
@@ -14,11 +16,12 @@ bench_LDLIBS = -lassimp $(REF_LDLIBS)
 DEPS_PKGS += libassimp-dev assimp-testmodels gnuplot-nox
 
 BENCH_ENV = BENCH=$(HOSTBUILD)/bench FW=$(BUILD)/tests/bench_fw.elf RUNNER=$(RUNNER) QEMU=$(QEMU) \
-            TRISTREAM=$(HOSTBUILD)/tristream
+            TRISTREAM=$(HOSTBUILD)/tristream FIRMWARE=$(FIRMWARE_ELF) \
+            VERTEX_FW=$(BUILD)/tests/test_vertex_target.elf
 
 .PHONY: bench bench-quick bench-check-ready bench-readme
 bench: bench-check-ready $(DEPS_STAMP) $(HOSTBUILD)/bench $(BUILD)/tests/bench_fw.elf \
-       $(HOSTBUILD)/tristream
+       $(HOSTBUILD)/tristream $(FIRMWARE_ELF) $(BUILD)/tests/test_vertex_target.elf
 	$(Q)$(BENCH_ENV) host-tools/bench/run.sh full $(O)/bench
 
 bench-quick: bench-check-ready $(DEPS_STAMP) $(HOSTBUILD)/bench $(BUILD)/tests/bench_fw.elf

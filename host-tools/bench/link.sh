@@ -15,9 +15,7 @@ M=/usr/share/assimp/models
 csv=$out/link.csv
 md=$out/link.md
 
-field() { # json key -> value (numbers and quoted strings of tristream's flat summary)
-    grep -o "\"$2\": [^,]*" "$1" | head -n 1 | sed 's/.*: //; s/"//g'
-}
+. "$(dirname "$0")/json.sh"
 
 echo "mesh,options,triangles_all,triangles_sent,bytes_all,bytes_sent,s_115200,s_921600,s_3000000,fb_crc" >"$csv"
 {
@@ -31,15 +29,15 @@ while read -r mesh opts; do
     "$TRISTREAM" render "$mesh" $opts --model --json >"$out/link-sent.json"
     # shellcheck disable=SC2086
     "$TRISTREAM" render "$mesh" $opts --model --json --send-all >"$out/link-all.json"
-    crc=$(field "$out/link-sent.json" fb_crc)
-    if [ "$crc" != "$(field "$out/link-all.json" fb_crc)" ]; then
+    crc=$(json_field "$out/link-sent.json" fb_crc)
+    if [ "$crc" != "$(json_field "$out/link-all.json" fb_crc)" ]; then
         echo "bench: link: $mesh: dropping the triangles that own no pixel changed the frame" >&2
         exit 1
     fi
-    ts=$(field "$out/link-sent.json" triangles)
-    ta=$(field "$out/link-all.json" triangles)
-    bs=$(field "$out/link-sent.json" stream_wire_bytes)
-    ba=$(field "$out/link-all.json" stream_wire_bytes)
+    ts=$(json_field "$out/link-sent.json" triangles)
+    ta=$(json_field "$out/link-all.json" triangles)
+    bs=$(json_field "$out/link-sent.json" stream_wire_bytes)
+    ba=$(json_field "$out/link-all.json" stream_wire_bytes)
     name=${mesh#"$M"/}
     awk -v n="$name" -v o="$opts" -v ts="$ts" -v ta="$ta" -v bs="$bs" -v ba="$ba" -v c="$crc" \
         -v csv="$csv" -v md="$md" 'BEGIN {

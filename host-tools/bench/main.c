@@ -4,6 +4,8 @@
  *
  *   bench list [--quick]                  scene names of the full (or quick) set
  *   bench addr                            the guest address of the blob (for QEMU's loader)
+ *   bench mesh SPEC                       "TRIANGLES VERTICES" of a mesh as tristream loads it
+ *                                         (retained.sh: the vertices a retained upload carries)
  *   bench gen SCENE BLOB RESULT_NAME      write SCENE's blob (the firmware writes RESULT_NAME)
  *   bench ref BLOB N|vertex OUT.png       the reference of a blob (to look at a scene)
  *   bench eval DIR [--quick] [--cpi N] [--qemu TEXT] [--command TEXT] [--images IMGDIR]
@@ -24,6 +26,7 @@
 #include "host-tools/bench/eval.h"
 #include "host-tools/bench/report.h"
 #include "host-tools/bench/scenes.h"
+#include "host-tools/tristream/mesh.h"
 #include "host-tools/tristream/tool.h"
 
 static int
@@ -31,6 +34,7 @@ usage(void)
 {
     fputs("usage: bench list [--quick]\n"
           "       bench addr\n"
+          "       bench mesh SPEC\n"
           "       bench gen SCENE BLOB RESULT_NAME\n"
           "       bench ref BLOB N|vertex OUT.png\n"
           "       bench eval DIR [--quick] [--cpi N] [--qemu TEXT] [--command TEXT]"
@@ -115,6 +119,23 @@ cmd_eval(int argc, char **argv)
     return err;
 }
 
+/* The counts of SPEC (a mesh file or generated shape) after tristream's loader: triangles and
+ * vertices (assimp's identical vertices joined), the sizes a retained upload carries. */
+static int
+cmd_mesh(const char *spec)
+{
+    struct mesh m;
+    int err;
+
+    memset(&m, 0, sizeof(m));
+    err = mesh_load(spec, &m);
+    if (err == 0) {
+        printf("%zu %zu\n", m.ntri, m.nvert);
+        mesh_free(&m);
+    }
+    return err;
+}
+
 int
 main(int argc, char **argv)
 {
@@ -128,6 +149,9 @@ main(int argc, char **argv)
     if (argc == 2 && strcmp(argv[1], "addr") == 0) {
         printf("0x%08x\n", (unsigned)BENCH_BLOB_ADDR);
         return EXIT_OK;
+    }
+    if (argc == 3 && strcmp(argv[1], "mesh") == 0) {
+        return cmd_mesh(argv[2]);
     }
     if (argc == 5 && strcmp(argv[1], "gen") == 0) {
         const struct bench_scene *sc = bench_scene_find(argv[2]);

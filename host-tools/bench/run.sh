@@ -1,13 +1,15 @@
 #!/bin/sh
 # host-tools/bench/run.sh full|quick OUTDIR - run the bench (called by `make bench`,
-# `make bench-quick` and tests/bench/quick.sh; environment: BENCH, FW, RUNNER, QEMU, and
-# TRISTREAM for the full set).
+# `make bench-quick` and tests/bench/quick.sh; environment: BENCH, FW, RUNNER, QEMU, and for
+# the full set TRISTREAM, FIRMWARE and VERTEX_FW).
 #
 # For each scene of the set: `bench gen` writes its blob, QEMU boots the bench firmware with
 # the blob loaded into guest RAM (-device loader) and the firmware writes SCENE.res through
 # semihosting (QEMU runs in OUTDIR, so relative paths land there); then `bench eval` writes
 # results.csv, report.md, stability.md/.csv and the plot input, and gnuplot draws pareto.png;
-# the full set also measures the link's cost of a frame (link.sh: link.csv, link.md).
+# the full set also measures the link's cost of a frame (link.sh: link.csv, link.md) and
+# immediate against retained mode on a simulated line (retained.sh: retained.csv, retained.md,
+# whose table is appended to report.md).
 # One QEMU at a time (the machine is shared); -icount shift=0 makes every count deterministic.
 set -eu
 [ $# -eq 2 ] || { echo "usage: $0 full|quick OUTDIR" >&2; exit 2; }
@@ -45,9 +47,13 @@ if command -v gnuplot >/dev/null 2>&1; then
 else
     echo "bench: gnuplot not found (make deps installs gnuplot-nox): no pareto.png" >&2
 fi
-link_md=
+extra=
 if [ "$set" = full ]; then
     TRISTREAM=$(abs "${TRISTREAM:?}") "$(dirname "$0")/link.sh" "$out"
-    link_md=" $out/link.md"
+    TRISTREAM=$(abs "$TRISTREAM") BENCH=$bench FIRMWARE=$(abs "${FIRMWARE:?}") RUNNER=$runner \
+        VERTEX_FW=$(abs "${VERTEX_FW:-}") "$(dirname "$0")/retained.sh" full "$out"
+    { echo; echo "## Immediate and retained mode (retained.csv)"; echo; cat "$out/retained.md"; } \
+        >>"$out/report.md"
+    extra=" $out/link.md $out/retained.csv"
 fi
-echo "bench: $out/results.csv $out/report.md $out/stability.md $out/pareto.png$link_md"
+echo "bench: $out/results.csv $out/report.md $out/stability.md $out/pareto.png$extra"

@@ -1,4 +1,5 @@
-# tests/bench/bench.mk - the bench's firmware image and the bench-quick script test.
+# tests/bench/bench.mk - the bench's firmware image and the bench's script tests (bench-quick,
+# and retained.sh's quick set: retained.csv).
 #
 # bench_fw.elf links the shading kernels, triangle setup, the driver and HAL (added by the
 # TARGET_PROGS rule) and the board's runtime (on qemu-virt: the rasterizer model); not the
@@ -14,6 +15,7 @@ bench_fw_SRC = tests/bench/bench_fw.c \
 # Frames up to 1280 x 192 and 2048 x 6 (colour, depth, RGB copy) fit in 8 MiB of DMA pool.
 bench_fw_CFLAGS = -DCONFIG_DMA_POOL_BYTES='(8u << 20)'
 
-SCRIPT_TESTS += tests/bench/quick.sh
-SCRIPT_TEST_DEPS += $(HOSTBUILD)/bench $(BUILD)/tests/bench_fw.elf
+SCRIPT_TESTS += tests/bench/quick.sh tests/bench/retained.sh
+SCRIPT_TEST_DEPS += $(HOSTBUILD)/bench $(BUILD)/tests/bench_fw.elf $(HOSTBUILD)/tristream \
+                    $(FIRMWARE_ELF)
 endif

@@ -1,0 +1,203 @@
+#!/bin/sh
+# host-tools/bench/retained.sh full|quick OUTDIR - what a frame costs in immediate and in retained
+# mode, on a simulated line (issue 15 item 6; called by run.sh in `make bench` and by
+# tests/bench/retained.sh). Writes OUTDIR/retained.csv and retained.md; the method and the
+# formula are in host-tools/bench/README.md ("Immediate and retained mode").
+#
+# Immediate rows: `tristream render MESH --send-all --no-cull --json` (every triangle, both
+# sides, streamed), through the real firmware in QEMU (--port qemu, -icount shift=0) where the
+# set says so, else --model; the QEMU frame must have the --model frame's fb CRC.
+# Retained rows: `tristream spin MESH --frames N --json`, only when `tristream spin --help`
+# succeeds (the command arrives with issue 15's retained mode); until then there are none and
+# retained.md says so. Once `render` knows --immediate it is passed for the immediate rows.
+#
+# Environment: TRISTREAM, BENCH (host tools), FIRMWARE (the firmware image for --port qemu),
+# RUNNER (boards/qemu-virt/run), VERTEX_FW (tests/vertex's rv32 image: instructions a vertex
+# for retained rows whose spin output has no such count; optional), QEMU (the emulator).
+set -eu
+[ $# -eq 2 ] || { echo "usage: $0 full|quick OUTDIR" >&2; exit 2; }
+set=$1
+out=$2
+: "${TRISTREAM:?}" "${BENCH:?}" "${FIRMWARE:?}" "${RUNNER:?}"
+. "$(dirname "$0")/json.sh"
+M=/usr/share/assimp/models
+BAUDS="115200 921600 3000000"
+CLOCKS="50000000 100000000"
+SPIN_FRAMES=4 # frame 1 may carry the upload: the figures are the means of frames 2..N
+SPIN_STEP=15
+QEMU_WINDOW=16 # the device's credit: over QEMU's TCP chardev twice as fast as the default 3,
+               # no retransmissions; the frame's integers do not depend on it
+
+# The meshes: WHERE NAME [view options]. WHERE is qemu (device cycles measured) or model
+# (through QEMU's UART a frame of 25 k triangles or more takes minutes: link bytes and errors
+# only, the device columns empty). NAME: a generated shape or a path under $M.
+case $set in
+    full) meshes="qemu OBJ/WusonOBJ.obj --rotate 0,150,0
+qemu OFF/Wuson.off
+qemu sphere:12
+qemu sphere:64
+qemu torus:48
+model sphere:160 --width 160 --height 120
+model glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb" ;;
+    quick) meshes="qemu sphere:12
+model torus:48"
+        SPIN_FRAMES=2 ;;
+    *) echo "$0: unknown set '$set'" >&2; exit 2 ;;
+esac
+case $out in /*) ;; *) out=$PWD/$out ;; esac
+mkdir -p "$out"
+csv=$out/retained.csv
+md=$out/retained.md
+work=$out/retained
+mkdir -p "$work"
+
+has_spin=0
+"$TRISTREAM" spin --help >/dev/null 2>&1 && has_spin=1
+imm_opt=
+"$TRISTREAM" render --help 2>&1 | grep -q -- '--immediate' && imm_opt=--immediate
+
+# spin_view OPTS...: the view options spin accepts (its --help names them), pairs kept whole.
+spin_view() {
+    help=$("$TRISTREAM" spin --help 2>&1 || true)
+    kept=
+    while [ $# -ge 2 ]; do
+        case $help in *"$1"*) kept="$kept $1 $2" ;; esac
+        shift 2
+    done
+    echo "$kept"
+}
+
+# Instructions a vertex of the device's vertex stage, from tests/vertex's rv32 image under QEMU
+# ("instr vertex: N per vertex"), once; "" without the image.
+vertex_fw_instr=
+vertex_fw_done=0
+vertex_fw() {
+    if [ "$vertex_fw_done" = 0 ] && [ -f "${VERTEX_FW:-}" ]; then
+        vertex_fw_instr=$("$RUNNER" "$VERTEX_FW" </dev/null 2>/dev/null |
+            sed -n 's/^instr vertex: \([0-9]*\) per vertex.*/\1/p' | head -n 1)
+    fi
+    vertex_fw_done=1
+    echo "$vertex_fw_instr"
+}
+
+# rows MESH MODE TRIANGLES VERTICES CYCLES BYTES VINSTR MAXERR: one CSV row per baud and clock.
+# A frame on the line takes bytes x 10 / baud (8N1) plus cycles / clock: serial, see README.
+rows() {
+    for baud in $BAUDS; do
+        for clk in $CLOCKS; do
+            awk -v m="$1" -v mode="$2" -v t="$3" -v v="$4" -v c="$5" -v b="$6" -v vi="$7" \
+                -v e="$8" -v baud="$baud" -v clk="$clk" 'BEGIN {
+                fl = ""; fd = ""
+                if (c != "" && c > 0) {
+                    fl = sprintf("%.4g", 1 / (b * 10 / baud + c / clk))
+                    fd = sprintf("%.4g", clk / c)
+                }
+                printf "%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", m, t, v, mode, baud, clk, c, b,
+                    vi, fl, fd, e
+            }' >>"$csv"
+        done
+    done
+}
+
+# immediate WHERE NAME SPEC OPTS...
+immediate() {
+    where=$1 name=$2 spec=$3
+    shift 3
+    j=$work/$(echo "$name" | tr '/:' '__').immediate
+    # shellcheck disable=SC2086 # imm_opt is empty or one word
+    "$TRISTREAM" render "$spec" "$@" --send-all --no-cull $imm_opt --model --json >"$j.model.json"
+    cycles=
+    src=$j.model.json
+    if [ "$where" = qemu ]; then
+        # shellcheck disable=SC2086
+        "$TRISTREAM" render "$spec" "$@" --send-all --no-cull $imm_opt --port qemu \
+            --firmware "$FIRMWARE" --runner "$RUNNER" --window "$QEMU_WINDOW" --json >"$j.qemu.json"
+        src=$j.qemu.json
+        if [ "$(json_field "$j.qemu.json" fb_crc)" != "$(json_field "$j.model.json" fb_crc)" ]; then
+            echo "bench: retained: $name: the QEMU frame differs from --model's (fb CRC)" >&2
+            exit 1
+        fi
+        cycles=$(json_field "$src" cpu_instr)
+    fi
+    tris=$(json_field "$src" source_triangles)
+    bytes=$(json_field "$src" stream_wire_bytes)
+    rows "$name" immediate "$tris" "$verts" "$cycles" "$bytes" 0 "$(json_max_err "$src")"
+}
+
+# retained WHERE NAME SPEC OPTS...: spin's frames 2..N (1 when N = 1): mean device cycles and
+# link bytes, the largest error of all frames.
+retained() {
+    where=$1 name=$2 spec=$3
+    shift 3
+    j=$work/$(echo "$name" | tr '/:' '__').retained.json
+    if [ "$where" = qemu ]; then
+        port="--port qemu --firmware $FIRMWARE --runner $RUNNER"
+    else
+        port=--model
+    fi
+    # shellcheck disable=SC2046,SC2086 # word lists
+    "$TRISTREAM" spin "$spec" $(spin_view "$@") --frames "$SPIN_FRAMES" --step "$SPIN_STEP" \
+        $port --json >"$j"
+    summary=$(awk -v where="$where" '
+        function val(k,   s) {
+            if (!match($0, "\"" k "\": *[-0-9.eE+]+")) return ""
+            s = substr($0, RSTART, RLENGTH); sub(/^[^:]*: */, "", s); return s
+        }
+        /^ *{/ { n++; c[n] = val("device_cycles"); b[n] = val("link_bytes")
+                 vi[n] = val("vertex_instr_per_vertex"); e = val("max_err")
+                 if (e != "" && (emax == "" || e + 0 > emax + 0)) emax = e }
+        END {
+            if (n == 0) exit 1
+            first = n > 1 ? 2 : 1
+            for (i = first; i <= n; i++) { sc += c[i]; sb += b[i]; sv += vi[i] }
+            k = n - first + 1
+            printf "%s %.0f %s %s\n", where == "qemu" ? sprintf("%.0f", sc / k) : "-", sb / k,
+                vi[first] == "" ? "-" : sprintf("%.1f", sv / k), emax == "" ? "-" : emax
+        }' "$j") || { echo "bench: retained: $name: no frames in $j" >&2; exit 1; }
+    # shellcheck disable=SC2086 # four words
+    set -- $summary
+    cycles=$1 bytes=$2 vinstr=$3 err=$4
+    [ "$cycles" = - ] && cycles=
+    [ "$err" = - ] && err=
+    [ "$vinstr" = - ] && vinstr=$(vertex_fw)
+    rows "$name" retained "$tris" "$verts" "$cycles" "$bytes" "$vinstr" "$err"
+}
+
+echo "mesh,triangles,vertices,mode,baud,clock_hz,device_cycles_per_frame,link_bytes_per_frame,vertex_instr_per_vertex,fps_line,fps_device,max_err" >"$csv"
+echo "$meshes" | while read -r where name opts; do
+    case $name in sphere:* | torus:*) spec=$name ;; *) spec=$M/$name ;; esac
+    case $spec in /*) [ -f "$spec" ] || { echo "bench: retained: $spec missing" >&2; exit 1; } ;; esac
+    # shellcheck disable=SC2086 # opts is a word list
+    set -- $opts
+    counts=$("$BENCH" mesh "$spec")
+    verts=${counts#* }
+    [ -z "$opts" ] || name="$name $opts"
+    immediate "$where" "$name" "$spec" "$@"
+    [ "$has_spin" = 0 ] || retained "$where" "$name" "$spec" "$@"
+    echo "  BENCH   retained: $name"
+done
+
+# retained.md: one line per mesh and mode, the line at 100 MHz (the CSV has 50 MHz too).
+{
+    echo "| mesh | mode | triangles | vertices | device cycles / frame | link bytes / frame | fps 115200 | fps 921600 | fps 3 M | fps device 50 / 100 MHz | max err |"
+    echo "|---|---|---|---|---|---|---|---|---|---|---|"
+    awk -F, 'NR > 1 { k = $1 SUBSEP $4
+        if (!(k in seen)) { seen[k] = 1; order[++n] = k; row[k] = $1 " | " $4 " | " $2 " | " $3 \
+            " | " ($7 == "" ? "-" : $7) " | " $8; err[k] = $12 }
+        if ($6 == 100000000) fl[k, $5] = ($10 == "" ? "-" : $10)
+        if ($5 == 115200) fd[k, $6] = ($11 == "" ? "-" : $11) }
+        END { for (i = 1; i <= n; i++) { k = order[i]
+            printf "| %s | %s | %s | %s | %s / %s | %s |\n", row[k], fl[k, 115200], fl[k, 921600],
+                fl[k, 3000000], fd[k, 50000000], fd[k, 100000000], err[k] } }' "$csv"
+    echo
+    echo "Immediate: \`tristream render MESH --send-all --no-cull\` (every triangle, both sides);"
+    echo "device cycles = FRAME_RESULT.cpu_instr of the real firmware in QEMU (-icount shift=0),"
+    echo "\"-\" where the mesh was rendered with --model only. fps on a simulated 8N1 line at 100 MHz:"
+    echo "1 / (bytes x 10 / baud + cycles / clock). Method and limits: host-tools/bench/README.md."
+    if [ "$has_spin" = 0 ]; then
+        echo
+        echo "Retained mode: no rows. This tristream has no \`spin\` command yet (issue 15); the rows"
+        echo "appear here once it has."
+    fi
+} >"$md"
+echo "  BENCH   retained ($csv)"
