@@ -13,7 +13,8 @@
 #
 # Environment: TRISTREAM, BENCH (host tools), FIRMWARE (the firmware image for --port qemu),
 # RUNNER (boards/qemu-virt/run), VERTEX_FW (tests/vertex's rv32 image: instructions a vertex
-# for retained rows whose spin output has no such count; optional), QEMU (the emulator).
+# for retained rows whose spin output has no such count; optional), QEMU (the emulator),
+# RETAINED_QEMU (all: every mesh through QEMU, below).
 set -eu
 [ $# -eq 2 ] || { echo "usage: $0 full|quick OUTDIR" >&2; exit 2; }
 set=$1
@@ -26,17 +27,21 @@ CLOCKS="50000000 100000000"
 SPIN_FRAMES=4 # frame 1 may carry the upload: the figures are the means of frames 2..N
 SPIN_STEP=15
 QEMU_WINDOW=16 # the device's credit: over QEMU's TCP chardev twice as fast as the default 3,
-               # no retransmissions; the frame's integers do not depend on it
+               # no retransmissions; the same frame (cpu_instr moves ~0.5 % with the timing)
 
-# The meshes: WHERE NAME [view options]. WHERE is qemu (device cycles measured) or model
-# (through QEMU's UART a frame of 25 k triangles or more takes minutes: link bytes and errors
-# only, the device columns empty). NAME: a generated shape or a path under $M.
+# The meshes: WHERE NAME [view options]. WHERE is qemu (device cycles measured) or model (link
+# bytes and errors only, the device columns empty): QEMU's UART moves about 120-350 triangles
+# a second (the machine's load), so a frame takes 6-35 s here and about 6 minutes for the
+# 110 k triangles of the engine; the QEMU set is what keeps `make bench` under 3 minutes
+# (Wuson.off is WusonOBJ's mesh, another view). RETAINED_QEMU=all runs every mesh through
+# QEMU (about 10 minutes: the README's figures for the rest). NAME: a generated shape or a
+# path under $M.
 case $set in
     full) meshes="qemu OBJ/WusonOBJ.obj --rotate 0,150,0
-qemu OFF/Wuson.off
 qemu sphere:12
-qemu sphere:64
 qemu torus:48
+model OFF/Wuson.off
+model sphere:64
 model sphere:160 --width 160 --height 120
 model glTF2/2CylinderEngine-glTF-Binary/2CylinderEngine.glb" ;;
     quick) meshes="qemu sphere:12
@@ -48,7 +53,8 @@ case $out in /*) ;; *) out=$PWD/$out ;; esac
 mkdir -p "$out"
 csv=$out/retained.csv
 md=$out/retained.md
-work=$out/retained
+work=$out/retained # tristream's JSON of every frame measured
+rm -rf "$work"
 mkdir -p "$work"
 
 has_spin=0
@@ -56,7 +62,7 @@ has_spin=0
 imm_opt=
 "$TRISTREAM" render --help 2>&1 | grep -q -- '--immediate' && imm_opt=--immediate
 
-# spin_view OPTS...: the view options spin accepts (its --help names them), pairs kept whole.
+# spin_view OPTS...: the options (pairs: name value) spin accepts, the ones its --help names.
 spin_view() {
     help=$("$TRISTREAM" spin --help 2>&1 || true)
     kept=
@@ -103,7 +109,7 @@ rows() {
 immediate() {
     where=$1 name=$2 spec=$3
     shift 3
-    j=$work/$(echo "$name" | tr '/:' '__').immediate
+    j=$work/$(echo "$name" | tr -c 'A-Za-z0-9.\n' '_').immediate
     # shellcheck disable=SC2086 # imm_opt is empty or one word
     "$TRISTREAM" render "$spec" "$@" --send-all --no-cull $imm_opt --model --json >"$j.model.json"
     cycles=
@@ -129,11 +135,10 @@ immediate() {
 retained() {
     where=$1 name=$2 spec=$3
     shift 3
-    j=$work/$(echo "$name" | tr '/:' '__').retained.json
+    j=$work/$(echo "$name" | tr -c 'A-Za-z0-9.\n' '_').retained.json
+    port=--model
     if [ "$where" = qemu ]; then
-        port="--port qemu --firmware $FIRMWARE --runner $RUNNER"
-    else
-        port=--model
+        port="--port qemu $(spin_view --firmware "$FIRMWARE" --runner "$RUNNER")"
     fi
     # shellcheck disable=SC2046,SC2086 # word lists
     "$TRISTREAM" spin "$spec" $(spin_view "$@") --frames "$SPIN_FRAMES" --step "$SPIN_STEP" \
@@ -165,16 +170,19 @@ retained() {
 
 echo "mesh,triangles,vertices,mode,baud,clock_hz,device_cycles_per_frame,link_bytes_per_frame,vertex_instr_per_vertex,fps_line,fps_device,max_err" >"$csv"
 echo "$meshes" | while read -r where name opts; do
+    t0=$(date +%s)
+    [ "${RETAINED_QEMU:-}" != all ] || where=qemu
     case $name in sphere:* | torus:*) spec=$name ;; *) spec=$M/$name ;; esac
     case $spec in /*) [ -f "$spec" ] || { echo "bench: retained: $spec missing" >&2; exit 1; } ;; esac
     # shellcheck disable=SC2086 # opts is a word list
     set -- $opts
     counts=$("$BENCH" mesh "$spec")
     verts=${counts#* }
-    [ -z "$opts" ] || name="$name $opts"
+    # The view options in the name, commas as ';' (a CSV field)
+    [ -z "$opts" ] || name="$name $(echo "$opts" | tr , ';')"
     immediate "$where" "$name" "$spec" "$@"
     [ "$has_spin" = 0 ] || retained "$where" "$name" "$spec" "$@"
-    echo "  BENCH   retained: $name"
+    echo "  BENCH   retained: $name ($where, $(($(date +%s) - t0)) s)"
 done
 
 # retained.md: one line per mesh and mode, the line at 100 MHz (the CSV has 50 MHz too).
