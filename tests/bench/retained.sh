@@ -11,24 +11,7 @@
 # Environment from the test runner: O BUILD HOSTBUILD QEMU.
 set -u
 : "${O:=build}" "${BUILD:=$O/qemu-virt}" "${HOSTBUILD:=$O/host}"
-pass=0
-fail=0
-check() {
-    d=$1
-    shift
-    if "$@"; then
-        echo "ok $d"
-        pass=$((pass + 1))
-    else
-        echo "FAIL $d"
-        fail=$((fail + 1))
-    fi
-}
-done_() {
-    echo "$pass passed, $fail failed"
-    [ "$fail" -eq 0 ]
-    exit $?
-}
+. "$(dirname "$0")/check.sh"
 
 out=$O/bench-retained-test
 rm -rf "$out"
