@@ -73,8 +73,9 @@ spin_view() {
     echo "$kept"
 }
 
-# Instructions a vertex of the device's vertex stage, from tests/vertex's rv32 image under QEMU
-# ("instr vertex: N per vertex"), once; "" without the image.
+# vertex_fw: sets vertex_fw_instr to the instructions a vertex of the device's vertex stage,
+# from tests/vertex's rv32 image under QEMU ("instr vertex: N per vertex"); "" without the
+# image. The image runs once.
 vertex_fw_instr=
 vertex_fw_done=0
 vertex_fw() {
@@ -83,7 +84,6 @@ vertex_fw() {
             sed -n 's/^instr vertex: \([0-9]*\) per vertex.*/\1/p' | head -n 1)
     fi
     vertex_fw_done=1
-    echo "$vertex_fw_instr"
 }
 
 # rows MESH MODE TRIANGLES VERTICES CYCLES BYTES VINSTR MAXERR: one CSV row per baud and clock.
@@ -125,13 +125,13 @@ immediate() {
         fi
         cycles=$(json_field "$src" cpu_instr)
     fi
-    tris=$(json_field "$src" source_triangles)
     bytes=$(json_field "$src" stream_wire_bytes)
     rows "$name" immediate "$tris" "$verts" "$cycles" "$bytes" 0 "$(json_max_err "$src")"
 }
 
 # retained WHERE NAME SPEC OPTS...: spin's frames 2..N (1 when N = 1): mean device cycles and
-# link bytes, the largest error of all frames.
+# link bytes, the largest error of all frames (a number, or an object's "all" as in render's
+# metrics). Device cycles and spin's own count of vertex instructions only from QEMU.
 retained() {
     where=$1 name=$2 spec=$3
     shift 3
@@ -148,23 +148,31 @@ retained() {
             if (!match($0, "\"" k "\": *[-0-9.eE+]+")) return ""
             s = substr($0, RSTART, RLENGTH); sub(/^[^:]*: */, "", s); return s
         }
+        function err(   s) {
+            if (!match($0, "\"max_err\": *{[^}]*\"all\": *[0-9.eE+]+")) return val("max_err")
+            s = substr($0, RSTART, RLENGTH); sub(/.*: */, "", s); return s
+        }
         /^ *{/ { n++; c[n] = val("device_cycles"); b[n] = val("link_bytes")
-                 vi[n] = val("vertex_instr_per_vertex"); e = val("max_err")
+                 vi[n] = val("vertex_instr_per_vertex"); e = err()
                  if (e != "" && (emax == "" || e + 0 > emax + 0)) emax = e }
         END {
             if (n == 0) exit 1
             first = n > 1 ? 2 : 1
             for (i = first; i <= n; i++) { sc += c[i]; sb += b[i]; sv += vi[i] }
             k = n - first + 1
-            printf "%s %.0f %s %s\n", where == "qemu" ? sprintf("%.0f", sc / k) : "-", sb / k,
-                vi[first] == "" ? "-" : sprintf("%.1f", sv / k), emax == "" ? "-" : emax
+            q = where == "qemu"
+            printf "%s %.0f %s %s\n", q ? sprintf("%.0f", sc / k) : "-", sb / k,
+                !q || vi[first] == "" ? "-" : sprintf("%.1f", sv / k), emax == "" ? "-" : emax
         }' "$j") || { echo "bench: retained: $name: no frames in $j" >&2; exit 1; }
     # shellcheck disable=SC2086 # four words
     set -- $summary
     cycles=$1 bytes=$2 vinstr=$3 err=$4
     [ "$cycles" = - ] && cycles=
     [ "$err" = - ] && err=
-    [ "$vinstr" = - ] && vinstr=$(vertex_fw)
+    if [ "$vinstr" = - ]; then
+        vertex_fw
+        vinstr=$vertex_fw_instr
+    fi
     rows "$name" retained "$tris" "$verts" "$cycles" "$bytes" "$vinstr" "$err"
 }
 
@@ -177,6 +185,7 @@ echo "$meshes" | while read -r where name opts; do
     # shellcheck disable=SC2086 # opts is a word list
     set -- $opts
     counts=$("$BENCH" mesh "$spec")
+    tris=${counts% *}
     verts=${counts#* }
     # The view options in the name, commas as ';' (a CSV field)
     [ -z "$opts" ] || name="$name $(echo "$opts" | tr , ';')"
@@ -202,7 +211,10 @@ done
     echo "device cycles = FRAME_RESULT.cpu_instr of the real firmware in QEMU (-icount shift=0),"
     echo "\"-\" where the mesh was rendered with --model only. fps on a simulated 8N1 line at 100 MHz:"
     echo "1 / (bytes x 10 / baud + cycles / clock). Method and limits: host-tools/bench/README.md."
-    if [ "$has_spin" = 0 ]; then
+    if [ "$has_spin" = 1 ]; then
+        echo "Retained: \`tristream spin MESH --frames $SPIN_FRAMES --step $SPIN_STEP\`, the mean of"
+        echo "frames 2..$SPIN_FRAMES (frame 1 may carry the upload), the largest error of all frames."
+    else
         echo
         echo "Retained mode: no rows. This tristream has no \`spin\` command yet (issue 15); the rows"
         echo "appear here once it has."
