@@ -7,13 +7,13 @@
 # Immediate rows: `tristream render MESH --send-all --no-cull --json` (every triangle, both
 # sides, streamed), through the real firmware in QEMU (--port qemu, -icount shift=0) where the
 # set says so, else --model; the QEMU frame must have the --model frame's fb CRC.
-# Retained rows: `tristream spin MESH --frames N --json`, only when `tristream spin --help`
-# succeeds (the command arrives with issue 15's retained mode); until then there are none and
-# retained.md says so. Once `render` knows --immediate it is passed for the immediate rows.
+# Retained rows: `tristream spin MESH --frames N --json` (--model, and --port qemu for the QEMU
+# meshes), only when `tristream spin --help` succeeds (the command arrives with issue 15's
+# retained mode); until then there are none and retained.md says so. Once `render` knows --immediate it is passed for the immediate rows.
 #
 # Environment: TRISTREAM, BENCH (host tools), FIRMWARE (the firmware image for --port qemu),
 # RUNNER (boards/qemu-virt/run), VERTEX_FW (tests/vertex's rv32 image: instructions a vertex
-# for retained rows whose spin output has no such count; optional), QEMU (the emulator),
+# for the retained rows; optional), QEMU (the emulator),
 # RETAINED_QEMU (all: every mesh through QEMU, below).
 set -eu
 [ $# -eq 2 ] || { echo "usage: $0 full|quick OUTDIR" >&2; exit 2; }
@@ -24,7 +24,7 @@ out=$2
 M=/usr/share/assimp/models
 BAUDS="115200 921600 3000000"
 CLOCKS="50000000 100000000"
-SPIN_FRAMES=4 # frame 1 may carry the upload: the figures are the means of frames 2..N
+SPIN_FRAMES=4 # the figures: the means of frames 2..N (retained(), below)
 SPIN_STEP=15
 QEMU_WINDOW=16 # the device's credit: over QEMU's TCP chardev twice as fast as the default 3,
                # no retransmissions; the same frame (cpu_instr moves ~0.5 % with the timing)
@@ -62,20 +62,9 @@ has_spin=0
 imm_opt=
 "$TRISTREAM" render --help 2>&1 | grep -q -- '--immediate' && imm_opt=--immediate
 
-# spin_view OPTS...: the options (pairs: name value) spin accepts, the ones its --help names.
-spin_view() {
-    help=$("$TRISTREAM" spin --help 2>&1 || true)
-    kept=
-    while [ $# -ge 2 ]; do
-        case $help in *"$1"*) kept="$kept $1 $2" ;; esac
-        shift 2
-    done
-    echo "$kept"
-}
-
 # vertex_fw: sets vertex_fw_instr to the instructions a vertex of the device's vertex stage,
 # from tests/vertex's rv32 image under QEMU ("instr vertex: N per vertex"); "" without the
-# image. The image runs once.
+# image. The image runs once (it measures the stage on its own sphere, not on each mesh).
 vertex_fw_instr=
 vertex_fw_done=0
 vertex_fw() {
@@ -129,51 +118,62 @@ immediate() {
     rows "$name" immediate "$tris" "$verts" "$cycles" "$bytes" 0 "$(json_max_err "$src")"
 }
 
-# retained WHERE NAME SPEC OPTS...: spin's frames 2..N (1 when N = 1): mean device cycles and
-# link bytes, the largest error of all frames (a number, or an object's "all" as in render's
-# metrics). Device cycles and spin's own count of vertex instructions only from QEMU.
-retained() {
-    where=$1 name=$2 spec=$3
-    shift 3
-    j=$work/$(echo "$name" | tr -c 'A-Za-z0-9.\n' '_').retained.json
-    port=--model
-    if [ "$where" = qemu ]; then
-        port="--port qemu $(spin_view --firmware "$FIRMWARE" --runner "$RUNNER")"
-    fi
-    # shellcheck disable=SC2046,SC2086 # word lists
-    "$TRISTREAM" spin "$spec" $(spin_view "$@") --frames "$SPIN_FRAMES" --step "$SPIN_STEP" \
-        $port --json >"$j"
-    summary=$(awk -v where="$where" '
-        function val(k,   s) {
-            if (!match($0, "\"" k "\": *[-0-9.eE+]+")) return ""
-            s = substr($0, RSTART, RLENGTH); sub(/^[^:]*: */, "", s); return s
+# spin_frames FILE: one line a frame of spin's --json output, "CYCLES BYTES CRC ERR" ("-" for a
+# key absent or null; ERR a number, or an object's "all" as in render's metrics).
+spin_frames() {
+    awk 'function val(k,   s) {
+            if (!match($0, "\"" k "\": *(\"[0-9a-f]*\"|[-0-9.eE+]+)")) return "-"
+            s = substr($0, RSTART, RLENGTH); sub(/^[^:]*: */, "", s); gsub(/"/, "", s); return s
         }
         function err(   s) {
             if (!match($0, "\"max_err\": *{[^}]*\"all\": *[0-9.eE+]+")) return val("max_err")
             s = substr($0, RSTART, RLENGTH); sub(/.*: */, "", s); return s
         }
-        /^ *{/ { n++; c[n] = val("device_cycles"); b[n] = val("link_bytes")
-                 vi[n] = val("vertex_instr_per_vertex"); e = err()
-                 if (e != "" && (emax == "" || e + 0 > emax + 0)) emax = e }
+        /^ *{/ { print val("device_cycles"), val("link_bytes"), val("fb_crc"), err() }' "$1"
+}
+
+# retained WHERE NAME SPEC OPTS...: `spin --model` (the errors: a frame is read back there) and,
+# for a QEMU mesh, `spin --port qemu` (cycles and bytes; every frame's fb CRC must be the
+# model's). The figures: the mean of frames 2..N (1 when N = 1; the first frame pays the
+# one-time costs, such as the material's tables) of device cycles and link bytes, the largest
+# error of all frames. The vertex instructions from tests/vertex's image (spin has no count).
+retained() {
+    where=$1 name=$2 spec=$3
+    shift 3
+    j=$work/$(echo "$name" | tr -c 'A-Za-z0-9.\n' '_').retained
+    "$TRISTREAM" spin "$spec" "$@" --frames "$SPIN_FRAMES" --step "$SPIN_STEP" --model --json \
+        >"$j.model.json"
+    spin_frames "$j.model.json" >"$j.model"
+    src=$j.model
+    if [ "$where" = qemu ]; then
+        "$TRISTREAM" spin "$spec" "$@" --frames "$SPIN_FRAMES" --step "$SPIN_STEP" --port qemu \
+            --firmware "$FIRMWARE" --runner "$RUNNER" --json >"$j.qemu.json"
+        spin_frames "$j.qemu.json" >"$j.qemu"
+        if [ "$(cut -d' ' -f3 "$j.qemu")" != "$(cut -d' ' -f3 "$j.model")" ]; then
+            echo "bench: retained: $name: spin's QEMU frames differ from --model's (fb CRC)" >&2
+            exit 1
+        fi
+        src=$j.qemu
+    fi
+    summary=$(awk -v q="$where" -v errs="$(cut -d' ' -f4 "$j.model" | tr '\n' ' ')" '
+        { n++; c[n] = $1; b[n] = $2 }
         END {
             if (n == 0) exit 1
             first = n > 1 ? 2 : 1
-            for (i = first; i <= n; i++) { sc += c[i]; sb += b[i]; sv += vi[i] }
+            for (i = first; i <= n; i++) { sc += c[i]; sb += b[i] }
             k = n - first + 1
-            q = where == "qemu"
-            printf "%s %.0f %s %s\n", q ? sprintf("%.0f", sc / k) : "-", sb / k,
-                !q || vi[first] == "" ? "-" : sprintf("%.1f", sv / k), emax == "" ? "-" : emax
-        }' "$j") || { echo "bench: retained: $name: no frames in $j" >&2; exit 1; }
-    # shellcheck disable=SC2086 # four words
+            m = split(errs, e, " "); emax = "-"
+            for (i = 1; i <= m; i++) if (e[i] != "-" && (emax == "-" || e[i] + 0 > emax + 0)) emax = e[i]
+            printf "%s %.0f %s\n", q == "qemu" && c[first] != "-" ? sprintf("%.0f", sc / k) : "-",
+                sb / k, emax
+        }' "$src") || { echo "bench: retained: $name: spin printed no frames ($j.*.json)" >&2; exit 1; }
+    # shellcheck disable=SC2086 # three words
     set -- $summary
-    cycles=$1 bytes=$2 vinstr=$3 err=$4
-    [ "$cycles" = - ] && cycles=
-    [ "$err" = - ] && err=
-    if [ "$vinstr" = - ]; then
-        vertex_fw
-        vinstr=$vertex_fw_instr
-    fi
-    rows "$name" retained "$tris" "$verts" "$cycles" "$bytes" "$vinstr" "$err"
+    cycles=$1 bytes=$2 err=$3
+    [ "$cycles" != - ] || cycles=
+    [ "$err" != - ] || err=
+    vertex_fw
+    rows "$name" retained "$tris" "$verts" "$cycles" "$bytes" "$vertex_fw_instr" "$err"
 }
 
 echo "mesh,triangles,vertices,mode,baud,clock_hz,device_cycles_per_frame,link_bytes_per_frame,vertex_instr_per_vertex,fps_line,fps_device,max_err" >"$csv"
@@ -212,8 +212,9 @@ done
     echo "\"-\" where the mesh was rendered with --model only. fps on a simulated 8N1 line at 100 MHz:"
     echo "1 / (bytes x 10 / baud + cycles / clock). Method and limits: host-tools/bench/README.md."
     if [ "$has_spin" = 1 ]; then
-        echo "Retained: \`tristream spin MESH --frames $SPIN_FRAMES --step $SPIN_STEP\`, the mean of"
-        echo "frames 2..$SPIN_FRAMES (frame 1 may carry the upload), the largest error of all frames."
+        echo "Retained: \`tristream spin MESH --frames $SPIN_FRAMES --step $SPIN_STEP\`, the mean of frames"
+        echo "2..$SPIN_FRAMES (the first pays one-time costs), device cycles from QEMU; the largest error"
+        echo "of all frames, from --model (the frames are read back there; QEMU's have the same CRCs)."
     else
         echo
         echo "Retained mode: no rows. This tristream has no \`spin\` command yet (issue 15); the rows"

@@ -7,8 +7,8 @@
 # fps_line and fps_device follow the README's formula, grow with the baud and the clock;
 # adaptive's error within 1 level; retained rows exactly when `tristream spin` exists. With a
 # stand-in tristream (a shell wrapper, no QEMU): spin's frames 2..N averaged and the worst error
-# kept (a number or an object like render's); a QEMU frame whose fb CRC differs from --model's
-# refused; bad usage exit 2.
+# kept (a number or an object like render's); a QEMU frame (render or spin) whose fb CRC differs
+# from --model's refused; bad usage exit 2.
 # Environment from the test runner: O BUILD HOSTBUILD QEMU.
 set -u
 : "${O:=build}" "${BUILD:=$O/qemu-virt}" "${HOSTBUILD:=$O/host}"
@@ -70,9 +70,11 @@ cat >"$fake" <<EOF
 real=$TRISTREAM
 if [ "\$1" = spin ]; then
     [ "\$2" = --help ] && { echo "usage: tristream spin MESH [--frames N] [--step DEG] (--port PORT | --model) [--json]"; exit 0; }
-    echo '{"frame": 0, "device_cycles": 9000000, "cpu_instr": 1, "rast_cycles": 1, "link_bytes": 60000, "fb_crc": "01234567", "max_err": 0.9, "vertex_instr_per_vertex": 500}'
-    echo '{"frame": 1, "device_cycles": 2000000, "cpu_instr": 1, "rast_cycles": 1, "link_bytes": 200, "fb_crc": "01234567", "max_err": 0.5, "vertex_instr_per_vertex": 180}'
-    echo '{"frame": 2, "device_cycles": 4000000, "cpu_instr": 1, "rast_cycles": 1, "link_bytes": 300, "fb_crc": "01234567", "max_err": {"r": 0.95, "all": 0.95}, "vertex_instr_per_vertex": 190}'
+    crc=01234567
+    case " \$* " in *" --port "*) [ -z "\${FAKE_SPIN_CRC:-}" ] || crc=deadbeef ;; esac
+    printf '{"frame": 0, "device_cycles": 9000000, "cpu_instr": 1, "rast_cycles": 1, "link_bytes": 60000, "fb_crc": "%s", "max_err": 0.9}\n' "\$crc"
+    printf '{"frame": 1, "device_cycles": 2000000, "cpu_instr": 1, "rast_cycles": 1, "link_bytes": 200, "fb_crc": "%s", "max_err": 0.5}\n' "\$crc"
+    printf '{"frame": 2, "device_cycles": 4000000, "cpu_instr": 1, "rast_cycles": 1, "link_bytes": 300, "fb_crc": "%s", "max_err": {"r": 0.95, "all": 0.95}}\n' "\$crc"
     exit 0
 fi
 case " \$* " in
@@ -94,15 +96,19 @@ TRISTREAM=$fake $h quick "$out/b" >"$out/b.log" 2>&1
 check "stand-in spin: the harness completes" test $? -eq 0
 csv=$out/b/retained.csv
 check "stand-in spin: 6 retained rows a mesh" test "$(grep -c ',retained,' "$csv")" -eq 12
-check "stand-in spin: frames 2..N averaged (cycles 3000000, bytes 250, vertex 185.0), worst error 0.95 (a number or render's object)" \
-    test "$(awk -F, '$1 == "sphere:12" && $4 == "retained" { print $7, $8, $9, $12 }' "$csv" |
-        sort -u)" = "3000000 250 185.0 0.95"
+check "stand-in spin: frames 2..N averaged (cycles 3000000, bytes 250), worst error 0.95 (a number or render's object), no vertex count without VERTEX_FW" \
+    test "$(awk -F, '$1 == "sphere:12" && $4 == "retained" { print $7, $8, "[" $9 "]", $12 }' \
+        "$csv" | sort -u)" = "3000000 250 [] 0.95"
 check "stand-in spin: --model mesh (torus:48) without device cycles" \
     test "$(awk -F, '$1 == "torus:48" && $4 == "retained" { print $7 "|" $10 "|" $8 }' "$csv" |
         sort -u)" = "||250"
 FAKE_CRC=1 TRISTREAM=$fake $h quick "$out/c" >"$out/c.log" 2>&1
 check "a QEMU frame unlike --model's: exit 1" test $? -eq 1
 check "a QEMU frame unlike --model's: the message says so" grep -q 'differs from --model' "$out/c.log"
+FAKE_SPIN_CRC=1 TRISTREAM=$fake $h quick "$out/e" >"$out/e.log" 2>&1
+check "spin's QEMU frames unlike --model's: exit 1" test $? -eq 1
+check "spin's QEMU frames unlike --model's: the message says so" \
+    grep -q "spin's QEMU frames differ" "$out/e.log"
 $h >/dev/null 2>&1
 check "no arguments: exit 2" test $? -eq 2
 $h medium "$out/d" >/dev/null 2>&1
