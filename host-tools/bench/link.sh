@@ -15,7 +15,7 @@ M=/usr/share/assimp/models
 csv=$out/link.csv
 md=$out/link.md
 
-. "$(dirname "$0")/json.sh"
+. "$(dirname "$0")/json.sh" # field
 
 echo "mesh,options,triangles_all,triangles_sent,bytes_all,bytes_sent,s_115200,s_921600,s_3000000,fb_crc" >"$csv"
 {
@@ -29,15 +29,15 @@ while read -r mesh opts; do
     "$TRISTREAM" render "$mesh" $opts --model --json >"$out/link-sent.json"
     # shellcheck disable=SC2086
     "$TRISTREAM" render "$mesh" $opts --model --json --send-all >"$out/link-all.json"
-    crc=$(json_field "$out/link-sent.json" fb_crc)
-    if [ "$crc" != "$(json_field "$out/link-all.json" fb_crc)" ]; then
+    crc=$(field "$out/link-sent.json" fb_crc)
+    if [ "$crc" != "$(field "$out/link-all.json" fb_crc)" ]; then
         echo "bench: link: $mesh: dropping the triangles that own no pixel changed the frame" >&2
         exit 1
     fi
-    ts=$(json_field "$out/link-sent.json" triangles)
-    ta=$(json_field "$out/link-all.json" triangles)
-    bs=$(json_field "$out/link-sent.json" stream_wire_bytes)
-    ba=$(json_field "$out/link-all.json" stream_wire_bytes)
+    ts=$(field "$out/link-sent.json" triangles)
+    ta=$(field "$out/link-all.json" triangles)
+    bs=$(field "$out/link-sent.json" stream_wire_bytes)
+    ba=$(field "$out/link-all.json" stream_wire_bytes)
     name=${mesh#"$M"/}
     awk -v n="$name" -v o="$opts" -v ts="$ts" -v ta="$ta" -v bs="$bs" -v ba="$ba" -v c="$crc" \
         -v csv="$csv" -v md="$md" 'BEGIN {

@@ -108,14 +108,14 @@ immediate() {
         "$TRISTREAM" render "$spec" "$@" --send-all --no-cull $imm_opt --port qemu \
             --firmware "$FIRMWARE" --runner "$RUNNER" --window "$QEMU_WINDOW" --json >"$j.qemu.json"
         src=$j.qemu.json
-        if [ "$(json_field "$j.qemu.json" fb_crc)" != "$(json_field "$j.model.json" fb_crc)" ]; then
+        if [ "$(field "$j.qemu.json" fb_crc)" != "$(field "$j.model.json" fb_crc)" ]; then
             echo "bench: retained: $name: the QEMU frame differs from --model's (fb CRC)" >&2
             exit 1
         fi
-        cycles=$(json_field "$src" cpu_instr)
+        cycles=$(field "$src" cpu_instr)
     fi
-    bytes=$(json_field "$src" stream_wire_bytes)
-    rows "$name" immediate "$tris" "$verts" "$cycles" "$bytes" 0 "$(json_max_err "$src")"
+    bytes=$(field "$src" stream_wire_bytes)
+    rows "$name" immediate "$tris" "$verts" "$cycles" "$bytes" 0 "$(field_max_err "$src")"
 }
 
 # spin_frames FILE: one line a frame of spin's --json output, "CYCLES BYTES CRC ERR" ("-" for a
