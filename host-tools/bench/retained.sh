@@ -1,15 +1,17 @@
 #!/bin/sh
 # host-tools/bench/retained.sh full|quick OUTDIR - what a frame costs in immediate and in retained
 # mode, on a simulated line (issue 15 item 6; called by run.sh in `make bench` and by
-# tests/bench/retained.sh). Writes OUTDIR/retained.csv and retained.md; the method and the
-# formula are in host-tools/bench/README.md ("Immediate and retained mode").
+# tests/bench/retained.sh). Writes $out/retained.csv and its table, $out/retained.md (out =
+# OUTDIR); the method and the formula are in host-tools/bench/README.md ("Immediate and
+# retained mode").
 #
 # Immediate rows: `tristream render MESH --send-all --no-cull --json` (every triangle, both
 # sides, streamed), through the real firmware in QEMU (--port qemu, -icount shift=0) where the
-# set says so, else --model; the QEMU frame must have the --model frame's fb CRC.
+# set says so, else --model; the QEMU frame must have the --model frame's fb CRC. Once
+# `render` knows --immediate it is passed.
 # Retained rows: `tristream spin MESH --frames N --json` (--model, and --port qemu for the QEMU
 # meshes), only when `tristream spin --help` succeeds (the command arrives with issue 15's
-# retained mode); until then there are none and retained.md says so. Once `render` knows --immediate it is passed for the immediate rows.
+# retained mode); until then there are none and the table says so.
 #
 # Environment: TRISTREAM, BENCH (host tools), FIRMWARE (the firmware image for --port qemu),
 # RUNNER (boards/qemu-virt/run), VERTEX_FW (tests/vertex's rv32 image: instructions a vertex
@@ -163,10 +165,14 @@ retained() {
             for (i = first; i <= n; i++) { sc += c[i]; sb += b[i] }
             k = n - first + 1
             m = split(errs, e, " "); emax = "-"
-            for (i = 1; i <= m; i++) if (e[i] != "-" && (emax == "-" || e[i] + 0 > emax + 0)) emax = e[i]
+            for (i = 1; i <= m; i++)
+                if (e[i] != "-" && (emax == "-" || e[i] + 0 > emax + 0)) emax = e[i]
             printf "%s %.0f %s\n", q == "qemu" && c[first] != "-" ? sprintf("%.0f", sc / k) : "-",
                 sb / k, emax
-        }' "$src") || { echo "bench: retained: $name: spin printed no frames ($j.*.json)" >&2; exit 1; }
+        }' "$src") || {
+        echo "bench: retained: $name: spin printed no frames ($j.*.json)" >&2
+        exit 1
+    }
     # shellcheck disable=SC2086 # three words
     set -- $summary
     cycles=$1 bytes=$2 err=$3
@@ -194,7 +200,7 @@ echo "$meshes" | while read -r where name opts; do
     echo "  BENCH   retained: $name ($where, $(($(date +%s) - t0)) s)"
 done
 
-# retained.md: one line per mesh and mode, the line at 100 MHz (the CSV has 50 MHz too).
+# The table ($md): one line per mesh and mode, the line at 100 MHz (the CSV has 50 MHz too).
 {
     echo "| mesh | mode | triangles | vertices | device cycles / frame | link bytes / frame | fps 115200 | fps 921600 | fps 3 M | fps device 50 / 100 MHz | max err |"
     echo "|---|---|---|---|---|---|---|---|---|---|---|"

@@ -8,8 +8,8 @@
 # semihosting (QEMU runs in OUTDIR, so relative paths land there); then `bench eval` writes
 # results.csv, report.md, stability.md/.csv and the plot input, and gnuplot draws pareto.png;
 # the full set also measures the link's cost of a frame (link.sh: link.csv, link.md) and
-# immediate against retained mode on a simulated line (retained.sh: retained.csv, retained.md,
-# whose table is appended to report.md).
+# immediate against retained mode on a simulated line (retained.sh: retained.csv, and a table,
+# $out/retained.md, appended to report.md).
 # One QEMU at a time (the machine is shared); -icount shift=0 makes every count deterministic.
 set -eu
 [ $# -eq 2 ] || { echo "usage: $0 full|quick OUTDIR" >&2; exit 2; }

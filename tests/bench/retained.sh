@@ -55,10 +55,10 @@ check "immediate: vertex instructions 0 (the host transforms)" \
     awk -F, '$4 == "immediate" && $9 != "0" { bad = 1 } END { exit bad }' "$csv"
 check "adaptive within 1 level of the double reference on every row" \
     awk -F, 'NR > 1 && !($12 != "" && $12 <= 1) { bad = 1 } END { exit bad }' "$csv"
-check "retained.md has one table line per mesh and mode" \
+check "the table has one line per mesh and mode" \
     test "$(grep -c '^| \(sphere:12\|torus:48\) |' "$out/a/retained.md")" -eq $((2 + retained / 3))
 if [ "$retained" = 0 ]; then
-    check "retained.md says there are no retained rows" grep -q 'Retained mode: no rows' \
+    check "the table says there are no retained rows" grep -q 'Retained mode: no rows' \
         "$out/a/retained.md"
 fi
 
