@@ -134,11 +134,13 @@ spin_frames() {
         /^ *{/ { print val("device_cycles"), val("link_bytes"), val("fb_crc"), err() }' "$1"
 }
 
-# retained WHERE NAME SPEC OPTS...: `spin --model` (the errors: a frame is read back there) and,
-# for a QEMU mesh, `spin --port qemu` (cycles and bytes; every frame's fb CRC must be the
-# model's). The figures: the mean of frames 2..N (1 when N = 1; the first frame pays the
-# one-time costs, such as the material's tables) of device cycles and link bytes, the largest
-# error of all frames. The vertex instructions from tests/vertex's image (spin has no count).
+# retained WHERE NAME SPEC OPTS...: `spin --model` (the errors, as a frame is read back there,
+# and the link bytes: each message once, like render's stream_wire_bytes; QEMU's frames also
+# count retransmissions, 264 bytes for one WusonOBJ frame of 166 under a load average of 14) and,
+# for a QEMU mesh, `spin --port qemu` (the cycles; every frame's fb CRC must be the model's).
+# The figures: the mean of frames 2..N (1 when N = 1; the first frame can pay one-time costs) of
+# device cycles and link bytes, the largest error of all frames. The vertex instructions from
+# tests/vertex's image (spin has no count).
 retained() {
     where=$1 name=$2 spec=$3
     shift 3
@@ -157,19 +159,17 @@ retained() {
         fi
         src=$j.qemu
     fi
-    summary=$(awk -v q="$where" -v errs="$(cut -d' ' -f4 "$j.model" | tr '\n' ' ')" '
-        { n++; c[n] = $1; b[n] = $2 }
+    # the model's frame and then the QEMU one (the model's again without QEMU) on each line
+    summary=$(paste -d' ' "$j.model" "$src" | awk -v q="$where" '
+        { n++; c[n] = $5; b[n] = $2; if ($4 != "-" && (emax == "" || $4 + 0 > emax + 0)) emax = $4 }
         END {
             if (n == 0) exit 1
             first = n > 1 ? 2 : 1
             for (i = first; i <= n; i++) { sc += c[i]; sb += b[i] }
             k = n - first + 1
-            m = split(errs, e, " "); emax = "-"
-            for (i = 1; i <= m; i++)
-                if (e[i] != "-" && (emax == "-" || e[i] + 0 > emax + 0)) emax = e[i]
             printf "%s %.0f %s\n", q == "qemu" && c[first] != "-" ? sprintf("%.0f", sc / k) : "-",
-                sb / k, emax
-        }' "$src") || {
+                sb / k, emax == "" ? "-" : emax
+        }') || {
         echo "bench: retained: $name: spin printed no frames ($j.*.json)" >&2
         exit 1
     }
