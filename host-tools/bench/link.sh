@@ -15,9 +15,7 @@ M=/usr/share/assimp/models
 csv=$out/link.csv
 md=$out/link.md
 
-field() { # json key -> value (numbers and quoted strings of tristream's flat summary)
-    grep -o "\"$2\": [^,]*" "$1" | head -n 1 | sed 's/.*: //; s/"//g'
-}
+. "$(dirname "$0")/json.sh" # field
 
 echo "mesh,options,triangles_all,triangles_sent,bytes_all,bytes_sent,s_115200,s_921600,s_3000000,fb_crc" >"$csv"
 {
