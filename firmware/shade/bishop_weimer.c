@@ -9,8 +9,10 @@
  * Fixed point: coefficients Q4.60 in int64, summed per pixel in Q.50 (products via a 128-bit
  * multiply from 32-bit halves, rv32 has no __int128); per pixel int64 adds. A triangle with
  * |C|^2 < 1/2 (normal spread so large that the expansion is meaningless) is drawn with phong
- * instead (stats say so). MEASURED (tests/shade/test_tri.c, spread 0.15 rad, 40 px): 1.04 / 1.24
- * / 2.79 levels max abs error at n = 10 / 100 / 1000 (grows with spread and n, docs/METHODS.md 12).
+ * instead (stats say so). The expansion point is the centroid (below). The error is the Taylor
+ * remainder, |R| <= rho^3 / 2 in V.N / |N| for the normal's displacement rho from the centroid's
+ * (relative), times the power's slope n x^(n-1): small at n = 10, tens of levels beside a narrow
+ * n = 1000 lobe (tests/shade/test_tri.c bw_bound checks every pixel against it).
  */
 #include "firmware/shade/methods.h"
 
@@ -73,6 +75,31 @@ struct quad {
     int64_t e[6]; /* e0 .. e5, Q4.60 */
 };
 
+/* floor(s / 48) for a sum s of three Q12.4 coordinates: the pixel holding their centroid. */
+static int32_t
+floor_div48(int32_t s)
+{
+    int32_t q = s / 48;
+
+    return s % 48 < 0 ? q - 1 : q;
+}
+
+/* The quadratic e0 + e1 y + e2 x + e3 y^2 + e4 xy + e5 x^2 in offsets from P rewritten in
+ * offsets from Q = P + phi (phi48 in 1/48 px, |phi| <= 1/2 px): the same function, so the
+ * per-pixel sums can start at whole pixel offsets from Q. */
+static void
+shift_to_pixel_centre(int64_t e[6], const int32_t phi48[2])
+{
+    const int64_t unit48 = ((int64_t)1 << 60) / 48; /* 1/48 in Q.60 */
+    int64_t px = phi48[0] * unit48;
+    int64_t py = phi48[1] * unit48;
+
+    e[0] += M60(e[1], py) + M60(e[2], px) + M60(M60(e[3], py), py) + M60(M60(e[4], px), py) +
+            M60(M60(e[5], px), px);
+    e[1] += 2 * M60(e[3], py) + M60(e[4], px);
+    e[2] += 2 * M60(e[5], px) + M60(e[4], py);
+}
+
 int
 bishop_weimer_draw(struct tri_job *j)
 {
@@ -89,6 +116,7 @@ bishop_weimer_draw(struct tri_job *j)
     const int32_t *vecs[2] = {j->env.lt->l, j->env.lt->h};
     int32_t x0;
     int32_t y0;
+    int32_t phi48[2];
     struct shade_tail tail;
     int bad = 0;
     int err;
@@ -99,13 +127,30 @@ bishop_weimer_draw(struct tri_job *j)
     if (err != 0) {
         return err > 0 ? 0 : err;
     }
-    /* expansion pixel: the one whose centre is nearest the centroid (Q12.4 -> pixel index) */
-    x0 = ((j->v[0].x + j->v[1].x + j->v[2].x) / 3) >> 4;
-    y0 = ((j->v[0].y + j->v[1].y + j->v[2].y) / 3) >> 4;
+    /* The expansion point P is the centroid itself, inside the triangle: N there is the mean of
+     * the vertex normals, so every covered centre is within the vertex normals' spread of it and
+     * the Taylor remainder is bounded by that spread whatever the shape (docs/METHODS.md 12). A
+     * pixel centre near the centroid may lie up to 0.7 px off, outside a sliver, where the plane
+     * of N extrapolates far past the vertex normals (15 levels on the sliver of
+     * tests/shade/test_tri.c test_tri_bw_sliver_expands_at_the_centroid). The per-pixel sums run
+     * from the centre Q of pixel (x0, y0) that holds P; phi = Q - P, in 1/48 px, in (-24, 24]. */
+    {
+        int32_t sx = j->v[0].x + j->v[1].x + j->v[2].x; /* 48 x P, from Q12.4 */
+        int32_t sy = j->v[0].y + j->v[1].y + j->v[2].y;
+
+        x0 = floor_div48(sx);
+        y0 = floor_div48(sy);
+        phi48[0] = 3 * (16 * x0 + 8) - sx;
+        phi48[1] = 3 * (16 * y0 + 8) - sy;
+    }
     for (c = 0; c < 3; c++) {
+        /* N(P) = N(Q) - (dx phi_x + dy phi_y), exact in int64 (wrapping like the planes) */
+        int64_t back = ((int64_t)pl[c].dx * phi48[0] + (int64_t)pl[c].dy * phi48[1]) / 48;
+
         A[c] = pl[c].dx;
         B[c] = pl[c].dy;
-        C[c] = setup_plane_at(&pl[c], x0 - t.bx0, y0 - t.by0);
+        C[c] = (int32_t)((uint32_t)setup_plane_at(&pl[c], x0 - t.bx0, y0 - t.by0) -
+                         (uint32_t)back);
     }
     d = dot60(A, A, &bad);
     e = 2 * dot60(A, B, &bad);
@@ -142,6 +187,7 @@ bishop_weimer_draw(struct tri_job *j)
             3 * M60(M60(M60(cc, g), h), r5) / 4 - M60(M60(cc, e) + M60(b, g) + M60(a, h), r3) / 2;
         /* e5 = 3 c g^2 / (8 i^2 sqrt i) - (c d + a g) / (2 i sqrt i)   (corrected: 3 c g^2) */
         q[5] = 3 * M60(M60(M60(cc, g), g), r5) / 8 - M60(M60(cc, d) + M60(a, g), r3) / 2;
+        shift_to_pixel_centre(q, phi48);
     }
     for (k = 0; k < 2; k++) {
         for (c = 0; c < 6; c++) {

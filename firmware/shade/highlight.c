@@ -158,37 +158,40 @@ near_centres(const int32_t a[2], const int32_t b[2], int32_t c[NEAR_MAX][2])
 }
 
 /*
- * 1 iff a pixel centre lies in the closed triangle (a, p, b): the sliver between edge ab and
- * the split polyline a-p-b, whose pixels would change hands between the two triangles of the
- * edge. c: the n centres near ab (near_centres).
+ * The pixel centres in the closed triangle (a, p, b): the sliver between edge ab and the split
+ * polyline a-p-b, whose pixels may change hands between the two triangles of the edge; counted
+ * up to limit (1: whether there is one). c: the n centres near ab (near_centres).
  */
 static int
-sliver_has_centre(const int32_t a[2], const int32_t p[2], const int32_t b[2],
-                  int32_t c[NEAR_MAX][2], int n)
+sliver_centres(const int32_t a[2], const int32_t p[2], const int32_t b[2],
+               int32_t c[NEAR_MAX][2], int n, int limit)
 {
+    int found = 0;
     int k;
 
     if (cross2(b[0] - a[0], b[1] - a[1], p[0] - a[0], p[1] - a[1]) == 0) {
         /* on the line: the edge keeps its direction; only p itself may change hands */
         return (p[0] & 15) == 8 && (p[1] & 15) == 8;
     }
-    for (k = 0; k < n; k++) {
+    for (k = 0; k < n && found < limit; k++) {
         int64_t s1 = cross2(p[0] - a[0], p[1] - a[1], c[k][0] - a[0], c[k][1] - a[1]);
         int64_t s2 = cross2(b[0] - p[0], b[1] - p[1], c[k][0] - p[0], c[k][1] - p[1]);
         int64_t s3 = cross2(a[0] - b[0], a[1] - b[1], c[k][0] - b[0], c[k][1] - b[1]);
 
-        if ((s1 >= 0 && s2 >= 0 && s3 >= 0) || (s1 <= 0 && s2 <= 0 && s3 <= 0)) {
-            return 1;
-        }
+        found += (s1 >= 0 && s2 >= 0 && s3 >= 0) || (s1 <= 0 && s2 <= 0 && s3 <= 0);
     }
-    return 0;
+    return found;
 }
 
 /*
  * The Q12.4 split point of edge (va, vb) at t (Q2.30): the nearest lattice point, or else one
  * of the 16 around the exact point (<= 2 units, 1/8 px), nearest the line first, whose sliver
- * holds no pixel centre, so that both triangles keep exactly their unsplit coverage; else
- * the nearest (<= 1/32 px off the edge: a pixel may change hands, the mesh stays watertight).
+ * holds no pixel centre, so that both triangles keep exactly their unsplit coverage; else the
+ * one of those whose sliver holds the fewest (the mesh stays watertight: both triangles use the
+ * same polyline). Every sliver holds a centre when one sits on a vertex of the edge (the closed
+ * sliver holds its ends); the nearest lattice point alone could then move a whole column of
+ * centres along a near-vertical edge (9 px on the triangle of tests/shade/test_tri.c
+ * test_tri_highlight_split_keeps_coverage), the fewest moves at most that vertex's.
  * Depends only on the canonical edge, so both triangles choose the same point.
  */
 static void
@@ -208,7 +211,7 @@ split_xy(const struct shade_vertex *va, const struct shade_vertex *vb, int64_t t
         xy[k] = a[k] + (int32_t)(((int64_t)(b[k] - a[k]) * t + (1 << 29)) >> 30);
     }
     nn = near_centres(a, b, near);
-    if (nn < 0 || !sliver_has_centre(a, xy, b, near, nn)) {
+    if (nn < 0 || sliver_centres(a, xy, b, near, nn, 1) == 0) {
         return;
     }
     for (k = 0; k < 16; k++) {
@@ -228,10 +231,23 @@ split_xy(const struct shade_vertex *va, const struct shade_vertex *vb, int64_t t
         c[q][1] = cy;
     }
     for (k = 0; k < 16; k++) {
-        if ((c[k][0] != xy[0] || c[k][1] != xy[1]) && !sliver_has_centre(a, c[k], b, near, nn)) {
+        if ((c[k][0] != xy[0] || c[k][1] != xy[1]) && sliver_centres(a, c[k], b, near, nn, 1) == 0) {
             xy[0] = c[k][0];
             xy[1] = c[k][1];
             return;
+        }
+    }
+    {
+        int best = sliver_centres(a, xy, b, near, nn, NEAR_MAX);
+
+        for (k = 0; k < 16 && best > 1; k++) {
+            int moved = sliver_centres(a, c[k], b, near, nn, best);
+
+            if (moved < best) {
+                best = moved;
+                xy[0] = c[k][0];
+                xy[1] = c[k][1];
+            }
         }
     }
 }

@@ -17,8 +17,8 @@
 #include "hal/rast.h"
 #include "tests/raster/rtest.h"
 #include "tests/shade/refmodel.h"
-#include "tests/shade/shade_rng.h"
 #include "tests/target/check.h"
+#include "tests/target/rng.h"
 
 #define FW       160
 #define FH       120
@@ -26,6 +26,7 @@
 #define MAXT     64
 
 static struct rtest R;
+static struct rng G; /* the test's random stream (rng_init in main) */
 
 struct scene {
     struct shade_ctx ctx;
@@ -348,7 +349,7 @@ static void
 random_pair(struct scene *s, double eps)
 {
     const double *h = s->ref.h;
-    double u[3] = {shade_uniform(-1, 1), shade_uniform(-1, 1), shade_uniform(-1, 1)}, w[3];
+    double u[3] = {rng_uniform(&G, -1, 1), rng_uniform(&G, -1, 1), rng_uniform(&G, -1, 1)}, w[3];
     double na[3], nb[3], nc[3], nd[3], hu = 0;
     double ax, ay, ang, len, px, py, side_c, side_d, tc, td;
     int k;
@@ -361,18 +362,18 @@ random_pair(struct scene *s, double eps)
     }
     refmodel_unit(u);
     cross(h, u, w);
-    arc_normal(h, u, w, -shade_uniform(0.03, 0.2), eps, na);
-    arc_normal(h, u, w, shade_uniform(0.03, 0.2), eps, nb);
-    arc_normal(h, u, w, shade_uniform(-0.2, 0.2), shade_uniform(-0.2, 0.2), nc);
-    arc_normal(h, u, w, shade_uniform(-0.2, 0.2), shade_uniform(-0.2, 0.2), nd);
-    len = shade_uniform(15, 60);
-    ang = shade_uniform(0, 2 * M_PI);
-    ax = FW / 2 - len / 2 * cos(ang) + shade_uniform(-10, 10);
-    ay = FH / 2 - len / 2 * sin(ang) + shade_uniform(-10, 10);
-    side_c = shade_uniform(8, 35);
-    side_d = shade_uniform(8, 35);
-    tc = shade_uniform(0.1, 0.9);
-    td = shade_uniform(0.1, 0.9);
+    arc_normal(h, u, w, -rng_uniform(&G, 0.03, 0.2), eps, na);
+    arc_normal(h, u, w, rng_uniform(&G, 0.03, 0.2), eps, nb);
+    arc_normal(h, u, w, rng_uniform(&G, -0.2, 0.2), rng_uniform(&G, -0.2, 0.2), nc);
+    arc_normal(h, u, w, rng_uniform(&G, -0.2, 0.2), rng_uniform(&G, -0.2, 0.2), nd);
+    len = rng_uniform(&G, 15, 60);
+    ang = rng_uniform(&G, 0, 2 * M_PI);
+    ax = FW / 2 - len / 2 * cos(ang) + rng_uniform(&G, -10, 10);
+    ay = FH / 2 - len / 2 * sin(ang) + rng_uniform(&G, -10, 10);
+    side_c = rng_uniform(&G, 8, 35);
+    side_d = rng_uniform(&G, 8, 35);
+    tc = rng_uniform(&G, 0.1, 0.9);
+    td = rng_uniform(&G, 0.1, 0.9);
     px = -sin(ang);
     py = cos(ang);
     {
@@ -408,12 +409,12 @@ test_pairs(void)
         for (t = 0; t < pairs; t++) {
             static struct scene s;
             struct result r, g;
-            double l[3] = {shade_uniform(-0.6, 0.6), shade_uniform(-0.6, 0.6), -1};
+            double l[3] = {rng_uniform(&G, -0.6, 0.6), rng_uniform(&G, -0.6, 0.6), -1};
             int f;
 
             refmodel_unit(l);
             scene_init(&s, test_rgb, 0.1, 0.5, 0.5, ns[ni], l);
-            random_pair(&s, t % 3 == 0 ? 0 : shade_uniform(-0.004, 0.004));
+            random_pair(&s, t % 3 == 0 ? 0 : rng_uniform(&G, -0.004, 0.004));
             if (measure(&s, SHADE_HIGHLIGHT, &r) != 0 || measure(&s, SHADE_GOURAUD, &g) != 0) {
                 fails++;
                 continue;
@@ -473,10 +474,10 @@ test_mesh(void)
         for (i = 0; i < 7; i++) {
             double n[3];
 
-            grid_p[j][i][0] = 6 + i * 24 + shade_uniform(-5, 5);
-            grid_p[j][i][1] = 6 + j * 27 + shade_uniform(-5, 5);
+            grid_p[j][i][0] = 6 + i * 24 + rng_uniform(&G, -5, 5);
+            grid_p[j][i][1] = 6 + j * 27 + rng_uniform(&G, -5, 5);
             for (k = 0; k < 3; k++) {
-                n[k] = s.ref.h[k] + shade_uniform(-0.12, 0.12);
+                n[k] = s.ref.h[k] + rng_uniform(&G, -0.12, 0.12);
             }
             refmodel_unit(n);
             memcpy(grid_n[j][i], n, sizeof(n));
@@ -609,6 +610,7 @@ main(void)
         CHECK(0, "rtest_open");
         return check_done();
     }
+    rng_init(&G, "test_highlight", 0x5ade0003u);
     test_pairs();
     test_mesh();
     test_h14_h15();

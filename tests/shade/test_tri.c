@@ -16,14 +16,15 @@
 #include "hal/rast.h"
 #include "tests/raster/rtest.h"
 #include "tests/shade/refmodel.h"
-#include "tests/shade/shade_rng.h"
 #include "tests/target/check.h"
+#include "tests/target/rng.h"
 
 #define FW       160
 #define FH       120
 #define SENTINEL 0x00123456u
 
 static struct rtest R;
+static struct rng G; /* the test's random stream (rng_init in main) */
 
 struct case_ {
     struct shade_ctx ctx;
@@ -59,28 +60,42 @@ case_init(struct case_ *c, double n, const double l[3], enum shade_method meth)
 static void
 random_tri(struct shade_vertex v[3], const struct case_ *c, double size, double spread)
 {
-    double cx = shade_uniform(size / 2, FW - size / 2),
-           cy = shade_uniform(size / 2, FH - size / 2);
-    double base[3] = {c->ref.h[0] + shade_uniform(-0.1, 0.1),
-                      c->ref.h[1] + shade_uniform(-0.1, 0.1), c->ref.h[2]};
+    double cx = rng_uniform(&G, size / 2, FW - size / 2),
+           cy = rng_uniform(&G, size / 2, FH - size / 2);
+    double base[3] = {c->ref.h[0] + rng_uniform(&G, -0.1, 0.1),
+                      c->ref.h[1] + rng_uniform(&G, -0.1, 0.1), c->ref.h[2]};
     int k, q;
 
     refmodel_unit(base);
     for (k = 0; k < 3; k++) {
         double nn[3];
 
-        v[k].x = (int32_t)llround((cx + shade_uniform(-size / 2, size / 2)) * 16);
-        v[k].y = (int32_t)llround((cy + shade_uniform(-size / 2, size / 2)) * 16);
-        v[k].z = (uint32_t)(shade_rand64() >> 40) << 8;
+        v[k].x = (int32_t)llround((cx + rng_uniform(&G, -size / 2, size / 2)) * 16);
+        v[k].y = (int32_t)llround((cy + rng_uniform(&G, -size / 2, size / 2)) * 16);
+        v[k].z = (uint32_t)(rng_next(&G) >> 40) << 8;
         for (q = 0; q < 3; q++) {
-            nn[q] = base[q] + shade_uniform(-spread, spread);
+            nn[q] = base[q] + rng_uniform(&G, -spread, spread);
         }
         refmodel_unit(nn);
         for (q = 0; q < 3; q++) {
             v[k].n[q] = (int16_t)llround(nn[q] * 16384);
-            v[k].rgb[q] = (uint8_t)(shade_rand64() >> 56);
+            v[k].rgb[q] = (uint8_t)(rng_next(&G) >> 56);
         }
     }
+}
+
+/* One line a triangle, enough to replay it as a hard case. */
+static void
+print_tri(const char *what, const struct shade_vertex v[3], double e)
+{
+    int k;
+
+    printf("# %s (%.2f):", what, e);
+    for (k = 0; k < 3; k++) {
+        printf(" {%d, %d, %u, {%d, %d, %d}}", v[k].x, v[k].y, v[k].z, v[k].n[0], v[k].n[1],
+               v[k].n[2]);
+    }
+    printf("\n");
 }
 
 static int
@@ -99,20 +114,55 @@ draw(struct case_ *c, const struct shade_vertex *v, int count)
 }
 
 /*
+ * Bishop-Weimer's own error bound at one pixel (docs/METHODS.md 12). The method replaces
+ * f(N) = V.N / |N| (V = L, H) by its 2nd-order Taylor polynomial about the centroid's normal C,
+ * so its error is the remainder: with rho = |N - C| / |C| the normal's displacement from C,
+ * |R| <= rho^3 / 2 for rho <= 0.35 and V within 60 deg of C (the sup of |R| / rho^3 over random
+ * directions in double: 0.49). In levels that is C_c kd R through N.L and, since
+ * |a^n - b^n| <= n max(a, b)^(n - 1) |a - b|, 255 ks n min(1, x + R)^(n - 1) R through the power
+ * (the diffuse term taken at C_c = 255),
+ * plus 1 level for the output's rounding and the fixed point (what phong scores here: 0.54).
+ * Not small: at n = 1000 a 0.2 rad displacement allows ~500 levels beside the peak. nn: the lerp
+ * normal at the pixel, cn: at the centroid (both unnormalized).
+ */
+static double
+bw_bound(const struct case_ *c, const double nn[3], const double cn[3])
+{
+    double d2 = 0, c2 = 0, x = 0, rho, r, spec;
+    int k;
+
+    for (k = 0; k < 3; k++) {
+        d2 += (nn[k] - cn[k]) * (nn[k] - cn[k]);
+        c2 += cn[k] * cn[k];
+        x += nn[k] * c->ref.h[k];
+    }
+    rho = sqrt(d2 / c2);
+    r = rho * rho * rho / 2;
+    x = fmax(0, x / sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]));
+    spec = 255 * c->ref.ks * c->ref.n * pow(fmin(1, x + r), c->ref.n - 1) * r;
+    return 1.0 + 255 * c->ref.kd * r + spec;
+}
+
+/*
  * Max abs error and peak loss of one drawn triangle against the reference; -1 on a coverage
- * error. cov_slack: pixels allowed to differ in coverage (highlight: split points are rounded to
+ * error. *over: the largest excess of a pixel's error over its bishop-weimer bound (bw_bound;
+ * -1 for the other methods). cov_slack: pixels allowed to differ in coverage (highlight: split points are rounded to
  * 1/16 px, so the split polyline may leave the parent edge by <= 1/32 px; neighbours share it,
  * see the H15 test, so the mesh stays watertight).
  */
 static double
-tri_error(const struct case_ *c, const struct shade_vertex v[3], double *peak_loss, int cov_slack)
+tri_error_over(const struct case_ *c, const struct shade_vertex v[3], double *peak_loss,
+               int cov_slack, double *over)
 {
     struct setup_vertex sv[3];
-    double det, worst = 0, ref_max = 0, got_max = 0;
+    double det, worst = 0, ref_max = 0, got_max = 0, cn[3];
+    int bw = c->ctx.method == SHADE_BISHOP_WEIMER;
     int i, j, k;
 
+    *over = -1;
     for (k = 0; k < 3; k++) {
         sv[k] = (struct setup_vertex){v[k].x, v[k].y, 0, 0, 0, 0};
+        cn[k] = (v[0].n[k] + v[1].n[k] + v[2].n[k]) / 3.0;
     }
     det = (double)(v[1].x - v[0].x) * (v[2].y - v[0].y) -
           (double)(v[2].x - v[0].x) * (v[1].y - v[0].y);
@@ -139,6 +189,9 @@ tri_error(const struct case_ *c, const struct shade_vertex v[3], double *peak_lo
                 worst = fmax(worst, fabs(got - ref[k]));
                 ref_max = fmax(ref_max, ref[k]);
                 got_max = fmax(got_max, got);
+                if (bw) {
+                    *over = fmax(*over, fabs(got - ref[k]) - bw_bound(c, nn, cn));
+                }
             }
         }
     }
@@ -146,12 +199,57 @@ tri_error(const struct case_ *c, const struct shade_vertex v[3], double *peak_lo
     return worst;
 }
 
+static double
+tri_error(const struct case_ *c, const struct shade_vertex v[3], double *peak_loss, int cov_slack)
+{
+    double over;
+
+    return tri_error_over(c, v, peak_loss, cov_slack, &over);
+}
+
+/*
+ * The Gouraud family's bound (gouraud; highlight: Gouraud between exactly lit points of the
+ * triangle): each pixel is a convex combination of lit points of the triangle, so its error is
+ * at most the range of the model over the triangle, channel by channel, plus 1 level (8-bit
+ * vertex colours, the output rounding). The range is sampled on a barycentric grid of 1/64
+ * (vertices and edges included). A random 40 px triangle at n = 1000 may hold the whole lobe:
+ * the bound is then ~130 levels, what Gouraud legitimately loses (no max-error claim: its claim
+ * is the peak, test_peak_loss). lo, hi: the model's least and largest level per channel.
+ */
+static void
+model_range(const struct case_ *c, const struct shade_vertex v[3], double lo[3], double hi[3])
+{
+    int a, b, k, q;
+
+    for (k = 0; k < 3; k++) {
+        lo[k] = 1e9;
+        hi[k] = -1e9;
+    }
+    for (a = 0; a <= 64; a++) {
+        for (b = 0; a + b <= 64; b++) {
+            double w[3] = {a / 64.0, b / 64.0, (64 - a - b) / 64.0}, nn[3] = {0, 0, 0}, ref[3];
+
+            for (q = 0; q < 3; q++) {
+                for (k = 0; k < 3; k++) {
+                    nn[k] += w[q] * v[q].n[k];
+                }
+            }
+            refmodel_eval(&c->ref, nn, ref);
+            for (k = 0; k < 3; k++) {
+                lo[k] = fmin(lo[k], ref[k]);
+                hi[k] = fmax(hi[k], ref[k]);
+            }
+        }
+    }
+}
+
 static void
 test_methods(void)
 {
     static const double ns[] = {10, 100, 1000};
-    /* max abs error bounds (levels) per method and n; NAN: not an accuracy method (checked by
-     * other tests) */
+    /* max abs error bounds (levels) per method and n; NAN: the bound is per pixel or per
+     * triangle, from the method's error analysis: bishop-weimer its Taylor remainder (bw_bound),
+     * gouraud and highlight the model's range over the triangle (model_range) */
     static const struct {
         enum shade_method m;
         double bound[3];
@@ -161,25 +259,25 @@ test_methods(void)
         {SHADE_SLERP, {1.0, 1.5, 2.0}},
         {SHADE_BISECTION, {1.5, 1.5, 1.5}},
         {SHADE_ADAPTIVE, {1.0, 1.0, 1.0}},
-        {SHADE_BISHOP_WEIMER, {2.0, 2.5, 4.0}},
-        /* highlight and gouraud: no max-error claim (Gouraud interpolation), the bound is the
-         * worst seen plus margin; highlight's claim is the peak (test_peak_loss) */
-        {SHADE_HIGHLIGHT, {20.0, 60.0, 90.0}},
-        {SHADE_GOURAUD, {25.0, 70.0, 140.0}},
+        {SHADE_BISHOP_WEIMER, {NAN, NAN, NAN}},
+        {SHADE_HIGHLIGHT, {NAN, NAN, NAN}},
+        {SHADE_GOURAUD, {NAN, NAN, NAN}},
     };
     unsigned ci;
     int ni, t;
 
     for (ci = 0; ci < sizeof(cases) / sizeof(cases[0]); ci++) {
         for (ni = 0; ni < 3; ni++) {
-            double worst = 0, worst_peak = -999;
+            const double bound = cases[ci].bound[ni];
+            const int hull = cases[ci].m == SHADE_GOURAUD || cases[ci].m == SHADE_HIGHLIGHT;
+            double worst = 0, worst_peak = -999, excess = -999;
             int bad_cov = 0;
             unsigned long evals = 0, cpu = 0;
 
             for (t = 0; t < 12; t++) {
                 struct case_ c;
                 struct shade_vertex v[3];
-                double l[3] = {-0.3, -0.5, -1}, peak, e;
+                double l[3] = {-0.3, -0.5, -1}, peak, e, over;
 
                 refmodel_unit(l);
                 case_init(&c, ns[ni], l, cases[ci].m);
@@ -188,21 +286,42 @@ test_methods(void)
                     bad_cov++;
                     continue;
                 }
-                e = tri_error(&c, v, &peak, cases[ci].m == SHADE_HIGHLIGHT ? 3 : 0);
+                e = tri_error_over(&c, v, &peak, cases[ci].m == SHADE_HIGHLIGHT ? 3 : 0, &over);
                 if (e < 0) {
+                    print_tri("coverage error", v, e);
                     bad_cov++;
                     continue;
                 }
+                if (hull) {
+                    double lo[3], hi[3];
+
+                    model_range(&c, v, lo, hi);
+                    /* e is the worst channel's: at most the widest channel range + 1 */
+                    over = e - fmax(hi[0] - lo[0], fmax(hi[1] - lo[1], hi[2] - lo[2])) - 1.0;
+                }
+                if (isnan(bound) ? over > 0 : e > bound) {
+                    print_tri("over the bound", v, e);
+                }
                 worst = fmax(worst, e);
+                excess = fmax(excess, over);
                 worst_peak = fmax(worst_peak, peak);
                 evals += c.ctx.total.exact_evals;
                 cpu += c.ctx.total.cpu_pixels;
             }
-            CHECK(bad_cov == 0 && worst <= cases[ci].bound[ni],
-                   "test_tri_%s_n%g max err %.2f <= %.1f levels, peak loss %.2f, exact evals %lu, "
-                   "cpu px %lu (coverage errors %d)",
-                   shade_method_name(cases[ci].m), ns[ni], worst, cases[ci].bound[ni], worst_peak,
-                   evals, cpu, bad_cov);
+            if (isnan(bound)) {
+                CHECK(bad_cov == 0 && excess <= 0,
+                       "test_tri_%s_n%g max err %.2f, within its %s bound (worst excess %.2f "
+                       "<= 0), peak loss %.2f, exact evals %lu, cpu px %lu (coverage errors %d)",
+                       shade_method_name(cases[ci].m), ns[ni], worst,
+                       hull ? "model-range" : "Taylor-remainder", excess, worst_peak, evals, cpu,
+                       bad_cov);
+            } else {
+                CHECK(bad_cov == 0 && worst <= bound,
+                       "test_tri_%s_n%g max err %.2f <= %.1f levels, peak loss %.2f, exact evals "
+                       "%lu, cpu px %lu (coverage errors %d)",
+                       shade_method_name(cases[ci].m), ns[ni], worst, bound, worst_peak, evals,
+                       cpu, bad_cov);
+            }
         }
     }
 }
@@ -516,7 +635,7 @@ test_adaptive_terminator(void)
         case_init(&c, 1000, l, SHADE_ADAPTIVE); /* n = 1000: the highlight (45 deg) is away */
         random_tri(t, &c, 30, 0);
         for (k = 0; k < 3; k++) {
-            double nn[3] = {shade_uniform(-0.06, 0.06), shade_uniform(-0.06, 0.06), -1};
+            double nn[3] = {rng_uniform(&G, -0.06, 0.06), rng_uniform(&G, -0.06, 0.06), -1};
 
             refmodel_unit(nn);
             for (q = 0; q < 3; q++) {
@@ -535,6 +654,44 @@ test_adaptive_terminator(void)
            "test_tri_adaptive_terminator max err %.2f <= 1.0 levels (gouraud on %d of 40, the "
            "one-sided ones; the plan without the terminator test: 3.00)",
            worst, gouraud);
+}
+
+/*
+ * Reduced from the random triangles (tests/target/rng.h seeds 0x5ade0005 + TEST_SEED):
+ * bishop-weimer on a 1.3 px^2 sliver (TEST_SEED=2) whose centroid's pixel centre lies outside it,
+ * where the plane of N extrapolates far past the vertex normals: 15.04 levels at n = 100 with
+ * the expansion there, 0.43 at the centroid (firmware/shade/bishop_weimer.c); phong's 1.0 is the
+ * bound (the Taylor remainder over this spread is below 0.5 level). highlight on a triangle with
+ * a near-vertical edge whose end is a pixel centre (TEST_SEED=24): every split point's sliver
+ * holds that end, and the nearest lattice point moved the 9 centres of the column beside the
+ * edge into the triangle (firmware/shade/highlight.c split_xy); now coverage is exact.
+ */
+static void
+test_reduced_cases(void)
+{
+    static const struct shade_vertex sliver[3] = {
+        {1372, 169, 579123712, {-2080, -3463, -15878}, {0}},
+        {1308, 315, 329907968, {-1056, -2339, -16182}, {0}},
+        {1395, 127, 73325312, {-3604, -5363, -15056}, {0}}};
+    static const struct shade_vertex column[3] = {
+        {697, 696, 1778227456, {-2068, -3862, -15787}, {0}},
+        {360, 616, 2562947584, {-2433, -2217, -16050}, {0}},
+        {361, 302, 2836734976, {-3503, -4380, -15394}, {0}}};
+    struct case_ c;
+    double l[3] = {-0.3, -0.5, -1}, peak, e, over;
+
+    refmodel_unit(l);
+    case_init(&c, 100, l, SHADE_BISHOP_WEIMER);
+    e = draw(&c, sliver, 1) != 0 ? -1 : tri_error_over(&c, sliver, &peak, 0, &over);
+    CHECK(e >= 0 && e <= 1.0 && over <= 0 && c.ctx.last.method == SHADE_BISHOP_WEIMER,
+          "test_tri_bw_sliver_expands_at_the_centroid (max err %.2f <= 1.0 levels, over its "
+          "Taylor bound by %.2f <= 0)",
+          e, over);
+    case_init(&c, 100, l, SHADE_HIGHLIGHT);
+    e = draw(&c, column, 1) != 0 ? -1 : tri_error(&c, column, &peak, 0);
+    CHECK(e >= 0 && c.ctx.last.pieces > 1,
+          "test_tri_highlight_split_keeps_coverage (%u pieces, coverage %s)", c.ctx.last.pieces,
+          e >= 0 ? "exact" : "differs");
 }
 
 static void
@@ -646,6 +803,7 @@ main(void)
         CHECK(0, "rtest_open");
         return check_done();
     }
+    rng_init(&G, "test_tri", 0x5ade0005u);
     test_edges_and_names();
     test_early_reject();
     test_gouraud_sw_identical();
@@ -653,6 +811,7 @@ main(void)
     test_methods();
     test_peak_loss();
     test_hard_cases();
+    test_reduced_cases();
     test_adaptive_terminator();
     return check_done();
 }
