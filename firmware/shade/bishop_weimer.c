@@ -75,29 +75,20 @@ struct quad {
     int64_t e[6]; /* e0 .. e5, Q4.60 */
 };
 
-/* floor(s / 48) for a sum s of three Q12.4 coordinates: the pixel holding their centroid. */
-static int32_t
-floor_div48(int32_t s)
-{
-    int32_t q = s / 48;
-
-    return s % 48 < 0 ? q - 1 : q;
-}
-
-/* The quadratic e0 + e1 y + e2 x + e3 y^2 + e4 xy + e5 x^2 in offsets from P rewritten in
- * offsets from Q = P + phi (phi48 in 1/48 px, |phi| <= 1/2 px): the same function, so the
- * per-pixel sums can start at whole pixel offsets from Q. */
+/* The quadratic e0 + e1 y + e2 x + e3 y^2 + e4 xy + e5 x^2 (Q.50) in offsets from P rewritten in
+ * offsets from Q = P + phi (phi16 in 1/16 px, |phi| <= 1/2 px): the same function, so the
+ * per-pixel sums can start at whole pixel offsets from Q. |e| < 2^53 (Q4.60 >> 10), so the
+ * products with |phi16| <= 8 fit int64. */
 static void
-shift_to_pixel_centre(int64_t e[6], const int32_t phi48[2])
+shift_to_pixel_centre(int64_t e[6], const int32_t phi16[2])
 {
-    const int64_t unit48 = ((int64_t)1 << 60) / 48; /* 1/48 in Q.60 */
-    int64_t px = phi48[0] * unit48;
-    int64_t py = phi48[1] * unit48;
+    const int64_t fx = phi16[0];
+    const int64_t fy = phi16[1];
 
-    e[0] += M60(e[1], py) + M60(e[2], px) + M60(M60(e[3], py), py) + M60(M60(e[4], px), py) +
-            M60(M60(e[5], px), px);
-    e[1] += 2 * M60(e[3], py) + M60(e[4], px);
-    e[2] += 2 * M60(e[5], px) + M60(e[4], py);
+    e[0] += ((e[1] * fy + e[2] * fx) >> 4) +
+            ((e[3] * fy * fy + e[4] * fx * fy + e[5] * fx * fx) >> 8);
+    e[1] += (2 * e[3] * fy + e[4] * fx) >> 4;
+    e[2] += (2 * e[5] * fx + e[4] * fy) >> 4;
 }
 
 int
@@ -116,7 +107,7 @@ bishop_weimer_draw(struct tri_job *j)
     const int32_t *vecs[2] = {j->env.lt->l, j->env.lt->h};
     int32_t x0;
     int32_t y0;
-    int32_t phi48[2];
+    int32_t phi16[2];
     struct shade_tail tail;
     int bad = 0;
     int err;
@@ -127,25 +118,31 @@ bishop_weimer_draw(struct tri_job *j)
     if (err != 0) {
         return err > 0 ? 0 : err;
     }
-    /* The expansion point P is the centroid itself, inside the triangle: N there is the mean of
-     * the vertex normals, so every covered centre is within the vertex normals' spread of it and
-     * the Taylor remainder is bounded by that spread whatever the shape (docs/METHODS.md 12). A
-     * pixel centre near the centroid may lie up to 0.7 px off, outside a sliver, where the plane
-     * of N extrapolates far past the vertex normals (15 levels on the sliver of
-     * tests/shade/test_tri.c test_tri_bw_sliver_expands_at_the_centroid). The per-pixel sums run
-     * from the centre Q of pixel (x0, y0) that holds P; phi = Q - P, in 1/48 px, in (-24, 24]. */
-    {
-        int32_t sx = j->v[0].x + j->v[1].x + j->v[2].x; /* 48 x P, from Q12.4 */
-        int32_t sy = j->v[0].y + j->v[1].y + j->v[2].y;
+    /* The expansion point P is the centroid (rounded to 1/16 px), inside the triangle: N there
+     * is the mean of the vertex normals, so every covered centre is within the vertex normals'
+     * spread of it and the Taylor remainder is bounded by that spread whatever the shape
+     * (docs/METHODS.md 12). A pixel centre near the centroid may lie up to 0.7 px off, outside a
+     * sliver, where the plane of N extrapolates far past the vertex normals (15 levels on the
+     * sliver of tests/shade/test_tri.c test_tri_bw_sliver_expands_at_the_centroid). The
+     * per-pixel sums run from the centre Q of pixel (x0, y0) that holds P; phi = Q - P, in
+     * 1/16 px, in [-7, 8]. */
+    for (c = 0; c < 2; c++) {
+        /* nearest Q12.4 point to the mean: floor((2 s + 3) / 6), s the sum of three Q12.4 */
+        int32_t s2 = 2 * (c == 0 ? j->v[0].x + j->v[1].x + j->v[2].x
+                                 : j->v[0].y + j->v[1].y + j->v[2].y) + 3;
+        int32_t p16 = s2 / 6 - (s2 % 6 < 0);
+        int32_t q = p16 >> 4;
 
-        x0 = floor_div48(sx);
-        y0 = floor_div48(sy);
-        phi48[0] = 3 * (16 * x0 + 8) - sx;
-        phi48[1] = 3 * (16 * y0 + 8) - sy;
+        phi16[c] = 16 * q + 8 - p16;
+        if (c == 0) {
+            x0 = q;
+        } else {
+            y0 = q;
+        }
     }
     for (c = 0; c < 3; c++) {
-        /* N(P) = N(Q) - (dx phi_x + dy phi_y), exact in int64 (wrapping like the planes) */
-        int64_t back = ((int64_t)pl[c].dx * phi48[0] + (int64_t)pl[c].dy * phi48[1]) / 48;
+        /* N(P) = N(Q) - (dx phi_x + dy phi_y) (wrapping like the planes) */
+        int64_t back = ((int64_t)pl[c].dx * phi16[0] + (int64_t)pl[c].dy * phi16[1]) >> 4;
 
         A[c] = pl[c].dx;
         B[c] = pl[c].dy;
@@ -187,12 +184,12 @@ bishop_weimer_draw(struct tri_job *j)
             3 * M60(M60(M60(cc, g), h), r5) / 4 - M60(M60(cc, e) + M60(b, g) + M60(a, h), r3) / 2;
         /* e5 = 3 c g^2 / (8 i^2 sqrt i) - (c d + a g) / (2 i sqrt i)   (corrected: 3 c g^2) */
         q[5] = 3 * M60(M60(M60(cc, g), g), r5) / 8 - M60(M60(cc, d) + M60(a, g), r3) / 2;
-        shift_to_pixel_centre(q, phi48);
     }
     for (k = 0; k < 2; k++) {
         for (c = 0; c < 6; c++) {
             qv[k].e[c] >>= 10; /* Q.50 for the per-pixel sums: room for x^2 y^2 terms */
         }
+        shift_to_pixel_centre(qv[k].e, phi16);
     }
     shade_tail_load(&tail, &j->env);
     j->st->pieces = 1;

@@ -43,7 +43,17 @@ struct edge_pt {
     int32_t xy[2];
     uint32_t z;
     uint8_t rgb[3];
+    int64_t nh; /* a fan centre's N.H, Q2.30 (peak_pixel) */
 };
+
+/* 1 iff N.H = nh (Q2.30) is at the top of the lobe, n (1 - N.H) <= 1/8 ((N.H)^n >= 0.88):
+ * there the model is flat while Gouraud is not; on the flank both fall off alike (the gain of
+ * a fan centre is second order). */
+static int
+lobe_top(const struct tri_job *j, int64_t nh)
+{
+    return ((Q30_ONE - nh) * (int64_t)j->env.m->p.n) >> 16 <= (int64_t)(Q30_ONE >> 3);
+}
 
 static int
 vertex_before(const struct shade_vertex *p, const int32_t *np, const struct shade_vertex *q,
@@ -231,7 +241,8 @@ split_xy(const struct shade_vertex *va, const struct shade_vertex *vb, int64_t t
         c[q][1] = cy;
     }
     for (k = 0; k < 16; k++) {
-        if ((c[k][0] != xy[0] || c[k][1] != xy[1]) && sliver_centres(a, c[k], b, near, nn, 1) == 0) {
+        if ((c[k][0] != xy[0] || c[k][1] != xy[1]) &&
+            sliver_centres(a, c[k], b, near, nn, 1) == 0) {
             xy[0] = c[k][0];
             xy[1] = c[k][1];
             return;
@@ -331,6 +342,7 @@ edge_point(struct tri_job *j, int ia, int ib, const uint8_t rgb_a[3], const uint
         return;
     }
     lit_u8(j, nt, out->rgb);
+    out->nh = q30_dot3(nt, h);
     e_max = max3(rgb_a) > max3(rgb_b) ? max3(rgb_a) : max3(rgb_b);
     /* accept when the point's peak is visibly above both ends (2 delta, levels) */
     if (((int32_t)max3(out->rgb) - e_max) * 65536 <= 2 * j->env.delta) {
@@ -572,9 +584,10 @@ cand_offer(const struct tri_job *j, int32_t vxy[3][2], const struct ring *r, int
     return c.nh;
 }
 
-/* Pixel columns (rows for a steep edge) searched on each side of an edge peak, and centres at
- * most per column. */
+/* Pixel columns (rows for a steep edge) searched on each side of an edge peak, then as far as
+ * PEAK_FAR when none of those is at the lobe's top; centres at most per column. */
 #define PEAK_REACH 3
+#define PEAK_FAR   8
 #define PEAK_DEPTH 6
 
 /*
@@ -586,14 +599,18 @@ cand_offer(const struct tri_job *j, int32_t vxy[3][2], const struct ring *r, int
  * edges of mask edges (bit k: edge v_k v_k+1; a vertex is on two), where the highlight may
  * fall off far faster across the edge than along it, so the candidates are, in each of the
  * 2 PEAK_REACH pixel columns (rows for a steep edge) around p, the centres from the edge
- * inward while N.H grows.
+ * inward while N.H grows. When none of those comes within 12 % of p's specular (N.H = p_nh),
+ * the triangle is thin across a steep field (a sliver): the brightest covered centre may lie
+ * farther along the edge, so the columns out to PEAK_FAR are searched too (the sliver of
+ * tests/shade/test_tri.c test_tri_highlight_sliver_keeps_its_peak: 38.8 levels lost at +-3).
  */
 static int
 peak_pixel(struct tri_job *j, int32_t vxy[3][2], const uint32_t vz[3], const struct ring *r,
-           unsigned edges, const int32_t p[2], struct edge_pt *q)
+           unsigned edges, const int32_t p[2], int64_t p_nh, struct edge_pt *q)
 {
     int sgn = tri_det(vxy) > 0 ? 1 : -1;
     struct cands best;
+    int pass;
     int eb;
     int s;
     int k;
@@ -610,43 +627,53 @@ peak_pixel(struct tri_job *j, int32_t vxy[3][2], const uint32_t vz[3], const str
             cand_offer(j, vxy, r, sgn, xy, &best);
         }
     }
-    for (eb = 0; eb < 3; eb++) {
-        const int32_t *a = vxy[eb];
-        const int32_t *c = vxy[(eb + 2) % 3];
-        int au;
-        int av;
-        int64_t slope;
-        int sv;
-        int32_t u0;
+    for (pass = 0; pass < 2; pass++) {
+        const int reach = pass == 0 ? PEAK_REACH : PEAK_FAR;
 
-        if (!(edges >> eb & 1) || !edge_axes(a, vxy[(eb + 1) % 3], &au, &slope)) {
-            continue;
+        if (pass == 1 && best.n > 0 &&
+            ((p_nh - best.c[0].nh) * (int64_t)j->env.m->p.n) >> 16 <= (int64_t)(Q30_ONE >> 3)) {
+            break; /* a centre within 12 % of p's specular (n (x_p - x) <= 1/8) */
         }
-        av = 1 - au;
-        u0 = (((p[au] - 8) >> 4) - PEAK_REACH + 1) * 16 + 8;
-        sv = c[av] > edge_v_at(a, au, slope, c[au]) ? 1 : -1; /* inside: the side of c */
-        for (s = 0; s < 2 * PEAK_REACH; s++) {
-            int32_t uc = u0 + 16 * s;
-            int32_t ve = edge_v_at(a, au, slope, uc);
-            int32_t vc = (((ve - 8) >> 4) + (sv > 0)) * 16 + 8; /* the centre next to the edge */
+        for (eb = 0; eb < 3; eb++) {
+            const int32_t *a = vxy[eb];
+            const int32_t *c = vxy[(eb + 2) % 3];
+            int au;
+            int av;
+            int64_t slope;
+            int sv;
+            int32_t u0;
 
-            int64_t prev = INT64_MIN;
+            if (!(edges >> eb & 1) || !edge_axes(a, vxy[(eb + 1) % 3], &au, &slope)) {
+                continue;
+            }
+            av = 1 - au;
+            u0 = ((p[au] - 8) >> 4) * 16 + 8; /* p's column */
+            sv = c[av] > edge_v_at(a, au, slope, c[au]) ? 1 : -1; /* inside: the side of c */
+            for (s = 1 - reach; s <= reach; s++) {
+                int32_t uc = u0 + 16 * s;
+                int32_t ve = edge_v_at(a, au, slope, uc);
+                int32_t vc = (((ve - 8) >> 4) + (sv > 0)) * 16 + 8; /* next to the edge */
+                int64_t prev = INT64_MIN;
 
-            /* inward from the edge while N.H grows (the peak may lie just inside: H a little
-             * inside the normals' cone), at most PEAK_DEPTH centres; the line is known to 1
-             * unit: the centre before vc only when that close to it */
-            for (k = vc - 16 * sv - ve < 2 && ve - (vc - 16 * sv) < 2 ? -1 : 0; k < PEAK_DEPTH;
-                 k++) {
-                int32_t xy[2];
-                int64_t nh;
-
-                xy[au] = uc;
-                xy[av] = vc + 16 * sv * k;
-                nh = cand_offer(j, vxy, r, sgn, xy, &best);
-                if (k >= 1 && nh <= prev) {
-                    break;
+                if (pass == 1 && s > -PEAK_REACH && s <= PEAK_REACH) {
+                    continue; /* searched in pass 0 */
                 }
-                prev = nh > prev ? nh : prev;
+                /* inward from the edge while N.H grows (the peak may lie just inside: H a little
+                 * inside the normals' cone), at most PEAK_DEPTH centres; the line is known to 1
+                 * unit: the centre before vc only when that close to it */
+                for (k = vc - 16 * sv - ve < 2 && ve - (vc - 16 * sv) < 2 ? -1 : 0; k < PEAK_DEPTH;
+                     k++) {
+                    int32_t xy[2];
+                    int64_t nh;
+
+                    xy[au] = uc;
+                    xy[av] = vc + 16 * sv * k;
+                    nh = cand_offer(j, vxy, r, sgn, xy, &best);
+                    if (k >= 1 && nh <= prev) {
+                        break;
+                    }
+                    prev = nh > prev ? nh : prev;
+                }
             }
         }
     }
@@ -663,6 +690,7 @@ peak_pixel(struct tri_job *j, int32_t vxy[3][2], const uint32_t vz[3], const str
             q->rgb[0] = rgb[0];
             q->rgb[1] = rgb[1];
             q->rgb[2] = rgb[2];
+            q->nh = best.c[k].nh;
         }
     }
     return q->ok;
@@ -707,10 +735,7 @@ vertex_top(const struct tri_job *j, int32_t vxy[3][2], uint8_t vrgb[3][3])
     for (k = 1; k < 3; k++) {
         v = max3(vrgb[k]) > max3(vrgb[v]) ? k : v;
     }
-    /* at the lobe's top, n (1 - N.H) <= 1/8 ((N.H)^n >= 0.88): there the model is flat while
-     * Gouraud is not; on the flank both fall off alike (the gain is second order) */
-    if (((Q30_ONE - q30_dot3(j->nu[v], j->env.lt->h)) * (int64_t)j->env.m->p.n) >> 16 >
-        (int64_t)(Q30_ONE >> 3)) {
+    if (!lobe_top(j, q30_dot3(j->nu[v], j->env.lt->h))) {
         return -1;
     }
     return steep_from(j, vxy[v], max3(vrgb[v]), vxy, vrgb) ? v : -1;
@@ -857,7 +882,18 @@ highlight_draw(struct tri_job *j)
             at[0] += (int32_t)(((int64_t)vxy[k][0] * lam[k] + (1 << 29)) >> 30);
             at[1] += (int32_t)(((int64_t)vxy[k][1] * lam[k] + (1 << 29)) >> 30);
         }
-        if (!peak_pixel(j, vxy, vz, &ring, 0, at, &q)) {
+        if (!peak_pixel(j, vxy, vz, &ring, 0, at, Q30_ONE, &q) || !lobe_top(j, q.nh)) {
+            /* no centre at the lobe's top around p: a sliver whose covered centres near the
+             * peak lie farther along it (test_tri_highlight_sliver_keeps_its_peak); also from
+             * its edges inward around p, as for an edge peak */
+            struct edge_pt qe;
+
+            if (peak_pixel(j, vxy, vz, &ring, 7u, at, Q30_ONE, &qe) &&
+                (!q.ok || max3(qe.rgb) > max3(q.rgb))) {
+                q = qe;
+            }
+        }
+        if (!q.ok) {
             /* no centre inside near it: the peak point itself at H (the peak normal) */
             q.xy[0] = at[0];
             q.xy[1] = at[1];
@@ -866,10 +902,11 @@ highlight_draw(struct tri_job *j)
             q.ok = ring_star(&ring, q.xy, tri_det(vxy) > 0 ? 1 : -1);
         }
     } else if (search >= 0) {
-        (void)peak_pixel(j, vxy, vz, &ring, 1u << search, e[search].xy, &q);
+        (void)peak_pixel(j, vxy, vz, &ring, 1u << search, e[search].xy, e[search].nh, &q);
     } else if (vtop >= 0) {
         /* along both edges at the vertex: near an acute corner few centres are inside */
-        (void)peak_pixel(j, vxy, vz, &ring, 1u << vtop | 1u << (vtop + 2) % 3, vxy[vtop], &q);
+        (void)peak_pixel(j, vxy, vz, &ring, 1u << vtop | 1u << (vtop + 2) % 3, vxy[vtop],
+                         q30_dot3(j->nu[vtop], j->env.lt->h), &q);
     }
     /* accepted when visibly (2 delta) above what the plain split gives there */
     if (q.ok && ((int32_t)max3(q.rgb) - plain_at(&ring, pc, np, q.xy)) * 65536 > 2 * j->env.delta) {
