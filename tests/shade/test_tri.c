@@ -740,6 +740,9 @@ test_adaptive_terminator(void)
  * a near-vertical edge whose end is a pixel centre (TEST_SEED=24): every split point's sliver
  * holds that end, and the nearest lattice point moved the 9 centres of the column beside the
  * edge into the triangle (firmware/shade/highlight.c split_xy); now coverage is exact.
+ * highlight at n = 1000 on two slivers of test_peak_loss (TEST_SEED=0..63): the peak pixel
+ * searched only within +-1.5 px of the peak point lost 57.8 and 38.8 levels
+ * (firmware/shade/highlight.c peak_pixel).
  */
 static void
 test_reduced_cases(void)
@@ -752,10 +755,27 @@ test_reduced_cases(void)
         {697, 696, 1778227456, {-2068, -3862, -15787}, {0}},
         {360, 616, 2562947584, {-2433, -2217, -16050}, {0}},
         {361, 302, 2836734976, {-3503, -4380, -15394}, {0}}};
+    /* highlight at n = 1000 on slivers across a steep field: the peak inside (interior case)
+     * and just beyond an edge (edge case); the brightest covered centre lies 2-4 px from the
+     * peak point along the sliver */
+    static const struct shade_vertex inner[3] = {
+        {1125, 1570, 880989696, {-1342, 451, -16323}, {0}},
+        {1623, 966, 1501881344, {1795, -4535, -15641}, {0}},
+        {966, 1753, 2447480832, {-5515, -3993, -14902}, {0}}};
+    static const struct shade_vertex beside[3] = {
+        {1588, 859, 1641865472, {-6198, -5216, -14241}, {0}},
+        {1463, 1207, 3328428800, {-1021, -3216, -16033}, {0}},
+        {1762, 514, 1577117696, {824, -5747, -15321}, {0}}};
     struct case_ c;
-    double l[3] = {-0.3, -0.5, -1}, peak, e, over;
+    double l[3] = {-0.3, -0.5, -1}, peak, peak2, e, over;
 
     refmodel_unit(l);
+    case_init(&c, 1000, l, SHADE_HIGHLIGHT);
+    e = draw(&c, inner, 1) != 0 ? -1 : tri_error(&c, inner, &peak, 3);
+    e = e < 0 || draw(&c, beside, 1) != 0 ? -1 : tri_error(&c, beside, &peak2, 3);
+    CHECK(e >= 0 && peak <= 2.0 && peak2 <= 2.0,
+          "test_tri_highlight_sliver_keeps_its_peak (peak loss %.2f and %.2f <= 2 levels)", peak,
+          peak2);
     case_init(&c, 100, l, SHADE_BISHOP_WEIMER);
     e = draw(&c, sliver, 1) != 0 ? -1 : tri_error_over(&c, sliver, &peak, 0, &over);
     CHECK(e >= 0 && e <= 1.0 && over <= 0 && c.ctx.last.method == SHADE_BISHOP_WEIMER,
@@ -832,7 +852,8 @@ test_hard_cases(void)
      * plan lights centre by centre, H21) */
     {
         struct shade_vertex t[3];
-        static const int32_t xy[3][2] = {{40 * 16, 30 * 16}, {80 * 16, 38 * 16}, {52 * 16, 70 * 16}};
+        static const int32_t xy[3][2] = {
+            {40 * 16, 30 * 16}, {80 * 16, 38 * 16}, {52 * 16, 70 * 16}};
 
         case_init(&c, 10, l, SHADE_ADAPTIVE);
         random_tri(t, &c, 40, 0.0);
