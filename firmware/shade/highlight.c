@@ -25,13 +25,15 @@
  * normal as a tie-break), with identical arithmetic; the neighbour therefore splits the shared
  * edge at the same Q12.4 point with the same colour. The point is a lattice point near the exact
  * one whose sliver (between the edge and the split polyline) holds no pixel centre, so both
- * triangles keep exactly their unsplit coverage (else the nearest: a pixel within 1/32 px of the
- * edge may change hands; the mesh stays watertight).
+ * triangles keep exactly their unsplit coverage (else the one whose sliver holds the fewest,
+ * split_xy; the mesh stays watertight).
  *
  * MEASURED (tests/shade/test_highlight.c, 150 random pairs with the peak on or within 0.004 rad
- * of the shared edge, 15-60 px): per-triangle peak loss <= 1.0 level at n = 100 and 1000 (the
- * plain split: 9 and 26; Gouraud 102 and 125); bench H14 0.46, H15 0.46;
- * tests/shade/test_tri.c: max abs error 11 / 21 / 65 levels at n = 10 / 100 / 1000.
+ * of the shared edge, 15-60 px, TEST_SEED=0..31): per-triangle peak loss <= 1.0 level at n = 100
+ * and 1000 below the clamp (Gouraud 102 and 125), up to 3 where diffuse + specular clamp at 255
+ * (no fan centre off the lobe's top); bench H14 0.46, H15 0.46. tests/shade/test_tri.c
+ * (TEST_SEED=0..49): max abs error 19 / 46 / 82 levels at n = 10 / 100 / 1000, within the
+ * model's range over each triangle (Gouraud between exactly lit points).
  */
 #include "firmware/shade/methods.h"
 
@@ -584,6 +586,16 @@ cand_offer(const struct tri_job *j, int32_t vxy[3][2], const struct ring *r, int
     return c.nh;
 }
 
+/* The specular drop from N.H = x_p to x (Q2.30, x <= x_p <= 1), levels Q8.16, to first order:
+ * 255 ks n (x_p - x) (an upper bound: x^n is convex). */
+static int64_t
+spec_drop(const struct tri_job *j, int64_t x_p, int64_t x)
+{
+    int64_t ndx = ((x_p - x) * (int64_t)j->env.m->p.n) >> 16; /* Q2.30 */
+
+    return ((ndx >> 14) * (int64_t)(j->env.m->spec >> 7)) >> 16;
+}
+
 /* Pixel columns (rows for a steep edge) searched on each side of an edge peak, then as far as
  * PEAK_FAR when none of those is at the lobe's top; centres at most per column. */
 #define PEAK_REACH 3
@@ -599,7 +611,7 @@ cand_offer(const struct tri_job *j, int32_t vxy[3][2], const struct ring *r, int
  * edges of mask edges (bit k: edge v_k v_k+1; a vertex is on two), where the highlight may
  * fall off far faster across the edge than along it, so the candidates are, in each of the
  * 2 PEAK_REACH pixel columns (rows for a steep edge) around p, the centres from the edge
- * inward while N.H grows. When none of those comes within 12 % of p's specular (N.H = p_nh),
+ * inward while N.H grows. When none of those comes within 2 delta of p's specular (N.H = p_nh),
  * the triangle is thin across a steep field (a sliver): the brightest covered centre may lie
  * farther along the edge, so the columns out to PEAK_FAR are searched too (the sliver of
  * tests/shade/test_tri.c test_tri_highlight_sliver_keeps_its_peak: 38.8 levels lost at +-3).
@@ -630,9 +642,8 @@ peak_pixel(struct tri_job *j, int32_t vxy[3][2], const uint32_t vz[3], const str
     for (pass = 0; pass < 2; pass++) {
         const int reach = pass == 0 ? PEAK_REACH : PEAK_FAR;
 
-        if (pass == 1 && best.n > 0 &&
-            ((p_nh - best.c[0].nh) * (int64_t)j->env.m->p.n) >> 16 <= (int64_t)(Q30_ONE >> 3)) {
-            break; /* a centre within 12 % of p's specular (n (x_p - x) <= 1/8) */
+        if (pass == 1 && best.n > 0 && spec_drop(j, p_nh, best.c[0].nh) <= 2 * j->env.delta) {
+            break; /* a centre within 2 delta of p's specular */
         }
         for (eb = 0; eb < 3; eb++) {
             const int32_t *a = vxy[eb];
@@ -882,13 +893,30 @@ highlight_draw(struct tri_job *j)
             at[0] += (int32_t)(((int64_t)vxy[k][0] * lam[k] + (1 << 29)) >> 30);
             at[1] += (int32_t)(((int64_t)vxy[k][1] * lam[k] + (1 << 29)) >> 30);
         }
+        unsigned near = 0;
+
         if (!peak_pixel(j, vxy, vz, &ring, 0, at, Q30_ONE, &q) || !lobe_top(j, q.nh)) {
             /* no centre at the lobe's top around p: a sliver whose covered centres near the
              * peak lie farther along it (test_tri_highlight_sliver_keeps_its_peak); also from
              * its edges inward around p, as for an edge peak */
+            near = 7u;
+        } else {
+            uint8_t top[3];
+
+            /* visibly below the lobe's top value, with p near an edge (lam of the opposite
+             * vertex < 1/8): across that edge the field may fall off far faster than the 4 x 4
+             * centres sample (the H15 pairs of tests/shade/test_highlight.c) */
+            lit_u8(j, j->env.lt->h, top);
+            if (((int32_t)max3(top) - max3(q.rgb)) * 65536 > 2 * j->env.delta) {
+                for (k = 0; k < 3; k++) {
+                    near |= lam[(k + 2) % 3] < (Q30_ONE >> 3) ? 1u << k : 0;
+                }
+            }
+        }
+        if (near != 0) {
             struct edge_pt qe;
 
-            if (peak_pixel(j, vxy, vz, &ring, 7u, at, Q30_ONE, &qe) &&
+            if (peak_pixel(j, vxy, vz, &ring, near, at, Q30_ONE, &qe) &&
                 (!q.ok || max3(qe.rgb) > max3(q.rgb))) {
                 q = qe;
             }

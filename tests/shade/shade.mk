@@ -17,6 +17,11 @@ test_shade_tri_SRC      := tests/shade/test_tri.c $(SHADE_SRC) $(RAST_TEST_HOST_
 test_shade_tri_CFLAGS   := $(RAST_HOST_CFLAGS) $(HOST_SAN)
 test_shade_tri_LDLIBS   := -lm
 
+# the two random end-to-end tests on seeds 1..4 (tests/shade/seeds.sh; the 50-seed sweep:
+# `tests/shade/seeds.sh 0 50`)
+SCRIPT_TESTS += tests/shade/seeds.sh
+SCRIPT_TEST_DEPS += $(HOSTBUILD)/tests/test_shade_tri $(HOSTBUILD)/tests/test_shade_highlight
+
 # host and rv32 bit-identical: the same vectors on both sides, compared by crc-match.sh
 # (spans through every kernel x BRDF, and triangles through shade_triangle and the model)
 SHADE_VEC_SRC := tests/shade/vectors.c tests/shade/vectors_tri.c $(SHADE_SRC)
