@@ -654,6 +654,47 @@ test_h14_h15(void)
     }
 }
 
+/*
+ * Two pairs reduced from test_pairs at n = 1000 (TEST_SEED=3, and one of 0..31): the peak lies
+ * in one triangle right at the shared edge, where the field falls off across the edge faster than the
+ * 4 x 4 centres around the peak point sample; the brightest covered centre lies 2-3 px along
+ * the edge (8 and 5 levels lost before firmware/shade/highlight.c searched from the edge).
+ */
+static void
+test_reduced_pairs(void)
+{
+    static const double l[2][3] = {
+        {0.38855845316087362, -0.40898728215855834, -0.82568258520437809},
+        {0.48710883087158202, 0.23685248978089515, -0.84061042402025421}};
+    static const int16_t v[2][6][5] = {
+        {{934, 961, 3842, -4057, -15402}, {1696, 805, 1583, -1623, -16226},
+         {1161, 1066, 3625, -6920, -14402}, {1696, 805, 1583, -1623, -16226},
+         {934, 961, 3842, -4057, -15402}, {920, 466, 4214, -2649, -15610}},
+        {{850, 1035, 6197, 3482, -14762}, {1617, 1045, 3702, 1699, -15870},
+         {1515, 1298, 2502, 500, -16184}, {1617, 1045, 3702, 1699, -15870},
+         {850, 1035, 6197, 3482, -14762}, {1078, 874, 3381, -1354, -15974}}};
+    double loss[2];
+    int p, k, q;
+
+    for (p = 0; p < 2; p++) {
+        static struct scene s;
+        struct result r;
+
+        scene_init(&s, test_rgb, 0.1, 0.5, 0.5, 1000, l[p]);
+        for (k = 0; k < 6; k++) {
+            s.v[k] = (struct shade_vertex){v[p][k][0], v[p][k][1], 0, {0}, {0}};
+            for (q = 0; q < 3; q++) {
+                s.v[k].n[q] = v[p][k][2 + q];
+            }
+        }
+        s.ntri = 2;
+        loss[p] = measure(&s, SHADE_HIGHLIGHT, &r) != 0 ? 999 : peak_any(&r);
+    }
+    CHECK(loss[0] <= 1.0 && loss[1] <= 1.0,
+          "test_highlight_edge_peak_pair_keeps_its_peak (peak loss %.2f and %.2f <= 1.0)",
+          loss[0], loss[1]);
+}
+
 int
 main(void)
 {
@@ -665,5 +706,6 @@ main(void)
     test_pairs();
     test_mesh();
     test_h14_h15();
+    test_reduced_pairs();
     return check_done();
 }
