@@ -656,9 +656,9 @@ test_h14_h15(void)
 
 /*
  * Two pairs reduced from test_pairs at n = 1000 (TEST_SEED=3, and one of 0..31): the peak lies
- * in one triangle right at the shared edge, where the field falls off across the edge faster than the
- * 4 x 4 centres around the peak point sample; the brightest covered centre lies 2-3 px along
- * the edge (8 and 5 levels lost before firmware/shade/highlight.c searched from the edge).
+ * in one triangle right at the shared edge, where the field falls off across the edge faster
+ * than the 4 x 4 centres around the peak point sample; the brightest covered centre lies 2-3 px
+ * along the edge (8 and 5 levels lost before firmware/shade/highlight.c searched from the edge).
  */
 static void
 test_reduced_pairs(void)
