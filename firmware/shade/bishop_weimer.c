@@ -9,8 +9,10 @@
  * Fixed point: coefficients Q4.60 in int64, summed per pixel in Q.50 (products via a 128-bit
  * multiply from 32-bit halves, rv32 has no __int128); per pixel int64 adds. A triangle with
  * |C|^2 < 1/2 (normal spread so large that the expansion is meaningless) is drawn with phong
- * instead (stats say so). MEASURED (tests/shade/test_tri.c, spread 0.15 rad, 40 px): 1.04 / 1.24
- * / 2.79 levels max abs error at n = 10 / 100 / 1000 (grows with spread and n, docs/METHODS.md 12).
+ * instead (stats say so). The expansion point is the centroid (below). The error is the Taylor
+ * remainder, |R| <= rho^3 / 2 in V.N / |N| for the normal's displacement rho from the centroid's
+ * (relative), times the power's slope n x^(n-1): small at n = 10, tens of levels beside a narrow
+ * n = 1000 lobe (tests/shade/test_tri.c bw_bound checks every pixel against it).
  */
 #include "firmware/shade/methods.h"
 
@@ -73,6 +75,22 @@ struct quad {
     int64_t e[6]; /* e0 .. e5, Q4.60 */
 };
 
+/* The quadratic e0 + e1 y + e2 x + e3 y^2 + e4 xy + e5 x^2 (Q.50) in offsets from P rewritten in
+ * offsets from Q = P + phi (phi16 in 1/16 px, |phi| <= 1/2 px): the same function, so the
+ * per-pixel sums can start at whole pixel offsets from Q. |e| < 2^53 (Q4.60 >> 10), so the
+ * products with |phi16| <= 8 fit int64. */
+static void
+shift_to_pixel_centre(int64_t e[6], const int32_t phi16[2])
+{
+    const int64_t fx = phi16[0];
+    const int64_t fy = phi16[1];
+
+    e[0] += ((e[1] * fy + e[2] * fx) >> 4) +
+            ((e[3] * fy * fy + e[4] * fx * fy + e[5] * fx * fx) >> 8);
+    e[1] += (2 * e[3] * fy + e[4] * fx) >> 4;
+    e[2] += (2 * e[5] * fx + e[4] * fy) >> 4;
+}
+
 int
 bishop_weimer_draw(struct tri_job *j)
 {
@@ -89,6 +107,7 @@ bishop_weimer_draw(struct tri_job *j)
     const int32_t *vecs[2] = {j->env.lt->l, j->env.lt->h};
     int32_t x0;
     int32_t y0;
+    int32_t phi16[2];
     struct shade_tail tail;
     int bad = 0;
     int err;
@@ -99,13 +118,36 @@ bishop_weimer_draw(struct tri_job *j)
     if (err != 0) {
         return err > 0 ? 0 : err;
     }
-    /* expansion pixel: the one whose centre is nearest the centroid (Q12.4 -> pixel index) */
-    x0 = ((j->v[0].x + j->v[1].x + j->v[2].x) / 3) >> 4;
-    y0 = ((j->v[0].y + j->v[1].y + j->v[2].y) / 3) >> 4;
+    /* The expansion point P is the centroid (rounded to 1/16 px), inside the triangle: N there
+     * is the mean of the vertex normals, so every covered centre is within the vertex normals'
+     * spread of it and the Taylor remainder is bounded by that spread whatever the shape
+     * (docs/METHODS.md 12). A pixel centre near the centroid may lie up to 0.7 px off, outside a
+     * sliver, where the plane of N extrapolates far past the vertex normals (15 levels on the
+     * sliver of tests/shade/test_tri.c test_tri_bw_sliver_expands_at_the_centroid). The
+     * per-pixel sums run from the centre Q of pixel (x0, y0) that holds P; phi = Q - P, in
+     * 1/16 px, in [-7, 8]. */
+    for (c = 0; c < 2; c++) {
+        /* nearest Q12.4 point to the mean: floor((2 s + 3) / 6), s the sum of three Q12.4 */
+        int32_t s2 = 2 * (c == 0 ? j->v[0].x + j->v[1].x + j->v[2].x
+                                 : j->v[0].y + j->v[1].y + j->v[2].y) + 3;
+        int32_t p16 = s2 / 6 - (s2 % 6 < 0);
+        int32_t q = p16 >> 4;
+
+        phi16[c] = 16 * q + 8 - p16;
+        if (c == 0) {
+            x0 = q;
+        } else {
+            y0 = q;
+        }
+    }
     for (c = 0; c < 3; c++) {
+        /* N(P) = N(Q) - (dx phi_x + dy phi_y) (wrapping like the planes) */
+        int64_t back = ((int64_t)pl[c].dx * phi16[0] + (int64_t)pl[c].dy * phi16[1]) >> 4;
+
         A[c] = pl[c].dx;
         B[c] = pl[c].dy;
-        C[c] = setup_plane_at(&pl[c], x0 - t.bx0, y0 - t.by0);
+        C[c] = (int32_t)((uint32_t)setup_plane_at(&pl[c], x0 - t.bx0, y0 - t.by0) -
+                         (uint32_t)back);
     }
     d = dot60(A, A, &bad);
     e = 2 * dot60(A, B, &bad);
@@ -147,6 +189,7 @@ bishop_weimer_draw(struct tri_job *j)
         for (c = 0; c < 6; c++) {
             qv[k].e[c] >>= 10; /* Q.50 for the per-pixel sums: room for x^2 y^2 terms */
         }
+        shift_to_pixel_centre(qv[k].e, phi16);
     }
     shade_tail_load(&tail, &j->env);
     j->st->pieces = 1;
