@@ -3,8 +3,9 @@
  *
  * Owns only the choice: it checks the request, fills the job (tri_job.h), runs the method
  * (methods.h) and sums its statistics. A triangle the rasterizer would not draw (culled, or no
- * pixel centre) costs the CPU methods no normal, light or plane: setup_draws_nothing() here,
- * before their unit normals. Adaptive sets up first and stops there by itself.
+ * pixel centre in a bbox of up to TRI_SCAN_BOX px: tri_draws_nothing) costs the other methods
+ * no normal, light, plane or setup, the Gouraud family's hardware TRI included; adaptive sets up
+ * first and stops there by itself, and normalizes only past its few-pixel case (plan.c).
  */
 #include "firmware/shade/shade.h"
 
@@ -13,20 +14,6 @@
 
 #include "firmware/shade/colours.h"
 #include "firmware/shade/methods.h"
-
-/* The methods that get the early test (setup_draws_nothing) and their unit normals here: all
- * but adaptive, whose plan_draw sets up first and stops at no pixel centre (its unit normals
- * only past its few-pixel case), and the Gouraud family (colours.h), which lights its three
- * vertices for one TRI that setup_draw culls. */
-#define TESTED_EARLY                                                                              \
-    (1u << SHADE_GOURAUD_SW | 1u << SHADE_HIGHLIGHT | 1u << SHADE_PHONG |                         \
-     1u << SHADE_BISHOP_WEIMER | 1u << SHADE_SEGMENTS | 1u << SHADE_BISECTION | 1u << SHADE_SLERP)
-
-static inline int
-tested_early(enum shade_method m)
-{
-    return (TESTED_EARLY >> m) & 1u;
-}
 
 static inline __attribute__((always_inline)) int
 run_method(struct tri_job *j, enum shade_method m)
@@ -82,15 +69,18 @@ shade_triangle(struct shade_ctx *ctx, const struct shade_material *mat,
     j.st = &ctx->last;
     j.t = NULL;
     if (m == SHADE_ADAPTIVE) {
-        err = run_method(&j, SHADE_ADAPTIVE); /* the common case straight to plan_draw */
-    } else if (tested_early(m) &&
-               setup_draws_nothing(v[0].x, v[0].y, v[1].x, v[1].y, v[2].x, v[2].y, cfg)) {
-        ctx->last.method = (uint8_t)m; /* culled or no pixel centre: no normal, light or plane */
+        /* the common case straight to plan_draw, which sets up first and stops at no pixel
+         * centre: a scan here repeats setup's work for every drawn triangle (make bench: a 2-px
+         * scan +1.3 % on wuson and tiny; a 32-px one listing the centres for the few-pixel
+         * path +0.7-2 % on the meshes, -2 % on tiny) */
+        err = run_method(&j, SHADE_ADAPTIVE);
+    } else if (tri_draws_nothing(v, cfg, TRI_SCAN_BOX, 1)) {
+        /* culled or no pixel centre: no normal, light, plane or setup (exact: the rasterizer
+         * would draw nothing of it) */
+        ctx->last.method = (uint8_t)m;
         err = 0;
     } else {
-        if (m != SHADE_ADAPTIVE) {
-            tri_unit_normals(&j);
-        }
+        tri_unit_normals(&j);
         err = run_method(&j, m);
     }
     ctx->last.exact_evals = j.env.exact_evals;

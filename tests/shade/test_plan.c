@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "firmware/shade/shade.h"
+#include "firmware/shade/tri_job.h"
 #include "hal/rast.h"
 #include "tests/raster/rtest.h"
 #include "tests/shade/refmodel.h"
@@ -667,6 +668,60 @@ test_ring_paths(void)
            (unsigned)crc[0], (unsigned)crc[1], cpu[0]);
 }
 
+/*
+ * tri_draws_nothing (tri_job.c), shade_triangle's early test of every method, against setup's
+ * own coverage (setup_triangle and its span iterator, the rasterizer's rule): random triangles
+ * of 0.1-10 px at subpixel positions, both windings, with and without back-face culling, some
+ * across the scissor's edges, at the largest box and a small one. A triangle it drops must
+ * draw nothing in setup (never a false drop), and with the largest box it must find most of
+ * those that draw nothing.
+ */
+static void
+test_draws_nothing(void)
+{
+    long wrong = 0, empty = 0, found = 0, found_small = 0;
+    int t;
+
+    for (t = 0; t < 20000; t++) {
+        struct shade_vertex v[3];
+        struct setup_vertex sv[3];
+        struct setup_cfg cfg = R.cfg;
+        struct setup_tri st;
+        double size = urand(0.1, 10);
+        double cx = t % 10 == 0 ? urand(-3, 3) : urand(4, W - 4);
+        double cy = t % 10 == 1 ? urand(H - 3, H + 3) : urand(4, H - 4);
+        int n = 0, err, k, big, small;
+
+        memset(v, 0, sizeof(v));
+        for (k = 0; k < 3; k++) {
+            v[k].x = (int32_t)llround((cx + urand(-size / 2, size / 2)) * 16);
+            v[k].y = (int32_t)llround((cy + urand(-size / 2, size / 2)) * 16);
+            sv[k] = (struct setup_vertex){v[k].x, v[k].y, 0, 0, 0, 0};
+        }
+        cfg.cull = t % 2 ? SETUP_CULL_BACK : SETUP_CULL_NONE;
+        big = tri_draws_nothing(v, &cfg, TRI_SCAN_BOX, 1);
+        small = tri_draws_nothing(v, &cfg, 4, t % 4 < 2);
+        err = setup_triangle(&st, sv, &cfg);
+        if (err == 0 && st.bx0 < st.bx1 && st.by0 < st.by1) {
+            struct setup_span_iter it;
+            struct setup_span sp;
+
+            setup_span_begin(&it, &st);
+            while (setup_span_next(&it, &sp)) {
+                n += sp.x1 - sp.x0;
+            }
+        }
+        empty += n == 0;
+        found += big;
+        found_small += small;
+        wrong += (n > 0 && (big || small)) || (small && !big);
+    }
+    CHECK(wrong == 0 && found * 100 >= empty * 95 && found_small <= found,
+          "tri_draws_nothing: %ld of 20000 random small triangles wrongly dropped (== 0); found "
+          "%ld (box %d) and %ld (box 4) of the %ld that draw nothing (>= 95 %%)",
+          wrong, found, TRI_SCAN_BOX, found_small, empty);
+}
+
 int
 main(void)
 {
@@ -675,6 +730,7 @@ main(void)
         CHECK(0, "rtest_open");
         return check_done();
     }
+    test_draws_nothing();
     test_random_bound();
     test_few_pixels();
     test_fan(1000);
