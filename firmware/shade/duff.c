@@ -17,7 +17,8 @@
  * second difference by j^2/4 ulp, <= 2^-20 at 64 px (a lambda error <= 0.12 level at n = 1000
  * in the worst case; test_span's random spans: <= 0.533 levels).
  * A chunk whose |N|^2 could reach 1/16 or change faster than that (normals near opposite, or a
- * few pixels with a huge spread) is left to span_phong.
+ * few pixels with a huge spread) takes each pixel on its own (duff_each: a fresh seed and two
+ * Newton steps); a pixel whose own |N|^2 <= 1/16 is left to span_phong.
  */
 #include "firmware/shade/duff.h"
 
@@ -109,6 +110,26 @@ duff_one(const struct duff_plane *pl, const int32_t n[3], struct duff_out out)
     }
 }
 
+/* Pixels j .. j + len - 1 of out, from normal n0 at pixel j, each on its own (duff_one: |N|^2 and
+ * r afresh from the LUT seed and two Newton steps): for a chunk whose |N|^2 changes too fast
+ * for the forward differences (the few-pixel triangles' 2-3 px runs, whose normals turn by
+ * > 1/8 rad a pixel). Exact like span_phong, at about half its cost a pixel. */
+static void
+duff_each(const struct duff_plane *pl, const int32_t n0[3], int len, struct duff_out out, int j)
+{
+    int32_t n[3] = {n0[0], n0[1], n0[2]};
+    int i;
+    int c;
+
+    for (i = j; i < j + len; i++) {
+        duff_one(pl, n, (struct duff_out){out.rgb != NULL ? out.rgb + 3 * i : NULL,
+                                          out.words != NULL ? out.words + i : NULL});
+        for (c = 0; c < 3; c++) {
+            n[c] = q_add_wrap(n[c], pl->dn[c]);
+        }
+    }
+}
+
 static __attribute__((noinline)) void
 duff_rows(const struct duff_plane *pl, const int32_t n0[3], int w, struct duff_out out)
 {
@@ -127,11 +148,7 @@ duff_rows(const struct duff_plane *pl, const int32_t n0[3], int w, struct duff_o
 
         ok = duff_chunk_start(pl, n, len, &u);
         if (ok == 0) {
-            struct shade_span_in sub = {len, {n[0], n[1], n[2]}, {pl->dn[0], pl->dn[1], pl->dn[2]}};
-            uint8_t rgb[3 * DUFF_CHUNK];
-
-            span_phong(pl->env, &sub, out.rgb != NULL ? out.rgb + 3 * p : rgb);
-            duff_out_bytes(out, p, rgb, len);
+            duff_each(pl, n, len, out, p);
             r = 0;
         } else {
             if (r == 0) {
