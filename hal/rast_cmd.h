@@ -47,6 +47,7 @@ enum rast_op {
     RAST_OP_PIXELS = 0x03, /* len == RAST_PIXELS_HDR_WORDS + count */
     RAST_OP_CLEAR = 0x04,  /* len == RAST_CLEAR_WORDS */
     RAST_OP_FENCE = 0x05,  /* len == RAST_FENCE_WORDS */
+    RAST_OP_TRI_V = 0x06,  /* len == RAST_TRI_V_WORDS; interface 1.2, only where CAPS.SETUP */
 };
 
 #define RAST_CMD_HDR(op, len)  ((uint32_t)(op) | ((uint32_t)(len) << 16))
@@ -112,6 +113,30 @@ enum rast_attr { RAST_ATTR_R = 0, RAST_ATTR_G, RAST_ATTR_B, RAST_ATTR_Z, RAST_AT
 #define RAST_TRI_ATTR   16 /* + 3 * attr */
 #define RAST_TRI_VERT   28 /* + k */
 #define RAST_TRI_WORDS  31
+
+/*
+ * TRI_V, RAST_TRI_V_WORDS words (interface 1.2, only on a device with CAPS.SETUP; BAD_OPCODE on
+ * others): a Gouraud triangle by its vertices. The device's setup unit derives the TRI that
+ * firmware/setup would send for it, bit for bit (the shared arithmetic is
+ * firmware/setup/derive.h; the unit's contract and cycle cost: model/README.md "Setup unit"),
+ * and executes that TRI.
+ *   0      header
+ *   1      bbox x, as TRI (the clipped bbox: its origin is where the edges and planes start)
+ *   2      bbox y, likewise
+ *   3      flags: mode (1:0), ZTEST (4), ZWRITE (5); any other bit is BAD_CONFIG
+ *   4..6   vertices v0, v1, v2: x (15:0), y (31:16), Q12.4
+ *   7..9   their depths, 24-bit (23:0; bits 31:24 ignored)
+ *   10..12 their colours 0x00RRGGBB (bits 31:24 ignored)
+ * D = (x1 - x0)(y2 - y0) - (x2 - x0)(y1 - y0): D == 0 draws nothing; D < 0 swaps v1 and v2
+ * (setup's orientation). The bbox must lie in the guard band, else GUARD_BAND.
+ */
+#define RAST_TRI_V_BBOX_X 1
+#define RAST_TRI_V_BBOX_Y 2
+#define RAST_TRI_V_FLAGS  3
+#define RAST_TRI_V_XY     4  /* + k */
+#define RAST_TRI_V_Z      7  /* + k */
+#define RAST_TRI_V_RGB    10 /* + k */
+#define RAST_TRI_V_WORDS  13
 
 /*
  * SPAN, RAST_SPAN_WORDS words: a horizontal run of interpolated pixels (no coverage test).

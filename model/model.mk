@@ -5,7 +5,7 @@
 # whole rasterizer (e.g. `tristream render --model`) link
 #   $(RAST_HOST_SRC) hal/mmio.c hal/host/timer_host.c   with   $(RAST_HOST_CFLAGS)
 # i.e. the driver, setup and the model behind the MMIO seam (model/rast_host.c).
-MODEL_SRC += model/rast_model.c model/rast_draw.c model/rast_tri.c
+MODEL_SRC += model/rast_model.c model/rast_draw.c model/rast_tri.c model/rast_setup.c
 
 RAST_HOST_SRC    := hal/rast.c hal/dma.c firmware/setup/setup.c $(MODEL_SRC) model/rast_host.c
 RAST_HOST_CFLAGS := -DHAL_MMIO_MODEL

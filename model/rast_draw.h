@@ -49,4 +49,7 @@ void rast_draw_rgb(struct rast_draw *d, int x, int y, uint32_t rgb);
 /* Executes a TRI (words[RAST_TRI_WORDS]); returns its cycles or -error code. */
 int64_t rast_tri_exec(struct rast_model *m, struct rast_draw *d, const uint32_t *w);
 
+/* Executes a TRI_V (words[RAST_TRI_V_WORDS]) through the setup unit; cycles or -error code. */
+int64_t rast_setup_exec(struct rast_model *m, const uint32_t *w);
+
 #endif /* MODEL_RAST_DRAW_H */

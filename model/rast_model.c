@@ -318,6 +318,11 @@ exec_one(struct rast_model *m, const uint32_t *w, uint32_t len, int *has_fence, 
             return -(int)RAST_STATUS_ERROR_BAD_LENGTH;
         }
         return exec_clear(m, w);
+    case RAST_OP_TRI_V:
+        if (len != RAST_TRI_V_WORDS) {
+            return -(int)RAST_STATUS_ERROR_BAD_LENGTH;
+        }
+        return rast_setup_exec(m, w);
     case RAST_OP_FENCE:
         if (len != RAST_FENCE_WORDS) {
             return -(int)RAST_STATUS_ERROR_BAD_LENGTH;

@@ -21,6 +21,8 @@
 
 #include <stdint.h>
 
+#include "hal/rast_cmd.h"
+
 #define RAST_MODEL_REGS   32   /* 32 words of register space: 0x00 .. 0x7c */
 #define RAST_MODEL_SIZE   0x100u /* bytes claimed on the bus */
 #define RAST_MODEL_STAMPS 64
@@ -29,6 +31,7 @@
 #define RAST_CYC_CMD_BASE   2u /* decode and dispatch, every command */
 #define RAST_CYC_FETCH_WPC  4u /* command words fetched per cycle (128-bit burst) */
 #define RAST_CYC_CLEAR_PPC  4u /* CLEAR writes 4 px per cycle */
+#define RAST_CYC_SETUP      64u /* the setup unit, per TRI_V, not overlapped (README.md) */
 
 struct rast_model_stamp {
     uint64_t t;        /* modelled completion time */
@@ -58,6 +61,13 @@ struct rast_model {
     uint32_t nstamps;
     struct rast_model_tri_stats last_tri;
 };
+
+/*
+ * The setup unit's derivation alone (rast_setup.c): the TRI words for the TRI_V at w. 0, 1 when
+ * it draws nothing (D == 0; tri untouched) or -error code (GUARD_BAND, BAD_CONFIG). Tests compare
+ * it with firmware/setup's TRI word for word.
+ */
+int rast_setup_derive(const uint32_t *w, uint32_t tri[RAST_TRI_WORDS]);
 
 /* Resets m (power-on state), with the default clock (timer_instret64) and map (dma_ptr). */
 void rast_model_init(struct rast_model *m);

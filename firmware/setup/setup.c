@@ -18,6 +18,7 @@
 #include <stddef.h>
 
 #include "firmware/setup/derive.h"
+#include "hal/gen/rast_regs.h"
 #include "hal/rast.h"
 
 /*
@@ -464,9 +465,39 @@ setup_emit_tri_q6(struct rast_dev *dev, const struct setup_tri *t, const int16_t
     return emit_tri(dev, t, q6);
 }
 
-/* One function with setup and emission inlined: one prologue, no reloads across calls. */
-int
-setup_draw(struct rast_dev *dev, const struct setup_vertex v[3], const struct setup_cfg *cfg)
+/*
+ * The TRI_V of t (a device with a setup unit, CAPS.SETUP): the bbox, flags and vertices in
+ * rasterizer order; the device derives from them the TRI that emit_tri(dev, t, NULL) would
+ * write (firmware/setup/derive.h on both sides; tests/raster/test_setup_unit.c compares them).
+ */
+static inline __attribute__((always_inline)) int
+emit_tri_v(struct rast_dev *dev, const struct setup_tri *t)
+{
+    uint32_t *w;
+    int err = rast_reserve(dev, RAST_TRI_V_WORDS, &w);
+
+    if (err < 0) {
+        return err;
+    }
+    w[0] = RAST_CMD_HDR(RAST_OP_TRI_V, RAST_TRI_V_WORDS);
+    w[RAST_TRI_V_BBOX_X] = RAST_PACK16(t->bx0, t->bx1);
+    w[RAST_TRI_V_BBOX_Y] = RAST_PACK16(t->by0, t->by1);
+    w[RAST_TRI_V_FLAGS] = t->mode | t->zflags;
+    for (int k = 0; k < 3; k++) {
+        const struct setup_vertex *v = t->v[k];
+
+        w[RAST_TRI_V_XY + k] = RAST_PACK16(v->x, v->y);
+        w[RAST_TRI_V_Z + k] = v->z;
+        w[RAST_TRI_V_RGB + k] = setup_pixel_word(v->r, v->g, v->b);
+    }
+    rast_commit(dev, RAST_TRI_V_WORDS);
+    return 0;
+}
+
+/* The software setup of setup_draw(), setup and emission inlined: one prologue, no reloads
+ * across calls. Out of line: the TRI_V path does not pay its twelve saved registers. */
+static __attribute__((noinline)) int
+draw_tri(struct rast_dev *dev, const struct setup_vertex v[3], const struct setup_cfg *cfg)
 {
     struct setup_tri t;
     int small;
@@ -480,6 +511,28 @@ setup_draw(struct rast_dev *dev, const struct setup_vertex v[3], const struct se
     }
     setup_derive_edges(&t, small);
     return emit_tri(dev, &t, NULL);
+}
+
+/* With a setup unit (CAPS.SETUP) the device takes the edges, reciprocal and planes: the CPU
+ * checks, culls, orients and clips the bbox, then writes 13 words. Same frame either way. */
+int
+setup_draw(struct rast_dev *dev, const struct setup_vertex v[3], const struct setup_cfg *cfg)
+{
+    struct setup_tri t;
+    int small;
+    int err;
+
+    if (!(dev->caps & RAST_CAPS_SETUP)) {
+        return draw_tri(dev, v, cfg);
+    }
+    err = triangle_bbox(&t, v, cfg, &small);
+    if (err != 0) {
+        return err;
+    }
+    if (t.bx0 >= t.bx1 || t.by0 >= t.by1) {
+        return SETUP_CULLED;
+    }
+    return emit_tri_v(dev, &t);
 }
 
 /* The general PIXELS writer (setup.h: setup_emit_pixels_tri() inlines the one-command case). */

@@ -16,7 +16,7 @@
 
 /* Interface version; the driver refuses another MAJOR (-EPROTO) */
 #define RAST_VERSION                      0x04u
-#define RAST_VERSION_RESET                0x00010001u
+#define RAST_VERSION_RESET                0x00010002u
 #define RAST_VERSION_MINOR                0x0000ffffu /* ro 15:0 */
 #define RAST_VERSION_MINOR_SHIFT          0
 #define RAST_VERSION_MAJOR                0xffff0000u /* ro 31:16 */
@@ -24,7 +24,7 @@
 
 /* What this implementation offers */
 #define RAST_CAPS                         0x08u
-#define RAST_CAPS_RESET                   0x00018374u
+#define RAST_CAPS_RESET                   0x00038374u
 #define RAST_CAPS_UNITS                   0x0000000fu /* ro 3:0 */
 #define RAST_CAPS_UNITS_SHIFT             0
 #define RAST_CAPS_MODES                   0x000000f0u /* ro 7:4 */
@@ -33,6 +33,8 @@
 #define RAST_CAPS_FORMATS_SHIFT           8
 #define RAST_CAPS_ZBITS                   0x0001f000u /* ro 16:12 */
 #define RAST_CAPS_ZBITS_SHIFT             12
+#define RAST_CAPS_SETUP                   0x00020000u /* ro 17:17 */
+#define RAST_CAPS_SETUP_SHIFT             17
 
 /* Control */
 #define RAST_CTRL                         0x0cu

@@ -31,7 +31,7 @@ fz_dev_cmds_CFLAGS  := $(RAST_HOST_CFLAGS)
 fz_host_replies_SRC := tests/fuzz/fz_host_replies.c $(FUZZ_SCRIPT) $(FUZZ_COMMON) $(FUZZ_LINK_SRC)
 # The rasterizer model alone (model/), with the host DMA pool and timer it links against.
 fz_model_ring_SRC    := tests/fuzz/fz_model_ring.c $(FUZZ_COMMON) $(FUZZ_LINK_SRC) \
-                        model/rast_model.c model/rast_draw.c model/rast_tri.c \
+                        $(MODEL_SRC) \
                         hal/dma.c hal/host/timer_host.c
 fz_model_ring_CFLAGS := -DHAL_MMIO_MODEL
 # tristream's loaders, with the few modules they call (listed here: host-tools/*.mk fragments
