@@ -32,6 +32,10 @@ test_rast_target_SRC := tests/raster/test_target.c $(RAST_TEST_TGT_SRC)
 SCRIPT_TESTS += tests/raster/regs-check.sh tests/raster/crc-match.sh
 SCRIPT_TEST_DEPS += $(HOSTBUILD)/regmap $(HOSTBUILD)/rast_scene_host $(BUILD)/tests/test_rast_target.elf
 
+HOST_TESTS += test_rast_setup_unit
+test_rast_setup_unit_SRC    := tests/raster/test_setup_unit.c $(RAST_TEST_HOST_SRC)
+test_rast_setup_unit_CFLAGS := $(RAST_TEST_HOST_CFLAGS)
+
 HOST_TESTS += test_rast_zpixels
 test_rast_zpixels_SRC    := tests/raster/test_zpixels.c $(RAST_TEST_HOST_SRC)
 test_rast_zpixels_CFLAGS := $(RAST_TEST_HOST_CFLAGS)
