@@ -6,6 +6,7 @@
 #ifndef FIRMWARE_SHADE_COLOURS_H
 #define FIRMWARE_SHADE_COLOURS_H
 
+#include "firmware/shade/light_cache.h"
 #include "firmware/shade/tri_job.h"
 
 static inline void
@@ -21,7 +22,7 @@ colours_vertex_xyz(const struct tri_job *j, int32_t xy[3][2], uint32_t z[3])
 }
 
 /* vertex: the caller's colours; flat: the centroid normal's colour at every vertex; gouraud:
- * each unit vertex normal lit. One TRI. */
+ * each vertex normal lit once (light_cache.h). One TRI. */
 static inline int
 colours_draw(struct tri_job *j, enum shade_method m)
 {
@@ -51,17 +52,14 @@ colours_draw(struct tri_job *j, enum shade_method m)
             rgb[k][1] = rgb[0][1];
             rgb[k][2] = rgb[0][2];
         }
-    } else {
+    } else if (m == SHADE_VERTEX) {
         for (k = 0; k < 3; k++) {
-            if (m == SHADE_VERTEX) {
-                rgb[k][0] = j->v[k].rgb[0];
-                rgb[k][1] = j->v[k].rgb[1];
-                rgb[k][2] = j->v[k].rgb[2];
-            } else {
-                (void)shade_eval_unit(&j->env, j->nu[k], lit);
-                tri_to_u8(lit, rgb[k]);
-            }
+            rgb[k][0] = j->v[k].rgb[0];
+            rgb[k][1] = j->v[k].rgb[1];
+            rgb[k][2] = j->v[k].rgb[2];
         }
+    } else {
+        light_cache_rgb3(&j->env, j->v, rgb); /* normalizes itself: j->nu is not filled */
     }
     return tri_emit_rgb(j, xy, z, rgb);
 }

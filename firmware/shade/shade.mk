@@ -7,7 +7,7 @@ SHADE_KERNEL_SRC := firmware/fixed/fxmath.c firmware/fixed/tables.c \
                     firmware/shade/eval.c firmware/shade/gouraud_sw.c firmware/shade/phong.c \
                     firmware/shade/duff.c firmware/shade/slerp.c firmware/shade/segments.c \
                     firmware/shade/bisection.c firmware/shade/cone.c
-SHADE_TRI_SRC := firmware/shade/tri_job.c firmware/shade/spans.c firmware/shade/duff_tri.c \
+SHADE_TRI_SRC := firmware/shade/tri_job.c firmware/shade/light_cache.c firmware/shade/spans.c firmware/shade/duff_tri.c \
                  firmware/shade/bishop_weimer.c firmware/shade/highlight.c \
                  firmware/shade/plan_table.c firmware/shade/plan_pass.c \
                  firmware/shade/plan_few.c firmware/shade/plan_split.c firmware/shade/plan.c \

@@ -88,7 +88,7 @@ shade_triangle(struct shade_ctx *ctx, const struct shade_material *mat,
         ctx->last.method = (uint8_t)m; /* culled or no pixel centre: no normal, light or plane */
         err = 0;
     } else {
-        if (m != SHADE_ADAPTIVE) {
+        if (m != SHADE_GOURAUD) { /* gouraud: light_cache.h normalizes what it lights */
             tri_unit_normals(&j);
         }
         err = run_method(&j, m);

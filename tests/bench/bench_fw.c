@@ -19,6 +19,7 @@
 #include <string.h>
 
 #include "firmware/setup/setup.h"
+#include "firmware/shade/light_cache.h"
 #include "firmware/shade/shade.h"
 #include "hal/dma.h"
 #include "hal/gen/rast_regs.h"
@@ -196,6 +197,7 @@ frame_draw(struct bench *b, struct frame *fr, int probes, uint32_t *culled)
     uint32_t t;
 
     *culled = 0;
+    light_cache_clear(); /* both passes light the frame's vertices from cold */
     for (t = 0; t < b->hdr->n_tris; t++) {
         struct shade_vertex v[3];
         uint64_t t0 = 0;
