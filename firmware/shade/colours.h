@@ -21,8 +21,25 @@ colours_vertex_xyz(const struct tri_job *j, int32_t xy[3][2], uint32_t z[3])
     }
 }
 
+/* gouraud: each vertex normal lit once (light_cache.h, which normalizes what it lights: j->nu
+ * is not filled), straight into setup's vertices. One TRI. */
+static inline int
+colours_gouraud(struct tri_job *j)
+{
+    struct setup_vertex sv[3];
+
+    light_cache_check(&j->env);
+    for (int k = 0; k < 3; k++) {
+        uint8_t c[3];
+
+        light_cache_rgb(&j->env, j->v[k].n, c);
+        sv[k] = (struct setup_vertex){j->v[k].x, j->v[k].y, j->v[k].z >> 8, c[0], c[1], c[2]};
+    }
+    return tri_draw_vertices(j, sv);
+}
+
 /* vertex: the caller's colours; flat: the centroid normal's colour at every vertex; gouraud:
- * each vertex normal lit once (light_cache.h). One TRI. */
+ * colours_gouraud. One TRI. */
 static inline int
 colours_draw(struct tri_job *j, enum shade_method m)
 {
@@ -32,6 +49,9 @@ colours_draw(struct tri_job *j, enum shade_method m)
     q8_16_t lit[3];
     int k;
 
+    if (m == SHADE_GOURAUD) {
+        return colours_gouraud(j);
+    }
     colours_vertex_xyz(j, xy, z);
     if (m == SHADE_FLAT) {
         int32_t sum[3];
@@ -52,14 +72,12 @@ colours_draw(struct tri_job *j, enum shade_method m)
             rgb[k][1] = rgb[0][1];
             rgb[k][2] = rgb[0][2];
         }
-    } else if (m == SHADE_VERTEX) {
+    } else {
         for (k = 0; k < 3; k++) {
             rgb[k][0] = j->v[k].rgb[0];
             rgb[k][1] = j->v[k].rgb[1];
             rgb[k][2] = j->v[k].rgb[2];
         }
-    } else {
-        light_cache_rgb3(&j->env, j->v, rgb); /* normalizes itself: j->nu is not filled */
     }
     return tri_emit_rgb(j, xy, z, rgb);
 }

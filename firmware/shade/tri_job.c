@@ -20,20 +20,12 @@ tri_emit_rgb(struct tri_job *j, const int32_t xy[3][2], const uint32_t z[3],
              const uint8_t rgb[3][3])
 {
     struct setup_vertex sv[3];
-    int err;
     int k;
 
     for (k = 0; k < 3; k++) {
         to_setup_vertex(&sv[k], xy[k][0], xy[k][1], z[k], rgb[k]);
     }
-    err = setup_draw(j->dev, sv, j->cfg);
-    if (err == SETUP_CULLED) {
-        return 0;
-    }
-    if (err == 0) {
-        j->st->pieces++;
-    }
-    return err;
+    return tri_draw_vertices(j, sv);
 }
 
 int

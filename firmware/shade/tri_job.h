@@ -31,6 +31,22 @@ struct tri_job {
 int tri_emit_rgb(struct tri_job *j, const int32_t xy[3][2], const uint32_t z[3],
                  const uint8_t rgb[3][3]);
 
+/* Queue one TRI of the lit vertices sv (setup_draw: a TRI_V where the device has a setup unit)
+ * and count it. Returns 0 (queued, culled or clipped away) or a negative errno. */
+static inline int
+tri_draw_vertices(struct tri_job *j, const struct setup_vertex sv[3])
+{
+    int err = setup_draw(j->dev, sv, j->cfg);
+
+    if (err == SETUP_CULLED) {
+        return 0;
+    }
+    if (err == 0) {
+        j->st->pieces++;
+    }
+    return err;
+}
+
 /* Set up the job's triangle (sv must outlive t) and the planes pl[c] of colour channel c of
  * rgb (NULL: of normal component c, Q1.14 -> Q2.30). Returns 0, 1 when nothing is visible
  * (culled or clipped away), or a negative errno from setup. */
