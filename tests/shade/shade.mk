@@ -16,6 +16,9 @@ test_shade_span_LDLIBS  := -lm
 test_shade_tri_SRC      := tests/shade/test_tri.c $(SHADE_SRC) $(RAST_TEST_HOST_SRC)
 test_shade_tri_CFLAGS   := $(RAST_HOST_CFLAGS) $(HOST_SAN)
 test_shade_tri_LDLIBS   := -lm
+HOST_TESTS += test_light_cache
+test_light_cache_SRC    := tests/shade/test_light_cache.c $(SHADE_SRC) $(RAST_TEST_HOST_SRC)
+test_light_cache_CFLAGS := $(RAST_HOST_CFLAGS) $(HOST_SAN)
 
 # host and rv32 bit-identical: the same vectors on both sides, compared by crc-match.sh
 # (spans through every kernel x BRDF, and triangles through shade_triangle and the model)
