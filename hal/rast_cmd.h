@@ -118,7 +118,7 @@ enum rast_attr { RAST_ATTR_R = 0, RAST_ATTR_G, RAST_ATTR_B, RAST_ATTR_Z, RAST_AT
  * TRI_V, RAST_TRI_V_WORDS words (interface 1.2, only on a device with CAPS.SETUP; BAD_OPCODE on
  * others): a Gouraud triangle by its vertices. The device's setup unit derives the TRI that
  * firmware/setup would send for it, bit for bit (the shared arithmetic is
- * firmware/setup/derive.h; the unit's contract and cycle cost: model/README.md "Setup unit"),
+ * firmware/setup/derive.h; the unit's contract and cycle cost: model/README.md "The setup unit"),
  * and executes that TRI.
  *   0      header
  *   1      bbox x, as TRI (the clipped bbox: its origin is where the edges and planes start)

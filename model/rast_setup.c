@@ -2,7 +2,7 @@
  * model/rast_setup.c: the rasterizer's setup unit (TRI_V, interface 1.2, CAPS.SETUP). It turns a
  * triangle given by its vertices into the TRI that firmware/setup would send for it, with the
  * same arithmetic compiled from the same source (firmware/setup/derive.h), and executes that
- * TRI (rast_tri.c). Its cycle cost is RAST_CYC_SETUP (README.md "Setup unit": the schedule on
+ * TRI (rast_tri.c). Its cycle cost is RAST_CYC_SETUP (README.md "The setup unit": the schedule on
  * one pipelined multiplier and a radix-2 divider that the number comes from).
  */
 #include "firmware/setup/derive.h"

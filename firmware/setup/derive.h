@@ -3,7 +3,7 @@
  * bbox origin) into the rasterizer's edge functions and attribute planes, i.e. into the words of
  * a TRI command (hal/rast_cmd.h). Static inline, compiled into two places that must agree bit for
  * bit: the software setup (firmware/setup/setup.c) and the setup unit of the rasterizer model
- * (model/rast_setup.c, the TRI_V command of interface 1.2: model/README.md "Setup unit" states
+ * (model/rast_setup.c, the TRI_V command of interface 1.2: model/README.md "The setup unit" states
  * it as the FPGA's contract). Integer only.
  *
  * D ~= d32 * 2^(k - 32) with d32 = D normalized to [2^31, 2^32) and

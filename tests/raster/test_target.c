@@ -2,8 +2,8 @@
  * tests/raster/test_target.c (qemu-virt): the driver against the model behind trap-and-emulate:
  * probe, the fixed scene in all three modes (same CRC; printed for crc-match.sh to compare with
  * the host), an error path and recovery, the overlap of CPU and modelled device time, and the
- * measurement of setup instructions per Gouraud triangle (timer_instret64 under -icount shift=0,
- * the emulation excluded).
+ * measurement of setup instructions per Gouraud triangle, software setup and setup unit
+ * (timer_instret64 under -icount shift=0, the emulation excluded).
  */
 #include <errno.h>
 #include <stdio.h>
@@ -47,6 +47,10 @@ measure_setup(struct rtest *r)
     uint64_t a0;
     int drawn;
 
+    uint32_t caps = r->dev.caps;
+
+    CHECK(caps & RAST_CAPS_SETUP, "the model has a setup unit (CAPS.SETUP)");
+    r->dev.caps = caps & ~RAST_CAPS_SETUP; /* the software setup first: what it costs */
     for (int i = 0; i < SETUP_TRIS; i++) {
         rtest_random_tri(&seed, v[i], r->w, r->h, 0, 8 + i % 40);
     }
@@ -127,9 +131,23 @@ measure_setup(struct rtest *r)
            (unsigned)setup_cost(r, v, &drawn));
     /* 716 / 740 before the 32-bit gradient paths (mulhsu), 670 / 695 with them */
     CHECK(drawn > SETUP_TRIS / 2 && mesh > 50 && mesh <= 700 && worst <= 730,
-          "setup: %u (mesh-like depth) / %u (random depth) instructions per Gouraud triangle "
-          "(regression bounds 700 / 730; the goal of 300 is not met)", (unsigned)mesh,
-          (unsigned)worst);
+          "software setup: %u (mesh-like depth) / %u (random depth) instructions per Gouraud "
+          "triangle (regression bounds 700 / 730)", (unsigned)mesh, (unsigned)worst);
+    {
+        /* The same triangles with the device's setup unit (TRI_V): the CPU checks, culls,
+         * orients, clips the bbox and writes 13 words. */
+        uint32_t unit;
+
+        r->dev.caps = caps;
+        r->cfg.zflags = RAST_DRAW_ZTEST | RAST_DRAW_ZWRITE;
+        unit = setup_cost(r, v, &drawn);
+        printf("setup_draw() with the setup unit (TRI_V), z buffer on: %u instructions per "
+               "triangle\n", (unsigned)unit);
+        CHECK(drawn > SETUP_TRIS / 2 && unit > 50 && unit <= 300,
+              "setup with the setup unit: %u instructions per Gouraud triangle (issue 19's goal: "
+              "300)", (unsigned)unit);
+        r->cfg.zflags = 0;
+    }
 }
 
 int
