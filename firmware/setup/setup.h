@@ -243,6 +243,9 @@ int setup_emit_tri_q6(struct rast_dev *dev, const struct setup_tri *t,
 /*
  * Convenience: setup_triangle() + setup_emit_tri(). Returns 0 when a TRI was queued,
  * SETUP_CULLED when nothing needed drawing (culled or fully clipped), or a negative errno.
+ * On a device with a setup unit (dev->caps & RAST_CAPS_SETUP, interface 1.2) it queues the
+ * 13-word TRI_V instead, from which the device derives that TRI bit for bit (~240 instructions
+ * instead of ~670: firmware/setup/README.md); the frame is the same either way.
  */
 int setup_draw(struct rast_dev *dev, const struct setup_vertex v[3],
                const struct setup_cfg *cfg) HAL_MUST_CHECK;

@@ -1,7 +1,7 @@
 /*
  * firmware/shade/colours.h - vertex, flat and gouraud: the vertex lighting of the Gouraud
  * family, one TRI whose colours the rasterizer interpolates. Inline in the dispatch (tri.c):
- * these triangles cost ~2200 instructions, of which a call of its own would take ~20.
+ * these triangles cost ~1000 instructions (gouraud, `wuson`), of which a call would take ~20.
  */
 #ifndef FIRMWARE_SHADE_COLOURS_H
 #define FIRMWARE_SHADE_COLOURS_H
