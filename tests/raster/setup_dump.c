@@ -11,6 +11,7 @@
  */
 #include <stdio.h>
 
+#include "hal/gen/rast_regs.h"
 #include "tests/raster/rtest.h"
 
 #define NTRI 20000
@@ -43,6 +44,9 @@ main(void)
         printf("FAIL open\n");
         return 1;
     }
+    /* the software setup's TRI words (setup_draw() would send TRI_V to the model's setup unit,
+     * which test_rast_setup_unit compares with these) */
+    r.dev.caps &= ~RAST_CAPS_SETUP;
     r.cfg.zflags = RAST_DRAW_ZTEST | RAST_DRAW_ZWRITE;
     for (int i = 0; i < NTRI; i++) {
         struct setup_vertex v[3];
