@@ -20,19 +20,18 @@
 
 static q1_14_t pool[POOL][3];
 
+/* The uncached path of every other method: tri_unit_normals (a zero normal faces the viewer),
+ * shade_eval_unit, tri_to_u8. */
 static void
 reference(struct shade_env *env, const q1_14_t n16[3], uint8_t rgb[3])
 {
-    int32_t n[3] = {n16[0], n16[1], n16[2]};
-    int32_t nu[3];
+    struct shade_vertex v[3] = {{0}};
+    struct tri_job j = {.v = v};
     q8_16_t lit[3];
 
-    if (fx_normalize3(n, nu) != 0) {
-        nu[0] = 0;
-        nu[1] = 0;
-        nu[2] = -Q30_ONE;
-    }
-    (void)shade_eval_unit(env, nu, lit);
+    memcpy(v[0].n, n16, sizeof(v[0].n));
+    tri_unit_normals(&j);
+    (void)shade_eval_unit(env, j.nu[0], lit);
     tri_to_u8(lit, rgb);
 }
 
