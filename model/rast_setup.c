@@ -74,8 +74,8 @@ rast_setup_exec(struct rast_model *m, const uint32_t *w)
 {
     static const uint64_t fetch_tri =
         RAST_CYC_CMD_BASE + (RAST_TRI_WORDS + RAST_CYC_FETCH_WPC - 1) / RAST_CYC_FETCH_WPC;
-    uint64_t own = RAST_CYC_CMD_BASE +
-                   (RAST_TRI_V_WORDS + RAST_CYC_FETCH_WPC - 1) / RAST_CYC_FETCH_WPC + RAST_CYC_SETUP;
+    uint64_t own = RAST_CYC_CMD_BASE + RAST_CYC_SETUP +
+                   (RAST_TRI_V_WORDS + RAST_CYC_FETCH_WPC - 1) / RAST_CYC_FETCH_WPC;
     uint32_t tri[RAST_TRI_WORDS];
     struct rast_draw d;
     int64_t cost;

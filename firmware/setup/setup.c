@@ -51,10 +51,10 @@ _Static_assert(2 * (int64_t)COORD_SPAN * COORD_SPAN < RAST_GUARD_C,
 _Static_assert(2 * (int64_t)(SMALL_EXTENT - 1) * (SMALL_EXTENT - 1) <= INT32_MAX,
                "D and C of a small triangle fit int32");
 
-
 /*
  * The CPU's part of setup, the same with or without a setup unit: the checks, facing, culling,
- * orientation (t->v, t->d, t->swapped) and the clipped bbox (possibly empty). *small: setup_derive_edges() may take its int32 path (SMALL_EXTENT).
+ * orientation (t->v, t->d, t->swapped) and the clipped bbox (possibly empty). *small:
+ * setup_derive_edges() may take its int32 path (SMALL_EXTENT).
  */
 static inline __attribute__((always_inline)) int
 triangle_bbox(struct setup_tri *t, const struct setup_vertex v[3], const struct setup_cfg *cfg,

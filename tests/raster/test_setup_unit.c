@@ -68,8 +68,10 @@ random_case(uint32_t *s, struct rtest *r, struct setup_vertex v[3])
         for (int k = 0; k < 3; k++) {
             uint32_t c = rtest_rand(s);
 
-            v[k].x = (c & 1) ? RAST_VERTEX_MAX : (c & 2) ? RAST_VERTEX_MIN : (int32_t)(c >> 16) - 32768;
-            v[k].y = (c & 4) ? RAST_VERTEX_MAX : (c & 8) ? RAST_VERTEX_MIN : (int32_t)(c >> 16) % 2000;
+            int32_t mid_x = (int32_t)(c >> 16) - 32768, mid_y = (int32_t)(c >> 16) % 2000;
+
+            v[k].x = (c & 1) ? RAST_VERTEX_MAX : (c & 2) ? RAST_VERTEX_MIN : mid_x;
+            v[k].y = (c & 4) ? RAST_VERTEX_MAX : (c & 8) ? RAST_VERTEX_MIN : mid_y;
         }
     } else {
         /* a sliver: the third vertex next to the line of the first two */
@@ -202,11 +204,10 @@ submit(struct rtest *r, const uint32_t *w, uint32_t n)
 static void
 test_errors_and_cost(struct rtest *r)
 {
-    uint32_t w[RAST_TRI_V_WORDS + 1] = {RAST_CMD_HDR(RAST_OP_TRI_V, RAST_TRI_V_WORDS),
-                                        RAST_PACK16(0, W), RAST_PACK16(0, H), RAST_MODE_SERIAL,
-                                        RAST_PACK16(16 * 10, 16 * 10), RAST_PACK16(16 * 60, 16 * 12),
-                                        RAST_PACK16(16 * 20, 16 * 50), 100, 200, 300,
-                                        0xff0000u, 0x00ff00u, 0x0000ffu, 0};
+    uint32_t w[RAST_TRI_V_WORDS + 1] = {
+        RAST_CMD_HDR(RAST_OP_TRI_V, RAST_TRI_V_WORDS), RAST_PACK16(0, W), RAST_PACK16(0, H),
+        RAST_MODE_SERIAL, RAST_PACK16(16 * 10, 16 * 10), RAST_PACK16(16 * 60, 16 * 12),
+        RAST_PACK16(16 * 20, 16 * 50), 100, 200, 300, 0xff0000u, 0x00ff00u, 0x0000ffu, 0};
     uint32_t tri[RAST_TRI_WORDS];
     struct rast_perf p0, p1;
     uint32_t cyc_v, cyc_tri;
@@ -226,7 +227,8 @@ test_errors_and_cost(struct rtest *r)
           "cycles: TRI_V %u = TRI %u - its 31-word fetch + the 13-word fetch + %u of setup",
           (unsigned)cyc_v, (unsigned)cyc_tri, (unsigned)RAST_CYC_SETUP);
     w[0] = RAST_CMD_HDR(RAST_OP_TRI_V, RAST_TRI_V_WORDS + 1);
-    CHECK(submit(r, w, RAST_TRI_V_WORDS + 1) == RAST_STATUS_ERROR_BAD_LENGTH, "14 words: BAD_LENGTH");
+    CHECK(submit(r, w, RAST_TRI_V_WORDS + 1) == RAST_STATUS_ERROR_BAD_LENGTH,
+          "14 words: BAD_LENGTH");
     w[0] = RAST_CMD_HDR(RAST_OP_TRI_V, RAST_TRI_V_WORDS);
     w[RAST_TRI_V_FLAGS] = RAST_DRAW_TL(0);
     CHECK(submit(r, w, RAST_TRI_V_WORDS) == RAST_STATUS_ERROR_BAD_CONFIG, "a TL bit: BAD_CONFIG");
