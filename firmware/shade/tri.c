@@ -80,7 +80,9 @@ shade_triangle(struct shade_ctx *ctx, const struct shade_material *mat,
         ctx->last.method = (uint8_t)m;
         err = 0;
     } else {
-        tri_unit_normals(&j);
+        if (m != SHADE_GOURAUD) { /* gouraud: light_cache.h normalizes what it lights */
+            tri_unit_normals(&j);
+        }
         err = run_method(&j, m);
     }
     ctx->last.exact_evals = j.env.exact_evals;

@@ -16,6 +16,9 @@ test_shade_span_LDLIBS  := -lm
 test_shade_tri_SRC      := tests/shade/test_tri.c $(SHADE_SRC) $(RAST_TEST_HOST_SRC)
 test_shade_tri_CFLAGS   := $(RAST_HOST_CFLAGS) $(HOST_SAN)
 test_shade_tri_LDLIBS   := -lm
+HOST_TESTS += test_light_cache
+test_light_cache_SRC    := tests/shade/test_light_cache.c $(SHADE_SRC) $(RAST_TEST_HOST_SRC)
+test_light_cache_CFLAGS := $(RAST_HOST_CFLAGS) $(HOST_SAN)
 
 # the two random end-to-end tests on seeds 1..4 (tests/shade/seeds.sh; the 50-seed sweep:
 # `tests/shade/seeds.sh 0 50`)
