@@ -36,6 +36,18 @@ time_ge(uint32_t a, uint32_t b)
     return (int32_t)(a - b) >= 0;
 }
 
+/* At least d us since an event stamped `since` that may be arbitrarily old (the last ERR_HINT
+ * sent, the last retransmission). time_ge() against since + d answers wrongly for half of
+ * every 2^32 us once `since` is more than 2^31 us (35.8 min) behind, or still 0 from init:
+ * on a host, whose clock is the monotonic time since boot, that half began at once, so no
+ * ERR_HINT ever went out (tests/link/test_endpoint.c, test_clock_halves). The unsigned
+ * elapsed time is wrong only in the first d us of each 71.6 min. */
+static int
+elapsed_ge(uint32_t now_us, uint32_t since, uint32_t d)
+{
+    return now_us - since >= d;
+}
+
 static void
 bump(struct link *l, enum link_ctr c)
 {
@@ -291,6 +303,21 @@ rto_update(struct link *l)
     l->rto = r;
 }
 
+/* A valid round-trip sample (Karn: from a frame sent once, at its cumulative ack or its SACK):
+ * the smoothed figures learn it, the floor learnt from spurious RTOs fades a step, and the RTO
+ * is recomputed, which also ends a backoff. Both kinds of sample must reach the RTO: on a
+ * lossy line nearly every frame is either resent or SACKed before the cumulative ack covers
+ * it, and with SACK samples feeding only SRTT a backed-off RTO stayed at its 1 s ceiling for
+ * the rest of a readback (tests/faultproxy/e2e.sh at BER 1e-3: one resend every ~12 s of wall
+ * time from a QEMU device, whose -icount clock runs ~10x slower than the wall). */
+static void
+rtt_take(struct link *l, uint32_t r)
+{
+    l->rto_floor -= l->rto_floor >> 7; /* the floor fades over ~128 samples */
+    rtt_sample(l, r);
+    rto_update(l);
+}
+
 /* RACK: the newest transmission known delivered. A retransmitted frame acked sooner than
  * the smallest round trip after its copy went out was delivered by its original (RFC 8985
  * 6.2 step 2): taking the copy's time would call every frame sent between the two lost (a
@@ -356,14 +383,12 @@ process_ack(struct link *l, uint16_t ack, uint8_t cr, uint32_t now_us)
             l->spur_delay = spur; /* the candidate until LINK_F_DUP or a newer one */
         }
         /* Karn's algorithm in full: an ack without a sample (every frame it covers was
-         * retransmitted) keeps a backed-off RTO. Recomputing it from the old SRTT there let
+         * retransmitted, or SACKed and sampled then) keeps a backed-off RTO. Recomputing it from the old SRTT there let
          * a slow peer's queue grow into a storm: every frame timed out again, none gave a
          * sample, and SRTT never learnt the longer round trip (issue 16, a pty with a
          * stalled QEMU: 3038 retransmissions of 3305 frames). */
         if (have_sample) {
-            l->rto_floor -= l->rto_floor >> 7; /* the floor fades over ~128 samples */
-            rtt_sample(l, sample);
-            rto_update(l);
+            rtt_take(l, sample);
         }
     }
 }
@@ -413,7 +438,7 @@ process_sack(struct link *l, uint16_t ack, uint32_t sack, uint32_t now_us)
                     l->sack_high = s->seq;
                 }
                 if (s->sent && !s->retx) {
-                    rtt_sample(l, now_us - s->sent_at);
+                    rtt_take(l, now_us - s->sent_at);
                 }
             }
             highest = i;
@@ -443,7 +468,7 @@ process_hint(struct link *l, uint32_t now_us)
     uint32_t rtt = l->srtt != 0 ? l->srtt : l->frame_us;
 
     if (s != NULL && s->sent && !s->sacked && time_ge(now_us, s->sent_at + rtt) &&
-        time_ge(now_us, l->last_retx_at + rtt / 2u)) {
+        elapsed_ge(now_us, l->last_retx_at, rtt / 2u)) {
         s->fast = 1;
     }
 }
@@ -952,7 +977,7 @@ emit(struct link *l, uint8_t *out, size_t cap, uint8_t type, uint8_t flags, uint
     size_t lead = 0;
     int n;
 
-    if (!l->tx_started || !time_ge(l->last_tx_at + IDLE_SYNC_US, now_us)) {
+    if (!l->tx_started || elapsed_ge(now_us, l->last_tx_at, IDLE_SYNC_US + 1u)) {
         if (cap < 1) {
             return -ENOSPC;
         }
@@ -971,7 +996,7 @@ emit(struct link *l, uint8_t *out, size_t cap, uint8_t type, uint8_t flags, uint
         h.flags |= LINK_F_DUP;
         l->dup_seen = 0;
     }
-    if (l->state == LINK_S_UP && l->err_hint && time_ge(now_us, l->hint_at + l->frame_us)) {
+    if (l->state == LINK_S_UP && l->err_hint && elapsed_ge(now_us, l->hint_at, l->frame_us)) {
         h.flags |= LINK_F_ERR_HINT;
         l->err_hint = 0;
         l->hint_at = now_us;
@@ -1240,7 +1265,7 @@ tx_ack(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
 
     /* A pending ERR_HINT alone is owed only once it is due: emit() clears it only then, so
      * answering it earlier would repeat this ACK on every call (an ACK storm). */
-    int hint_due = l->err_hint && time_ge(now_us, l->hint_at + l->frame_us);
+    int hint_due = l->err_hint && elapsed_ge(now_us, l->hint_at, l->frame_us);
 
     if (!l->ack_pending && !hint_due) {
         return 0;
@@ -1304,8 +1329,12 @@ link_next_timeout(const struct link *l, uint32_t now_us)
         CONSIDER(l->rx_last_byte + LINK_RX_STALL_US);
     }
     if (l->state == LINK_S_UP) {
-        if (l->ack_pending || l->err_hint) {
+        if (l->ack_pending) {
             CONSIDER(l->ack_now ? now_us : l->ack_due);
+        }
+        if (l->err_hint) {
+            CONSIDER(elapsed_ge(now_us, l->hint_at, l->frame_us) ? now_us
+                                                                 : l->hint_at + l->frame_us);
         }
         for (uint16_t q = l->peer_ack; q != l->tx_next; q++) {
             const struct link_txslot *s = &l->tx[q % LINK_MAX_SLOTS];

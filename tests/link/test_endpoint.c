@@ -1023,6 +1023,53 @@ test_api(void)
           "still delivered by retransmission (%d bad)", bad);
 }
 
+/* A damaged frame must be answered by an ERR_HINT within a few frame times whatever the
+ * clock reads: the host's is the monotonic time since boot, in either half of its 2^32 us
+ * cycle. With the last hint's stamp still 0 from init, the signed comparison held the hint
+ * back for the whole upper half (2^31 to 2^32 us of uptime), so a host on such a machine
+ * never sent one: a device whose readback frames all arrived damaged heard nothing, backed
+ * off and dropped the session (tests/faultproxy/e2e.sh at BER 1e-3). */
+static void
+test_clock_halves(void)
+{
+    static const uint32_t starts[] = {0x00001000u, 0x80001000u, 0xFFFFF000u};
+    uint8_t w[LINK_MAX_WIRE + 4];
+
+    for (unsigned k = 0; k < sizeof(starts) / sizeof(starts[0]); k++) {
+        struct link_hdr h = {LINK_MAGIC_VER, LINK_T_ACK, 0, 0, 0, 0, 16, 0, 0};
+        int n, host_hint = 0, dev_hint = 0;
+        uint32_t wait = 0;
+
+        now = starts[k];
+        pair_up();
+        CHECK(link_get_state(&host) == LINK_S_UP, "clock at 0x%08lx: the pair is up",
+              (unsigned long)starts[k]);
+        /* A damaged frame to each side: one flipped bit, the CRC catches it. */
+        h.session = host.session;
+        n = wire_frame_encode(w, sizeof(w), &h, NULL, 0);
+        w[n / 2] ^= 0x10;
+        link_rx(&host, w, (size_t)n, now);
+        app_rx(&dev, w, (size_t)n, now);
+        wait = link_next_timeout(&host, now);
+        for (unsigned ms = 0; ms < 10 && !(host_hint && dev_hint); ms++) {
+            collect();
+            for (unsigned i = 0; i < to_dev.count; i++) {
+                host_hint |= peek(&to_dev, i, &h, NULL, NULL) == 0 && (h.flags & LINK_F_ERR_HINT);
+            }
+            for (unsigned i = 0; i < to_host.count; i++) {
+                dev_hint |= peek(&to_host, i, &h, NULL, NULL) == 0 && (h.flags & LINK_F_ERR_HINT);
+            }
+            deliver_all();
+            now += 1000;
+        }
+        CHECK(host_hint && dev_hint && wait <= host.frame_us,
+              "clock at 0x%08lx: a damaged frame gets an ERR_HINT from the host (%d) and the "
+              "device (%d) within 10 ms; the host's next timeout %lu us <= a frame time",
+              (unsigned long)starts[k], host_hint, dev_hint, (unsigned long)wait);
+    }
+    now = 0;
+}
+
 int
 main(void)
 {
@@ -1031,5 +1078,6 @@ main(void)
     test_bad_input();
     test_arq();
     test_app();
+    test_clock_halves();
     return check_done();
 }
