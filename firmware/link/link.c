@@ -467,6 +467,8 @@ process_hint(struct link *l, uint32_t now_us)
     struct link_txslot *s = slot_of(l, l->peer_ack);
     uint32_t rtt = l->srtt != 0 ? l->srtt : l->frame_us;
 
+    l->hints_rx++;
+
     if (s != NULL && s->sent && !s->sacked && time_ge(now_us, s->sent_at + rtt) &&
         elapsed_ge(now_us, l->last_retx_at, rtt / 2u)) {
         s->fast = 1;
@@ -1145,15 +1147,29 @@ tlp_time(const struct link *l)
     return t > l->rto_floor ? t : l->rto_floor; /* no probe faster than a learnt stall */
 }
 
-/* The one retransmission timer (RFC 6298 5.1-5.3) runs for the oldest unacked frame, from
- * its last transmission or the last ack that advanced, whichever is later. Frames behind it
- * are resent on evidence (SACK, RACK, tail-loss probe), never by a timer of their own: when a
- * stalled peer comes back, the window's frames are all in its queue, and a timer per frame
- * had resent every one of them (a window's worth of spurious copies per stall). */
+/* The retransmission timer (RFC 6298 5.1-5.3) runs for the oldest unacked frame, from its
+ * last transmission or the last ack that advanced, whichever is later. A frame behind it
+ * gets a timer of its own only once the peer has sent an ERR_HINT since that frame's last
+ * transmission: the peer is alive and dropping damaged frames, so a frame it has not acked
+ * within an RTO is lost, not queued. Without that evidence frames behind the oldest are
+ * resent only by SACK, RACK or the tail-loss probe: when a stalled peer comes back, the
+ * window's frames are all in its queue, and a timer per frame had resent every one of them
+ * (a window's worth of spurious copies per stall). With it, a line that loses most frames
+ * (BER 1e-3, 238-byte readback chunks: 87 %) gets the window resent per expiry instead of
+ * one frame: from a device whose clock is slow against the wall (QEMU's -icount under load:
+ * 10-100x) one frame per expiry had made the readback take minutes (tests/faultproxy/e2e.sh,
+ * firmware/link/PROTOCOL.md section 8). */
 static uint32_t
 rto_base(const struct link *l, const struct link_txslot *s)
 {
     return time_ge(l->acked_at, s->sent_at) ? l->acked_at : s->sent_at;
+}
+
+static int
+rto_due(const struct link *l, uint16_t q, const struct link_txslot *s, uint32_t now_us)
+{
+    return (q == l->peer_ack || s->hint_mark != l->hints_rx) &&
+           time_ge(now_us, rto_base(l, s) + l->rto);
 }
 
 /* 1 if a new frame could go out now (queued and inside the peer's window). */
@@ -1204,17 +1220,20 @@ tx_data(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
             s->fast = 1;
             l->tlp_armed = 0; /* one probe per progress; then the RTO and its backoff rule */
         }
-        if (s->fast || (q == l->peer_ack && time_ge(now_us, rto_base(l, s) + l->rto))) {
+        if (s->fast || rto_due(l, q, s, now_us)) {
             uint8_t flags = LINK_F_RETX;
 
             if (!s->fast) {
                 bump(l, LINK_C_RTO);
+            }
+            if (!s->fast && q == l->peer_ack) {
                 /* The oldest frame timed out: back off (RFC 6298 5.5) while the peer is
                  * silent (stalled, rebooting, unplugged). A peer heard from since this
                  * frame went out (typically its ERR_HINT ack for our damaged copy) is
                  * alive and the line is what loses the frame: waiting longer does not
                  * help there, and doubling to 1 s per try left frames undelivered for
-                 * > 3 s at BER 1e-3 (sim S1, seed 13). No congestion on a UART. */
+                 * > 3 s at BER 1e-3 (sim S1, seed 13). No congestion on a UART. A frame
+                 * behind the oldest (rto_due) neither backs off nor counts to LOST. */
                 if (l->rto_count > 0 || !time_ge(l->heard_at, s->sent_at + 1u)) {
                     l->rto = l->rto * 2u > LINK_RTO_MAX_US ? LINK_RTO_MAX_US : l->rto * 2u;
                 }
@@ -1224,11 +1243,12 @@ tx_data(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
                     session_drop(l, now_us);
                     return 0;
                 }
-            } else {
+            } else if (s->fast) {
                 bump(l, LINK_C_FAST_RETX);
             }
             s->fast = 0;
             s->retx = 1;
+            s->hint_mark = l->hints_rx;
             l->fer += (65536u - l->fer) >> 5; /* a lost frame for the error estimate */
             s->sent_at = now_us;
             l->last_retx_at = now_us;
@@ -1249,6 +1269,7 @@ tx_data(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
         fresh->sent_at = now_us;
         fresh->first_at = now_us;
         fresh->damage_mark = l->rx_damage;
+        fresh->hint_mark = l->hints_rx;
         l->tlp_armed = 1;
         return emit(l, out, cap, fresh->type, flags, l->session, fresh->seq, fresh->payload,
                     fresh->len, now_us);
@@ -1350,7 +1371,7 @@ link_next_timeout(const struct link *l, uint32_t now_us)
             }
             if (s->fast) {
                 CONSIDER(now_us);
-            } else if (q == l->peer_ack) {
+            } else if (q == l->peer_ack || s->hint_mark != l->hints_rx) {
                 CONSIDER(rto_base(l, s) + l->rto);
             }
             if (l->srtt != 0 && l->tlp_armed) {

@@ -116,6 +116,7 @@ struct link_txslot {
     uint32_t sent_at;       /* last (re)transmission time, us                  */
     uint32_t first_at;      /* first transmission time, us                     */
     uint8_t damage_mark;    /* link.rx_damage at the first transmission        */
+    uint8_t hint_mark;      /* link.hints_rx at the last transmission          */
     uint8_t payload[LINK_MAX_PAYLOAD];
 };
 
@@ -144,6 +145,7 @@ struct link {
     uint8_t ack_pending, ack_now, err_hint, rx_errors, rx_since_ack;
     uint8_t dup_seen;               /* a duplicate arrived: LINK_F_DUP on the next frame */
     uint8_t rx_damage;              /* damaged frames received (wraps; compared only) */
+    uint8_t hints_rx;               /* ERR_HINTs from the peer (wraps; compared only) */
     uint32_t ack_due;               /* delayed ack deadline                           */
     uint32_t hint_at;               /* last ERR_HINT sent (rate limit)                */
 

@@ -1070,6 +1070,57 @@ test_clock_halves(void)
     now = 0;
 }
 
+/* A window lost whole: after one RTO the host resends every frame of it if the device has
+ * sent an ERR_HINT since they went out (alive, dropping damaged frames), and only the oldest
+ * if it has been silent (stalled: the others are likely in its queue). */
+static void
+test_window_lost(void)
+{
+    for (int hinted = 0; hinted <= 1; hinted++) {
+        struct link_hdr h;
+        uint8_t w[LINK_MAX_WIRE + 4];
+        unsigned resent = 0, q;
+        int n;
+
+        pair_up();
+        q = host_send_states(4);
+        collect_side(0);
+        to_dev.count = 0; /* all four lost on the line */
+        if (hinted) {
+            struct link_hdr a = {LINK_MAGIC_VER, LINK_T_ACK, 0, host.session, 0, host.rx_ack,
+                                 8, 0, 0};
+
+            n = wire_frame_encode(w, sizeof(w), &a, NULL, 0);
+            w[n / 2] ^= 0x10;
+            app_rx(&dev, w, (size_t)n, now); /* damage seen by the device: it hints */
+            now += 1000;
+            collect_side(1);
+            CHECK(to_host.count > 0 && peek(&to_host, 0, &h, NULL, NULL) == 0 &&
+                      (h.flags & LINK_F_ERR_HINT),
+                  "window lost: the device's ack carries ERR_HINT");
+            deliver_all();
+        }
+        for (unsigned ms = 0; ms < 60; ms++) { /* one RTO (initial 3 frames + 20 ms) */
+            collect_side(0);
+            for (unsigned i = 0; i < to_dev.count; i++) {
+                resent += peek(&to_dev, i, &h, NULL, NULL) == 0 && h.type == LINK_T_SET_STATE &&
+                          (h.flags & LINK_F_RETX);
+            }
+            to_dev.count = 0;
+            now += 1000;
+            if (host.stats.c[LINK_C_RTO] > 0 && resent > 0) {
+                break;
+            }
+        }
+        CHECK(q == 4 && resent == (hinted ? 4u : 1u),
+              "window of 4 lost, %s: the RTO resends %u (want %u)",
+              hinted ? "an ERR_HINT since" : "the device silent", resent, hinted ? 4u : 1u);
+        run_ms(2000);
+        CHECK(link_tx_idle(&host) && dev.link.rx_ack == host.tx_next,
+              "  and the line repaired, the window is delivered (ack %u)", dev.link.rx_ack);
+    }
+}
+
 int
 main(void)
 {
@@ -1079,5 +1130,6 @@ main(void)
     test_arq();
     test_app();
     test_clock_halves();
+    test_window_lost();
     return check_done();
 }
