@@ -12,14 +12,14 @@
 # failure.
 #
 # Fault levels: BER 1e-5 and 1e-4 (with drops, inserts, bursts, stalls) and BER 1e-3 are all
-# counted: the frame must equal the clean one. BER 1e-3 gets E2E_TIMEOUT_HARD s (default 300):
+# counted: the frame must equal the clean one. BER 1e-3 gets E2E_TIMEOUT_HARD s (default 150):
 # a 238-byte frame survives it with p = 0.999^(250*8) = 0.14, so the device sizes its
 # READBACK_DATA chunks from the error rate its ARQ sees (firmware/app/app.c, link_batch_hint);
-# with fixed 234-byte chunks the 12 KiB readback did not finish (about 1 KiB in 20 s), with
-# adaptive chunks it took 15-50 s (37-39 s on a loaded 2-core machine at a434c26). Since the
-# merge of issue 16's retransmission changes it takes 57-132 s on the same machine: a
-# regression, open in issue 16, not explained by the RTO backoff rule alone (measured).
-# E2E_SKIP_HARD=1 runs 1e-3 without counting it.
+# with fixed 234-byte chunks the 12 KiB readback did not finish (about 1 KiB in 20 s). QEMU's
+# -icount clock runs 10-100x slower than the wall on a busy host, so every retransmission the
+# device leaves to its timer costs seconds: measured at load 16-17 on 2 cores, 21-70 s (its
+# worst doubled for the bound), 26-141 s at a434c26 (firmware/link/PROTOCOL.md section 8 says
+# which link rules this rests on). E2E_SKIP_HARD=1 runs 1e-3 without counting it.
 set -u
 cd "$(dirname "$0")/../.."
 HOSTBUILD=${HOSTBUILD:-build/host}
@@ -98,7 +98,7 @@ for spec in "${levels[@]}"; do
     t=$rtimeout
     counted=1
     if [ "$spec" = "$hard" ]; then
-        t=${E2E_TIMEOUT_HARD:-300}
+        t=${E2E_TIMEOUT_HARD:-150}
         [ "${E2E_SKIP_HARD:-0}" = 1 ] && counted=0
     fi
     render "$pport" "$work/faulty.png" "$t"
