@@ -1100,20 +1100,28 @@ test_window_lost(void)
                   "window lost: the device's ack carries ERR_HINT");
             deliver_all();
         }
-        for (unsigned ms = 0; ms < 60; ms++) { /* one RTO (initial 3 frames + 20 ms) */
+        unsigned seen = 0; /* the frames resent, by seq relative to the first */
+        uint16_t first = host.peer_ack;
+
+        for (unsigned ms = 0; ms < 60; ms++) { /* up to one RTO (the loss probe may go first) */
             collect_side(0);
             for (unsigned i = 0; i < to_dev.count; i++) {
-                resent += peek(&to_dev, i, &h, NULL, NULL) == 0 && h.type == LINK_T_SET_STATE &&
-                          (h.flags & LINK_F_RETX);
+                if (peek(&to_dev, i, &h, NULL, NULL) == 0 && h.type == LINK_T_SET_STATE &&
+                    (h.flags & LINK_F_RETX) && (uint16_t)(h.seq - first) < 16u) {
+                    seen |= 1u << (uint16_t)(h.seq - first);
+                }
             }
             to_dev.count = 0;
             now += 1000;
-            if (host.stats.c[LINK_C_RTO] > 0 && resent > 0) {
+            if (host.stats.c[LINK_C_RTO] > 0) {
                 break;
             }
         }
+        for (unsigned b = seen; b != 0; b &= b - 1) {
+            resent++;
+        }
         CHECK(q == 4 && resent == (hinted ? 4u : 1u),
-              "window of 4 lost, %s: the RTO resends %u (want %u)",
+              "window of 4 lost, %s: up to the first RTO, %u different frames resent (want %u)",
               hinted ? "an ERR_HINT since" : "the device silent", resent, hinted ? 4u : 1u);
         run_ms(2000);
         CHECK(link_tx_idle(&host) && dev.link.rx_ack == host.tx_next,
