@@ -36,6 +36,18 @@ time_ge(uint32_t a, uint32_t b)
     return (int32_t)(a - b) >= 0;
 }
 
+/* At least d us since an event stamped `since` that may be arbitrarily old (the last ERR_HINT
+ * sent, the last retransmission). time_ge() against since + d answers wrongly for half of
+ * every 2^32 us once `since` is more than 2^31 us (35.8 min) behind, or still 0 from init:
+ * on a host, whose clock is the monotonic time since boot, that half began at once, so no
+ * ERR_HINT ever went out (tests/link/test_endpoint.c, test_clock_halves). The unsigned
+ * elapsed time is wrong only in the first d us of each 71.6 min. */
+static int
+elapsed_ge(uint32_t now_us, uint32_t since, uint32_t d)
+{
+    return now_us - since >= d;
+}
+
 static void
 bump(struct link *l, enum link_ctr c)
 {
@@ -295,6 +307,21 @@ rto_update(struct link *l)
     l->rto = r;
 }
 
+/* A valid round-trip sample (Karn: from a frame sent once, at its cumulative ack or its SACK):
+ * the smoothed figures learn it, the floor learnt from spurious RTOs fades a step, and the RTO
+ * is recomputed, which also ends a backoff. Both kinds of sample must reach the RTO: on a
+ * lossy line nearly every frame is either resent or SACKed before the cumulative ack covers
+ * it, and with SACK samples feeding only SRTT a backed-off RTO stayed at its 1 s ceiling for
+ * the rest of a readback (tests/faultproxy/e2e.sh at BER 1e-3: one resend every ~12 s of wall
+ * time from a QEMU device, whose -icount clock runs ~10x slower than the wall). */
+static void
+rtt_take(struct link *l, uint32_t r)
+{
+    l->rto_floor -= l->rto_floor >> 7; /* the floor fades over ~128 samples */
+    rtt_sample(l, r);
+    rto_update(l);
+}
+
 /* RACK: the newest transmission known delivered. A retransmitted frame acked sooner than
  * the smallest round trip after its copy went out was delivered by its original (RFC 8985
  * 6.2 step 2): taking the copy's time would call every frame sent between the two lost (a
@@ -360,14 +387,12 @@ process_ack(struct link *l, uint16_t ack, uint8_t cr, uint32_t now_us)
             l->spur_delay = spur; /* the candidate until LINK_F_DUP or a newer one */
         }
         /* Karn's algorithm in full: an ack without a sample (every frame it covers was
-         * retransmitted) keeps a backed-off RTO. Recomputing it from the old SRTT there let
+         * retransmitted, or SACKed and sampled then) keeps a backed-off RTO. Recomputing it from the old SRTT there let
          * a slow peer's queue grow into a storm: every frame timed out again, none gave a
          * sample, and SRTT never learnt the longer round trip (issue 16, a pty with a
          * stalled QEMU: 3038 retransmissions of 3305 frames). */
         if (have_sample) {
-            l->rto_floor -= l->rto_floor >> 7; /* the floor fades over ~128 samples */
-            rtt_sample(l, sample);
-            rto_update(l);
+            rtt_take(l, sample);
         }
     }
 }
@@ -417,7 +442,7 @@ process_sack(struct link *l, uint16_t ack, uint32_t sack, uint32_t now_us)
                     l->sack_high = s->seq;
                 }
                 if (s->sent && !s->retx) {
-                    rtt_sample(l, now_us - s->sent_at);
+                    rtt_take(l, now_us - s->sent_at);
                 }
             }
             highest = i;
@@ -446,8 +471,10 @@ process_hint(struct link *l, uint32_t now_us)
     struct link_txslot *s = slot_of(l, l->peer_ack);
     uint32_t rtt = l->srtt != 0 ? l->srtt : l->frame_us;
 
+    l->hints_rx++;
+
     if (s != NULL && s->sent && !s->sacked && time_ge(now_us, s->sent_at + rtt) &&
-        time_ge(now_us, l->last_retx_at + rtt / 2u)) {
+        elapsed_ge(now_us, l->last_retx_at, rtt / 2u)) {
         s->fast = 1;
     }
 }
@@ -966,7 +993,7 @@ emit(struct link *l, uint8_t *out, size_t cap, uint8_t type, uint8_t flags, uint
     size_t lead = 0;
     int n;
 
-    if (!l->tx_started || !time_ge(l->last_tx_at + IDLE_SYNC_US, now_us)) {
+    if (!l->tx_started || elapsed_ge(now_us, l->last_tx_at, IDLE_SYNC_US + 1u)) {
         if (cap < 1) {
             return -ENOSPC;
         }
@@ -985,7 +1012,7 @@ emit(struct link *l, uint8_t *out, size_t cap, uint8_t type, uint8_t flags, uint
         h.flags |= LINK_F_DUP;
         l->dup_seen = 0;
     }
-    if (l->state == LINK_S_UP && l->err_hint && time_ge(now_us, l->hint_at + l->frame_us)) {
+    if (l->state == LINK_S_UP && l->err_hint && elapsed_ge(now_us, l->hint_at, l->frame_us)) {
         h.flags |= LINK_F_ERR_HINT;
         l->err_hint = 0;
         l->hint_at = now_us;
@@ -1134,15 +1161,29 @@ tlp_time(const struct link *l)
     return t > l->rto_floor ? t : l->rto_floor; /* no probe faster than a learnt stall */
 }
 
-/* The one retransmission timer (RFC 6298 5.1-5.3) runs for the oldest unacked frame, from
- * its last transmission or the last ack that advanced, whichever is later. Frames behind it
- * are resent on evidence (SACK, RACK, tail-loss probe), never by a timer of their own: when a
- * stalled peer comes back, the window's frames are all in its queue, and a timer per frame
- * had resent every one of them (a window's worth of spurious copies per stall). */
+/* The retransmission timer (RFC 6298 5.1-5.3) runs for the oldest unacked frame, from its
+ * last transmission or the last ack that advanced, whichever is later. A frame behind it
+ * gets a timer of its own only once the peer has sent an ERR_HINT since that frame's last
+ * transmission: the peer is alive and dropping damaged frames, so a frame it has not acked
+ * within an RTO is lost, not queued. Without that evidence frames behind the oldest are
+ * resent only by SACK, RACK or the tail-loss probe: when a stalled peer comes back, the
+ * window's frames are all in its queue, and a timer per frame had resent every one of them
+ * (a window's worth of spurious copies per stall). With it, a line that loses most frames
+ * (BER 1e-3, 238-byte readback chunks: 87 %) gets the window resent per expiry instead of
+ * one frame: from a device whose clock is slow against the wall (QEMU's -icount under load:
+ * 10-100x) one frame per expiry had made the readback take minutes (tests/faultproxy/e2e.sh,
+ * firmware/link/PROTOCOL.md section 8). */
 static uint32_t
 rto_base(const struct link *l, const struct link_txslot *s)
 {
     return time_ge(l->acked_at, s->sent_at) ? l->acked_at : s->sent_at;
+}
+
+static int
+rto_due(const struct link *l, uint16_t q, const struct link_txslot *s, uint32_t now_us)
+{
+    return (q == l->peer_ack || s->hint_mark != l->hints_rx) &&
+           time_ge(now_us, rto_base(l, s) + l->rto);
 }
 
 /* 1 if a new frame could go out now (queued and inside the peer's window). */
@@ -1193,17 +1234,20 @@ tx_data(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
             s->fast = 1;
             l->tlp_armed = 0; /* one probe per progress; then the RTO and its backoff rule */
         }
-        if (s->fast || (q == l->peer_ack && time_ge(now_us, rto_base(l, s) + l->rto))) {
+        if (s->fast || rto_due(l, q, s, now_us)) {
             uint8_t flags = LINK_F_RETX;
 
             if (!s->fast) {
                 bump(l, LINK_C_RTO);
+            }
+            if (!s->fast && q == l->peer_ack) {
                 /* The oldest frame timed out: back off (RFC 6298 5.5) while the peer is
                  * silent (stalled, rebooting, unplugged). A peer heard from since this
                  * frame went out (typically its ERR_HINT ack for our damaged copy) is
                  * alive and the line is what loses the frame: waiting longer does not
                  * help there, and doubling to 1 s per try left frames undelivered for
-                 * > 3 s at BER 1e-3 (sim S1, seed 13). No congestion on a UART. */
+                 * > 3 s at BER 1e-3 (sim S1, seed 13). No congestion on a UART. A frame
+                 * behind the oldest (rto_due) neither backs off nor counts to LOST. */
                 if (l->rto_count > 0 || !time_ge(l->heard_at, s->sent_at + 1u)) {
                     l->rto = l->rto * 2u > LINK_RTO_MAX_US ? LINK_RTO_MAX_US : l->rto * 2u;
                 }
@@ -1213,11 +1257,12 @@ tx_data(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
                     session_drop(l, now_us);
                     return 0;
                 }
-            } else {
+            } else if (s->fast) {
                 bump(l, LINK_C_FAST_RETX);
             }
             s->fast = 0;
             s->retx = 1;
+            s->hint_mark = l->hints_rx;
             l->fer += (65536u - l->fer) >> 5; /* a lost frame for the error estimate */
             s->sent_at = now_us;
             l->last_retx_at = now_us;
@@ -1238,6 +1283,7 @@ tx_data(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
         fresh->sent_at = now_us;
         fresh->first_at = now_us;
         fresh->damage_mark = l->rx_damage;
+        fresh->hint_mark = l->hints_rx;
         l->tlp_armed = 1;
         return emit(l, out, cap, fresh->type, flags, l->session, fresh->seq, fresh->payload,
                     fresh->len, now_us);
@@ -1254,7 +1300,7 @@ tx_ack(struct link *l, uint8_t *out, size_t cap, uint32_t now_us)
 
     /* A pending ERR_HINT alone is owed only once it is due: emit() clears it only then, so
      * answering it earlier would repeat this ACK on every call (an ACK storm). */
-    int hint_due = l->err_hint && time_ge(now_us, l->hint_at + l->frame_us);
+    int hint_due = l->err_hint && elapsed_ge(now_us, l->hint_at, l->frame_us);
 
     if (!l->ack_pending && !hint_due) {
         return 0;
@@ -1318,8 +1364,12 @@ link_next_timeout(const struct link *l, uint32_t now_us)
         CONSIDER(l->rx_last_byte + LINK_RX_STALL_US);
     }
     if (l->state == LINK_S_UP) {
-        if (l->ack_pending || l->err_hint) {
+        if (l->ack_pending) {
             CONSIDER(l->ack_now ? now_us : l->ack_due);
+        }
+        if (l->err_hint) {
+            CONSIDER(elapsed_ge(now_us, l->hint_at, l->frame_us) ? now_us
+                                                                 : l->hint_at + l->frame_us);
         }
         for (uint16_t q = l->peer_ack; q != l->tx_next; q++) {
             const struct link_txslot *s = &l->tx[q % LINK_MAX_SLOTS];
@@ -1335,7 +1385,7 @@ link_next_timeout(const struct link *l, uint32_t now_us)
             }
             if (s->fast) {
                 CONSIDER(now_us);
-            } else if (q == l->peer_ack) {
+            } else if (q == l->peer_ack || s->hint_mark != l->hints_rx) {
                 CONSIDER(rto_base(l, s) + l->rto);
             }
             if (l->srtt != 0 && l->tlp_armed) {

@@ -1023,6 +1023,112 @@ test_api(void)
           "still delivered by retransmission (%d bad)", bad);
 }
 
+/* A damaged frame must be answered by an ERR_HINT within a few frame times whatever the
+ * clock reads: the host's is the monotonic time since boot, in either half of its 2^32 us
+ * cycle. With the last hint's stamp still 0 from init, the signed comparison held the hint
+ * back for the whole upper half (2^31 to 2^32 us of uptime), so a host on such a machine
+ * never sent one: a device whose readback frames all arrived damaged heard nothing, backed
+ * off and dropped the session (tests/faultproxy/e2e.sh at BER 1e-3). */
+static void
+test_clock_halves(void)
+{
+    static const uint32_t starts[] = {0x00001000u, 0x80001000u, 0xFFFFF000u};
+    uint8_t w[LINK_MAX_WIRE + 4];
+
+    for (unsigned k = 0; k < sizeof(starts) / sizeof(starts[0]); k++) {
+        struct link_hdr h = {LINK_MAGIC_VER, LINK_T_ACK, 0, 0, 0, 0, 16, 0, 0};
+        int n, host_hint = 0, dev_hint = 0;
+        uint32_t wait = 0;
+
+        now = starts[k];
+        pair_up();
+        CHECK(link_get_state(&host) == LINK_S_UP, "clock at 0x%08lx: the pair is up",
+              (unsigned long)starts[k]);
+        /* A damaged frame to each side: one flipped bit, the CRC catches it. */
+        h.session = host.session;
+        n = wire_frame_encode(w, sizeof(w), &h, NULL, 0);
+        w[n / 2] ^= 0x10;
+        link_rx(&host, w, (size_t)n, now);
+        app_rx(&dev, w, (size_t)n, now);
+        wait = link_next_timeout(&host, now);
+        for (unsigned ms = 0; ms < 10 && !(host_hint && dev_hint); ms++) {
+            collect();
+            for (unsigned i = 0; i < to_dev.count; i++) {
+                host_hint |= peek(&to_dev, i, &h, NULL, NULL) == 0 && (h.flags & LINK_F_ERR_HINT);
+            }
+            for (unsigned i = 0; i < to_host.count; i++) {
+                dev_hint |= peek(&to_host, i, &h, NULL, NULL) == 0 && (h.flags & LINK_F_ERR_HINT);
+            }
+            deliver_all();
+            now += 1000;
+        }
+        CHECK(host_hint && dev_hint && wait <= host.frame_us,
+              "clock at 0x%08lx: a damaged frame gets an ERR_HINT from the host (%d) and the "
+              "device (%d) within 10 ms; the host's next timeout %lu us <= a frame time",
+              (unsigned long)starts[k], host_hint, dev_hint, (unsigned long)wait);
+    }
+    now = 0;
+}
+
+/* A window lost whole: after one RTO the host resends every frame of it if the device has
+ * sent an ERR_HINT since they went out (alive, dropping damaged frames), and only the oldest
+ * if it has been silent (stalled: the others are likely in its queue). */
+static void
+test_window_lost(void)
+{
+    for (int hinted = 0; hinted <= 1; hinted++) {
+        struct link_hdr h;
+        uint8_t w[LINK_MAX_WIRE + 4];
+        unsigned resent = 0, q;
+        int n;
+
+        pair_up();
+        q = host_send_states(4);
+        collect_side(0);
+        to_dev.count = 0; /* all four lost on the line */
+        if (hinted) {
+            struct link_hdr a = {LINK_MAGIC_VER, LINK_T_ACK, 0, host.session, 0, host.rx_ack,
+                                 8, 0, 0};
+
+            n = wire_frame_encode(w, sizeof(w), &a, NULL, 0);
+            w[n / 2] ^= 0x10;
+            app_rx(&dev, w, (size_t)n, now); /* damage seen by the device: it hints */
+            now += 1000;
+            collect_side(1);
+            CHECK(to_host.count > 0 && peek(&to_host, 0, &h, NULL, NULL) == 0 &&
+                      (h.flags & LINK_F_ERR_HINT),
+                  "window lost: the device's ack carries ERR_HINT");
+            deliver_all();
+        }
+        unsigned seen = 0; /* the frames resent, by seq relative to the first */
+        uint16_t first = host.peer_ack;
+
+        for (unsigned ms = 0; ms < 60; ms++) { /* up to one RTO (the loss probe may go first) */
+            collect_side(0);
+            for (unsigned i = 0; i < to_dev.count; i++) {
+                if (peek(&to_dev, i, &h, NULL, NULL) == 0 && h.type == LINK_T_SET_STATE &&
+                    (h.flags & LINK_F_RETX) && (uint16_t)(h.seq - first) < 16u) {
+                    seen |= 1u << (uint16_t)(h.seq - first);
+                }
+            }
+            to_dev.count = 0;
+            now += 1000;
+            if (host.stats.c[LINK_C_RTO] > 0) {
+                break;
+            }
+        }
+        for (unsigned b = seen; b != 0; b &= b - 1) {
+            resent++;
+        }
+        CHECK(q == 4 && resent == (hinted ? 4u : 1u),
+              "window of 4 lost, %s: up to the first RTO, %u different frames resent (want %u)",
+              hinted ? "an ERR_HINT since" : "the device silent", resent, hinted ? 4u : 1u);
+        run_ms(2000);
+        CHECK(link_tx_idle(&host) && dev.link.rx_ack == host.tx_next,
+              "  and the line repaired, the window is delivered (ack %u)", dev.link.rx_ack);
+    }
+}
+
 int
 main(void)
 {
@@ -1031,5 +1137,7 @@ main(void)
     test_bad_input();
     test_arq();
     test_app();
+    test_clock_halves();
+    test_window_lost();
     return check_done();
 }
