@@ -3,8 +3,9 @@
  * handler: the handshake, one test per row of the bad-input table (firmware/link/PROTOCOL.md
  * "Bad input": counter, reply and unchanged state), and the ARQ stories (lost data, lost ack,
  * double fault, duplicate, window full, zero window, sequence wrap, RTO backoff to link lost,
- * a stalled device (a spurious RTO flagged by LINK_F_DUP),
- * device reboot). A host endpoint and a device (firmware/app/app.c over tests/link/frame_sim.c)
+ * a stalled device (a spurious RTO flagged by LINK_F_DUP), a window lost whole (resent whole
+ * after an ERR_HINT, the oldest alone when the peer is silent), device reboot), and ERR_HINT
+ * in both halves of the 32-bit clock. A host endpoint and a device (firmware/app/app.c over tests/link/frame_sim.c)
  * exchange whole wire frames through a queue the tests can drop, duplicate or forge.
  */
 #include <errno.h>
