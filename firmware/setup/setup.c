@@ -352,64 +352,81 @@ emit_tri(struct rast_dev *dev, const struct setup_tri *t, const int16_t (*q6)[3]
     return 0;
 }
 
-/* Edge function of (x0, y0) -> (x1, y1) at the centre (cx, cy) plus its top-left bias: >= 0
- * iff the centre is on the covered side (edge() and the rasterizer's rule; int32: SMALL_EXTENT). */
+/* The scan's edge values fit int32 below vertex extents of SCAN_EXTENT subpixels: |E| <=
+ * |dx| |cy - py| + |dy| |cx - px| + 1 with the differences below the extent and the centres
+ * (one step past the bbox included) within 32 subpixels of it. Any bbox, scissored to at most
+ * max_box centres, is scanned; the facing in int32 needs only 2 extent^2 < 2^31. */
+#define SCAN_EXTENT ((1 << 15) - 32)
+_Static_assert(2 * (int64_t)SCAN_EXTENT * (SCAN_EXTENT + 32) + 1 <= INT32_MAX,
+               "the scan's edge values in int32");
+
+/* The top-left rule's edge function of p -> q at centre (cx, cy) for a triangle with D > 0:
+ * >= 0 iff covered (edge() and the rasterizer's rule). */
 static inline int32_t
-edge_at(int32_t x0, int32_t y0, int32_t x1, int32_t y1, int32_t cx, int32_t cy)
+cover_edge(int32_t px, int32_t py, int32_t qx, int32_t qy, int32_t cx, int32_t cy)
 {
-    int32_t dx = x1 - x0, dy = y1 - y0;
+    int32_t dx = qx - px, dy = qy - py;
     int tl = dy < 0 || (dy == 0 && dx > 0);
 
-    return dx * (cy - y0) - dy * (cx - x0) + tl - 1;
+    return dx * (cy - py) - dy * (cx - px) + tl - 1;
 }
 
-/* 1 when a centre of the bbox [bx0, bx1) x [by0, by1) is covered by the triangle with D > 0.
- * Out of line: the common path of setup_draws_nothing() then needs no saved registers. */
+/* 1 when a centre of the bbox of w x h centres from corner (bx0, by0) (subpixel centre
+ * 16 i + 8) is covered, the vertices ordered with D > 0: three edge values stepped by their x
+ * and y increments. Out of line: the exits before it (culled, large) then save no registers. */
 static __attribute__((noinline)) int
-covers_a_centre(int32_t x0, int32_t y0, int32_t x1, int32_t y1, int32_t x2, int32_t y2,
-                int32_t bx0, int32_t by0, int32_t bx1, int32_t by1)
+cover_scan(const int32_t x[3], const int32_t y[3], int bx0, int by0, int w, int h)
 {
-    for (int32_t cy = 16 * by0 + 8; cy < 16 * by1; cy += 16) {
-        for (int32_t cx = 16 * bx0 + 8; cx < 16 * bx1; cx += 16) {
-            if ((edge_at(x0, y0, x1, y1, cx, cy) | edge_at(x1, y1, x2, y2, cx, cy) |
-                 edge_at(x2, y2, x0, y0, cx, cy)) >= 0) {
+    int32_t cx = 16 * bx0 + 8, cy = 16 * by0 + 8;
+    int32_t e0 = cover_edge(x[0], y[0], x[1], y[1], cx, cy);
+    int32_t e1 = cover_edge(x[1], y[1], x[2], y[2], cx, cy);
+    int32_t e2 = cover_edge(x[2], y[2], x[0], y[0], cx, cy);
+    int32_t a0 = 16 * (y[0] - y[1]), a1 = 16 * (y[1] - y[2]), a2 = 16 * (y[2] - y[0]);
+    int32_t b0 = 16 * (x[1] - x[0]), b1 = 16 * (x[2] - x[1]), b2 = 16 * (x[0] - x[2]);
+    int i, j;
+
+    for (j = 0; j < h; j++) {
+        int32_t f0 = e0, f1 = e1, f2 = e2;
+
+        for (i = 0; i < w; i++) {
+            if ((f0 | f1 | f2) >= 0) {
                 return 1;
             }
+            f0 += a0;
+            f1 += a1;
+            f2 += a2;
         }
+        e0 += b0;
+        e1 += b1;
+        e2 += b2;
     }
     return 0;
 }
 
 int
-setup_draws_nothing(int32_t x0, int32_t y0, int32_t x1, int32_t y1, int32_t x2, int32_t y2,
-                    const struct setup_cfg *cfg)
+setup_draws_nothing(const int32_t xv[3], const int32_t yv[3], const struct setup_cfg *cfg,
+                    int max_box)
 {
-    int32_t xmin, xmax, ymin, ymax, bx0, bx1, by0, by1, d;
+    int32_t x[3] = {xv[0], xv[1], xv[2]};
+    int32_t y[3] = {yv[0], yv[1], yv[2]};
+    int32_t xmin, xmax, ymin, ymax, d, t;
+    int bx0, bx1, by0, by1;
 
+    xmin = x[0] < x[1] ? x[0] : x[1];
+    xmin = x[2] < xmin ? x[2] : xmin;
+    xmax = x[0] > x[1] ? x[0] : x[1];
+    xmax = x[2] > xmax ? x[2] : xmax;
+    ymin = y[0] < y[1] ? y[0] : y[1];
+    ymin = y[2] < ymin ? y[2] : ymin;
+    ymax = y[0] > y[1] ? y[0] : y[1];
+    ymax = y[2] > ymax ? y[2] : ymax;
     if (cfg->mode > RAST_MODE_SIERP || (cfg->zflags & ~(RAST_DRAW_ZTEST | RAST_DRAW_ZWRITE)) ||
-        ((uint32_t)(x0 - RAST_VERTEX_MIN) | (uint32_t)(y0 - RAST_VERTEX_MIN) |
-         (uint32_t)(x1 - RAST_VERTEX_MIN) | (uint32_t)(y1 - RAST_VERTEX_MIN) |
-         (uint32_t)(x2 - RAST_VERTEX_MIN) | (uint32_t)(y2 - RAST_VERTEX_MIN)) > COORD_SPAN) {
-        return 0; /* an error: setup_triangle() reports it */
+        xmin < RAST_VERTEX_MIN || xmax > RAST_VERTEX_MAX || ymin < RAST_VERTEX_MIN ||
+        ymax > RAST_VERTEX_MAX) {
+        return 0; /* an error: setup reports it */
     }
-    xmin = x0 < x1 ? x0 : x1;
-    xmin = x2 < xmin ? x2 : xmin;
-    xmax = x0 > x1 ? x0 : x1;
-    xmax = x2 > xmax ? x2 : xmax;
-    ymin = y0 < y1 ? y0 : y1;
-    ymin = y2 < ymin ? y2 : ymin;
-    ymax = y0 > y1 ? y0 : y1;
-    ymax = y2 > ymax ? y2 : ymax;
-    if (xmax - xmin >= SMALL_EXTENT || ymax - ymin >= SMALL_EXTENT) {
-        int64_t dw = (int64_t)(x1 - x0) * (y2 - y0) - (int64_t)(x2 - x0) * (y1 - y0);
-
-        return dw == 0 || (dw > 0 && cfg->cull == SETUP_CULL_BACK);
-    }
-    /* triangle()'s facing rule and bbox (candidate centres 16 i + 8 in [min, max]) */
-    d = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
-    if (d == 0 || (d > 0 && cfg->cull == SETUP_CULL_BACK)) {
-        return 1;
-    }
+    /* setup's bbox (candidate centres 16 i + 8 in [min, max]) after the scissor: empty draws
+     * nothing whatever the size and facing (off-screen triangles) */
     bx0 = (xmin + 7) >> 4;
     bx1 = ((xmax - 8) >> 4) + 1;
     by0 = (ymin + 7) >> 4;
@@ -421,12 +438,26 @@ setup_draws_nothing(int32_t x0, int32_t y0, int32_t x1, int32_t y1, int32_t x2, 
     if (bx0 >= bx1 || by0 >= by1) {
         return 1;
     }
-    if ((bx1 - bx0) * (by1 - by0) > SETUP_SCAN_BOX) {
+    if (xmax - xmin >= SCAN_EXTENT || ymax - ymin >= SCAN_EXTENT) {
+        /* beyond the int32 scan (2048 px): the facing alone, in int64 */
+        int64_t dw = (int64_t)(x[1] - x[0]) * (y[2] - y[0]) - (int64_t)(x[2] - x[0]) * (y[1] - y[0]);
+
+        return dw == 0 || (dw > 0 && cfg->cull == SETUP_CULL_BACK);
+    }
+    /* setup's facing rule (int32 below the scan's extent) */
+    d = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]);
+    if (d == 0 || (d > 0 && cfg->cull == SETUP_CULL_BACK)) {
+        return 1;
+    }
+    if ((bx1 - bx0) * (by1 - by0) > max_box) {
         return 0;
     }
-    /* triangle()'s swap: the rasterizer's edges run with D > 0 */
-    return d > 0 ? !covers_a_centre(x0, y0, x1, y1, x2, y2, bx0, by0, bx1, by1)
-                 : !covers_a_centre(x0, y0, x2, y2, x1, y1, bx0, by0, bx1, by1);
+    if (d < 0) {
+        /* setup's swap: the rasterizer's edges run with D > 0 */
+        t = x[1], x[1] = x[2], x[2] = t;
+        t = y[1], y[1] = y[2], y[2] = t;
+    }
+    return !cover_scan(x, y, bx0, by0, bx1 - bx0, by1 - by0);
 }
 
 int

@@ -114,18 +114,19 @@ int setup_triangle(struct setup_tri *t, const struct setup_vertex v[3],
                    const struct setup_cfg *cfg) HAL_MUST_CHECK;
 
 /*
- * 1 when the rasterizer would draw nothing of the triangle (x_k, y_k) under cfg: zero area,
- * back-facing under SETUP_CULL_BACK, a bbox empty after the scissor, or (in a bbox of at most
- * SETUP_SCAN_BOX pixels) no pixel centre covered by the top-left rule:
- * exactly setup_triangle()'s decisions and the rasterizer's coverage, without the setup. 0 when
- * it may draw something, and for a vertex out of range or a bad cfg (setup_triangle() then
- * reports the error). For callers that do per-triangle work before setup (lighting, planes):
- * shade_triangle() calls it first; tests/raster/test_coverage.c checks it against the setup
- * and the rasterizer model pixel for pixel.
+ * 1 when the rasterizer would draw nothing of the triangle (x_k, y_k) under cfg, decided from
+ * its vertices before any setup, normal or light: zero area, back-facing under
+ * SETUP_CULL_BACK, a bbox empty after the scissor, or (in a scissored bbox of at most max_box
+ * pixels, max_box <= SETUP_SCAN_BOX) no pixel centre covered by the top-left rule: exactly
+ * setup_triangle()'s decisions and the rasterizer's coverage, without the setup. 0 when it may
+ * draw something, and for a vertex out of range or a bad cfg (setup_triangle() then reports
+ * the error). shade_triangle() calls it first for every method but adaptive (whose setup
+ * stops as early); tests/raster/test_coverage.c checks it against the setup and the
+ * rasterizer model pixel for pixel, tests/shade/test_plan.c against setup's span iterator.
  */
-#define SETUP_SCAN_BOX 2 /* 1x1, 1x2, 2x1: where the centre-free triangles are */
-int setup_draws_nothing(int32_t x0, int32_t y0, int32_t x1, int32_t y1, int32_t x2, int32_t y2,
-                        const struct setup_cfg *cfg);
+#define SETUP_SCAN_BOX 32 /* the largest max_box: the centre-free triangles of a mesh are < 16 px */
+int setup_draws_nothing(const int32_t x[3], const int32_t y[3], const struct setup_cfg *cfg,
+                        int max_box);
 
 /*
  * setup_triangle() without the kept depth plane (t->z is zero): for a triangle that only a TRI

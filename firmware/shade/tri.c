@@ -3,7 +3,7 @@
  *
  * Owns only the choice: it checks the request, fills the job (tri_job.h), runs the method
  * (methods.h) and sums its statistics. A triangle the rasterizer would not draw (culled, or no
- * pixel centre in a bbox of up to TRI_SCAN_BOX px: tri_draws_nothing) costs the other methods
+ * pixel centre in a bbox of up to SETUP_SCAN_BOX px: setup_draws_nothing) costs the other methods
  * no normal, light, plane or setup, the Gouraud family's hardware TRI included; adaptive sets up
  * first and stops there by itself, and normalizes only past its few-pixel case (plan.c).
  */
@@ -49,6 +49,15 @@ run_method(struct tri_job *j, enum shade_method m)
     }
 }
 
+/* setup_draws_nothing() on the job's vertices, centres scanned in boxes up to SETUP_SCAN_BOX */
+static int
+draws_nothing(const struct shade_vertex v[3], const struct setup_cfg *cfg)
+{
+    const int32_t x[3] = {v[0].x, v[1].x, v[2].x}, y[3] = {v[0].y, v[1].y, v[2].y};
+
+    return setup_draws_nothing(x, y, cfg, SETUP_SCAN_BOX);
+}
+
 int
 shade_triangle(struct shade_ctx *ctx, const struct shade_material *mat,
                const struct shade_vertex v[3], struct rast_dev *dev, const struct setup_cfg *cfg)
@@ -74,7 +83,7 @@ shade_triangle(struct shade_ctx *ctx, const struct shade_material *mat,
          * scan +1.3 % on wuson and tiny; a 32-px one listing the centres for the few-pixel
          * path +0.7-2 % on the meshes, -2 % on tiny) */
         err = run_method(&j, SHADE_ADAPTIVE);
-    } else if (tri_draws_nothing(v, cfg, TRI_SCAN_BOX, 1)) {
+    } else if (draws_nothing(v, cfg)) {
         /* culled or no pixel centre: no normal, light, plane or setup (exact: the rasterizer
          * would draw nothing of it) */
         ctx->last.method = (uint8_t)m;

@@ -15,20 +15,6 @@
 #include "firmware/shade/eval.h"
 #include "firmware/shade/shade.h"
 
-/*
- * 1 when the rasterizer would draw nothing of the triangle v under cfg, decided from its vertices
- * before any setup, normal or light: zero area, back-facing under SETUP_CULL_BACK, a bbox empty
- * after the scissor, or (in a bbox of at most max_box pixels) no pixel centre covered by the
- * top-left rule; larger ones only by their facing. setup_draws_nothing()'s rules (firmware/setup/setup.h) over boxes of max_box
- * instead of its 2; 0 when it may draw something, and for a vertex out of range or a bad cfg
- * (setup then reports the error). tests/shade/test_plan.c checks it against setup's span iterator.
- */
-#define TRI_SCAN_BOX 32 /* the largest max_box: the centre-free triangles of a mesh are < 16 px */
-/* facing: also the facing of larger ones (int64: for the methods that light first; the adaptive
- * method's setup culls them as cheaply). */
-int tri_draws_nothing(const struct shade_vertex v[3], const struct setup_cfg *cfg, int max_box,
-                      int facing);
-
 /* One triangle being shaded. */
 struct tri_job {
     struct shade_env env;

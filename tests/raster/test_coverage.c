@@ -48,7 +48,8 @@ early_reject(const struct rtest *r, const struct setup_vertex v[3], long covered
 {
     struct setup_cfg back = r->cfg;
     struct setup_tri t;
-    int nothing = setup_draws_nothing(v[0].x, v[0].y, v[1].x, v[1].y, v[2].x, v[2].y, &r->cfg);
+    const int32_t x[3] = {v[0].x, v[1].x, v[2].x}, y[3] = {v[0].y, v[1].y, v[2].y};
+    int nothing = setup_draws_nothing(x, y, &r->cfg, SETUP_SCAN_BOX);
     int err = setup_triangle(&t, v, &r->cfg);
     int small = err != 0 || (t.bx1 - t.bx0) * (t.by1 - t.by0) <= SETUP_SCAN_BOX;
 
@@ -59,7 +60,7 @@ early_reject(const struct rtest *r, const struct setup_vertex v[3], long covered
         res->nothing_wrong++;
     }
     back.cull = SETUP_CULL_BACK;
-    if (setup_draws_nothing(v[0].x, v[0].y, v[1].x, v[1].y, v[2].x, v[2].y, &back) !=
+    if (setup_draws_nothing(x, y, &back, SETUP_SCAN_BOX) !=
         (nothing || setup_triangle(&t, v, &back) == SETUP_CULLED)) {
         res->nothing_wrong++;
     }

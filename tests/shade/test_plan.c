@@ -669,7 +669,7 @@ test_ring_paths(void)
 }
 
 /*
- * tri_draws_nothing (tri_job.c), shade_triangle's early test of every method, against setup's
+ * setup_draws_nothing (firmware/setup), shade_triangle's early test of every method, against
  * own coverage (setup_triangle and its span iterator, the rasterizer's rule): random triangles
  * of 0.1-10 px at subpixel positions, both windings, with and without back-face culling, some
  * across the scissor's edges, at the largest box and a small one. A triangle it drops must
@@ -687,6 +687,7 @@ test_draws_nothing(void)
         struct setup_vertex sv[3];
         struct setup_cfg cfg = R.cfg;
         struct setup_tri st;
+        int32_t x[3], y[3];
         double size = urand(0.1, 10);
         double cx = t % 10 == 0 ? urand(-3, 3) : urand(4, W - 4);
         double cy = t % 10 == 1 ? urand(H - 3, H + 3) : urand(4, H - 4);
@@ -697,10 +698,12 @@ test_draws_nothing(void)
             v[k].x = (int32_t)llround((cx + urand(-size / 2, size / 2)) * 16);
             v[k].y = (int32_t)llround((cy + urand(-size / 2, size / 2)) * 16);
             sv[k] = (struct setup_vertex){v[k].x, v[k].y, 0, 0, 0, 0};
+            x[k] = v[k].x;
+            y[k] = v[k].y;
         }
         cfg.cull = t % 2 ? SETUP_CULL_BACK : SETUP_CULL_NONE;
-        big = tri_draws_nothing(v, &cfg, TRI_SCAN_BOX, 1);
-        small = tri_draws_nothing(v, &cfg, 4, t % 4 < 2);
+        big = setup_draws_nothing(x, y, &cfg, SETUP_SCAN_BOX);
+        small = setup_draws_nothing(x, y, &cfg, 4);
         err = setup_triangle(&st, sv, &cfg);
         if (err == 0 && st.bx0 < st.bx1 && st.by0 < st.by1) {
             struct setup_span_iter it;
@@ -717,9 +720,9 @@ test_draws_nothing(void)
         wrong += (n > 0 && (big || small)) || (small && !big);
     }
     CHECK(wrong == 0 && found * 100 >= empty * 95 && found_small <= found,
-          "tri_draws_nothing: %ld of 20000 random small triangles wrongly dropped (== 0); found "
+          "setup_draws_nothing: %ld of 20000 random small triangles wrongly dropped (== 0); found "
           "%ld (box %d) and %ld (box 4) of the %ld that draw nothing (>= 95 %%)",
-          wrong, found, TRI_SCAN_BOX, found_small, empty);
+          wrong, found, SETUP_SCAN_BOX, found_small, empty);
 }
 
 int
