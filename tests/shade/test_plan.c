@@ -669,7 +669,7 @@ test_ring_paths(void)
 }
 
 /*
- * setup_draws_nothing (firmware/setup), shade_triangle's early test of every method, against
+ * setup's own coverage (setup_triangle and its span iterator, the rasterizer's rule): random triangles
  * own coverage (setup_triangle and its span iterator, the rasterizer's rule): random triangles
  * of 0.1-10 px at subpixel positions, both windings, with and without back-face culling, some
  * across the scissor's edges, at the largest box and a small one. A triangle it drops must
