@@ -43,6 +43,7 @@ app_init(struct app *a, const struct app_config *cfg, uint32_t now_us)
         a->scene.height = h;
     }
     a->uart_overflows = cfg->uart_overflows;
+    retained_init(&a->ret, &a->caps);
     memset(&lc, 0, sizeof(lc));
     lc.role = LINK_ROLE_DEVICE;
     lc.rx_slots = cfg->rx_slots;
@@ -299,7 +300,8 @@ handle_messages(struct app *a)
             return;
         }
         /* Replies need a send slot: leave the message in its slot until there is one. */
-        if ((m.type == LINK_T_END_FRAME || m.type == LINK_T_STATUS_REQ) &&
+        if ((m.type == LINK_T_END_FRAME || m.type == LINK_T_STATUS_REQ ||
+             retained_owns(m.type)) &&
             link_send_space(&a->link) == 0) {
             return;
         }
@@ -318,6 +320,10 @@ handle_messages(struct app *a)
             break;
         case LINK_T_READBACK_REQ:
             on_readback(a, &m);
+            break;
+        case LINK_T_MESH_BEGIN: case LINK_T_MESH_DATA: case LINK_T_MESH_QUERY:
+        case LINK_T_MESH_FREE: case LINK_T_DRAW:
+            retained_handle(a, &m);
             break;
         default: /* LINK_T_STATUS_REQ: the link delivers only the types the device knows */
             on_status(a);

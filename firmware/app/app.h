@@ -15,6 +15,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "firmware/app/retained.h"
 #include "firmware/app/scene.h"
 #include "firmware/link/link.h"
 
@@ -59,6 +60,7 @@ struct app {
     uint32_t rejects;       /* application rejects (ERROR codes >= 16) */
     uint32_t frames_done;
     uint32_t last_now;
+    struct retained ret;    /* retained meshes and DRAW (firmware/app/retained.h) */
 };
 
 void app_init(struct app *a, const struct app_config *cfg, uint32_t now_us);

@@ -791,9 +791,11 @@ known_type(const struct link *l, uint8_t type)
     if (l->cfg.role == LINK_ROLE_DEVICE) {
         return type == LINK_T_STATUS_REQ || type == LINK_T_BEGIN_FRAME ||
                type == LINK_T_TRI_BATCH || type == LINK_T_SET_STATE ||
-               type == LINK_T_END_FRAME || type == LINK_T_READBACK_REQ;
+               type == LINK_T_END_FRAME || type == LINK_T_READBACK_REQ ||
+               (type >= LINK_T_MESH_BEGIN && type <= LINK_T_DRAW); /* v1.1 MESH */
     }
-    return type == LINK_T_STATUS || type == LINK_T_FRAME_RESULT || type == LINK_T_READBACK_DATA;
+    return type == LINK_T_STATUS || type == LINK_T_FRAME_RESULT || type == LINK_T_READBACK_DATA ||
+           type == LINK_T_MESH_STATUS || type == LINK_T_MESH_LIST; /* v1.1 MESH */
 }
 
 int

@@ -7,6 +7,7 @@
  * a LIT record are 9 i16, vertex-major (2 * (3 * vertex + axis)).
  */
 #include "firmware/link/msg.h"
+#include "firmware/link/msg_mesh.h"
 
 #include <errno.h>
 #include <string.h>
@@ -196,6 +197,14 @@ msg_hello_ack_put(uint8_t *p, size_t cap, const struct msg_hello_ack *m)
     if (tlv_put(p, cap, &len, MSG_TLV_RAST, v, MSG_TLV_RAST_SIZE) < 0) {
         return -EMSGSIZE;
     }
+    if (m->mesh_slots != 0) {
+        uint8_t mv[MSG_TLV_MESH_SIZE];
+
+        msg_tlv_mesh_put(mv, m);
+        if (tlv_put(p, cap, &len, MSG_TLV_MESH, mv, MSG_TLV_MESH_SIZE) < 0) {
+            return -EMSGSIZE;
+        }
+    }
     return (int)len;
 }
 
@@ -259,6 +268,11 @@ msg_hello_ack_get(const uint8_t *p, size_t len, struct msg_hello_ack *m)
             if (n >= MSG_TLV_RAST_SIZE) {
                 m->rast_id = wire_get32(v + MSG_TLV_RAST_ID);
                 m->rast_version = wire_get32(v + MSG_TLV_RAST_VERSION);
+            }
+            break;
+        case MSG_TLV_MESH:
+            if (n >= MSG_TLV_MESH_SIZE) {
+                msg_tlv_mesh_get(v, m);
             }
             break;
         default:

@@ -49,12 +49,14 @@ enum msg_tlv {
     MSG_TLV_RX_SLOTS = 6,
     MSG_TLV_FEATURES = 7, /* MSG_FEAT_* */
     MSG_TLV_LIMITS = 8,
-    MSG_TLV_RAST = 9
+    MSG_TLV_RAST = 9,
+    MSG_TLV_MESH = 10 /* v1.1, with MSG_FEAT_MESH: firmware/link/msg_mesh.h */
 };
 
 #define MSG_FEAT_READBACK 0x01u
 #define MSG_FEAT_TRI_RGB  0x02u /* TRI_BATCH format MSG_TRI_FMT_RGB */
 #define MSG_FEAT_STATUS   0x04u
+#define MSG_FEAT_MESH     0x08u /* v1.1 retained meshes: MESH_* and DRAW, TLV MESH (msg_mesh.h) */
 
 #define MSG_FW_ID_MAX 16u
 
@@ -77,6 +79,9 @@ struct msg_hello_ack {
     uint16_t fb_w, fb_h;
     uint8_t fb_format, fb_bpp;
     uint32_t rast_id, rast_version;
+    /* TLV MESH (all 0 when absent: no retained meshes) */
+    uint32_t mesh_max_vert, mesh_max_tri, mesh_arena;
+    uint8_t mesh_slots;
 };
 
 /* RESET: layout RESET. */

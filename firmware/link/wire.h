@@ -15,7 +15,7 @@
 #include <stdint.h>
 
 #define LINK_PROTO_MAJOR 1u
-#define LINK_PROTO_MINOR 0u
+#define LINK_PROTO_MINOR 1u /* v1.1: features by FEATURES bit (PROTOCOL.md 4) */
 #define LINK_MAGIC_BASE  0xB0u
 #define LINK_MAGIC_VER   (LINK_MAGIC_BASE | LINK_PROTO_MAJOR) /* 0xB1 */
 
@@ -46,7 +46,14 @@
     X(END_FRAME, 0x23, "host->fw, reliable")                            \
     X(FRAME_RESULT, 0x24, "fw->host, reliable")                         \
     X(READBACK_REQ, 0x25, "host->fw, reliable")                         \
-    X(READBACK_DATA, 0x26, "fw->host, reliable")
+    X(READBACK_DATA, 0x26, "fw->host, reliable")                       \
+    X(MESH_BEGIN, 0x30, "host->fw, reliable, v1.1 MESH")                \
+    X(MESH_DATA, 0x31, "host->fw, reliable, v1.1 MESH")                 \
+    X(MESH_QUERY, 0x32, "host->fw, reliable, v1.1 MESH")                \
+    X(MESH_FREE, 0x33, "host->fw, reliable, v1.1 MESH")                 \
+    X(DRAW, 0x34, "host->fw, reliable, v1.1 MESH")                      \
+    X(MESH_STATUS, 0x38, "fw->host, reliable, v1.1 MESH")               \
+    X(MESH_LIST, 0x39, "fw->host, reliable, v1.1 MESH")
 
 enum link_type {
 #define LINK_TYPE_ENUM_(name, value, doc) LINK_T_##name = value,
@@ -90,7 +97,15 @@ enum link_err {
     LINK_E_TOO_MANY_TRIS = 21,  /* beyond LIMITS.max_tris_per_frame             */
     LINK_E_BAD_STATE = 22,      /* SET_STATE value out of range                 */
     LINK_E_BAD_REGION = 23,     /* READBACK region outside the framebuffer      */
-    LINK_E_BUSY = 24            /* command refused now (e.g. readback pending)  */
+    LINK_E_BUSY = 24,           /* command refused now (e.g. readback pending)  */
+    /* retained meshes (v1.1, FEATURES MESH; firmware/app/mesh_store.h) */
+    LINK_E_MESH_LIMIT = 25,     /* mesh over the device's limits (TLV MESH)      */
+    LINK_E_MESH_CHUNK = 26,     /* MESH_DATA out of order, overlapping, bad CRC  */
+    LINK_E_MESH_UNKNOWN = 27,   /* no such mesh slot, or the slot is free        */
+    LINK_E_MESH_INCOMPLETE = 28, /* DRAW of a mesh still uploading              */
+    LINK_E_MESH_INDEX = 29,     /* an index or position out of range             */
+    LINK_E_BAD_MATRIX = 30,     /* DRAW model-view singular or past the range    */
+    LINK_E_BAD_PROJECTION = 31  /* DRAW focal, near, far or viewport out of range */
 };
 
 /* RESET reasons (RESET payload, u8). */

@@ -25,7 +25,7 @@ FUZZ_HARNESSES := link_rx dev_cmds host_replies model_ring trifile mesh
 fz_link_rx_SRC      := tests/fuzz/fz_link_rx.c $(FUZZ_COMMON) $(FUZZ_LINK_SRC)
 # The firmware application with its real renderer on the rasterizer model (host MMIO seam).
 fz_dev_cmds_SRC     := tests/fuzz/fz_dev_cmds.c $(FUZZ_SCRIPT) $(FUZZ_COMMON) $(FUZZ_LINK_SRC) \
-                       $(APP_SRC) $(FRAME_SRC) $(SHADE_SRC) $(RAST_HOST_SRC) hal/mmio.c \
+                       $(APP_SRC) $(VERTEX_SRC) $(FRAME_SRC) $(SHADE_SRC) $(RAST_HOST_SRC) hal/mmio.c \
                        hal/host/timer_host.c
 fz_dev_cmds_CFLAGS  := $(RAST_HOST_CFLAGS)
 fz_host_replies_SRC := tests/fuzz/fz_host_replies.c $(FUZZ_SCRIPT) $(FUZZ_COMMON) $(FUZZ_LINK_SRC)

@@ -1,6 +1,7 @@
 # tests/link/link.mk: unit tests of the link, the seeded channel simulator (matrix in make test,
 # a larger soak in `make soak-link`), and the firmware boot test under QEMU.
-SIM_SRC := tests/link/sim.c tests/link/frame_sim.c $(APP_SRC) $(LINK_SRC) tests/target/check.c
+SIM_SRC := tests/link/sim.c tests/link/frame_sim.c $(APP_SRC) $(APP_HOST_DEPS_SRC) $(LINK_SRC) \
+           tests/target/check.c
 # CRC-32C by the SSE4.2 instruction on x86-64 hosts (firmware/link/crc32c.c; the simulator
 # checks it against the bitwise form at start-up): the table was a third of its time.
 SIM_CFLAGS := $(if $(filter x86_64,$(shell uname -m)),-msse4.2)
@@ -14,7 +15,7 @@ SCRIPT_TESTS     += tests/link/msgs-check.sh
 SCRIPT_TEST_DEPS += $(HOSTBUILD)/msgmap
 
 HOST_TESTS += test_link_endpoint
-test_link_endpoint_SRC    := tests/link/test_endpoint.c tests/link/frame_sim.c $(APP_SRC) \
+test_link_endpoint_SRC    := tests/link/test_endpoint.c tests/link/frame_sim.c $(APP_SRC) $(APP_HOST_DEPS_SRC) \
                              $(LINK_SRC) tests/target/check.c
 test_link_endpoint_CFLAGS := $(HOST_SAN)
 

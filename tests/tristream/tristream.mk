@@ -11,11 +11,11 @@ test_tristream_scene_CFLAGS = $(HOST_SAN)
 test_tristream_scene_LDLIBS = -lassimp $(REF_LDLIBS)
 
 HOST_PROGS += fakedev
-fakedev_SRC := tests/tristream/fakedev.c $(APP_SRC) tests/link/frame_sim.c $(LINK_SRC)
+fakedev_SRC := tests/tristream/fakedev.c $(APP_SRC) $(APP_HOST_DEPS_SRC) tests/link/frame_sim.c $(LINK_SRC)
 
 # The link's name tables in firmware/link/README.md, from firmware/link/wire.h and msg.h.
 HOST_PROGS += linknames
-linknames_SRC := tests/tristream/linknames.c firmware/link/wire.c firmware/link/msg.c \
+linknames_SRC := tests/tristream/linknames.c firmware/link/wire.c firmware/link/msg.c firmware/link/msg_mesh.c \
                  firmware/link/crc32c.c firmware/link/cobs.c
 SCRIPT_TESTS     += tests/tristream/names-check.sh
 SCRIPT_TEST_DEPS += $(HOSTBUILD)/linknames

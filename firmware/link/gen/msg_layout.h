@@ -96,6 +96,13 @@
 #define MSG_TLV_RAST_ID                  0u /* u32 */
 #define MSG_TLV_RAST_VERSION             4u /* u32 */
 
+/* capability TLV 10 MESH (v1.1, FEATURES bit 0x08): the retained-mesh store */
+#define MSG_TLV_MESH_SIZE                13u
+#define MSG_TLV_MESH_MAX_VERTICES        0u /* u32 */
+#define MSG_TLV_MESH_MAX_TRIANGLES       4u /* u32 */
+#define MSG_TLV_MESH_ARENA_BYTES         8u /* u32 */
+#define MSG_TLV_MESH_SLOTS               12u /* u8 */
+
 /* STATUS (0x0A) counter TLV value (TLV type = counter id) */
 #define MSG_TLV_COUNTER_SIZE             4u
 #define MSG_TLV_COUNTER_VALUE            0u /* u32 */
@@ -196,5 +203,50 @@
 #define MSG_ST_CLEAR_RGB                 0u /* 3 x u8 */
 #define MSG_ST_CLEAR_RSVD                3u /* u8 */
 #define MSG_ST_CLEAR_DEPTH               4u /* u32 */
+
+/* MESH_BEGIN (0x30) payload: start, replace or resume the upload of a mesh */
+#define MSG_MESH_BEGIN_SIZE              16u
+#define MSG_MESH_BEGIN_MESH              0u /* u8 */
+#define MSG_MESH_BEGIN_IDX_BITS          1u /* u8 */
+#define MSG_MESH_BEGIN_FLAGS             2u /* u8 */
+#define MSG_MESH_BEGIN_RSVD              3u /* u8 */
+#define MSG_MESH_BEGIN_NVERT             4u /* u32 */
+#define MSG_MESH_BEGIN_NTRI              8u /* u32 */
+#define MSG_MESH_BEGIN_KEY               12u /* u32 */
+
+/* MESH_DATA (0x31) header; up to 226 bytes of the upload follow */
+#define MSG_MESH_DATA_HDR_SIZE           12u
+#define MSG_MESH_DATA_HDR_MESH           0u /* u8 */
+#define MSG_MESH_DATA_HDR_RSVD           1u /* 3 x u8 */
+#define MSG_MESH_DATA_HDR_OFFSET         4u /* u32 */
+#define MSG_MESH_DATA_HDR_CRC            8u /* u32 */
+
+/* MESH_QUERY (0x32) and MESH_FREE (0x33) payload */
+#define MSG_MESH_REF_SIZE                1u
+#define MSG_MESH_REF_MESH                0u /* u8 */
+
+/* DRAW (0x34) payload: one frame of a stored mesh; answered by FRAME_RESULT */
+#define MSG_DRAW_SIZE                    68u
+#define MSG_DRAW_FRAME_ID                0u /* u32 */
+#define MSG_DRAW_MESH                    4u /* u8 */
+#define MSG_DRAW_FLAGS                   5u /* u8 */
+#define MSG_DRAW_RSVD                    6u /* 2 x u8 */
+#define MSG_DRAW_M                       8u /* 9 x u32 */
+#define MSG_DRAW_T                       44u /* 3 x u32 */
+#define MSG_DRAW_FOCAL                   56u /* u32 */
+#define MSG_DRAW_NEAR                    60u /* u32 */
+#define MSG_DRAW_FAR                     64u /* u32 */
+
+/* MESH_STATUS (0x38) payload; MESH_LIST (0x39) is one per slot that is not free */
+#define MSG_MESH_STATUS_SIZE             24u
+#define MSG_MESH_STATUS_MESH             0u /* u8 */
+#define MSG_MESH_STATUS_STATE            1u /* u8 */
+#define MSG_MESH_STATUS_IDX_BITS         2u /* u8 */
+#define MSG_MESH_STATUS_FLAGS            3u /* u8 */
+#define MSG_MESH_STATUS_NVERT            4u /* u32 */
+#define MSG_MESH_STATUS_NTRI             8u /* u32 */
+#define MSG_MESH_STATUS_KEY              12u /* u32 */
+#define MSG_MESH_STATUS_RECEIVED         16u /* u32 */
+#define MSG_MESH_STATUS_TOTAL            20u /* u32 */
 
 #endif /* FIRMWARE_LINK_GEN_MSG_LAYOUT_H */
