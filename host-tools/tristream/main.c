@@ -26,7 +26,9 @@
 #include "host-tools/tristream/ports.h"
 #include "host-tools/tristream/progress.h"
 #include "host-tools/tristream/quant.h"
+#include "host-tools/tristream/retained.h"
 #include "host-tools/tristream/session.h"
+#include "host-tools/tristream/spin.h"
 #include "host-tools/tristream/stream.h"
 #include "host-tools/tristream/text.h"
 #include "host-tools/tristream/tool.h"
@@ -38,7 +40,10 @@ struct opts {
     int model, json, verbose, size_given;
     uint32_t given; /* GIVEN(OPT_*) of every option on the command line */
     int method, brdf;
-    int keep_normals, send_all, color_given;
+    int keep_normals, send_all, color_given, immediate;
+    unsigned frames;     /* spin */
+    double step;         /* spin, degrees */
+    const char *out_dir; /* spin */
     double max_err;
     unsigned timeout_s, window;
     struct view_opts view;
@@ -51,6 +56,7 @@ static const char usage_main[] =
     "commands:\n"
     "  render SCENE --port PORT --out F.png   stream SCENE to a device, read the frame back\n"
     "  render SCENE --model --out F.png       render with the firmware's code on the host\n"
+    "  spin MESH (--port PORT | --model)       upload MESH once, then turn it a step a frame\n"
     "  ref SCENE --out F.png                  the double-precision reference image\n"
     "  info --port PORT                       the device's capabilities and link counters\n"
     "  ports                                  serial ports with their USB ids\n"
@@ -83,6 +89,10 @@ static const char usage_render[] =
     "  --window N           reliable messages in flight at most (default 3, <= the device's\n"
     "                       credit)\n"
     "  -v, --verbose        log link events on stderr\n"
+    "  --immediate          stream the frame's triangles even to a device that keeps meshes\n"
+    "                       (by default a mesh goes to a device offering FEATURES 0x08, and\n"
+    "                       to --model, as a retained mesh: uploaded, then one DRAW; .tri\n"
+    "                       scenes and --no-cull are always streamed)\n"
     "  --send-all           also send the triangles that own no pixel of the frame (by\n"
     "                       default the firmware's code on the host finds and drops them;\n"
     "                       the frame stays bit-identical)\n"
@@ -112,6 +122,19 @@ static const char usage_render[] =
     "                       up +y, the mesh's projection fitted to the frame; UP not zero)\n"
     "  --no-cull            keep back faces\n";
 
+static const char usage_spin[] =
+    "usage: tristream spin MESH [--frames N] [--step DEG] (--port PORT | --model)\n"
+    "                      [--out-dir DIR] [--json] [render's device, shading and view options]\n"
+    "  upload MESH once to a device that keeps meshes (FEATURES 0x08) and draw it N times\n"
+    "  (default 36), turned DEG degrees (default 10) about the vertical axis a frame; the\n"
+    "  camera is fitted to the mesh's bounding sphere, so it stays in view. --model: the same\n"
+    "  fixed-point vertex stage and renderer on the host (framebuffers bit-identical).\n"
+    "  Prints a line a frame (device cycles and frames/s at 100 and 50 MHz, wall frames/s,\n"
+    "  link bytes, framebuffer CRC) or with --json one object a frame with the keys frame,\n"
+    "  device_cycles, cpu_instr (null with --model), rast_cycles, link_bytes, fb_crc, max_err\n"
+    "  (null when the frame was not read back), records, tris_drawn, wall_s.\n"
+    "  --out-dir DIR        read every frame back: DIR/frame-NNN.png and DIR/contact.png\n";
+
 static const char usage_info[] =
     "usage: tristream info --port PORT [--json] [--timeout S] [--firmware ELF] [--runner SCRIPT]\n"
     "                      [--window N] [-v]\n"
@@ -126,7 +149,7 @@ enum {
     OPT_PORT = 256, OPT_MODEL, OPT_OUT, OPT_REF, OPT_DIFF, OPT_JSON, OPT_SHADING, OPT_BRDF,
     OPT_WIDTH, OPT_HEIGHT, OPT_LIGHT, OPT_MATERIAL, OPT_COLOR, OPT_FOV, OPT_ROTATE, OPT_EYE,
     OPT_TARGET, OPT_UP, OPT_NOCULL, OPT_FIRMWARE, OPT_RUNNER, OPT_TIMEOUT, OPT_MAXERR, OPT_WINDOW,
-    OPT_KEEP_NORMALS, OPT_SEND_ALL,
+    OPT_KEEP_NORMALS, OPT_SEND_ALL, OPT_IMMEDIATE, OPT_FRAMES, OPT_STEP, OPT_OUT_DIR,
     OPT_HELP
 };
 #define GIVEN(opt) (1u << ((opt) - OPT_PORT))
@@ -148,6 +171,8 @@ static const struct option longopts[] = {
     {"window", required_argument, 0, OPT_WINDOW},
     {"keep-normals", no_argument, 0, OPT_KEEP_NORMALS},
     {"send-all", no_argument, 0, OPT_SEND_ALL},
+    {"immediate", no_argument, 0, OPT_IMMEDIATE}, {"frames", required_argument, 0, OPT_FRAMES},
+    {"step", required_argument, 0, OPT_STEP},     {"out-dir", required_argument, 0, OPT_OUT_DIR},
     {"help", no_argument, 0, OPT_HELP},           {0, 0, 0, 0},
 };
 
@@ -232,6 +257,25 @@ parse_opt(struct opts *o, int c, const char *arg)
     case OPT_SEND_ALL:
         o->send_all = 1;
         break;
+    case OPT_IMMEDIATE:
+        o->immediate = 1;
+        break;
+    case OPT_OUT_DIR:
+        o->out_dir = arg;
+        break;
+    case OPT_FRAMES:
+        rc = parse_list("frames", arg, v, 1);
+        if (rc == 0 && (v[0] < 1 || v[0] > 100000 || v[0] != floor(v[0]))) {
+            rc = tool_error(EXIT_USAGE, "--frames %s: expected 1..100000", arg);
+        }
+        o->frames = (unsigned)v[0];
+        return rc;
+    case OPT_STEP:
+        rc = parse_list("step", arg, &o->step, 1);
+        if (rc == 0 && fabs(o->step) > 360) {
+            rc = tool_error(EXIT_USAGE, "--step %s: expected -360..360 degrees", arg);
+        }
+        return rc;
     case OPT_SHADING:
         o->method = shade_method_from_name(arg);
         if (o->method < 0) {
@@ -353,6 +397,8 @@ parse_args(int argc, char **argv, struct opts *o)
     o->method = SHADE_ADAPTIVE;
     o->brdf = SHADE_BRDF_TABLE;
     o->max_err = -1;
+    o->frames = SPIN_DEFAULT_FRAMES;
+    o->step = SPIN_DEFAULT_STEP;
     optind = 1;
     opterr = 0;
     for (;;) {
@@ -496,9 +542,12 @@ frame_to_send(const struct opts *o, const struct stream *f, struct stream *kept)
     return kept;
 }
 
+/* How the frame went to the device: streamed (tx, hidden), or retained (frame_bytes, the
+ * DRAW's; 0 for streamed). */
 static void
 print_summary(const struct opts *o, const struct screen *s, const struct stream *tx,
-              size_t hidden, const struct session_result *r, const struct ref_metrics *m)
+              size_t hidden, const struct session_result *r, const struct ref_metrics *m,
+              int retained, uint64_t frame_bytes)
 {
     const struct msg_frame_result *fr = &r->fr;
     double px = (double)fr->fb_w * fr->fb_h;
@@ -509,6 +558,8 @@ print_summary(const struct opts *o, const struct screen *s, const struct stream 
         text_json_string(stdout, o->scene);
         fputs(", \"port\": ", stdout);
         text_json_string(stdout, o->model ? "model" : o->port);
+        printf(", \"mode\": \"%s\", \"frame_link_bytes\": %llu", retained ? "retained" : "immediate",
+               (unsigned long long)frame_bytes);
         printf(", \"method\": \"%s\", \"brdf\": \"%s\", "
                "\"width\": %d, \"height\": %d, \"source_triangles\": %zu, \"culled\": %zu, "
                "\"clipped_away\": %zu, \"clip_split\": %zu, \"hidden_dropped\": %zu, "
@@ -539,7 +590,12 @@ print_summary(const struct opts *o, const struct screen *s, const struct stream 
         printf("}\n");
         return;
     }
-    printf("scene    %s: %zu triangles sent", o->scene, tx->ntri);
+    if (retained) {
+        printf("retained %s: the mesh uploaded, then one DRAW: %lu records drawn, %llu link "
+               "bytes for the frame (upload and readback excluded; --immediate streams)\n",
+               o->scene, (unsigned long)r->fr.tri_count, (unsigned long long)frame_bytes);
+    }
+    printf("scene    %s: %zu triangles %s", o->scene, tx->ntri, retained ? "in view" : "sent");
     if (s->src_tris) {
         printf(" (of %zu: %zu back-facing or empty, %zu clipped away, %zu cut by clipping)",
                s->src_tris, s->culled, s->clipped_away, s->clip_split);
@@ -582,11 +638,17 @@ cmd_render(const struct opts *o)
     struct session_result r;
     struct ref_image ref;
     struct ref_metrics m;
+    struct mesh_opts mo = {o->keep_normals, o->color_given}; /* as load_scene */
     uint8_t *rgb = NULL;
-    int rc;
+    uint64_t frame_bytes = 0;
+    int rc, retained;
 
     if (!o->scene) {
         return tool_error(EXIT_USAGE, "render: no SCENE given (see tristream render --help)");
+    }
+    rc = refuse_options("render", o, ~(GIVEN(OPT_FRAMES) | GIVEN(OPT_STEP) | GIVEN(OPT_OUT_DIR)));
+    if (rc) {
+        return rc;
     }
     if (!o->model == !o->port) {
         return tool_error(EXIT_USAGE, "render: give exactly one of --port PORT and --model");
@@ -611,9 +673,16 @@ cmd_render(const struct opts *o)
         frame_limits(&max_w, &max_h, &bpp, &format);
         rc = check_frame_size(&f, max_w, max_h, "the model");
     }
-    tx = rc == 0 ? frame_to_send(o, &f, &kept) : &f;
+    retained = !o->immediate && !trifile_match(o->scene) && o->view.cull;
+    tx = &f;
+    if (rc == 0 && !retained) {
+        tx = frame_to_send(o, &f, &kept);
+    }
     if (rc) {
         /* refused above, before the prune */
+    } else if (o->model && retained) {
+        rc = retained_render(o->scene, &mo, &o->view, &o->light, o->method, o->brdf, NULL, &r,
+                             &frame_bytes);
     } else if (o->model) {
         rc = devmodel_render(tx, &r);
     } else {
@@ -628,7 +697,12 @@ cmd_render(const struct opts *o)
             rc = session_open(&ss, &p, &so);
             if (rc == 0) {
                 rc = check_frame_size(&f, ss.caps.fb_w, ss.caps.fb_h, "the device");
-                if (rc == 0) {
+                retained = retained && (ss.caps.features & MSG_FEAT_MESH);
+                if (rc == 0 && retained) {
+                    rc = retained_render(o->scene, &mo, &o->view, &o->light, o->method, o->brdf,
+                                         &ss, &r, &frame_bytes);
+                } else if (rc == 0) {
+                    tx = frame_to_send(o, &f, &kept); /* a v1.0 device: stream */
                     rc = session_render(&ss, tx, &r);
                 }
                 session_close(&ss);
@@ -664,7 +738,7 @@ cmd_render(const struct opts *o)
         free(d);
     }
     if (rc == 0) {
-        print_summary(o, &s, tx, f.ntri - tx->ntri, &r, &m);
+        print_summary(o, &s, tx, f.ntri - tx->ntri, &r, &m, retained, frame_bytes);
         if (o->max_err >= 0 && m.max_err[3] > o->max_err) {
             rc = tool_error(EXIT_MISMATCH, "max error %.2f levels exceeds --max-err %.2f",
                             m.max_err[3], o->max_err);
@@ -725,6 +799,54 @@ cmd_ref(const struct opts *o)
     stream_free(&f);
     screen_free(&s);
     return rc;
+}
+
+static int
+cmd_spin(const struct opts *o)
+{
+    struct spin_opts so;
+    int rc;
+
+    if (!o->scene) {
+        return tool_error(EXIT_USAGE, "spin: no MESH given (see tristream spin --help)");
+    }
+    if (!o->model == !o->port) {
+        return tool_error(EXIT_USAGE, "spin: give exactly one of --port PORT and --model");
+    }
+    if (trifile_match(o->scene)) {
+        return tool_error(EXIT_USAGE, "spin: %s is a .tri file (screen space); spin needs a mesh",
+                          o->scene);
+    }
+    rc = refuse_options("spin", o, ~(GIVEN(OPT_OUT) | GIVEN(OPT_REF) | GIVEN(OPT_DIFF) |
+                                     GIVEN(OPT_MAXERR) | GIVEN(OPT_SEND_ALL) |
+                                     GIVEN(OPT_IMMEDIATE) | GIVEN(OPT_NOCULL)));
+    if (rc) {
+        return rc;
+    }
+    memset(&so, 0, sizeof(so));
+    so.scene = o->scene;
+    so.port = o->port;
+    so.out_dir = o->out_dir;
+    so.po.firmware = o->firmware;
+    so.po.runner = o->runner;
+    so.po.verbose = o->verbose;
+    so.so.verbose = o->verbose;
+    so.so.timeout_s = o->timeout_s;
+    so.so.window = o->window;
+    so.model = o->model;
+    so.json = o->json;
+    so.frames = o->frames;
+    so.step = o->step;
+    so.mo.keep_normals = o->keep_normals;
+    so.mo.no_colors = o->color_given;
+    so.view = o->view;
+    if (!so.view.have_eye) {
+        so.view.fit = VIEW_FIT_SPHERE; /* the same eye for every rotation (spin.c) */
+    }
+    so.light = o->light;
+    so.method = o->method;
+    so.brdf = o->brdf;
+    return spin_run(&so);
 }
 
 static int
@@ -789,6 +911,8 @@ main(int argc, char **argv)
     }
     if (strcmp(cmd, "render") == 0 || strcmp(cmd, "ref") == 0) {
         help = usage_render;
+    } else if (strcmp(cmd, "spin") == 0) {
+        help = usage_spin;
     } else if (strcmp(cmd, "info") == 0) {
         help = usage_info;
     } else if (strcmp(cmd, "ports") == 0) {
@@ -809,6 +933,8 @@ main(int argc, char **argv)
         rc = cmd_render(&o);
     } else if (strcmp(cmd, "ref") == 0) {
         rc = cmd_ref(&o);
+    } else if (strcmp(cmd, "spin") == 0) {
+        rc = cmd_spin(&o);
     } else if (strcmp(cmd, "info") == 0) {
         rc = cmd_info(&o);
     } else {

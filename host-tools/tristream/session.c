@@ -851,6 +851,25 @@ session_info(struct session *ss, FILE *out, int json)
                       ss->o.timeout_s);
 }
 
+int
+session_pump(struct session *ss, int wait_ms)
+{
+    int ev = pump(ss, wait_ms);
+
+    return ev == PUMP_LOST ? SESSION_PUMP_LOST : ev == PUMP_FAILED ? SESSION_PUMP_FAILED : ev;
+}
+
+int
+session_rehandshake(struct session *ss, struct session_result *r)
+{
+    int rc = handshake(ss);
+
+    if (rc && ss->port->lost) {
+        rc = reconnect(ss, r);
+    }
+    return rc;
+}
+
 void
 session_close(struct session *ss)
 {

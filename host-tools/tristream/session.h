@@ -67,6 +67,18 @@ int session_render(struct session *ss, const struct stream *f, struct session_re
 /* Prints the device's capabilities and STATUS counters (text or JSON) on out. */
 int session_info(struct session *ss, FILE *out, int json);
 
+/* For other message flows over the same session (host-tools/tristream/retained.c): one turn of
+ * the event loop (send what the link has, wait up to wait_ms for bytes, feed them). Returns the
+ * link events (LINK_EV_*), or SESSION_PUMP_LOST (the port went away) / SESSION_PUMP_FAILED
+ * (reported). */
+#define SESSION_PUMP_FAILED -1
+#define SESSION_PUMP_LOST   -2
+int session_pump(struct session *ss, int wait_ms);
+
+/* A new handshake after a device reset or a lost link (reopening a lost port as
+ * session_render does, counted in r). Returns 0 or EXIT_LINK (reported). */
+int session_rehandshake(struct session *ss, struct session_result *r);
+
 /* Sends RESET(host close), best effort, and frees the endpoint (the port stays open). */
 void session_close(struct session *ss);
 

@@ -10,10 +10,10 @@ TRISTREAM_DIR  := host-tools/tristream
 TRISTREAM_SCENE_SRC := $(addprefix $(TRISTREAM_DIR)/,tool.c mesh.c shapes.c screen.c view.c \
                        trifile.c quant.c text.c palette.c)
 TRISTREAM_SRC  := $(TRISTREAM_SCENE_SRC) $(addprefix $(TRISTREAM_DIR)/,main.c port.c ports.c \
-                  session.c stream.c progress.c fb.c devmodel.c)
+                  session.c stream.c progress.c fb.c devmodel.c rmesh.c retained.c spin.c)
 TRISTREAM_LINK_SRC   = $(wildcard firmware/link/*.c)
-TRISTREAM_MODEL_SRC  = $(FRAME_SRC) firmware/app/scene.c $(SHADE_SRC) $(RAST_HOST_SRC) \
-                       hal/mmio.c hal/host/timer_host.c
+TRISTREAM_MODEL_SRC  = $(FRAME_SRC) firmware/app/scene.c firmware/app/draw.c $(VERTEX_SRC) \
+                       $(SHADE_SRC) $(RAST_HOST_SRC) hal/mmio.c hal/host/timer_host.c
 TRISTREAM_LDLIBS     = -lassimp -lserialport $(REF_LDLIBS) -lm
 
 HOST_PROGS += tristream

@@ -373,15 +373,15 @@ project(const struct camera *cam, const struct cvert *c, struct screen_vertex *v
     memset(v->rgb, 0, sizeof(v->rgb));
 }
 
-int
-view_project(const struct mesh *mesh, const struct view_opts *o, struct screen *s)
+/* The model rotation, the box centre it turns about and the camera of view_project. */
+static int
+prepare(const struct mesh *mesh, const struct view_opts *o, double rot[3][3], double c[3],
+        struct camera *cam)
 {
-    double rot[3][3], c[3], lo[3], hi[3];
-    struct camera cam;
-    size_t i, t;
-    int k, rc;
+    double lo[3], hi[3];
+    size_t i;
+    int k;
 
-    screen_init(s, o->width, o->height);
     rotation(o->have_rotate ? o->rotate : mesh->view_rotate, rot);
     for (k = 0; k < 3; k++) {
         lo[k] = hi[k] = mesh->pos[0][k];
@@ -395,7 +395,40 @@ view_project(const struct mesh *mesh, const struct view_opts *o, struct screen *
     for (k = 0; k < 3; k++) {
         c[k] = 0.5 * (lo[k] + hi[k]);
     }
-    rc = setup_camera(mesh, o, rot, c, &cam);
+    return setup_camera(mesh, o, rot, c, cam);
+}
+
+int
+view_camera(const struct mesh *mesh, const struct view_opts *o, struct view_camera *vc)
+{
+    struct camera cam;
+    int k, rc = prepare(mesh, o, vc->rot, vc->c, &cam);
+
+    if (rc) {
+        return rc;
+    }
+    for (k = 0; k < 3; k++) {
+        vc->eye[k] = cam.eye[k];
+        vc->rows[0][k] = cam.r[k];
+        vc->rows[1][k] = -cam.u[k];
+        vc->rows[2][k] = cam.f[k];
+    }
+    vc->focal = cam.focal;
+    vc->near = cam.near;
+    vc->far = cam.far;
+    return 0;
+}
+
+int
+view_project(const struct mesh *mesh, const struct view_opts *o, struct screen *s)
+{
+    double rot[3][3], c[3];
+    struct camera cam;
+    size_t i, t;
+    int k, rc;
+
+    screen_init(s, o->width, o->height);
+    rc = prepare(mesh, o, rot, c, &cam);
     if (rc) {
         return rc;
     }

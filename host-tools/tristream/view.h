@@ -46,4 +46,16 @@ void view_opts_default(struct view_opts *o);
  * code after printing why (eye at the target, nothing visible). */
 int view_project(const struct mesh *mesh, const struct view_opts *o, struct screen *s);
 
+/* The camera view_project uses, for the vertex stage's matrices (host-tools/tristream/rmesh.h):
+ * a model point P is seen at view = rows (rot (P - c) + c - eye), in model units, screen axes
+ * (x right, y down, z away); a pixel is (w/2 + focal x/z, h/2 + focal y/z). */
+struct view_camera {
+    double rot[3][3], c[3];   /* the model rotation about the box centre c */
+    double eye[3], rows[3][3];
+    double focal, near, far;  /* px; model units along rows[2] */
+};
+
+/* Returns 0, or an EXIT_* code after printing why (as view_project). */
+int view_camera(const struct mesh *mesh, const struct view_opts *o, struct view_camera *vc);
+
 #endif
