@@ -28,9 +28,9 @@ while read -r mesh opts; do
     [ -n "$mesh" ] || continue
     case $mesh in /*) [ -f "$mesh" ] || { echo "bench: link: $mesh missing" >&2; exit 1; } ;; esac
     # shellcheck disable=SC2086 # opts is a word list
-    "$TRISTREAM" render "$mesh" $opts --model --json >"$out/link-sent.json"
+    "$TRISTREAM" render "$mesh" $opts --model --immediate --json >"$out/link-sent.json"
     # shellcheck disable=SC2086
-    "$TRISTREAM" render "$mesh" $opts --model --json --send-all >"$out/link-all.json"
+    "$TRISTREAM" render "$mesh" $opts --model --immediate --json --send-all >"$out/link-all.json"
     crc=$(field "$out/link-sent.json" fb_crc)
     if [ "$crc" != "$(field "$out/link-all.json" fb_crc)" ]; then
         echo "bench: link: $mesh: dropping the triangles that own no pixel changed the frame" >&2

@@ -477,8 +477,10 @@ check_frame_size(const struct stream *f, unsigned max_w, unsigned max_h, const c
                       f->width, f->height, device, max_w, max_h, SCREEN_MAX_DIM);
 }
 
+/* The scene in screen space; a mesh is also kept in *keep when keep is not NULL (then
+ * keep->nvert > 0; the caller mesh_free()s it). */
 static int
-load_scene(const struct opts *o, struct screen *s)
+load_scene(const struct opts *o, struct screen *s, struct mesh *keep)
 {
     struct mesh_opts mo = {o->keep_normals, o->color_given}; /* --color overrides the file */
     struct mesh m;
@@ -493,7 +495,11 @@ load_scene(const struct opts *o, struct screen *s)
     }
 
     rc = view_project(&m, &o->view, s);
-    mesh_free(&m);
+    if (keep != NULL && rc == 0) {
+        *keep = m;
+    } else {
+        mesh_free(&m);
+    }
     return rc;
 }
 
@@ -638,7 +644,7 @@ cmd_render(const struct opts *o)
     struct session_result r;
     struct ref_image ref;
     struct ref_metrics m;
-    struct mesh_opts mo = {o->keep_normals, o->color_given}; /* as load_scene */
+    struct mesh mesh;
     uint8_t *rgb = NULL;
     uint64_t frame_bytes = 0;
     int rc, retained;
@@ -657,7 +663,8 @@ cmd_render(const struct opts *o)
     if (rc) {
         return rc;
     }
-    rc = load_scene(o, &s);
+    memset(&mesh, 0, sizeof(mesh));
+    rc = load_scene(o, &s, &mesh);
     if (rc) {
         return rc;
     }
@@ -673,7 +680,7 @@ cmd_render(const struct opts *o)
         frame_limits(&max_w, &max_h, &bpp, &format);
         rc = check_frame_size(&f, max_w, max_h, "the model");
     }
-    retained = !o->immediate && !trifile_match(o->scene) && o->view.cull;
+    retained = !o->immediate && mesh.nvert > 0 && o->view.cull;
     tx = &f;
     if (rc == 0 && !retained) {
         tx = frame_to_send(o, &f, &kept);
@@ -681,7 +688,7 @@ cmd_render(const struct opts *o)
     if (rc) {
         /* refused above, before the prune */
     } else if (o->model && retained) {
-        rc = retained_render(o->scene, &mo, &o->view, &o->light, o->method, o->brdf, NULL, &r,
+        rc = retained_render(&mesh, &o->view, &o->light, o->method, o->brdf, NULL, &r,
                              &frame_bytes);
     } else if (o->model) {
         rc = devmodel_render(tx, &r);
@@ -699,7 +706,7 @@ cmd_render(const struct opts *o)
                 rc = check_frame_size(&f, ss.caps.fb_w, ss.caps.fb_h, "the device");
                 retained = retained && (ss.caps.features & MSG_FEAT_MESH);
                 if (rc == 0 && retained) {
-                    rc = retained_render(o->scene, &mo, &o->view, &o->light, o->method, o->brdf,
+                    rc = retained_render(&mesh, &o->view, &o->light, o->method, o->brdf,
                                          &ss, &r, &frame_bytes);
                 } else if (rc == 0) {
                     tx = frame_to_send(o, &f, &kept); /* a v1.0 device: stream */
@@ -750,6 +757,9 @@ cmd_render(const struct opts *o)
     stream_free(&kept);
     stream_free(&f);
     screen_free(&s);
+    if (mesh.nvert > 0) {
+        mesh_free(&mesh);
+    }
     return rc;
 }
 
@@ -771,7 +781,7 @@ cmd_ref(const struct opts *o)
         rc = check_outputs(o);
     }
     if (rc == 0) {
-        rc = load_scene(o, &s);
+        rc = load_scene(o, &s, NULL);
     }
     if (rc) {
         return rc;

@@ -401,31 +401,39 @@ retained_model_frame(const struct rmesh *q, const struct msg_draw *d, struct rfr
     return 0;
 }
 
+/* The link's figures at the end, as session_render reports them. */
+static void
+link_figures(const struct session *ss, struct session_result *r)
+{
+    const struct link_stats *st = link_get_stats(ss->link);
+    struct link_timer t = link_get_timer(ss->link);
+
+    r->retx = st->c[LINK_C_RETX];
+    r->rto_expiries = st->c[LINK_C_RTO];
+    r->fast_retx = st->c[LINK_C_FAST_RETX];
+    r->link_lost = st->c[LINK_C_LINK_LOST];
+    r->spurious_retx = t.spurious;
+    r->rto_us = t.rto_us;
+    r->srtt_us = t.srtt_us;
+}
+
 int
-retained_render(const char *scene, const struct mesh_opts *mo, const struct view_opts *vo,
+retained_render(const struct mesh *m, const struct view_opts *vo,
                 const struct screen_light *l, int method, int brdf, struct session *ss,
                 struct session_result *r, uint64_t *link_bytes)
 {
-    struct mesh m;
     struct view_camera vc;
     struct rmesh q;
     struct msg_draw d;
     struct rframe f;
     struct rsession rs;
     double t0 = now_s();
-    int rc = mesh_load_opts(scene, mo, &m);
+    int rc = view_camera(m, vo, &vc);
 
     if (rc) {
         return rc;
     }
-    rc = view_camera(&m, vo, &vc);
-    if (rc == 0) {
-        rc = rmesh_build(&q, &m, l, method, brdf, vo->width, vo->height, 0);
-        mesh_free(&m);
-    } else {
-        mesh_free(&m);
-        return rc;
-    }
+    rc = rmesh_build(&q, m, l, method, brdf, vo->width, vo->height, 0);
     if (rc) {
         rmesh_free(&q);
         return rc;
@@ -440,7 +448,7 @@ retained_render(const char *scene, const struct mesh_opts *mo, const struct view
         r->replays = rs.st.replays;
         r->reconnects = rs.st.reconnects;
         r->errors = rs.st.errors;
-        r->retx = link_get_stats(ss->link)->c[LINK_C_RETX];
+        link_figures(ss, r);
     }
     if (rc == 0) {
         r->fr = f.fr;

@@ -54,12 +54,11 @@ void rframe_free(struct rframe *f);
 
 
 
-/* `render`'s retained path: SCENE's mesh (loaded with MO) seen through the camera view_project
- * uses with VO, lit and shaded as stream_build would, drawn as one DRAW on the session SS (NULL:
+/* `render`'s retained path: mesh M seen through the camera view_project uses with VO, lit and shaded as stream_build would, drawn as one DRAW on the session SS (NULL:
  * the model), with the readback; R is filled as session_render / devmodel_render fill it
  * (fr.tri_count = records drawn). *link_bytes gets the frame's bytes (struct rframe). Returns 0
  * or an EXIT_* code (reported). */
-int retained_render(const char *scene, const struct mesh_opts *mo, const struct view_opts *vo,
+int retained_render(const struct mesh *m, const struct view_opts *vo,
                     const struct screen_light *l, int method, int brdf, struct session *ss,
                     struct session_result *r, uint64_t *link_bytes);
 #endif

@@ -257,9 +257,10 @@ spin_run(const struct spin_opts *o)
                o->scene, o->frames, (unsigned long)q.vx.ntri, (unsigned long)q.vx.nvert,
                (unsigned long)q.lay.total);
         if (!o->model) {
-            printf(" (%llu sent, %u resumed) with the first frame in %.2f s; mean %.0f device "
-                   "cycles a frame = %.1f fps at 100 MHz", (unsigned long long)rs.upload_bytes,
-                   rs.resumed, t_up, o->frames ? (double)cycles / o->frames : 0.0,
+            printf(" (%llu sent, %u resumed) with the first frame in %.2f s; %u device resets, "
+                   "%u reconnects; mean %.0f device cycles a frame = %.1f fps at 100 MHz",
+                   (unsigned long long)rs.upload_bytes, rs.resumed, t_up, rs.st.device_resets,
+                   rs.st.reconnects, o->frames ? (double)cycles / o->frames : 0.0,
                    cycles ? CLOCK_ARTY_HZ * o->frames / (double)cycles : 0.0);
         }
         printf("; %.1f wall fps\n", wall > 0 ? o->frames / wall : 0.0);

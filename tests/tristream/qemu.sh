@@ -129,10 +129,11 @@ P=$(free_port)
 QP=$(free_port)
 start_qemu "tcp:127.0.0.1:$P,server=on,wait=off" -qmp "tcp:127.0.0.1:$QP,server=on,wait=off"
 wait_listen "$P"
-expect_rc 0 "reference render of sphere:64 --model" $TS render sphere:64 $SIZE --model --json
+expect_rc 0 "reference render of sphere:64 --model" $TS render sphere:64 $SIZE --model --immediate --json
 want=$(json_field fb_crc "$WORK/out")
-# --send-all: every triangle crosses the link, so the frame is still streaming at the reset.
-$TS render sphere:64 $SIZE --send-all --port tcp:127.0.0.1:$P --json -v --timeout 30 >"$WORK/r.json" 2>"$WORK/r.err" &
+# --send-all: every triangle crosses the link, so the frame is still streaming at the reset;
+# --immediate: streamed (a retained mesh across resets is tests/mesh/retained.sh's).
+$TS render sphere:64 $SIZE --send-all --immediate --port tcp:127.0.0.1:$P --json -v --timeout 30 >"$WORK/r.json" 2>"$WORK/r.err" &
 TPID=$!
 for i in $(seq 100); do grep -q "link up" "$WORK/r.err" && break; sleep 0.1; done
 sleep 0.5

@@ -177,11 +177,11 @@ for f in "OFF/Wuson.off --rotate 0,-90,0" "Collada/human.zae" "OBJ/spider.obj --
 done
 for sc in "${PRUNE_SCENES[@]}"; do
     # shellcheck disable=SC2086
-    expect_rc 0 "${sc#"$MODELS/"} --model, hidden triangles dropped" $TS render $sc --model --json
+    expect_rc 0 "${sc#"$MODELS/"} --model, hidden triangles dropped" $TS render $sc --model --immediate --json
     crc=$(json_field fb_crc); sent=$(json_field triangles); hidden=$(json_field hidden_dropped)
     case $sc in *human.zae) HUMAN_HIDDEN=$hidden ;; esac
     # shellcheck disable=SC2086
-    expect_rc 0 "  --send-all" $TS render $sc --model --json --send-all
+    expect_rc 0 "  --send-all" $TS render $sc --model --immediate --json --send-all
     check "  same fb crc $crc = $(json_field fb_crc); $sent sent + $hidden dropped = $(json_field triangles)" \
         test "$crc" = "$(json_field fb_crc)" -a $((sent + hidden)) = "$(json_field triangles)" \
         -a "$(json_field hidden_dropped)" = 0
@@ -285,7 +285,7 @@ check "  at once ($ELAPSED s <= 2 s)" test $ELAPSED -le 2
 unfake
 if command -v script >/dev/null; then
     fake tcp device
-    script -qfec "$TS render sphere:8 --width 4 --height 1 --send-all --port tcp:127.0.0.1:$FAKE" \
+    script -qfec "$TS render sphere:8 --width 4 --height 1 --send-all --immediate --port tcp:127.0.0.1:$FAKE" \
         /dev/null >"$WORK/tty" 2>&1
     report $? "render on a terminal (script(1))"
     check "  draws the triangles' progress" grep -q "20/20 sent, 20 acked" "$WORK/tty"
@@ -327,4 +327,28 @@ for mode in silent garbage; do
     err_has "  says no answer" "no answer from the device"
     kill $FAKE_PID 2>/dev/null; wait $FAKE_PID 2>/dev/null
 done
+# --- spin (retained mode) on bad input ---------------------------------------------------------
+expect_rc 2 "spin without a mesh" $TS spin --model
+expect_rc 2 "spin with both --port and --model" $TS spin sphere:8 --model --port qemu
+expect_rc 2 "spin of a .tri file (screen space, no mesh)" $TS spin "$WORK/s.tri" --model
+err_has "  says it needs a mesh" "spin needs a mesh"
+expect_rc 2 "spin --out is refused (--out-dir takes the frames)" $TS spin sphere:8 --model --out "$WORK/x.png"
+expect_rc 2 "spin --frames 0" $TS spin sphere:8 --model --frames 0
+expect_rc 2 "render --frames is refused" $TS render sphere:8 --model --frames 3
+expect_rc 4 "spin --out-dir that cannot be created" $TS spin sphere:8 --model --out-dir /nonexistent/x
+expect_rc 0 "spin --model --json, 3 frames" $TS spin sphere:16 --model --frames 3 --json
+check "  one JSON object a frame with the issue's keys" python3 -c '
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1], encoding="utf-8")]
+keys = {"frame", "device_cycles", "cpu_instr", "rast_cycles", "link_bytes", "fb_crc", "max_err"}
+sys.exit(not (len(rows) == 3 and all(keys <= set(r) for r in rows)
+              and [r["frame"] for r in rows] == [0, 1, 2] and rows[0]["fb_crc"] != rows[1]["fb_crc"]))' "$WORK/out"
+expect_rc 0 "spin --model --out-dir: a PNG a frame and a contact sheet" $TS spin sphere:16 --model \
+    --frames 2 --width 64 --height 48 --out-dir "$WORK/spin"
+check "  frame-000.png, frame-001.png, contact.png" \
+    test -s "$WORK/spin/frame-000.png" -a -s "$WORK/spin/frame-001.png" -a -s "$WORK/spin/contact.png"
+expect_rc 0 "render --model of a mesh is retained; --immediate streams" $TS render sphere:16 --model --json
+check "  \"mode\": \"retained\"" grep -q '"mode": "retained"' "$WORK/out"
+expect_rc 0 "  --immediate" $TS render sphere:16 --model --json --immediate
+check "  \"mode\": \"immediate\"" grep -q '"mode": "immediate"' "$WORK/out"
 finish
