@@ -16,17 +16,21 @@ struct emit_ctx {
     uint32_t emitted, rejected;
     uint32_t crc;      /* CRC-32C state over the records' wire bytes */
     uint32_t in_frame; /* instructions inside frame_draw (frame_end counts them already) */
+    int want_crc;      /* MSG_DRAW_F_RECORD_CRC */
 };
 
 static int
 emit(void *ctx, const struct msg_tri *t)
 {
     struct emit_ctx *e = ctx;
-    uint8_t rec[MSG_TRI_LIT_SIZE];
-    int n = msg_tri_put(rec, sizeof(rec), t);
     uint32_t t0;
 
-    e->crc = crc32c_update(e->crc, rec, n > 0 ? (size_t)n : 0u);
+    if (e->want_crc) {
+        uint8_t rec[MSG_TRI_LIT_SIZE];
+        int n = msg_tri_put(rec, sizeof(rec), t);
+
+        e->crc = crc32c_update(e->crc, rec, n > 0 ? (size_t)n : 0u);
+    }
     e->emitted++;
     t0 = timer_instret32();
     e->rejected += frame_draw(e->s, t) != 0;
@@ -41,7 +45,7 @@ draw_mesh(const struct scene *s, const struct vx_mesh *m, struct vx_cache *c,
     struct vx_modelview mv;
     struct vx_projection pr;
     struct vx_view v;
-    struct emit_ctx e = {s, 0, 0, CRC32C_INIT, 0};
+    struct emit_ctx e = {s, 0, 0, CRC32C_INIT, 0, (d->flags & MSG_DRAW_F_RECORD_CRC) != 0};
     uint64_t t0 = timer_instret64(), stage;
     int err;
 
@@ -57,7 +61,7 @@ draw_mesh(const struct scene *s, const struct vx_mesh *m, struct vx_cache *c,
         return err == -EDOM ? LINK_E_BAD_MATRIX : LINK_E_BAD_PROJECTION; /* -ERANGE */
     }
     stage = timer_instret64() - t0;
-    if (frame_begin(s, d->flags) < 0) {
+    if (frame_begin(s, d->flags & (MSG_BEGIN_CLEAR_COLOR | MSG_BEGIN_CLEAR_DEPTH)) < 0) {
         return LINK_E_BUSY;
     }
     t0 = timer_instret64();
@@ -68,7 +72,7 @@ draw_mesh(const struct scene *s, const struct vx_mesh *m, struct vx_cache *c,
     res->frame_id = d->frame_id;
     res->tri_count = e.emitted;
     res->rejected = e.rejected;
-    res->stream_crc = e.crc ^ CRC32C_XOROUT;
+    res->stream_crc = e.want_crc ? e.crc ^ CRC32C_XOROUT : 0u;
     res->cpu_instr += stage;
     return err;
 }

@@ -16,8 +16,9 @@
  * Draws mesh m (checked) with the model-view and projection of d (the viewport is the scene's)
  * into a new frame of the scene's size, cleared per d->flags, and fills res as END_FRAME would:
  * frame_end's fields, tri_count = records the vertex stage emitted, rejected = those the
- * renderer refused, stream_crc = CRC-32C of the emitted records' wire bytes (what the device
- * drew, in order: the host's model gets the same), cpu_instr = frame_end's count plus the
+ * renderer refused, stream_crc = CRC-32C of the emitted records' wire bytes with
+ * MSG_DRAW_F_RECORD_CRC (what the device drew, in order: the host's model gets the same), else
+ * 0, cpu_instr = frame_end's count plus the
  * vertex stage's own instructions (everything from the DRAW's prepare to its fence: the
  * frame's device cost, link work excluded).
  * Returns 0 (res filled; its status is the caller's), a positive LINK_E_* code when nothing was

@@ -24,6 +24,10 @@
 
 #define MSG_MESH_F_MATERIALS 0x01u
 #define MSG_MESH_ALL         0xFFu /* MESH_QUERY: every slot, answered by MESH_LIST */
+/* DRAW flags: MSG_BEGIN_* (clear colour, clear depth), and this one: FRAME_RESULT.stream_crc
+ * is the CRC-32C of the records the vertex stage emitted (a check for tests; it costs about
+ * 650 instructions a record, 0.9 M cycles a WusonOBJ frame), else 0. */
+#define MSG_DRAW_F_RECORD_CRC 0x80u
 /* MESH_DATA carries at most this many bytes of the upload (LINK_MAX_PAYLOAD - header). */
 #define MSG_MESH_CHUNK_MAX (LINK_MAX_PAYLOAD - MSG_MESH_DATA_HDR_SIZE)
 

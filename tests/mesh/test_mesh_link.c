@@ -211,7 +211,7 @@ view(struct msg_draw *d, uint32_t frame_id, uint8_t mesh)
     memset(d, 0, sizeof(*d));
     d->frame_id = frame_id;
     d->mesh = mesh;
-    d->flags = MSG_BEGIN_CLEAR_COLOR | MSG_BEGIN_CLEAR_DEPTH;
+    d->flags = MSG_BEGIN_CLEAR_COLOR | MSG_BEGIN_CLEAR_DEPTH | MSG_DRAW_F_RECORD_CRC;
     d->m[0][0] = d->m[1][1] = d->m[2][2] = 1 << 29; /* 0.5 */
     d->t[2] = 4 * SPAN;
     d->focal = 64u << 16;
