@@ -200,7 +200,7 @@ spin_run(const struct spin_opts *o)
     uint8_t *sheet = NULL;
     unsigned cols = 1, shown = o->frames < SPIN_SHEET_MAX ? o->frames : SPIN_SHEET_MAX, k;
     uint32_t frame_id = (uint32_t)time(NULL) << 8;
-    double wall = 0.0, t_up = 0.0;
+    double wall = 0.0, wall0 = 0.0, t_up = 0.0;
     uint64_t cycles = 0;
     int rc, open = 0;
 
@@ -243,6 +243,7 @@ spin_run(const struct spin_opts *o)
         rc = spin_frame(o, &m, &q, &rs, k, frame_id + k, sheet, cols, &wall, &cycles);
         if (k == 0) {
             t_up = now_s() - t0; /* the first frame carries the upload */
+            wall0 = wall;
         }
     }
     if (rc == 0 && o->out_dir) {
@@ -263,7 +264,11 @@ spin_run(const struct spin_opts *o)
                    rs.st.reconnects, o->frames ? (double)cycles / o->frames : 0.0,
                    cycles ? CLOCK_ARTY_HZ * o->frames / (double)cycles : 0.0);
         }
-        printf("; %.1f wall fps\n", wall > 0 ? o->frames / wall : 0.0);
+        if (o->frames > 1 && wall > wall0) {
+            printf("; %.1f wall fps after the first frame\n", (o->frames - 1) / (wall - wall0));
+        } else {
+            printf("; %.1f wall fps\n", wall > 0 ? o->frames / wall : 0.0);
+        }
     }
     if (open == 2) {
         session_close(&ss);
