@@ -19,15 +19,6 @@
 enum rphase { RP_STATE, RP_BEGIN, RP_WAIT_BEGIN, RP_DATA, RP_WAIT_READY, RP_DRAW, RP_RESULT,
               RP_RBREQ, RP_RBDATA, RP_DONE };
 
-static double
-now_s(void)
-{
-    struct timespec ts;
-
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
 void
 retained_open(struct rsession *rs, struct session *ss, const struct rmesh *q)
 {
@@ -112,7 +103,7 @@ feed(struct rsession *rs, struct rrun *run, const struct msg_draw *d, const stru
             n = msg_draw_put(p, sizeof(p), d);
             type = LINK_T_DRAW;
             run->bytes0 = line_bytes(rs->ss);
-            run->t0 = now_s();
+            run->t0 = tool_now_s();
             break;
         case RP_RBREQ: {
             struct msg_readback_req r = {0, 0, (uint32_t)f->fb_len};
@@ -217,7 +208,7 @@ handle(struct rsession *rs, struct rrun *run, const struct msg_draw *d, struct r
         }
         f->fr = fr;
         f->link_bytes = line_bytes(rs->ss) - run->bytes0;
-        f->seconds = now_s() - run->t0;
+        f->seconds = tool_now_s() - run->t0;
         f->fb_w = fr.fb_w;
         f->fb_h = fr.fb_h;
         f->fb_bpp = rs->ss->caps.fb_bpp;
@@ -254,7 +245,7 @@ retained_frame(struct rsession *rs, const struct msg_draw *d, int readback, stru
     struct session *ss = rs->ss;
     struct rrun run;
     struct link_msg m;
-    double last_progress = now_s();
+    double last_progress = tool_now_s();
     enum rphase seen = RP_STATE;
     uint32_t next_seen = 0;
     uint16_t acked = 0;
@@ -314,15 +305,15 @@ retained_frame(struct rsession *rs, const struct msg_draw *d, int readback, stru
             memset(&run, 0, sizeof(run));
             run.ph = RP_STATE;
             run.readback = readback;
-            last_progress = now_s();
+            last_progress = tool_now_s();
             continue;
         }
         if (run.ph != seen || run.next != next_seen || ss->link->peer_ack != acked) {
             seen = run.ph;
             next_seen = run.next;
             acked = ss->link->peer_ack;
-            last_progress = now_s();
-        } else if (now_s() - last_progress > ss->o.timeout_s) {
+            last_progress = tool_now_s();
+        } else if (tool_now_s() - last_progress > ss->o.timeout_s) {
             rc = tool_error(EXIT_DEVICE, "%s: the retained frame makes no progress for %u s "
                             "(phase %d)", ss->port->name, ss->o.timeout_s, run.ph);
         }
@@ -427,7 +418,7 @@ retained_render(const struct mesh *m, const struct view_opts *vo,
     struct msg_draw d;
     struct rframe f;
     struct rsession rs;
-    double t0 = now_s();
+    double t0 = tool_now_s();
     int rc = view_camera(m, vo, &vc);
 
     if (rc) {
@@ -458,7 +449,7 @@ retained_render(const struct mesh *m, const struct view_opts *vo,
         r->fb_h = f.fb_h;
         r->fb_bpp = f.fb_bpp;
         r->fb_format = f.fb_format;
-        r->seconds = now_s() - t0;
+        r->seconds = tool_now_s() - t0;
         *link_bytes = f.link_bytes;
         f.fb = NULL;
     }

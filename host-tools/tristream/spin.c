@@ -28,15 +28,6 @@
 #define CLOCK_ARTY_HZ  100e6
 #define CLOCK_ULX3S_HZ 50e6
 
-static double
-now_s(void)
-{
-    struct timespec ts;
-
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
-}
-
 /* The frame's max error against the reference of the same view (all channels). */
 static int
 frame_error(const struct mesh *m, const struct view_opts *v, const struct spin_opts *o,
@@ -157,10 +148,10 @@ spin_frame(const struct spin_opts *o, const struct mesh *m, const struct rmesh *
         return rc;
     }
     rmesh_draw(q, &vc, frame_id, &d);
-    t0 = now_s();
+    t0 = tool_now_s();
     rc = o->model ? retained_model_frame(q, &d, &f)
                   : retained_frame(rs, &d, o->out_dir != NULL, &f);
-    wall = now_s() - t0;
+    wall = tool_now_s() - t0;
     have_img = rc == 0 && f.fb != NULL;
     if (have_img) {
         rgb = tool_calloc((size_t)f.fb_w * (size_t)f.fb_h, 3);
@@ -238,11 +229,11 @@ spin_run(const struct spin_opts *o)
                             (size_t)((shown + cols - 1) / cols) * (size_t)o->view.height);
     }
     for (k = 0; rc == 0 && k < o->frames; k++) {
-        double t0 = now_s();
+        double t0 = tool_now_s();
 
         rc = spin_frame(o, &m, &q, &rs, k, frame_id + k, sheet, cols, &wall, &cycles);
         if (k == 0) {
-            t_up = now_s() - t0; /* the first frame carries the upload */
+            t_up = tool_now_s() - t0; /* the first frame carries the upload */
             wall0 = wall;
         }
     }

@@ -7,6 +7,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <time.h>
 
 const char *tool_progname = "tristream";
 
@@ -80,4 +81,13 @@ tool_grow(void *p, size_t count, size_t *cap, size_t first, size_t size)
     }
     *cap = *cap ? *cap * 2 : first;
     return tool_realloc_array(p, *cap, size);
+}
+
+double
+tool_now_s(void)
+{
+    struct timespec ts;
+
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + ts.tv_nsec * 1e-9;
 }

@@ -41,4 +41,7 @@ void *tool_realloc_array(void *p, size_t n, size_t size);
  * updated. Exits like tool_realloc_array when out of memory. */
 void *tool_grow(void *p, size_t count, size_t *cap, size_t first, size_t size);
 
+/* The monotonic clock in seconds (for bounds and frame times). */
+double tool_now_s(void);
+
 #endif
