@@ -16,6 +16,9 @@
 #include "hal/dma.h"
 #include "host-tools/tristream/tool.h"
 
+/* Times an upload may be re-synchronised (MESH_CHUNK, retained_frame) before giving up. */
+#define RETAINED_MAX_RESYNCS 8u
+
 enum rphase { RP_STATE, RP_BEGIN, RP_WAIT_BEGIN, RP_DATA, RP_WAIT_READY, RP_DRAW, RP_RESULT,
               RP_RBREQ, RP_RBDATA, RP_DONE };
 
@@ -249,6 +252,7 @@ retained_frame(struct rsession *rs, const struct msg_draw *d, int readback, stru
     enum rphase seen = RP_STATE;
     uint32_t next_seen = 0;
     uint16_t acked = 0;
+    unsigned resyncs = 0;
     int rc = 0, ev;
 
     memset(f, 0, sizeof(*f));
@@ -276,7 +280,21 @@ retained_frame(struct rsession *rs, const struct msg_draw *d, int readback, stru
             const struct msg_error *e = link_last_error(ss->link);
 
             rs->st.errors++;
-            if (e->ref_type == LINK_T_SET_STATE || e->ref_type == LINK_T_DRAW ||
+            if (e->code == LINK_E_MESH_CHUNK && e->ref_type == LINK_T_MESH_DATA &&
+                (run.ph == RP_DATA || run.ph == RP_WAIT_READY || run.ph == RP_WAIT_BEGIN) &&
+                e->detail < rs->q->lay.total) {
+                /* The device stands elsewhere than we thought (a chunk of an earlier session
+                 * was applied after all, or one was refused): ask again and go on from there.
+                 * The chunks still in flight are refused too; ignored while we ask. */
+                if (run.ph != RP_WAIT_BEGIN && ++resyncs > RETAINED_MAX_RESYNCS) {
+                    rc = tool_error(EXIT_DEVICE, "%s: the device keeps refusing the upload's "
+                                    "chunks", ss->port->name);
+                    break;
+                }
+                if (run.ph != RP_WAIT_BEGIN) {
+                    run.ph = RP_BEGIN;
+                }
+            } else if (e->ref_type == LINK_T_SET_STATE || e->ref_type == LINK_T_DRAW ||
                 (e->ref_type >= LINK_T_MESH_BEGIN && e->ref_type <= LINK_T_MESH_FREE)) {
                 char buf[24];
                 const char *t = wire_type_name(e->ref_type);
