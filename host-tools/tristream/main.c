@@ -615,6 +615,16 @@ print_summary(const struct opts *o, const struct screen *s, const struct stream 
            (unsigned long)fr->fb_crc);
     if (o->model) {
         printf("device   host model (instruction counts are only meaningful under QEMU)\n");
+    } else if (retained) {
+        printf("link     %s: %.2f s for the upload, the frame and its readback, %lu "
+               "retransmissions (%lu RTO expiries, %lu spurious), %lu device resets, %lu "
+               "replays, %lu reconnects\n", o->port, r->seconds, (unsigned long)r->retx,
+               (unsigned long)r->rto_expiries, (unsigned long)r->spurious_retx,
+               (unsigned long)r->device_resets, (unsigned long)r->replays,
+               (unsigned long)r->reconnects);
+        printf("cpu      %llu instructions per frame (vertex stage and rendering), %.1f per "
+               "framebuffer pixel\n", (unsigned long long)fr->cpu_instr,
+               px > 0 ? fr->cpu_instr / px : 0.0);
     } else {
         printf("link     %s: %.2f s for the frame = %.0f triangles/s, readback %.2f s, "
                "%lu retransmissions (%lu RTO expiries, %lu spurious), %lu device resets, "
@@ -841,6 +851,7 @@ cmd_spin(const struct opts *o)
     so.po.runner = o->runner;
     so.po.verbose = o->verbose;
     so.so.verbose = o->verbose;
+    so.so.progress = !o->json && progress_wanted();
     so.so.timeout_s = o->timeout_s;
     so.so.window = o->window;
     so.model = o->model;

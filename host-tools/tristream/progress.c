@@ -34,19 +34,25 @@ progress_draw(size_t sent, size_t acked, size_t total, double tris_per_s, uint32
 }
 
 void
-progress_draw_readback(size_t got, size_t total, double bytes_per_s, int final)
+progress_draw_bytes(const char *what, size_t got, size_t total, double bytes_per_s, int final)
 {
     char b[BAR + 1];
 
     bar(b, got, got, total);
     if (total >= 10000) {
-        fprintf(stderr, "\r[%s] readback %zu/%zu KB, %.1f KB/s \033[K%s", b, got / 1000,
+        fprintf(stderr, "\r[%s] %s %zu/%zu KB, %.1f KB/s \033[K%s", b, what, got / 1000,
                 total / 1000, bytes_per_s / 1000.0, final ? "\n" : "");
     } else {
-        fprintf(stderr, "\r[%s] readback %zu/%zu bytes, %.0f bytes/s \033[K%s", b, got, total,
+        fprintf(stderr, "\r[%s] %s %zu/%zu bytes, %.0f bytes/s \033[K%s", b, what, got, total,
                 bytes_per_s, final ? "\n" : "");
     }
     fflush(stderr);
+}
+
+void
+progress_draw_readback(size_t got, size_t total, double bytes_per_s, int final)
+{
+    progress_draw_bytes("readback", got, total, bytes_per_s, final);
 }
 
 int

@@ -17,6 +17,11 @@ void progress_draw(size_t sent, size_t acked, size_t total, double tris_per_s, u
  * ends the line. */
 void progress_draw_readback(size_t got, size_t total, double bytes_per_s, int final);
 
+/* The same bar for any byte count: "[####    ] WHAT got/total KB, R KB/s" (a retained mesh's
+ * upload: WHAT "upload"). */
+void progress_draw_bytes(const char *what, size_t got, size_t total, double bytes_per_s,
+                         int final);
+
 /* 1 when stderr is a terminal and TRISTREAM_NO_PROGRESS is not set. */
 int progress_wanted(void);
 

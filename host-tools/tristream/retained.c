@@ -14,6 +14,7 @@
 #include "firmware/app/retained.h"
 #include "firmware/link/crc32c.h"
 #include "hal/dma.h"
+#include "host-tools/tristream/progress.h"
 #include "host-tools/tristream/tool.h"
 
 /* Times an upload may be re-synchronised (MESH_CHUNK, retained_frame) before giving up. */
@@ -242,6 +243,38 @@ handle(struct rsession *rs, struct rrun *run, const struct msg_draw *d, struct r
     return 0;
 }
 
+/* The progress bar of the upload or the readback, on a terminal (session_opts.progress). */
+struct bar {
+    int kind;          /* 0 none drawn, 1 upload, 2 readback */
+    double t0, drawn;  /* the phase's start, the last redraw */
+};
+
+static void
+draw_bar(const struct rsession *rs, const struct rrun *run, const struct rframe *f,
+         struct bar *b)
+{
+    int kind = (run->ph == RP_DATA || run->ph == RP_WAIT_READY) ? 1
+               : run->ph == RP_RBDATA || (run->ph == RP_DONE && run->readback) ? 2 : 0;
+    double now = tool_now_s();
+
+    if (kind != b->kind) {
+        if (b->kind != 0) {
+            fputc('\n', stderr); /* the finished phase's bar stays on its line */
+        }
+        b->kind = kind;
+        b->t0 = now;
+        b->drawn = 0.0;
+    }
+    if (kind != 0 && (now - b->drawn > 0.1 || run->ph == RP_WAIT_READY || run->ph == RP_DONE)) {
+        size_t got = kind == 2 ? run->rb_got : run->next;
+        size_t total = kind == 2 ? f->fb_len : rs->q->lay.total;
+
+        progress_draw_bytes(kind == 2 ? "readback" : "upload", got, total,
+                            now > b->t0 ? got / (now - b->t0) : 0.0, 0);
+        b->drawn = now;
+    }
+}
+
 int
 retained_frame(struct rsession *rs, const struct msg_draw *d, int readback, struct rframe *f)
 {
@@ -249,6 +282,7 @@ retained_frame(struct rsession *rs, const struct msg_draw *d, int readback, stru
     struct rrun run;
     struct link_msg m;
     double last_progress = tool_now_s();
+    struct bar bar = {0, 0.0, 0.0};
     enum rphase seen = RP_STATE;
     uint32_t next_seen = 0;
     uint16_t acked = 0;
@@ -326,6 +360,9 @@ retained_frame(struct rsession *rs, const struct msg_draw *d, int readback, stru
             last_progress = tool_now_s();
             continue;
         }
+        if (ss->o.progress) {
+            draw_bar(rs, &run, f, &bar);
+        }
         if (run.ph != seen || run.next != next_seen || ss->link->peer_ack != acked) {
             seen = run.ph;
             next_seen = run.next;
@@ -335,6 +372,12 @@ retained_frame(struct rsession *rs, const struct msg_draw *d, int readback, stru
             rc = tool_error(EXIT_DEVICE, "%s: the retained frame makes no progress for %u s "
                             "(phase %d)", ss->port->name, ss->o.timeout_s, run.ph);
         }
+    }
+    if (ss->o.progress && rc == 0) {
+        draw_bar(rs, &run, f, &bar); /* the bar complete */
+    }
+    if (bar.kind != 0) {
+        fputc('\n', stderr);
     }
     if (rc == 0 && f->fb != NULL && crc32c(f->fb, f->fb_len) != f->fr.fb_crc) {
         rc = tool_error(EXIT_MISMATCH, "the framebuffer read back has CRC %08lx, FRAME_RESULT "
