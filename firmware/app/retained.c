@@ -22,7 +22,6 @@ retained_init(struct retained *r, struct msg_hello_ack *caps)
     memset(r, 0, sizeof(*r));
     mesh_store_init(&r->store, arena, sizeof(arena), sizeof(arena) / VERT_MIN_BYTES,
                     sizeof(arena) / TRI_MIN_BYTES);
-    (void)vx_cache_init(&r->cache, cache_slots, MESH_CACHE_SLOTS);
     caps->features |= MSG_FEAT_MESH;
     caps->mesh_max_vert = r->store.max_vert;
     caps->mesh_max_tri = r->store.max_tri;
@@ -96,6 +95,11 @@ on_draw(struct app *a, const struct link_msg *m)
     if (msg_draw_get(m->payload, m->len, &d) != 0) {
         refuse(a, m, LINK_E_BAD_PAYLOAD, 0);
         return;
+    }
+    if (r->cache.slots == NULL) {
+        /* at the first DRAW, not at every app_init: clearing 2 MiB per reset would cost the
+         * channel simulator's reset cells seconds (tests/link/sim.c) */
+        (void)vx_cache_init(&r->cache, cache_slots, MESH_CACHE_SLOTS);
     }
     if (r->have_result && r->result.frame_id == d.frame_id) {
         send_result(a, &r->result); /* a repeated DRAW: the same answer, nothing redrawn */
