@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "firmware/link/msg.h"
+#include "firmware/link/msg_mesh.h"
 #include "tests/fuzz/fuzz.h"
 #include "tests/fuzz/lib_msg.h"
 
@@ -137,6 +138,61 @@ check_hello_ack(const uint8_t *p, size_t len)
     ROUNDTRIP(struct msg_hello_ack, msg_hello_ack_get, msg_hello_ack_put, p, len);
 }
 
+/* MESH_DATA: the encoder recomputes the chunk CRC, so the round trip compares the rest. */
+static int
+check_mesh_data(const uint8_t *p, size_t len)
+{
+    struct msg_mesh_data a, b;
+    uint8_t e[LINK_MAX_PAYLOAD];
+    int n;
+
+    if (msg_mesh_data_get(p, len, &a) != 0) {
+        return 0;
+    }
+    FZ_CHECK(a.data == p + MSG_MESH_DATA_HDR_SIZE && a.n == len - MSG_MESH_DATA_HDR_SIZE,
+             "MESH_DATA's chunk is the payload's tail");
+    n = msg_mesh_data_put(e, sizeof(e), a.mesh, a.offset, a.data, a.n);
+    FZ_CHECK(n == (int)len && msg_mesh_data_get(e, (size_t)n, &b) == 0 && b.mesh == a.mesh &&
+                 b.offset == a.offset && b.n == a.n && memcmp(b.data, a.data, a.n) == 0,
+             "MESH_DATA round trip");
+    return 1;
+}
+
+/* MESH_QUERY / MESH_FREE: one byte. */
+static int
+check_mesh_ref(const uint8_t *p, size_t len)
+{
+    uint8_t id, e[4];
+
+    if (msg_mesh_ref_get(p, len, &id) != 0) {
+        return 0;
+    }
+    FZ_CHECK(msg_mesh_ref_put(e, sizeof(e), id) == 1 && e[0] == p[0], "MESH_REF round trip");
+    return 1;
+}
+
+/* MESH_LIST: whole MESH_STATUS records, each decoded and encoded back to its bytes. */
+static int
+check_mesh_list(const uint8_t *p, size_t len)
+{
+    struct msg_mesh_status st;
+    uint8_t e[MSG_MESH_STATUS_SIZE];
+    unsigned i;
+
+    if (len % MSG_MESH_STATUS_SIZE != 0) {
+        FZ_CHECK(msg_mesh_list_get(p, len, 0, &st) != 0, "MESH_LIST of a partial record");
+        return 0;
+    }
+    for (i = 0; msg_mesh_list_get(p, len, i, &st) == 0; i++) {
+        FZ_CHECK(msg_mesh_status_put(e, sizeof(e), &st) == (int)MSG_MESH_STATUS_SIZE &&
+                     memcmp(e, p + i * MSG_MESH_STATUS_SIZE, sizeof(e)) == 0,
+                 "MESH_LIST record %u round trip", i);
+    }
+    FZ_CHECK(i == len / MSG_MESH_STATUS_SIZE, "MESH_LIST: %u of %zu records", i,
+             len / MSG_MESH_STATUS_SIZE);
+    return 1;
+}
+
 int
 fz_msg_check(uint8_t type, const uint8_t *p, size_t len)
 {
@@ -170,6 +226,19 @@ fz_msg_check(uint8_t type, const uint8_t *p, size_t len)
         ROUNDTRIP(struct msg_readback_req, msg_readback_req_get, msg_readback_req_put, p, len);
     case LINK_T_READBACK_DATA:
         return check_readback_data(p, len);
+    case LINK_T_MESH_BEGIN:
+        ROUNDTRIP(struct msg_mesh_begin, msg_mesh_begin_get, msg_mesh_begin_put, p, len);
+    case LINK_T_MESH_DATA:
+        return check_mesh_data(p, len);
+    case LINK_T_MESH_QUERY:
+    case LINK_T_MESH_FREE:
+        return check_mesh_ref(p, len);
+    case LINK_T_DRAW:
+        ROUNDTRIP(struct msg_draw, msg_draw_get, msg_draw_put, p, len);
+    case LINK_T_MESH_STATUS:
+        ROUNDTRIP(struct msg_mesh_status, msg_mesh_status_get, msg_mesh_status_put, p, len);
+    case LINK_T_MESH_LIST:
+        return check_mesh_list(p, len);
     default:
         return -1;
     }
