@@ -501,6 +501,7 @@ retained_render(const struct mesh *m, const struct view_opts *vo,
         r->reconnects = rs.st.reconnects;
         r->errors = rs.st.errors;
         link_figures(ss, r);
+        session_log_link(ss);
     }
     if (rc == 0) {
         r->fr = f.fr;

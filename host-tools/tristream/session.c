@@ -746,15 +746,7 @@ session_render(struct session *ss, const struct stream *f, struct session_result
     if (ss->o.progress) {
         draw_progress(ss, &run, 1);
     }
-    {
-        const struct link_stats *st = link_get_stats(ss->link);
-
-        vlog(ss, "link: %lu frames sent (%lu bytes), %lu received ok, %lu retransmitted, %lu RTOs, "
-             "%lu CRC errors, %lu duplicates", (unsigned long)st->c[LINK_C_FRAMES_TX],
-             (unsigned long)st->c[LINK_C_BYTES_TX], (unsigned long)st->c[LINK_C_FRAMES_RX_OK],
-             (unsigned long)st->c[LINK_C_RETX], (unsigned long)st->c[LINK_C_RTO],
-             (unsigned long)st->c[LINK_C_CRC_ERR], (unsigned long)st->c[LINK_C_DUP]);
-    }
+    session_log_link(ss);
     {
         const struct link_stats *st = link_get_stats(ss->link);
         struct link_timer t = link_get_timer(ss->link);
@@ -849,6 +841,18 @@ session_info(struct session *ss, FILE *out, int json)
     fprintf(out, json ? "}}\n" : "\n");
     return tool_error(EXIT_LINK, "%s: no STATUS from the device within %u s", ss->port->name,
                       ss->o.timeout_s);
+}
+
+void
+session_log_link(const struct session *ss)
+{
+    const struct link_stats *st = link_get_stats(ss->link);
+
+    vlog(ss, "link: %lu frames sent (%lu bytes), %lu received ok, %lu retransmitted, %lu RTOs, "
+         "%lu CRC errors, %lu duplicates", (unsigned long)st->c[LINK_C_FRAMES_TX],
+         (unsigned long)st->c[LINK_C_BYTES_TX], (unsigned long)st->c[LINK_C_FRAMES_RX_OK],
+         (unsigned long)st->c[LINK_C_RETX], (unsigned long)st->c[LINK_C_RTO],
+         (unsigned long)st->c[LINK_C_CRC_ERR], (unsigned long)st->c[LINK_C_DUP]);
 }
 
 int

@@ -67,6 +67,10 @@ int session_render(struct session *ss, const struct stream *f, struct session_re
 /* Prints the device's capabilities and STATUS counters (text or JSON) on out. */
 int session_info(struct session *ss, FILE *out, int json);
 
+/* -v: one line of the link's counters (frames and bytes sent, received, retransmitted, RTOs,
+ * CRC errors, duplicates), as at the end of session_render. */
+void session_log_link(const struct session *ss);
+
 /* For other message flows over the same session (host-tools/tristream/retained.c): one turn of
  * the event loop (send what the link has, wait up to wait_ms for bytes, feed them). Returns the
  * link events (LINK_EV_*), or SESSION_PUMP_LOST (the port went away) / SESSION_PUMP_FAILED
