@@ -52,6 +52,7 @@ app_init(struct app *a, const struct app_config *cfg, uint32_t now_us)
     }
     a->uart_overflows = cfg->uart_overflows;
     readback_rle_init(&a->rle);
+    retained_init(&a->ret, &a->caps);
     memset(&lc, 0, sizeof(lc));
     lc.role = LINK_ROLE_DEVICE;
     lc.rx_slots = cfg->rx_slots;
@@ -335,7 +336,7 @@ handle_messages(struct app *a)
         }
         /* Replies need a send slot: leave the message in its slot until there is one. */
         if ((m.type == LINK_T_END_FRAME || m.type == LINK_T_STATUS_REQ ||
-             m.type == LINK_T_CONFIG) &&
+             m.type == LINK_T_CONFIG || retained_owns(m.type)) &&
             link_send_space(&a->link) == 0) {
             return;
         }
@@ -360,6 +361,10 @@ handle_messages(struct app *a)
             break;
         case LINK_T_READBACK_RLE_REQ:
             on_readback_rle(a, &m);
+            break;
+        case LINK_T_MESH_BEGIN: case LINK_T_MESH_DATA: case LINK_T_MESH_QUERY:
+        case LINK_T_MESH_FREE: case LINK_T_DRAW:
+            retained_handle(a, &m);
             break;
         default: /* LINK_T_STATUS_REQ: the link delivers only the types the device knows */
             on_status(a);

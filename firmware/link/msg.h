@@ -50,12 +50,14 @@ enum msg_tlv {
     MSG_TLV_FEATURES = 7, /* MSG_FEAT_* */
     MSG_TLV_LIMITS = 8,
     MSG_TLV_RAST = 9,
+    MSG_TLV_MESH = 10, /* v1.1, with MSG_FEAT_MESH: firmware/link/msg_mesh.h */
     MSG_TLV_RATES = 11 /* v1.1: 1..MSG_RATES_MAX values of layout TLV_RATE (baud switch) */
 };
 
 #define MSG_FEAT_READBACK 0x01u
 #define MSG_FEAT_TRI_RGB  0x02u /* TRI_BATCH format MSG_TRI_FMT_RGB */
 #define MSG_FEAT_STATUS   0x04u
+#define MSG_FEAT_MESH     0x08u /* v1.1 retained meshes: MESH_* and DRAW, TLV MESH (msg_mesh.h) */
 #define MSG_FEAT_READBACK_RLE 0x10u /* v1.1: READBACK_RLE_REQ, BEGIN_FRAME MSG_BEGIN_NO_FB_CRC
                                        (firmware/link/msg_rle.h) */
 #define MSG_FEAT_BAUD     0x20u /* v1.1: CONFIG/CONFIG_ACK and TLV 11 RATES (firmware/link/baud.h) */
@@ -85,6 +87,9 @@ struct msg_hello_ack {
     uint32_t rast_id, rast_version;
     uint8_t n_rates;                  /* TLV 11: the line rates the device can switch to */
     uint32_t rates[MSG_RATES_MAX];
+    /* TLV MESH (all 0 when absent: no retained meshes) */
+    uint32_t mesh_max_vert, mesh_max_tri, mesh_arena;
+    uint8_t mesh_slots;
 };
 
 /* RESET: layout RESET. */

@@ -52,7 +52,14 @@
     X(READBACK_RLE_REQ, 0x27, "host->fw, reliable, v1.1")               \
     X(READBACK_REGION, 0x28, "fw->host, reliable, v1.1")                \
     X(READBACK_RLE_DATA, 0x29, "fw->host, reliable, v1.1")              \
-    X(READBACK_RLE_END, 0x2A, "fw->host, reliable, v1.1")
+    X(READBACK_RLE_END, 0x2A, "fw->host, reliable, v1.1")               \
+    X(MESH_BEGIN, 0x30, "host->fw, reliable, v1.1 MESH")                \
+    X(MESH_DATA, 0x31, "host->fw, reliable, v1.1 MESH")                 \
+    X(MESH_QUERY, 0x32, "host->fw, reliable, v1.1 MESH")                \
+    X(MESH_FREE, 0x33, "host->fw, reliable, v1.1 MESH")                 \
+    X(DRAW, 0x34, "host->fw, reliable, v1.1 MESH")                      \
+    X(MESH_STATUS, 0x38, "fw->host, reliable, v1.1 MESH")               \
+    X(MESH_LIST, 0x39, "fw->host, reliable, v1.1 MESH")
 
 enum link_type {
 #define LINK_TYPE_ENUM_(name, value, doc) LINK_T_##name = value,
@@ -97,6 +104,14 @@ enum link_err {
     LINK_E_BAD_STATE = 22,      /* SET_STATE value out of range                 */
     LINK_E_BAD_REGION = 23,     /* READBACK region outside the framebuffer      */
     LINK_E_BUSY = 24,           /* command refused now (e.g. readback pending)  */
+    /* retained meshes (v1.1, FEATURES MESH; firmware/app/mesh_store.h) */
+    LINK_E_MESH_LIMIT = 25,     /* mesh over the device's limits (TLV MESH)      */
+    LINK_E_MESH_CHUNK = 26,     /* MESH_DATA out of order, overlapping, bad CRC  */
+    LINK_E_MESH_UNKNOWN = 27,   /* no such mesh slot, or the slot is free        */
+    LINK_E_MESH_INCOMPLETE = 28, /* DRAW of a mesh still uploading              */
+    LINK_E_MESH_INDEX = 29,     /* an index or position out of range             */
+    LINK_E_BAD_MATRIX = 30,     /* DRAW model-view singular or past the range    */
+    LINK_E_BAD_PROJECTION = 31, /* DRAW focal, near, far or viewport out of range */
     /* baud switch (CONFIG, v1.1; firmware/link/baud.h) */
     LINK_E_BAD_RATE = 32,       /* CONFIG names a rate the device does not list */
     LINK_E_RATE_BUSY = 33,      /* CONFIG while a switch is pending or a frame is open */

@@ -883,15 +883,7 @@ session_render(struct session *ss, const struct stream *f, struct session_result
     if (ss->o.progress) {
         draw_progress(ss, &run, 1);
     }
-    {
-        const struct link_stats *st = link_get_stats(ss->link);
-
-        vlog(ss, "link: %lu frames sent (%lu bytes), %lu received ok, %lu retransmitted, %lu RTOs, "
-             "%lu CRC errors, %lu duplicates", (unsigned long)st->c[LINK_C_FRAMES_TX],
-             (unsigned long)st->c[LINK_C_BYTES_TX], (unsigned long)st->c[LINK_C_FRAMES_RX_OK],
-             (unsigned long)st->c[LINK_C_RETX], (unsigned long)st->c[LINK_C_RTO],
-             (unsigned long)st->c[LINK_C_CRC_ERR], (unsigned long)st->c[LINK_C_DUP]);
-    }
+    session_log_link(ss);
     {
         const struct link_stats *st = link_get_stats(ss->link);
         struct link_timer t = link_get_timer(ss->link);
@@ -1003,6 +995,37 @@ session_info(struct session *ss, FILE *out, int json)
     fprintf(out, json ? "}}\n" : "\n");
     return tool_error(EXIT_LINK, "%s: no STATUS from the device within %u s", ss->port->name,
                       ss->o.timeout_s);
+}
+
+void
+session_log_link(const struct session *ss)
+{
+    const struct link_stats *st = link_get_stats(ss->link);
+
+    vlog(ss, "link: %lu frames sent (%lu bytes), %lu received ok, %lu retransmitted, %lu RTOs, "
+         "%lu CRC errors, %lu duplicates", (unsigned long)st->c[LINK_C_FRAMES_TX],
+         (unsigned long)st->c[LINK_C_BYTES_TX], (unsigned long)st->c[LINK_C_FRAMES_RX_OK],
+         (unsigned long)st->c[LINK_C_RETX], (unsigned long)st->c[LINK_C_RTO],
+         (unsigned long)st->c[LINK_C_CRC_ERR], (unsigned long)st->c[LINK_C_DUP]);
+}
+
+int
+session_pump(struct session *ss, int wait_ms)
+{
+    int ev = pump(ss, wait_ms);
+
+    return ev == PUMP_LOST ? SESSION_PUMP_LOST : ev == PUMP_FAILED ? SESSION_PUMP_FAILED : ev;
+}
+
+int
+session_rehandshake(struct session *ss, struct session_result *r)
+{
+    int rc = handshake(ss);
+
+    if (rc && ss->port->lost) {
+        rc = reconnect(ss, r);
+    }
+    return rc;
 }
 
 void
