@@ -137,7 +137,7 @@ spin_frames() {
 # retained WHERE NAME SPEC OPTS...: `spin --model` (the errors, as a frame is read back there,
 # and the link bytes: each message once, like render's stream_wire_bytes; QEMU's frames also
 # count retransmissions, 264 bytes for one WusonOBJ frame of 166 under a load average of 14) and,
-# for a QEMU mesh, `spin --port qemu` (the cycles; every frame's fb CRC must be the model's).
+# for a QEMU mesh, `spin --port qemu` (the cycles, without the device's fb CRC).
 # The figures: the mean of frames 2..N (1 when N = 1; the first frame can pay one-time costs) of
 # device cycles and link bytes, the largest error of all frames. The vertex instructions from
 # tests/vertex's image (spin has no count).
@@ -153,7 +153,10 @@ retained() {
         "$TRISTREAM" spin "$spec" "$@" --frames "$SPIN_FRAMES" --step "$SPIN_STEP" --port qemu \
             --firmware "$FIRMWARE" --runner "$RUNNER" --json >"$j.qemu.json"
         spin_frames "$j.qemu.json" >"$j.qemu"
-        if [ "$(cut -d' ' -f3 "$j.qemu")" != "$(cut -d' ' -f3 "$j.model")" ]; then
+        # without --fb-crc (it would add its 3 M cycles a frame) QEMU's fb_crc is null ("-"):
+        # compared where known; tests/mesh/retained.sh compares every frame with --fb-crc
+        if [ "$(cut -d' ' -f3 "$j.qemu" | grep -v '^-$')" != "" ] &&
+            [ "$(cut -d' ' -f3 "$j.qemu")" != "$(cut -d' ' -f3 "$j.model")" ]; then
             echo "bench: retained: $name: spin's QEMU frames differ from --model's (fb CRC)" >&2
             exit 1
         fi

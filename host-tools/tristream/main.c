@@ -145,8 +145,12 @@ static const char usage_spin[] =
     "  Prints a line a frame (device cycles and frames/s at 100 and 50 MHz, wall frames/s,\n"
     "  link bytes, framebuffer CRC) or with --json one object a frame with the keys frame,\n"
     "  device_cycles, cpu_instr (null with --model), rast_cycles, link_bytes, fb_crc, max_err\n"
-    "  (null when the frame was not read back), records, tris_drawn, wall_s.\n"
-    "  --out-dir DIR        read every frame back: DIR/frame-NNN.png and DIR/contact.png\n";
+    "  (null when the frame was not read back), records, tris_drawn, wall_s. fb_crc is the\n"
+    "  device's with --fb-crc, else that of the frame read back, else null (not known).\n"
+    "  --out-dir DIR        read every frame back: DIR/frame-NNN.png and DIR/contact.png\n"
+    "  --fb-crc             the device computes each framebuffer's CRC-32C (about 3 M cycles\n"
+    "                       a 320x240 frame, counted in device_cycles) and a readback is\n"
+    "                       checked against it\n";
 
 static const char usage_info[] =
     "usage: tristream info --port PORT [--json] [--timeout S] [--firmware ELF] [--runner SCRIPT]\n"
@@ -906,7 +910,7 @@ cmd_spin(const struct opts *o)
     rc = refuse_options("spin", o, ~(GIVEN(OPT_OUT) | GIVEN(OPT_REF) | GIVEN(OPT_DIFF) |
                                      GIVEN(OPT_MAXERR) | GIVEN(OPT_SEND_ALL) |
                                      GIVEN(OPT_IMMEDIATE) | GIVEN(OPT_NOCULL) |
-                                     GIVEN(OPT_READBACK) | GIVEN(OPT_FB_CRC)));
+                                     GIVEN(OPT_READBACK)));
     if (rc) {
         return rc;
     }
@@ -921,6 +925,7 @@ cmd_spin(const struct opts *o)
     so.so.progress = !o->json && progress_wanted();
     so.so.timeout_s = o->timeout_s;
     so.so.window = o->window;
+    so.so.want_fb_crc = o->fb_crc;
     so.model = o->model;
     so.json = o->json;
     so.frames = o->frames;

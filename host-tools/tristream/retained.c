@@ -276,9 +276,13 @@ draw_bar(const struct rsession *rs, const struct rrun *run, const struct rframe 
 }
 
 int
-retained_frame(struct rsession *rs, const struct msg_draw *d, int readback, struct rframe *f)
+retained_frame(struct rsession *rs, const struct msg_draw *draw, int readback, struct rframe *f)
 {
     struct session *ss = rs->ss;
+    /* the device's framebuffer CRC only when asked (about 10 instructions a framebuffer byte,
+     * 3 M cycles at 320x240, counted in cpu_instr); otherwise fb_crc is the readback's own */
+    struct msg_draw dd = *draw;
+    const struct msg_draw *d = &dd;
     struct rrun run;
     struct link_msg m;
     double last_progress = tool_now_s();
@@ -289,6 +293,9 @@ retained_frame(struct rsession *rs, const struct msg_draw *d, int readback, stru
     unsigned resyncs = 0;
     int rc = 0, ev;
 
+    if (!ss->o.want_fb_crc) {
+        dd.flags |= MSG_BEGIN_NO_FB_CRC;
+    }
     memset(f, 0, sizeof(*f));
     memset(&run, 0, sizeof(run));
     run.ph = rs->synced ? RP_DRAW : RP_STATE;
@@ -379,7 +386,9 @@ retained_frame(struct rsession *rs, const struct msg_draw *d, int readback, stru
     if (bar.kind != 0) {
         fputc('\n', stderr);
     }
-    if (rc == 0 && f->fb != NULL && crc32c(f->fb, f->fb_len) != f->fr.fb_crc) {
+    if (rc == 0 && f->fb != NULL && !ss->o.want_fb_crc) {
+        f->fr.fb_crc = crc32c(f->fb, f->fb_len);
+    } else if (rc == 0 && f->fb != NULL && crc32c(f->fb, f->fb_len) != f->fr.fb_crc) {
         rc = tool_error(EXIT_MISMATCH, "the framebuffer read back has CRC %08lx, FRAME_RESULT "
                         "said %08lx", (unsigned long)crc32c(f->fb, f->fb_len),
                         (unsigned long)f->fr.fb_crc);

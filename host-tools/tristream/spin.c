@@ -86,6 +86,8 @@ print_frame(const struct spin_opts *o, unsigned k, const struct rframe *f, doubl
 {
     const struct msg_frame_result *fr = &f->fr;
     uint64_t cycles = fr->cpu_instr + fr->link_instr;
+    /* the model's frame is on the host; a device's CRC was asked (--fb-crc) or read back */
+    int crc_known = o->model || o->so.want_fb_crc || f->fb != NULL;
 
     if (o->json) {
         printf("{\"frame\": %u, ", k);
@@ -95,9 +97,13 @@ print_frame(const struct spin_opts *o, unsigned k, const struct rframe *f, doubl
             printf("\"device_cycles\": %llu, \"cpu_instr\": %llu, ", (unsigned long long)cycles,
                    (unsigned long long)fr->cpu_instr);
         }
-        printf("\"rast_cycles\": %llu, \"link_bytes\": %llu, \"fb_crc\": \"%08lx\", \"max_err\": ",
-               (unsigned long long)fr->rast_cycles, (unsigned long long)f->link_bytes,
-               (unsigned long)fr->fb_crc);
+        printf("\"rast_cycles\": %llu, \"link_bytes\": %llu, \"fb_crc\": ",
+               (unsigned long long)fr->rast_cycles, (unsigned long long)f->link_bytes);
+        if (crc_known) {
+            printf("\"%08lx\", \"max_err\": ", (unsigned long)fr->fb_crc);
+        } else {
+            printf("null, \"max_err\": ");
+        }
         if (have_err) {
             printf("%.3f", max_err);
         } else {
@@ -115,9 +121,11 @@ print_frame(const struct spin_opts *o, unsigned k, const struct rframe *f, doubl
                (unsigned long long)cycles, cycles ? CLOCK_ARTY_HZ / (double)cycles : 0.0,
                cycles ? CLOCK_ULX3S_HZ / (double)cycles : 0.0);
     }
-    printf("%.1f wall fps, %llu link bytes, %lu records, fb crc %08lx", wall > 0 ? 1.0 / wall : 0.0,
-           (unsigned long long)f->link_bytes, (unsigned long)fr->tri_count,
-           (unsigned long)fr->fb_crc);
+    printf("%.1f wall fps, %llu link bytes, %lu records", wall > 0 ? 1.0 / wall : 0.0,
+           (unsigned long long)f->link_bytes, (unsigned long)fr->tri_count);
+    if (crc_known) {
+        printf(", fb crc %08lx", (unsigned long)fr->fb_crc);
+    }
     if (have_err) {
         printf(", max err %.2f", max_err);
     }

@@ -33,7 +33,7 @@ want=$(crcs "$WORK/model.json")
 check "  $NF frames" test "$(grep -c '"frame"' "$WORK/model.json")" = $NF
 check "  every frame within 1 level of the reference" \
     awk -F'"max_err": ' '{split($2, a, ","); if (a[1] + 0 > 1) bad = 1} END {exit bad}' "$WORK/model.json"
-expect_rc 0 "spin --port qemu, $NF frames" timeout 300 $TS spin "$MESH" --port qemu --firmware "$FW" \
+expect_rc 0 "spin --port qemu --fb-crc, $NF frames" timeout 300 $TS spin "$MESH" --port qemu --fb-crc --firmware "$FW" \
     --frames $NF --step 30 --json --timeout 60
 cp "$WORK/out" "$WORK/qemu.json"
 got=$(crcs "$WORK/qemu.json")
@@ -55,7 +55,7 @@ TPID=$!
 wait_for "$WORK/a.err" "link up" 30
 sleep 2
 { kill -9 $TPID; wait $TPID; } 2>/dev/null # a host that dies: no RESET, nothing said
-expect_rc 0 "spin again after the host was killed mid-upload" timeout 120 $TS spin "$MESH" \
+expect_rc 0 "spin again after the host was killed mid-upload" timeout 120 $TS spin "$MESH" --fb-crc \
     --port tcp:127.0.0.1:$P --frames 2 --step 30 --timeout 60
 sed -n 's/^spin .*upload \([0-9]*\) bytes (\([0-9]*\) sent, \([0-9]*\) resumed).*/\1 \2 \3/p' "$WORK/out" >"$WORK/up"
 read -r total sent resumed <"$WORK/up"
