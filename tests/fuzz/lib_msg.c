@@ -270,9 +270,6 @@ fz_msg_check(uint8_t type, const uint8_t *p, size_t len)
         return check_config(p, len);
     case LINK_T_CONFIG_ACK:
         ROUNDTRIP(struct baud_config_ack, baud_config_ack_get, baud_config_ack_put, p, len);
-    return 1;
-}
-
     case LINK_T_MESH_BEGIN:
         ROUNDTRIP(struct msg_mesh_begin, msg_mesh_begin_get, msg_mesh_begin_put, p, len);
     case LINK_T_MESH_DATA:
