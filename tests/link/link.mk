@@ -102,8 +102,8 @@ SCRIPT_TEST_DEPS += $(HOSTBUILD)/tristream $(HOSTBUILD)/fakedev $(BUILD)/firmwar
 # The switch's pieces, deterministic: divisors, payloads, the device's rules, the host's
 # sequence (tests/link/test_baud.c).
 HOST_TESTS += test_baud
-test_baud_SRC    := tests/link/test_baud.c tests/link/frame_sim.c $(APP_SRC) $(LINK_SRC) \
-                    hal/uart_rates.c tests/target/check.c
+test_baud_SRC    := tests/link/test_baud.c tests/link/frame_sim.c $(APP_SRC) $(APP_HOST_DEPS_SRC) \
+                    $(LINK_SRC) hal/uart_rates.c tests/target/check.c
 test_baud_CFLAGS := $(HOST_SAN)
 test_baud_LDLIBS := -lm
 
@@ -120,7 +120,7 @@ test_rle_CFLAGS := $(HOST_SAN)
 # READBACK_RLE end to end in memory: the device's handler on the rasterizer model, a host
 # endpoint and tristream's rlerx; resets and losses mid-readback, bad requests and answers.
 HOST_TESTS += test_readback
-test_readback_SRC    := tests/link/test_readback.c $(APP_SRC) $(LINK_SRC) $(FRAME_SRC) \
+test_readback_SRC    := tests/link/test_readback.c $(APP_SRC) $(VERTEX_SRC) $(LINK_SRC) $(FRAME_SRC) \
                         $(SHADE_SRC) $(RAST_HOST_SRC) hal/mmio.c hal/host/timer_host.c \
                         host-tools/tristream/rlerx.c tests/target/check.c
 test_readback_CFLAGS := $(RAST_HOST_CFLAGS) $(HOST_SAN)
