@@ -223,7 +223,7 @@ done
     if [ "$has_spin" = 1 ]; then
         echo "Retained: \`tristream spin MESH --frames $SPIN_FRAMES --step $SPIN_STEP\`, the mean of frames"
         echo "2..$SPIN_FRAMES (the first pays one-time costs), device cycles from QEMU; the largest error"
-        echo "of all frames, from --model (the frames are read back there; QEMU's have the same CRCs)."
+        echo "of all frames, from --model (the frames are read back there; QEMU's are checked by tests/mesh/retained.sh with --fb-crc)."
     else
         echo
         echo "Retained mode: no rows. This tristream has no \`spin\` command yet (issue 15); the rows"
