@@ -75,8 +75,24 @@ rto_min(const struct link *l)
     return 2u * l->frame_us + 2000u;
 }
 
+/* The RTO before the first round-trip sample. A silent peer gets RFC 6298 2.1's
+ * conservative 1 s (the backoff ceiling): a session's first data frame is answered only after
+ * the peer's own first-frame setup, and a device on a starved host answers late (QEMU under
+ * -icount on a loaded 2-core machine: 250-450 ms, where 3 frame times + 20 ms, 88 ms at
+ * 115200, timed the first frame out spuriously in every render; tests/tristream/link.sh,
+ * resent <= 1 % on a busy host). A peer that reports a damaged frame (ERR_HINT) is alive and
+ * the line is what loses frames: it gets the line's own figure, rto_line_initial, at once
+ * (process_hint), since 1 s per loss until the first sample made a BER 1e-3 line with resets
+ * 35-50 % slower (sim, 921600, resets every 500-3000 frames). */
 static uint32_t
 rto_initial(const struct link *l)
+{
+    (void)l;
+    return LINK_RTO_MAX_US;
+}
+
+static uint32_t
+rto_line_initial(const struct link *l)
 {
     return 3u * l->frame_us + 20000u;
 }
@@ -472,6 +488,9 @@ process_hint(struct link *l, uint32_t now_us)
     uint32_t rtt = l->srtt != 0 ? l->srtt : l->frame_us;
 
     l->hints_rx++;
+    if (l->srtt == 0 && l->rto_count == 0 && l->rto > rto_line_initial(l)) {
+        l->rto = rto_line_initial(l); /* alive and damaging: see rto_initial */
+    }
 
     if (s != NULL && s->sent && !s->sacked && time_ge(now_us, s->sent_at + rtt) &&
         elapsed_ge(now_us, l->last_retx_at, rtt / 2u)) {

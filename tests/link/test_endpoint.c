@@ -703,6 +703,7 @@ test_arq(void)
      * spurious and floors its timer at what the original took. With a damaged frame from the
      * device in between, the same duplicate may answer a lost ack: no floor. */
     pair_up();
+    host_send_states(1); /* one RTT sample: a stall mid-session, not before the first answer */
     run_ms(20);
     for (int damaged_between = 0; damaged_between <= 1; damaged_between++) {
         static struct wq held;
@@ -1017,8 +1018,8 @@ test_api(void)
     }
     /* No RTT sample yet and nothing after them to reveal the loss (no SACK, no RACK): one
      * RTO each, oldest first (the single timer of RFC 6298), and with no sample Karn keeps
-     * the first backed-off RTO (2 x 28.4 ms initial at 921600): 8 x 57 ms at most. */
-    run_ms(8 * 57 + 20);
+     * the initial RTO of a silent peer (1 s, also the backoff ceiling): 8 x 1 s at most. */
+    run_ms(8 * 1000 + 20);
     CHECK(bad == 0 && link_tx_idle(&host) && dev.link.rx_ack == host.tx_next,
           "link_tx into 0..7 bytes: -ENOSPC, nothing written past the buffer; the 8 frames "
           "still delivered by retransmission (%d bad)", bad);
@@ -1104,7 +1105,9 @@ test_window_lost(void)
         unsigned seen = 0; /* the frames resent, by seq relative to the first */
         uint16_t first = host.peer_ack;
 
-        for (unsigned ms = 0; ms < 60; ms++) { /* up to one RTO (the loss probe may go first) */
+        /* up to one RTO (the loss probe may go first): no sample yet, so 1 s for a silent
+         * device, the line's 3 frame times + 20 ms once it has hinted */
+        for (unsigned ms = 0; ms < 1100; ms++) {
             collect_side(0);
             for (unsigned i = 0; i < to_dev.count; i++) {
                 if (peek(&to_dev, i, &h, NULL, NULL) == 0 && h.type == LINK_T_SET_STATE &&
@@ -1124,7 +1127,7 @@ test_window_lost(void)
         CHECK(q == 4 && resent == (hinted ? 4u : 1u),
               "window of 4 lost, %s: up to the first RTO, %u different frames resent (want %u)",
               hinted ? "an ERR_HINT since" : "the device silent", resent, hinted ? 4u : 1u);
-        run_ms(2000);
+        run_ms(5000); /* silent, no sample: one 1 s RTO per frame of the window at most */
         CHECK(link_tx_idle(&host) && dev.link.rx_ack == host.tx_next,
               "  and the line repaired, the window is delivered (ack %u)", dev.link.rx_ack);
     }
