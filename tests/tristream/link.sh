@@ -4,7 +4,9 @@
 # progress ends a render at --timeout with its own exit code (fakedev ackall / idleack); a
 # firmware whose QEMU is stopped 150 ms in every 400 ms (SIGSTOP/SIGCONT) still delivers the
 # exact frame, with retransmitted frames <= 5 % of the frames sent (counts, not seconds: they
-# hold on a busy machine; issue 16 measured 3038 of 3305 over a pty before the fix); a QEMU
+# hold on a busy machine; issue 16 measured 3038 of 3305 over a pty before the fix); unstalled
+# beside two CPU hogs, nothing resent before the device's first ack, and resent <= 1 % over a
+# pty (5 % over TCP, see that section); a QEMU
 # killed mid-frame and restarted on its TCP port: the render reopens the port, replays the
 # frame and delivers it exactly (RECONNECT_RUNS times, default 2), one message per event; not
 # restarted: exit 5 once --timeout is up.
@@ -90,8 +92,8 @@ render_bg() { # timeout_s: a render over tcp:$P in the background (TPID), once t
 stall_loop() { # pid: stop it 150 ms in every 400 ms until it is gone
     while kill -STOP "$1" 2>/dev/null; do sleep 0.15; kill -CONT "$1" 2>/dev/null; sleep 0.25; done
 }
-for line in tcp pty; do
-    if [ $line = tcp ]; then
+boot_line() { # tcp|pty: boots QEMU on that line; sets QPID and PORT
+    if [ "$1" = tcp ]; then
         pick_port
         boot_tcp
         PORT=tcp:127.0.0.1:$P
@@ -103,6 +105,13 @@ for line in tcp pty; do
         done
         PORT=serial:$PTY
     fi
+}
+link_counts() { # sets sent and retx from the last render's "link: ..." line
+    sent=$(sed -nE 's/.*link: ([0-9]+) frames sent.*/\1/p' "$WORK/err")
+    retx=$(sed -nE 's/.*link: .* ([0-9]+) retransmitted.*/\1/p' "$WORK/err")
+}
+for line in tcp pty; do
+    boot_line $line
     stall_loop "$QPID" &
     SPID=$!
     t0=$SECONDS
@@ -113,11 +122,44 @@ for line in tcp pty; do
     kill -CONT "$QPID" 2>/dev/null; kill "$QPID" 2>/dev/null; wait "$QPID" 2>/dev/null
     crc=$(json_field fb_crc "$WORK/out")
     check "  bit-identical: framebuffer CRC $crc equals the model's $want" test "$crc" = "$want"
-    sent=$(sed -nE 's/.*link: ([0-9]+) frames sent.*/\1/p' "$WORK/err")
-    retx=$(sed -nE 's/.*link: .* ([0-9]+) retransmitted.*/\1/p' "$WORK/err")
+    link_counts
     check "  retransmitted ${retx:-?} of ${sent:-?} frames sent (<= 5 %), in $elapsed s" \
         test -n "$sent" -a -n "$retx" -a "$((${retx:-1} * 100))" -le "$((${sent:-0} * 5))"
 done
+
+# --- unstalled on a busy host: two CPU hogs (one per core of a 2-core CI machine) for this part
+# only, so QEMU shares its core whatever else runs. A device on a starved host answers a session's
+# first data frame late (250-450 ms measured at load 11-13): nothing may be resent before the
+# device's first ack, which the 88 ms initial RTO did in every render (firmware/link/link.c,
+# rto_initial). Resent frames <= 1 % of those sent is the goal (issue 16) and holds over the pty
+# (0 of ~94 in every run measured). Over TCP it does not yet: QEMU's socket chardev runs with
+# Nagle, which puts SRTT near 50 ms (7-10 ms over the pty), and a QEMU descheduled for longer
+# than SRTT + 4 RTTVAR mid-render takes a spurious RTO, 0-3 of 85 frames per render with two
+# hogs; so TCP is held to 5 % here (4 of 85), which a regression of the timer still fails.
+hogs=""
+for i in 1 2; do timeout 300 sh -c 'while :; do :; done' & hogs="$hogs $!"; done
+no_early_resend() { # 1 if the -v -v log shows a frame resent (RETX) before the device's first ack
+    awk '/ rx / && / ack [1-9]/ { exit 0 }
+         / tx / { for (i = 1; i < NF; i++) if ($i == "flags" && $(i + 1) ~ /^0x[2367abef]/) exit 1 }' \
+        "$WORK/err"
+}
+for line in tcp pty; do
+    boot_line $line
+    t0=$SECONDS
+    expect_rc 0 "render $SCENE over $line, unstalled, two CPU hogs beside QEMU" \
+        timeout 120 $TS render $SCENE $SIZE --port $PORT --json -v -v --timeout 30
+    elapsed=$((SECONDS - t0))
+    kill "$QPID" 2>/dev/null; wait "$QPID" 2>/dev/null
+    crc=$(json_field fb_crc "$WORK/out")
+    check "  bit-identical: framebuffer CRC $crc equals the model's $want" test "$crc" = "$want"
+    check "  no frame resent before the device's first ack (the initial RTO)" \
+        no_early_resend
+    link_counts
+    pct=1; [ $line = tcp ] && pct=5
+    check "  retransmitted ${retx:-?} of ${sent:-?} frames sent (<= $pct %), in $elapsed s" \
+        test -n "$sent" -a -n "$retx" -a "$((${retx:-1} * 100))" -le "$((${sent:-0} * pct))"
+done
+kill $hogs 2>/dev/null; wait $hogs 2>/dev/null
 
 # --- the connection drops: QEMU killed and restarted on the same port --------------------------
 SCENE=sphere:64
