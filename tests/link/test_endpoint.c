@@ -698,6 +698,31 @@ test_arq(void)
               "silent device: RTO backed off from %u to %u us, LINK_LOST after %u RTOs", rto0,
               rto_max, LINK_LOST_RTOS);
     }
+    /* A session's first data frame answered late (a device on a starved host: QEMU took
+     * 250-450 ms for it on a loaded 2-core machine): before the first sample the RTO is 1 s,
+     * so a 450 ms first answer is not resent (3 frame times + 20 ms resent it). */
+    pair_up();
+    {
+        static struct wq held;
+        uint32_t retx0 = host.stats.c[LINK_C_RETX], sp0 = host.spurious;
+
+        host_send_states(1);
+        collect_side(0);
+        held = to_dev;
+        to_dev.count = 0;
+        for (unsigned ms = 0; ms < 450; ms++) {
+            now += 1000;
+            collect_side(0);
+            to_dev.count = 0;
+        }
+        for (unsigned i = 0; i < held.count; i++) {
+            app_rx(&dev, held.b[i], held.n[i], now);
+        }
+        run_ms(20);
+        CHECK(host.stats.c[LINK_C_RETX] == retx0 && host.spurious == sp0 && link_tx_idle(&host),
+              "first data frame answered after 450 ms: not resent (%u resent), delivered",
+              host.stats.c[LINK_C_RETX] - retx0);
+    }
     /* A stalled device: the original waits in its queue past the RTO, then original and copy
      * both arrive. The device flags the duplicate (LINK_F_DUP); the host calls the RTO
      * spurious and floors its timer at what the original took. With a damaged frame from the

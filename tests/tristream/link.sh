@@ -129,9 +129,11 @@ done
 
 # --- unstalled on a busy host: two CPU hogs (one per core of a 2-core CI machine) for this part
 # only, so QEMU shares its core whatever else runs. A device on a starved host answers a session's
-# first data frame late (250-450 ms measured at load 11-13): nothing may be resent before the
-# device's first ack, which the 88 ms initial RTO did in every render (firmware/link/link.c,
-# rto_initial). Resent frames <= 1 % of those sent is the goal (issue 16) and holds over the pty
+# first data frame late (250-450 ms at load 11-13, where the former 88 ms initial RTO resent an
+# early frame in every render): nothing may be resent before the device's first ack
+# (firmware/link/link.c, rto_initial). Two to ten hogs on an otherwise idle machine do not
+# delay the first answer that much, so this check guards against gross regressions only;
+# test_endpoint's "first data frame answered after 450 ms" checks the timer exactly. Resent frames <= 1 % of those sent is the goal (issue 16) and holds over the pty
 # (0 of ~94 in every run measured). Over TCP it does not yet: QEMU's socket chardev runs with
 # Nagle, which puts SRTT near 50 ms (7-10 ms over the pty), and a QEMU descheduled for longer
 # than SRTT + 4 RTTVAR mid-render takes a spurious RTO, 0-3 of 85 frames per render with two
