@@ -80,8 +80,8 @@ rto_min(const struct link *l)
  * the peer's own first-frame setup, and a device on a starved host answers late (QEMU under
  * -icount on a loaded 2-core machine: 250-450 ms, where 3 frame times + 20 ms, 88 ms at
  * 115200, timed the first frame out spuriously in every render; tests/link/test_endpoint.c
- * checks a first answer after 450 ms). A peer that reports a damaged frame (ERR_HINT) is alive and
- * the line is what loses frames: it gets the line's own figure, rto_line_initial, at once
+ * checks a first answer after 450 ms). A peer that reports a damaged frame (ERR_HINT) is
+ * alive and the line is what loses frames: it gets the line's own figure, rto_line_initial, at once
  * (process_hint), since 1 s per loss until the first sample made a BER 1e-3 line with resets
  * 35-50 % slower (sim, 921600, resets every 500-3000 frames). */
 static uint32_t
