@@ -40,7 +40,7 @@ struct opts {
     int model, json, verbose, size_given;
     uint64_t given; /* GIVEN(OPT_*) of every option on the command line */
     int method, brdf;
-    int keep_normals, send_all, color_given, immediate;
+    int keep_normals, send_all, color_given, immediate, retained;
     unsigned frames;     /* spin */
     double step;         /* spin, degrees */
     const char *out_dir; /* spin */
@@ -102,10 +102,12 @@ static const char usage_render[] =
     "  --window N           reliable messages in flight at most (default 3, <= the device's\n"
     "                       credit)\n"
     "  -v, --verbose        log link events on stderr\n"
-    "  --immediate          stream the frame's triangles even to a device that keeps meshes\n"
-    "                       (by default a mesh goes to a device offering FEATURES 0x08, and\n"
-    "                       to --model, as a retained mesh: uploaded, then one DRAW; .tri\n"
-    "                       scenes and --no-cull are always streamed)\n"
+    "  --retained           send a mesh to a device that keeps meshes (FEATURES 0x08) and\n"
+    "                       to --model as a retained mesh: uploaded, then one DRAW (a v1.0\n"
+    "                       device, .tri scenes and --no-cull are streamed). Not the default\n"
+    "                       yet: on 3 of the test models its frames differ from the streamed\n"
+    "                       ones by more than a level (README.md, known gaps)\n"
+    "  --immediate          stream the frame's triangles (the default)\n"
     "  --send-all           also send the triangles that own no pixel of the frame (by\n"
     "                       default the firmware's code on the host finds and drops them;\n"
     "                       the frame stays bit-identical)\n"
@@ -166,8 +168,8 @@ enum {
     OPT_PORT = 256, OPT_MODEL, OPT_OUT, OPT_REF, OPT_DIFF, OPT_JSON, OPT_SHADING, OPT_BRDF,
     OPT_WIDTH, OPT_HEIGHT, OPT_LIGHT, OPT_MATERIAL, OPT_COLOR, OPT_FOV, OPT_ROTATE, OPT_EYE,
     OPT_TARGET, OPT_UP, OPT_NOCULL, OPT_FIRMWARE, OPT_RUNNER, OPT_TIMEOUT, OPT_MAXERR, OPT_WINDOW,
-    OPT_KEEP_NORMALS, OPT_SEND_ALL, OPT_READBACK, OPT_FB_CRC, OPT_IMMEDIATE, OPT_FRAMES,
-    OPT_STEP, OPT_OUT_DIR,
+    OPT_KEEP_NORMALS, OPT_SEND_ALL, OPT_READBACK, OPT_FB_CRC, OPT_IMMEDIATE, OPT_RETAINED,
+    OPT_FRAMES, OPT_STEP, OPT_OUT_DIR,
     OPT_HELP
 };
 #define GIVEN(opt) ((uint64_t)1 << ((opt) - OPT_PORT))
@@ -190,7 +192,8 @@ static const struct option longopts[] = {
     {"keep-normals", no_argument, 0, OPT_KEEP_NORMALS},
     {"send-all", no_argument, 0, OPT_SEND_ALL},
     {"readback", required_argument, 0, OPT_READBACK}, {"fb-crc", no_argument, 0, OPT_FB_CRC},
-    {"immediate", no_argument, 0, OPT_IMMEDIATE}, {"frames", required_argument, 0, OPT_FRAMES},
+    {"immediate", no_argument, 0, OPT_IMMEDIATE}, {"retained", no_argument, 0, OPT_RETAINED},
+    {"frames", required_argument, 0, OPT_FRAMES},
     {"step", required_argument, 0, OPT_STEP},     {"out-dir", required_argument, 0, OPT_OUT_DIR},
     {"help", no_argument, 0, OPT_HELP},           {0, 0, 0, 0},
 };
@@ -292,6 +295,9 @@ parse_opt(struct opts *o, int c, const char *arg)
         break;
     case OPT_IMMEDIATE:
         o->immediate = 1;
+        break;
+    case OPT_RETAINED:
+        o->retained = 1;
         break;
     case OPT_OUT_DIR:
         o->out_dir = arg;
@@ -645,7 +651,7 @@ print_summary(const struct opts *o, const struct screen *s, const struct stream 
     }
     if (retained) {
         printf("retained %s: the mesh uploaded, then one DRAW: %lu records drawn, %llu link "
-               "bytes for the frame (upload and readback excluded; --immediate streams)\n",
+               "bytes for the frame (upload and readback excluded)\n",
                o->scene, (unsigned long)r->fr.tri_count, (unsigned long long)frame_bytes);
     }
     printf("scene    %s: %zu triangles %s", o->scene, tx->ntri, retained ? "in view" : "sent");
@@ -753,7 +759,7 @@ cmd_render(const struct opts *o)
         frame_limits(&max_w, &max_h, &bpp, &format);
         rc = check_frame_size(&f, max_w, max_h, "the model");
     }
-    retained = !o->immediate && mesh.nvert > 0 && o->view.cull;
+    retained = o->retained && !o->immediate && mesh.nvert > 0 && o->view.cull;
     tx = &f;
     if (rc == 0 && !retained) {
         tx = frame_to_send(o, &f, &kept);
@@ -853,8 +859,8 @@ cmd_ref(const struct opts *o)
     }
     rc = refuse_options("ref", o, ~(GIVEN(OPT_PORT) | GIVEN(OPT_MODEL) | GIVEN(OPT_REF) |
                                     GIVEN(OPT_READBACK) | GIVEN(OPT_FB_CRC) |
-                                    GIVEN(OPT_IMMEDIATE) | GIVEN(OPT_FRAMES) | GIVEN(OPT_STEP) |
-                                    GIVEN(OPT_OUT_DIR) |
+                                    GIVEN(OPT_IMMEDIATE) | GIVEN(OPT_RETAINED) |
+                                    GIVEN(OPT_FRAMES) | GIVEN(OPT_STEP) | GIVEN(OPT_OUT_DIR) |
                                     GIVEN(OPT_DIFF) | GIVEN(OPT_MAXERR) | GIVEN(OPT_FIRMWARE) |
                                     GIVEN(OPT_RUNNER) | GIVEN(OPT_TIMEOUT) | GIVEN(OPT_WINDOW)));
     if (rc == 0) {
@@ -909,7 +915,7 @@ cmd_spin(const struct opts *o)
     }
     rc = refuse_options("spin", o, ~(GIVEN(OPT_OUT) | GIVEN(OPT_REF) | GIVEN(OPT_DIFF) |
                                      GIVEN(OPT_MAXERR) | GIVEN(OPT_SEND_ALL) |
-                                     GIVEN(OPT_IMMEDIATE) | GIVEN(OPT_NOCULL) |
+                                     GIVEN(OPT_IMMEDIATE) | GIVEN(OPT_RETAINED) | GIVEN(OPT_NOCULL) |
                                      GIVEN(OPT_READBACK)));
     if (rc) {
         return rc;

@@ -347,8 +347,9 @@ expect_rc 0 "spin --model --out-dir: a PNG a frame and a contact sheet" $TS spin
     --frames 2 --width 64 --height 48 --out-dir "$WORK/spin"
 check "  frame-000.png, frame-001.png, contact.png" \
     test -s "$WORK/spin/frame-000.png" -a -s "$WORK/spin/frame-001.png" -a -s "$WORK/spin/contact.png"
-expect_rc 0 "render --model of a mesh is retained; --immediate streams" $TS render sphere:16 --model --json
-check "  \"mode\": \"retained\"" grep -q '"mode": "retained"' "$WORK/out"
-expect_rc 0 "  --immediate" $TS render sphere:16 --model --json --immediate
+expect_rc 0 "render --model of a mesh streams by default; --retained keeps it" $TS render sphere:16 --model --json
 check "  \"mode\": \"immediate\"" grep -q '"mode": "immediate"' "$WORK/out"
+expect_rc 0 "  --retained" $TS render sphere:16 --model --json --retained
+check "  \"mode\": \"retained\"" grep -q '"mode": "retained"' "$WORK/out"
+expect_rc 2 "  --retained is refused by ref" $TS ref sphere:16 --out "$WORK/x.png" --retained
 finish
