@@ -462,22 +462,6 @@ retained_model_frame(const struct rmesh *q, const struct msg_draw *d, struct rfr
     return 0;
 }
 
-/* The link's figures at the end, as session_render reports them. */
-static void
-link_figures(const struct session *ss, struct session_result *r)
-{
-    const struct link_stats *st = link_get_stats(ss->link);
-    struct link_timer t = link_get_timer(ss->link);
-
-    r->retx = st->c[LINK_C_RETX];
-    r->rto_expiries = st->c[LINK_C_RTO];
-    r->fast_retx = st->c[LINK_C_FAST_RETX];
-    r->link_lost = st->c[LINK_C_LINK_LOST];
-    r->spurious_retx = t.spurious;
-    r->rto_us = t.rto_us;
-    r->srtt_us = t.srtt_us;
-}
-
 int
 retained_render(const struct mesh *m, const struct view_opts *vo,
                 const struct screen_light *l, int method, int brdf, struct session *ss,
@@ -509,7 +493,7 @@ retained_render(const struct mesh *m, const struct view_opts *vo,
         r->replays = rs.st.replays;
         r->reconnects = rs.st.reconnects;
         r->errors = rs.st.errors;
-        link_figures(ss, r);
+        session_link_figures(ss, r);
         session_log_link(ss);
     }
     if (rc == 0) {

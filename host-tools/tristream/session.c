@@ -736,6 +736,21 @@ state_item_name(unsigned type)
     return type < sizeof(names) / sizeof(names[0]) ? names[type] : "?";
 }
 
+void
+session_link_figures(const struct session *ss, struct session_result *r)
+{
+    const struct link_stats *st = link_get_stats(ss->link);
+    struct link_timer t = link_get_timer(ss->link);
+
+    r->retx = st->c[LINK_C_RETX];
+    r->rto_expiries = st->c[LINK_C_RTO];
+    r->fast_retx = st->c[LINK_C_FAST_RETX];
+    r->link_lost = st->c[LINK_C_LINK_LOST];
+    r->spurious_retx = t.spurious;
+    r->rto_us = t.rto_us;
+    r->srtt_us = t.srtt_us;
+}
+
 int
 session_render(struct session *ss, const struct stream *f, struct session_result *r)
 {
@@ -884,18 +899,7 @@ session_render(struct session *ss, const struct stream *f, struct session_result
         draw_progress(ss, &run, 1);
     }
     session_log_link(ss);
-    {
-        const struct link_stats *st = link_get_stats(ss->link);
-        struct link_timer t = link_get_timer(ss->link);
-
-        r->retx = st->c[LINK_C_RETX];
-        r->rto_expiries = st->c[LINK_C_RTO];
-        r->fast_retx = st->c[LINK_C_FAST_RETX];
-        r->link_lost = st->c[LINK_C_LINK_LOST];
-        r->spurious_retx = t.spurious;
-        r->rto_us = t.rto_us;
-        r->srtt_us = t.srtt_us;
-    }
+    session_link_figures(ss, r);
     if (rc == 0) {
         r->seconds = run.t_result - run.t_start;
         r->readback_seconds = now_s() - run.t_result;

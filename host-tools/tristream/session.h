@@ -86,6 +86,9 @@ int session_info(struct session *ss, FILE *out, int json);
  * CRC errors, duplicates), as at the end of session_render. */
 void session_log_link(const struct session *ss);
 
+/* The link's retransmission figures (retx, RTO expiries, spurious, rto_us, srtt_us) into r. */
+void session_link_figures(const struct session *ss, struct session_result *r);
+
 /* For other message flows over the same session (host-tools/tristream/retained.c): one turn of
  * the event loop (send what the link has, wait up to wait_ms for bytes, feed them). Returns the
  * link events (LINK_EV_*), or SESSION_PUMP_LOST (the port went away) / SESSION_PUMP_FAILED
