@@ -27,34 +27,12 @@
 #include "host-tools/tristream/retained.h"
 #include "host-tools/tristream/view.h"
 #include "tests/target/check.h"
+#include "tests/target/fbdiff.h"
 
 #define MESH "/usr/share/assimp/models/OBJ/WusonOBJ.obj"
 
 static struct mesh wuson;
 static struct screen_light light;
-
-/* Differing pixels, the largest channel difference, lit pixels of a. */
-static size_t
-diff(const uint8_t *a, const uint8_t *b, size_t len, int *maxd, size_t *lit)
-{
-    size_t n = 0;
-
-    *maxd = 0;
-    *lit = 0;
-    for (size_t i = 0; i + 3 < len; i += 4) {
-        int d = 0;
-
-        for (int k = 0; k < 3; k++) {
-            int e = abs(a[i + k] - b[i + k]);
-
-            d = e > d ? e : d;
-        }
-        n += d != 0;
-        *lit += (a[i] | a[i + 1] | a[i + 2]) != 0;
-        *maxd = d > *maxd ? d : *maxd;
-    }
-    return n;
-}
 
 static void
 one_view(double yaw, enum view_fit fit, int *worst_d, double *worst_frac)
@@ -92,7 +70,7 @@ one_view(double yaw, enum view_fit fit, int *worst_d, double *worst_frac)
           "  retained frame (%lu records)", (unsigned long)rf.fr.tri_count);
     CHECK(retained_model_frame(&q, &d, &again) == 0 && again.fr.fb_crc == rf.fr.fb_crc,
           "  drawn again: the same CRC %08lx", (unsigned long)rf.fr.fb_crc);
-    n = diff(im.fb, rf.fb, im.fb_len, &maxd, &lit);
+    n = fb_diff(im.fb, rf.fb, im.fb_len, &maxd, &lit);
     CHECK(lit > 1000 && n * 100 <= lit && maxd <= 1,
           "  retained vs immediate: %zu of %zu lit pixels differ (bound 1/100), by %d levels "
           "(bound 1)", n, lit, maxd);

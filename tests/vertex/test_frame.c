@@ -20,6 +20,7 @@
 #include "host-tools/tristream/view.h"
 #include "tests/target/check.h"
 #include "tests/vertex/vref.h"
+#include "tests/target/fbdiff.h"
 
 #define MESH   "/usr/share/assimp/models/OBJ/WusonOBJ.obj"
 #define EXTENT (1 << 26)
@@ -51,29 +52,6 @@ finish(uint8_t **fb, size_t *len)
     *fb = malloc(*len);
     memcpy(*fb, p, *len);
     return rc;
-}
-
-/* Pixels (XRGB8888) that differ, and the largest channel difference. */
-static size_t
-diff_pixels(const uint8_t *a, const uint8_t *b, size_t len, int *maxd, size_t *lit)
-{
-    size_t n = 0;
-
-    *maxd = 0;
-    *lit = 0;
-    for (size_t i = 0; i < len; i += 4) {
-        int d = 0;
-
-        for (int k = 0; k < 3; k++) {
-            int e = abs(a[i + k] - b[i + k]);
-
-            d = e > d ? e : d;
-        }
-        n += d != 0;
-        *lit += (a[i] | a[i + 1] | a[i + 2]) != 0;
-        *maxd = d > *maxd ? d : *maxd;
-    }
-    return n;
 }
 
 static struct vx_vert *slots;
@@ -140,7 +118,7 @@ main(void)
         rc |= frame_begin(&sc, MSG_BEGIN_CLEAR_COLOR | MSG_BEGIN_CLEAR_DEPTH);
         retained(&sc, &q, &cam, &f, &st);
         rc |= finish(&ret, &len2);
-        nd = diff_pixels(imm, ret, len, &maxd, &lit);
+        nd = fb_diff(imm, ret, len, &maxd, &lit);
         CHECK(rc == 0 && refused == 0 && f.refused == 0 && f.sent == st.emitted,
               "%s: immediate (%zu records) and retained (%u) frames render, every record "
               "accepted", shade_method_name(methods[mi]), s.ntri, f.sent);
